@@ -1,0 +1,8 @@
+# The shared library every stage is built on. Sources are picked up per concept folder so
+# that adding a file never needs an edit here; CGAL headers stay in the few files named *_cgal.cpp.
+file(GLOB_RECURSE EBCS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ebcs_common STATIC ${EBCS_COMMON_SOURCES})
+target_include_directories(ebcs_common PUBLIC ${PROJECT_SOURCE_DIR} ${PHAT_INCLUDE_DIR})
+target_include_directories(ebcs_common SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(ebcs_common PUBLIC CGAL::CGAL TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES}
+  PkgConfig::CCD Threads::Threads CLI11::CLI11)

@@ -1,0 +1,59 @@
+#pragma once
+// The one collision and penetration-depth service (OMPL's validity checker, in spirit):
+// sampling, cage extraction, reachability and verification all ask it and never reach into
+// geometry libraries themselves. Immutable after construction, so it is thread-safe.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/geometry/shape.h"
+
+namespace ebcs {
+
+// Translational penetration depth of two overlapping convex polygons (CCW). A backend must
+// never return more than the exact depth; it returns 0 when the pieces do not overlap.
+class PairDepthBackend {
+ public:
+  virtual ~PairDepthBackend() = default;
+  virtual const char* name() const = 0;
+  virtual double depth(const ConvexPiece& a, const ConvexPiece& b) const = 0;
+};
+
+// "exact": minimum overlap over all edge normals (exact for convex polygons in 2-D).
+// "libccd": GJK+EPA on thin extruded prisms, double precision, skewed first direction.
+std::unique_ptr<PairDepthBackend> make_depth_backend(const std::string& name);
+std::vector<std::string> depth_backend_names();
+constexpr const char* kDefaultDepthBackend = "exact";
+
+// Exact interior-overlap test of two convex polygons (touching is not overlap), on CGAL's
+// exact predicates over the given double coordinates.
+bool convex_interiors_overlap(const ConvexPiece& a, const ConvexPiece& b);
+
+// The part's pieces placed at pose q: R(theta) p + (x, y), with their boxes.
+std::vector<ConvexPiece> place_pieces(const std::vector<ConvexPiece>& pieces, const Pose& q);
+
+class CollisionChecker {
+ public:
+  // part: pieces in the part's rotation frame. gripper: pieces in the gripper frame.
+  CollisionChecker(std::vector<ConvexPiece> part, std::vector<ConvexPiece> gripper,
+                   const std::string& depth_backend = kDefaultDepthBackend);
+  ~CollisionChecker();
+
+  // Exact: do the interiors of the placed part and the gripper overlap?
+  bool in_collision(const Pose& q) const;
+  // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
+  // overlapping convex pairs of their depth; 0 if not in collision.
+  double penetration_depth(const Pose& q) const;
+
+  const std::vector<ConvexPiece>& part_pieces() const { return part_; }
+  const std::vector<ConvexPiece>& gripper_pieces() const { return gripper_; }
+  const PairDepthBackend& backend() const { return *backend_; }
+
+ private:
+  std::vector<ConvexPiece> part_;
+  std::vector<ConvexPiece> gripper_;
+  BBox gripper_box_;
+  std::unique_ptr<PairDepthBackend> backend_;
+};
+
+}  // namespace ebcs

@@ -1,0 +1,41 @@
+#pragma once
+// Reading, validating, normalising and decomposing parts and grippers. Errors throw
+// ebcs::InputError whose message names the file and the problem.
+#include <optional>
+#include <string>
+
+#include "common/geometry/shape.h"
+
+namespace ebcs {
+
+// Parses WKT POLYGON or MULTIPOLYGON (holes allowed). `source` names the file in errors.
+Shape parse_wkt(const std::string& text, const std::string& source);
+// Writes canonical WKT (17 significant digits, so reading it back gives the same doubles).
+std::string to_wkt(const Shape& shape);
+
+// Checks: at least one polygon, every ring >= 3 distinct vertices, finite coordinates,
+// non-zero area, no self-intersection (rings and holes, exact predicates), holes inside their
+// outer ring. Orients outer rings CCW and holes CW. Throws InputError naming `source`.
+void validate_and_orient(Shape& shape, const std::string& source);
+
+// Reads a file by extension: .wkt (or any text that parses as WKT), or a triangle mesh
+// (.obj, .off, .stl) projected onto the xy plane as its silhouette (the union of its
+// projected triangles).
+Shape read_shape_file(const std::string& path);
+
+// Convex decomposition (triangulate with holes, then merge greedily while convex).
+std::vector<ConvexPiece> convex_decomposition(const Shape& shape);
+
+PreparedShape prepare_shape(Shape shape);
+
+// The part in its rotation frame: translated so its rotation centre is the origin.
+struct PartFrame {
+  PreparedShape shape;    // translated part
+  Vec2 rotation_center;   // in the part file's coordinates
+  double rho = 0;         // max distance from the rotation centre to a vertex
+};
+Vec2 area_centroid(const Shape& shape);
+// rotation_center: std::nullopt means the area centroid.
+PartFrame make_part_frame(const Shape& part, std::optional<Vec2> rotation_center);
+
+}  // namespace ebcs

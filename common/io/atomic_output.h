@@ -1,0 +1,30 @@
+#pragma once
+// Outputs are written to a temporary file in the destination's folder, fsync'd and renamed
+// over the destination only on commit(): an interrupted stage never leaves a file that looks
+// complete, and an older file at the destination survives until the new one is whole.
+#include <string>
+
+namespace ebcs {
+
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string final_path);
+  ~AtomicOutput();  // removes the temporary file unless committed
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+
+  const std::string& temp_path() const { return temp_; }
+  const std::string& final_path() const { return final_; }
+  // fsync the temporary file, rename it over the final path, fsync the folder.
+  void commit();
+
+ private:
+  std::string final_;
+  std::string temp_;
+  bool committed_ = false;
+};
+
+// Convenience for small text outputs (summary.json, cages.csv).
+void write_text_atomically(const std::string& path, const std::string& text);
+
+}  // namespace ebcs

@@ -1,0 +1,16 @@
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace ebcs {
+
+// Documented exit codes of every executable.
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitBadInput = 3 };
+
+// Bad user input (a file that cannot be read, parsed or validated). The message names the
+// file and the problem; executables map it to exit code 3.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace ebcs

@@ -1,0 +1,21 @@
+# Each stage: a library (everything but main.cpp) that the driver and tests call, and a thin
+# CLI11 executable ebcs-<stage> built from main.cpp.
+function(ebcs_add_stage name)
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  file(GLOB lib_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  list(FILTER lib_sources EXCLUDE REGEX ".*/main\\.cpp$")
+  add_library(ebcs_stage_${name} STATIC ${lib_sources})
+  target_link_libraries(ebcs_stage_${name} PUBLIC ebcs_common)
+  if(NOT EBCS_UNIT_TESTS_ONLY AND EXISTS ${dir}/main.cpp)
+    add_executable(ebcs-${name} ${dir}/main.cpp)
+    target_link_libraries(ebcs-${name} PRIVATE ebcs_stage_${name})
+    set_target_properties(ebcs-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  endif()
+endfunction()
+
+foreach(stage sample triangulate filtration persistence)
+  file(GLOB stage_files ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  if(stage_files)
+    ebcs_add_stage(${stage})
+  endif()
+endforeach()

@@ -1,0 +1,32 @@
+# tests/unit/test_*.cpp: fast library tests, also built and run under ASan+UBSan.
+# tests/integration/test_*.cpp: tests that run the executables or larger pipelines (Release).
+# Each file is its own GoogleTest executable, so a change rebuilds one test.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(EBCS_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "The project's shared/ folder")
+
+function(ebcs_add_tests kind)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/test_*.cpp)
+  foreach(src ${test_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ebcs_common GTest::gtest GTest::gtest_main)
+    foreach(lib ebcs_stage_sample ebcs_stage_triangulate ebcs_stage_filtration
+                ebcs_stage_persistence ebcs_pipeline_synthesize ebcs_pipeline_gripper)
+      if(TARGET ${lib})
+        target_link_libraries(${name} PRIVATE ${lib})
+      endif()
+    endforeach()
+    target_compile_definitions(${name} PRIVATE
+      EBCS_SHARED_DIR="${EBCS_SHARED_DIR}" EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+      EBCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(${name} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+ebcs_add_tests(unit)
+if(NOT EBCS_UNIT_TESTS_ONLY)
+  ebcs_add_tests(integration)
+endif()
