@@ -1,0 +1,209 @@
+// Convex decomposition: constrained Delaunay triangulation of each polygon (holes excluded by
+// nesting level), then Hertel-Mehlhorn greedy merging: a diagonal between two pieces is
+// removed when both of its endpoints stay convex in the union. The result has at most four
+// times the minimum number of convex pieces. Also prepare_shape.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <deque>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "common/geometry/shape_io.h"
+#include "common/util/errors.h"
+
+namespace ebcs {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+struct FaceInfo {
+  int nesting = -1;
+  int id = -1;
+  bool inside() const { return nesting % 2 == 1; }
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds,
+                                                       CGAL::No_constraint_intersection_tag>;
+using Face_handle = CDT::Face_handle;
+
+// Flood fill from `start`, never crossing constraints; constrained edges met go to `border`.
+void mark_component(CDT& cdt, Face_handle start, int level, std::deque<CDT::Edge>& border) {
+  if (start->info().nesting != -1) return;
+  std::deque<Face_handle> queue{start};
+  while (!queue.empty()) {
+    Face_handle f = queue.front();
+    queue.pop_front();
+    if (f->info().nesting != -1) continue;
+    f->info().nesting = level;
+    for (int i = 0; i < 3; ++i) {
+      Face_handle n = f->neighbor(i);
+      if (n->info().nesting != -1) continue;
+      if (cdt.is_constrained(CDT::Edge(f, i)))
+        border.emplace_back(f, i);
+      else
+        queue.push_back(n);
+    }
+  }
+}
+
+void mark_nesting(CDT& cdt) {
+  std::deque<CDT::Edge> border;
+  mark_component(cdt, cdt.infinite_face(), 0, border);
+  while (!border.empty()) {
+    CDT::Edge e = border.front();
+    border.pop_front();
+    Face_handle n = e.first->neighbor(e.second);
+    if (n->info().nesting == -1) mark_component(cdt, n, e.first->info().nesting + 1, border);
+  }
+}
+
+K::Point_2 kp(Vec2 v) { return K::Point_2(v.x, v.y); }
+
+bool not_reflex(Vec2 a, Vec2 b, Vec2 c) {
+  return CGAL::orientation(kp(a), kp(b), kp(c)) != CGAL::RIGHT_TURN;
+}
+
+// Removes vertices lying exactly on the segment between their neighbours.
+std::vector<Vec2> drop_collinear(const std::vector<Vec2>& v) {
+  std::vector<Vec2> out;
+  out.reserve(v.size());
+  auto straight = [](Vec2 a, Vec2 b, Vec2 c) {
+    return CGAL::orientation(kp(a), kp(b), kp(c)) == CGAL::COLLINEAR;
+  };
+  for (const Vec2& p : v) {
+    while (out.size() >= 2 && straight(out[out.size() - 2], out.back(), p)) out.pop_back();
+    out.push_back(p);
+  }
+  bool changed = true;
+  while (changed && out.size() > 3) {
+    changed = false;
+    const size_t n = out.size();
+    if (straight(out[n - 2], out[n - 1], out[0])) {
+      out.pop_back();
+      changed = true;
+    } else if (straight(out[n - 1], out[0], out[1])) {
+      out.erase(out.begin());
+      changed = true;
+    }
+  }
+  return out;
+}
+
+void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
+  CDT cdt;
+  auto insert_ring = [&](const Ring& r) {
+    std::vector<K::Point_2> pts;
+    pts.reserve(r.size());
+    for (const Vec2& v : r) pts.push_back(kp(v));
+    cdt.insert_constraint(pts.begin(), pts.end(), /*close=*/true);
+  };
+  try {
+    insert_ring(poly.outer);
+    for (const Ring& h : poly.holes) insert_ring(h);
+  } catch (const CDT::Intersection_of_constraints_exception&) {
+    throw InputError("convex decomposition: the polygon's boundaries intersect (the shape was "
+                     "not validated)");
+  }
+  if (cdt.dimension() < 2) return;
+  mark_nesting(cdt);
+
+  std::vector<Vec2> pts;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    v->info() = int(pts.size());
+    pts.push_back({v->point().x(), v->point().y()});
+  }
+  std::vector<std::vector<int>> pieces;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->info().inside()) continue;
+    f->info().id = int(pieces.size());
+    pieces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  }
+  struct Diagonal {
+    int a, b, fa, fb;
+  };
+  std::vector<Diagonal> diagonals;
+  for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
+    Face_handle f = e->first, n = f->neighbor(e->second);
+    if (!f->info().inside() || !n->info().inside() || cdt.is_constrained(*e)) continue;
+    diagonals.push_back({f->vertex(CDT::cw(e->second))->info(),
+                         f->vertex(CDT::ccw(e->second))->info(), f->info().id, n->info().id});
+  }
+
+  std::vector<int> parent(pieces.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto position_of_edge = [](const std::vector<int>& piece, int from, int to) -> long {
+    const size_t n = piece.size();
+    for (size_t i = 0; i < n; ++i)
+      if (piece[i] == from && piece[(i + 1) % n] == to) return long(i);
+    return -1;
+  };
+  for (const Diagonal& d : diagonals) {
+    int p = find(d.fa), q = find(d.fb);
+    if (p == q) continue;
+    const std::vector<int>& P = pieces[p];
+    const std::vector<int>& Q = pieces[q];
+    int a = d.a, b = d.b;
+    long i = position_of_edge(P, a, b);
+    if (i < 0) {
+      std::swap(a, b);
+      i = position_of_edge(P, a, b);
+    }
+    long j = position_of_edge(Q, b, a);
+    if (i < 0 || j < 0) continue;
+    const size_t np = P.size(), nq = Q.size();
+    auto at_p = [&](long k) { return pts[P[size_t((k % long(np) + long(np)) % long(np))]]; };
+    auto at_q = [&](long k) { return pts[Q[size_t((k % long(nq) + long(nq)) % long(nq))]]; };
+    // P = (..., a, b, ...) and Q = (..., b, a, ...), both counter-clockwise.
+    if (!not_reflex(at_p(i - 1), pts[a], at_q(j + 2))) continue;
+    if (!not_reflex(at_q(j - 1), pts[b], at_p(i + 2))) continue;
+    std::vector<int> merged;
+    merged.reserve(np + nq - 2);
+    for (size_t k = 0; k < np; ++k) merged.push_back(P[(size_t(i) + 1 + k) % np]);  // b ... a
+    for (size_t k = 0; k + 2 < nq; ++k) merged.push_back(Q[(size_t(j) + 2 + k) % nq]);
+    pieces[p] = std::move(merged);
+    pieces[q].clear();
+    parent[q] = p;
+  }
+  for (int k = 0; k < int(pieces.size()); ++k) {
+    if (find(k) != k) continue;
+    std::vector<Vec2> v;
+    v.reserve(pieces[k].size());
+    for (int id : pieces[k]) v.push_back(pts[id]);
+    ConvexPiece piece;
+    piece.vertices = drop_collinear(v);
+    piece.box = bounding_box(piece.vertices);
+    result.push_back(std::move(piece));
+  }
+}
+
+}  // namespace
+
+std::vector<ConvexPiece> convex_decomposition(const Shape& shape) {
+  std::vector<ConvexPiece> pieces;
+  for (const Polygon& poly : shape.polygons) decompose_polygon(poly, pieces);
+  return pieces;
+}
+
+PreparedShape prepare_shape(Shape shape) {
+  PreparedShape out;
+  out.pieces = convex_decomposition(shape);
+  std::vector<Vec2> outer;
+  for (const Polygon& p : shape.polygons) outer.insert(outer.end(), p.outer.begin(), p.outer.end());
+  out.box = bounding_box(outer);
+  out.wkt = to_wkt(shape);
+  out.shape = std::move(shape);
+  return out;
+}
+
+}  // namespace ebcs

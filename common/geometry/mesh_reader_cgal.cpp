@@ -1,0 +1,195 @@
+// read_shape_file: WKT text, or a triangle mesh (.obj/.off/.stl) flattened to its silhouette in
+// the xy plane (the exact union of the projected faces, CGAL Boolean set operations on Epeck).
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/geometry/shape_io.h"
+#include "common/util/errors.h"
+
+namespace ebcs {
+namespace {
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using EPoint = Epeck::Point_2;
+using EPolygon = CGAL::Polygon_2<Epeck>;
+using EPolygonWithHoles = CGAL::Polygon_with_holes_2<Epeck>;
+
+std::string lower_extension(const std::string& path) {
+  size_t slash = path.find_last_of('/');
+  size_t dot = path.rfind('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// b can go: it repeats a or lies on the segment from a to c.
+bool removable(const EPoint& a, const EPoint& b, const EPoint& c) {
+  return a == b || b == c ||
+         (CGAL::orientation(a, b, c) == CGAL::COLLINEAR &&
+          CGAL::collinear_are_ordered_along_line(a, b, c));
+}
+
+// Removes duplicate and (exactly) collinear vertices of a closed ring, in linear time.
+std::vector<EPoint> simplify_ring(const std::vector<EPoint>& r) {
+  std::vector<EPoint> out;
+  out.reserve(r.size());
+  for (const EPoint& p : r) {
+    if (!out.empty() && out.back() == p) continue;
+    while (out.size() >= 2 && removable(out[out.size() - 2], out.back(), p)) out.pop_back();
+    out.push_back(p);
+  }
+  bool changed = true;
+  while (changed && out.size() >= 3) {
+    changed = false;
+    const size_t n = out.size();
+    if (removable(out[n - 2], out[n - 1], out[0])) {
+      out.pop_back();
+      changed = true;
+    } else if (removable(out[n - 1], out[0], out[1])) {
+      out.erase(out.begin());
+      changed = true;
+    }
+  }
+  return out;
+}
+
+Ring to_ring(const std::vector<EPoint>& pts) {
+  Ring r;
+  r.reserve(pts.size());
+  for (const EPoint& p : pts) {
+    Vec2 v{CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+    if (r.empty() || r.back().x != v.x || r.back().y != v.y) r.push_back(v);
+  }
+  return r;
+}
+
+template <class Iter>
+std::vector<EPoint> points_of(Iter b, Iter e) {
+  return std::vector<EPoint>(b, e);
+}
+
+Shape read_mesh(const std::string& path) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(path + ": cannot open file for reading");
+  }
+  std::vector<Epick::Point_3> points;
+  std::vector<std::vector<std::size_t>> faces;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, faces, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot read mesh: " + e.what());
+  }
+  if (!ok && faces.empty())
+    throw InputError(path + ": cannot read mesh: no triangles (no faces found; the file is "
+                     "empty, has only vertices, or is malformed)");
+  if (!ok) throw InputError(path + ": cannot read mesh (malformed or unsupported file)");
+
+  // Projected faces: simple faces as they are, others fanned into triangles; degenerate
+  // (edge-on) pieces contribute no area and are dropped.
+  std::vector<EPolygon> pieces;
+  size_t triangles = 0;
+  for (const auto& f : faces) {
+    std::vector<EPoint> proj;
+    proj.reserve(f.size());
+    for (std::size_t idx : f) {
+      if (idx >= points.size())
+        throw InputError(path + ": cannot read mesh: face refers to vertex " +
+                         std::to_string(idx + 1) + " of " + std::to_string(points.size()));
+      proj.emplace_back(points[idx].x(), points[idx].y());
+    }
+    if (proj.size() < 3) continue;
+    triangles += proj.size() - 2;
+    std::vector<EPoint> ring = simplify_ring(proj);
+    if (ring.size() >= 3) {
+      EPolygon poly(ring.begin(), ring.end());
+      if (poly.is_simple()) {
+        if (poly.orientation() == CGAL::CLOCKWISE) poly.reverse_orientation();
+        pieces.push_back(std::move(poly));
+        continue;
+      }
+    }
+    for (size_t k = 1; k + 1 < proj.size(); ++k) {
+      CGAL::Orientation o = CGAL::orientation(proj[0], proj[k], proj[k + 1]);
+      if (o == CGAL::COLLINEAR) continue;
+      EPolygon tri;
+      tri.push_back(proj[0]);
+      if (o == CGAL::COUNTERCLOCKWISE) {
+        tri.push_back(proj[k]);
+        tri.push_back(proj[k + 1]);
+      } else {
+        tri.push_back(proj[k + 1]);
+        tri.push_back(proj[k]);
+      }
+      pieces.push_back(std::move(tri));
+    }
+  }
+  if (triangles == 0) throw InputError(path + ": mesh has no triangles (no faces were read)");
+  if (pieces.empty())
+    throw InputError(path + ": mesh has zero area seen from above: every triangle is degenerate "
+                     "after projection onto the xy plane");
+
+  CGAL::Polygon_set_2<Epeck> silhouette;
+  silhouette.join(pieces.begin(), pieces.end());
+  std::vector<EPolygonWithHoles> out;
+  silhouette.polygons_with_holes(std::back_inserter(out));
+
+  Shape shape;
+  for (const EPolygonWithHoles& pwh : out) {
+    if (pwh.is_unbounded()) continue;
+    Polygon poly;
+    poly.outer = to_ring(simplify_ring(points_of(pwh.outer_boundary().vertices_begin(),
+                                            pwh.outer_boundary().vertices_end())));
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
+      poly.holes.push_back(to_ring(simplify_ring(points_of(h->vertices_begin(), h->vertices_end()))));
+    shape.polygons.push_back(std::move(poly));
+  }
+  validate_and_orient(shape, path);
+  return shape;
+}
+
+}  // namespace
+
+Shape read_shape_file(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == "obj" || ext == "off" || ext == "stl") return read_mesh(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": read error");
+  Shape shape;
+  if (ext == "wkt" || ext == "txt") {
+    shape = parse_wkt(ss.str(), path);
+  } else {
+    try {
+      shape = parse_wkt(ss.str(), path);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      if (what.find(": not WKT") == std::string::npos) throw;
+      throw InputError(path + ": unrecognised file type (extension '" + ext +
+                       "'; expected .wkt, .obj, .off or .stl) and the text is not WKT either (" +
+                       what.substr(path.size() + 2) + ")");
+    }
+  }
+  validate_and_orient(shape, path);
+  return shape;
+}
+
+}  // namespace ebcs
