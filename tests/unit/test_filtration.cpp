@@ -1,0 +1,185 @@
+// make_filtration: values, the simplexwise order (decreasing value, faces first on ties, then
+// index), thread independence, and input checks.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "common/persistence/filtration.h"
+#include "support/synthetic_complex.h"
+
+namespace ebcs {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The order by a plain comparison sort: the definition, independent of the implementation.
+std::vector<int64_t> reference_order(const Filtration& f) {
+  std::vector<int64_t> ids;
+  for (int d = 0; d < 4; ++d)
+    for (size_t i = 0; i < f.value[d].size(); ++i) ids.push_back(SimplexId::make(d, int64_t(i)));
+  std::sort(ids.begin(), ids.end(), [&](int64_t a, int64_t b) {
+    const double va = f.value[SimplexId::dim(a)][size_t(SimplexId::index(a))];
+    const double vb = f.value[SimplexId::dim(b)][size_t(SimplexId::index(b))];
+    if (va != vb) return va > vb;
+    if (SimplexId::dim(a) != SimplexId::dim(b)) return SimplexId::dim(a) < SimplexId::dim(b);
+    return SimplexId::index(a) < SimplexId::index(b);
+  });
+  return ids;
+}
+
+Complex random_complex(size_t n, uint64_t seed, bool quantize) {
+  Complex c = test::complex_from_points(test::random_points(n, seed));
+  test::set_alpha_random_closure(c, seed + 1, {0.02, 0.02, 0.03, 0.05});
+  if (quantize) test::quantize_xy(c, 4);
+  return c;
+}
+
+template <size_t K>
+void expect_values(const std::vector<std::array<int32_t, K>>& simplices, const std::vector<uint8_t>& in_alpha,
+                   const std::vector<double>& value, const Complex& c, double gx, double gy) {
+  ASSERT_EQ(value.size(), simplices.size());
+  for (size_t i = 0; i < simplices.size(); ++i) {
+    double expected = kInf;
+    if (!in_alpha[i])
+      for (const int32_t v : simplices[i])
+        expected = std::min(expected, gx * c.vertex_position[size_t(v)][0] + gy * c.vertex_position[size_t(v)][1]);
+    ASSERT_EQ(value[i], expected) << "simplex " << i;
+  }
+}
+
+TEST(PotentialGradient, AxisDirectionsAreExact) {
+  EXPECT_EQ(potential_gradient(0, 2), (std::array<double, 2>{2, 0}));
+  EXPECT_EQ(potential_gradient(90, 2), (std::array<double, 2>{0, 2}));
+  EXPECT_EQ(potential_gradient(180, 1), (std::array<double, 2>{-1, 0}));
+  EXPECT_EQ(potential_gradient(270, 1), (std::array<double, 2>{0, -1}));
+  EXPECT_EQ(potential_gradient(-90, 1), (std::array<double, 2>{0, -1}));
+  EXPECT_EQ(potential_gradient(450, 3), (std::array<double, 2>{0, 3}));
+  const auto g = potential_gradient(30, 2);
+  EXPECT_NEAR(g[0], std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(g[1], 1.0, 1e-15);
+  EXPECT_THROW(potential_gradient(std::nan(""), 1), std::invalid_argument);
+  EXPECT_THROW(potential_gradient(10, kInf), std::invalid_argument);
+}
+
+TEST(Filtration, ValuesFollowTheDefinition) {
+  const Complex c = random_complex(300, 11, false);
+  ASSERT_TRUE(test::alpha_is_closed(c));
+  const Filtration f = make_filtration(c, 37.5, 1.7);
+  EXPECT_EQ(f.angle_deg, 37.5);
+  EXPECT_EQ(f.force, 1.7);
+  const auto g = potential_gradient(37.5, 1.7);
+  std::vector<std::array<int32_t, 1>> vertices(c.num_vertices());
+  for (size_t v = 0; v < vertices.size(); ++v) vertices[v] = {int32_t(v)};
+  expect_values(vertices, c.vertex_in_alpha, f.value[0], c, g[0], g[1]);
+  expect_values(c.edges, c.edge_in_alpha, f.value[1], c, g[0], g[1]);
+  expect_values(c.triangles, c.triangle_in_alpha, f.value[2], c, g[0], g[1]);
+  expect_values(c.tetrahedra, c.tetrahedron_in_alpha, f.value[3], c, g[0], g[1]);
+  size_t in_alpha = 0;
+  for (const double v : f.value[3]) in_alpha += v == kInf;
+  EXPECT_GT(in_alpha, 0u);  // the case exercises +inf
+}
+
+TEST(Filtration, OrderMatchesReferenceSort) {
+  int cases = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    for (const bool quantize : {false, true}) {
+      const Complex c = random_complex(200 + 50 * seed, seed, quantize);
+      for (const double angle : {0.0, 90.0, 123.4, 250.0}) {
+        const Filtration f = make_filtration(c, angle, 1.0);
+        ASSERT_EQ(f.order, reference_order(f)) << "seed " << seed << " angle " << angle;
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 48);
+}
+
+TEST(Filtration, FacesBeforeCofacesAndDecreasingValues) {
+  for (const bool quantize : {false, true}) {
+    const Complex c = random_complex(600, 5, quantize);
+    const Filtration f = make_filtration(c, 90, 1.0);
+    const FiltrationPositions pos = filtration_positions(f);
+    size_t total = 0;
+    for (int d = 0; d < 4; ++d) total += f.value[d].size();
+    ASSERT_EQ(f.order.size(), total);
+    size_t ties = 0;
+    for (size_t p = 1; p < f.order.size(); ++p) {
+      const int64_t a = f.order[p - 1], b = f.order[p];
+      const double va = f.value[SimplexId::dim(a)][size_t(SimplexId::index(a))];
+      const double vb = f.value[SimplexId::dim(b)][size_t(SimplexId::index(b))];
+      ASSERT_GE(va, vb) << p;
+      ties += va == vb;
+    }
+    EXPECT_GT(ties, total / 2);  // ties are the common case
+    for (size_t e = 0; e < c.num_edges(); ++e)
+      for (const int32_t v : c.edges[e]) ASSERT_LT(pos[0][size_t(v)], pos[1][e]);
+    for (size_t t = 0; t < c.num_triangles(); ++t)
+      for (const int32_t e : c.triangle_edges[t]) ASSERT_LT(pos[1][size_t(e)], pos[2][t]);
+    for (size_t t = 0; t < c.num_tetrahedra(); ++t)
+      for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_LT(pos[2][size_t(tr)], pos[3][t]);
+    // Positions invert the order.
+    for (size_t p = 0; p < f.order.size(); ++p)
+      ASSERT_EQ(pos[size_t(SimplexId::dim(f.order[p]))][size_t(SimplexId::index(f.order[p]))], int64_t(p));
+  }
+}
+
+TEST(Filtration, IdenticalForAnyThreadCountAndRepeatable) {
+  const Complex c = random_complex(4000, 77, true);
+  Filtration one, two, any, again;
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+    one = make_filtration(c, 200.0, 0.5);
+  }
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+    two = make_filtration(c, 200.0, 0.5);
+  }
+  any = make_filtration(c, 200.0, 0.5);
+  again = make_filtration(c, 200.0, 0.5);
+  for (const Filtration* f : {&two, &any, &again}) {
+    EXPECT_EQ(f->order, one.order);
+    for (int d = 0; d < 4; ++d) EXPECT_EQ(f->value[d], one.value[d]);
+  }
+  EXPECT_EQ(one.order, reference_order(one));
+}
+
+TEST(Filtration, ExactTiesAlongAnAxis) {
+  // On a grid with gravity along y, every vertex of a row has exactly the same potential.
+  Complex c = test::complex_from_points(test::grid_points(5, 0.5));
+  const Filtration f = make_filtration(c, 90, 3.0);
+  for (size_t v = 0; v < c.num_vertices(); ++v) ASSERT_EQ(f.value[0][v], 3.0 * c.vertex_position[v][1]);
+  EXPECT_EQ(f.order, reference_order(f));
+  // The first simplex is the lowest-index vertex of the top row (y = 2): vertex (0, 4, 0).
+  EXPECT_EQ(f.order.front(), SimplexId::make(0, 4 * 5));
+}
+
+TEST(Filtration, RejectsBadInput) {
+  Complex c = random_complex(100, 3, false);
+  EXPECT_THROW(make_filtration(c, std::nan(""), 1), std::invalid_argument);
+  EXPECT_THROW(make_filtration(c, 0, std::nan("")), std::invalid_argument);
+  Complex bad = c;
+  bad.triangle_in_alpha.pop_back();
+  EXPECT_THROW(make_filtration(bad, 0, 1), std::invalid_argument);
+  bad = c;
+  bad.vertex_position[3][0] = kInf;
+  EXPECT_THROW(make_filtration(bad, 0, 1), std::invalid_argument);
+  bad = c;
+  bad.edges[0][1] = int32_t(c.num_vertices());
+  EXPECT_THROW(make_filtration(bad, 0, 1), std::invalid_argument);
+
+  Filtration f = make_filtration(c, 10, 1);
+  Filtration broken = f;
+  broken.order[5] = broken.order[6];  // a duplicate, so one simplex is missing
+  EXPECT_THROW(filtration_positions(broken), std::invalid_argument);
+  broken = f;
+  broken.order.pop_back();
+  EXPECT_THROW(filtration_positions(broken), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ebcs
