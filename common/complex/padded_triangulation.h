@@ -1,0 +1,55 @@
+#pragma once
+// The CGAL side of the periodic triangulation (the only CGAL translation unit of complex/):
+// the regular triangulation of the base points plus their copies shifted by whole periods
+// into the padding [-padding, period + padding), and the weighted alpha shape at alpha = 0.
+// Reports the cells *owned* by the base period: those whose lowest-rank vertex is an
+// unshifted base point. Each periodic cell has exactly one owned representative.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace ebcs {
+
+constexpr int32_t kInfiniteRank = INT32_MAX;  // CGAL's infinite vertex in a RawCell
+
+struct PaddedTriangulationInput {
+  // Base points in canonical rank order, z in [0, period).
+  std::vector<std::array<double, 3>> position;
+  std::vector<double> weight;  // squared ball radius (0 for frame points)
+  double period = 0;
+  double padding = 0;
+  // Ranks >= num_samples are frame points. Cells made of frame points only lie beyond the
+  // samples' hull and cannot touch a sample simplex, so the padding check skips them.
+  int32_t num_samples = 0;
+  bool parallel = false;  // CGAL's Parallel_tag insertion (TBB); the result is canonicalised later
+};
+
+struct RawCell {
+  std::array<int32_t, 4> rank;  // ascending; kInfiniteRank last for an infinite cell
+  std::array<int8_t, 4> shift;  // period shift of each vertex (the first is 0: owned)
+  uint8_t cell_in_alpha = 0;
+  uint8_t facet_in_alpha = 0;  // bit j: the facet opposite vertex j (in `rank` order)
+  uint8_t edge_in_alpha = 0;   // bits for vertex pairs 01,02,03,12,13,23
+};
+
+struct PaddedTriangulation {
+  std::vector<RawCell> cells;  // owned cells, finite and infinite
+  std::vector<uint8_t> base_vertex_present;  // 0: hidden by other weighted points
+  std::vector<uint8_t> base_vertex_in_alpha;
+  // Every owned finite cell's orthosphere provably meets no point beyond the padding: the
+  // owned cells are then exactly those of the periodic regular triangulation.
+  bool padding_sufficient = true;
+  int64_t cells_failing_padding = 0;
+  int64_t points_inserted = 0;   // base points plus copies
+  int64_t finite_cells_total = 0;
+  bool degenerate = false;  // an owned simplex uses two copies of one point (period too short)
+};
+
+PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input);
+
+// The bare CGAL regular triangulation of the points (no copies, no alpha shape), for the
+// benchmark's baseline; returns the number of finite cells.
+int64_t bare_regular_triangulation(const std::vector<std::array<double, 3>>& position,
+                                   const std::vector<double>& weight);
+
+}  // namespace ebcs

@@ -1,0 +1,38 @@
+#pragma once
+// The complex file (format "ebcs-complex", docs/formats.md): what ebcs-triangulate writes and
+// the filtration and persistence stages read. The one owner of that layout.
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "common/complex/complex.h"
+#include "common/io/embedded_geometry.h"
+
+namespace ebcs {
+
+constexpr const char* kComplexFormat = "ebcs-complex";
+constexpr int64_t kComplexFormatVersion = 1;
+
+struct ComplexFile {
+  Complex complex;
+  EmbeddedGeometry geometry;
+  // Provenance: the content hash of the samples the complex was built from, and every
+  // parameter of sampling and triangulation, as text.
+  std::string samples_content_sha256;
+  std::map<std::string, std::string> parameters;
+  int64_t euler_whole = 0;   // whole periodic triangulation (samples + frame): 0
+  int64_t hidden_samples = 0;
+  int64_t frame_points = 0;
+  double padding = 0;
+  int64_t threads = 0;
+  std::map<std::string, double> timings;
+};
+
+// A hash of what a complex depends on, independent of file timestamps: the content hash of
+// the samples and the triangulation parameters. Later stages compare it to decide reuse.
+std::string complex_content_sha256(const ComplexFile& c);
+
+void write_complex(const std::string& path, const ComplexFile& c);
+ComplexFile read_complex(const std::string& path);
+
+}  // namespace ebcs

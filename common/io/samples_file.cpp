@@ -1,0 +1,140 @@
+#include "common/io/samples_file.h"
+
+#include "common/io/atomic_output.h"
+#include "common/io/embedded_geometry.h"
+#include "common/io/hdf5_file.h"
+#include "common/io/provenance.h"
+#include "common/io/sha256.h"
+
+#include <cstdio>
+#include "common/util/errors.h"
+
+namespace ebcs {
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+template <typename T>
+void append_bytes(std::string& out, const std::vector<T>& v) {
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+}  // namespace
+
+std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
+  return {{"samples", std::to_string(s.params.samples)},
+          {"seed", std::to_string(s.params.seed)},
+          {"nu", num(s.params.nu)},
+          {"eps", num(s.params.eps)},
+          {"theta_scale_factor", num(s.params.theta_scale_factor)},
+          {"theta_scale", num(s.params.theta_scale)},
+          {"depth_backend", s.params.depth_backend},
+          {"rho", num(s.geometry.rho)},
+          {"part_sha256", s.geometry.part_sha256},
+          {"gripper_sha256", s.geometry.gripper_sha256}};
+}
+
+std::string samples_content_sha256(const SampleSet& s) {
+  std::string bytes;
+  append_bytes(bytes, s.x);
+  append_bytes(bytes, s.y);
+  append_bytes(bytes, s.theta);
+  append_bytes(bytes, s.depth);
+  append_bytes(bytes, s.radius);
+  for (const auto& [k, v] : sampling_parameter_text(s)) bytes += k + "=" + v + "\n";
+  return sha256_hex(bytes);
+}
+
+void write_samples(const std::string& path, const SampleSet& s) {
+  AtomicOutput out(path);
+  {
+    h5::File f = h5::File::create(out.temp_path());
+    f.set_format(kSamplesFormat, kSamplesFormatVersion);
+    std::vector<double> poses(3 * s.size());
+    for (size_t i = 0; i < s.size(); ++i) {
+      poses[3 * i] = s.x[i];
+      poses[3 * i + 1] = s.y[i];
+      poses[3 * i + 2] = s.theta[i];
+    }
+    f.write("poses", poses, 3);
+    f.write("depth", s.depth);
+    f.write("radius", s.radius);
+    f.write("attempt", s.attempt);
+
+    write_geometry(f, s.geometry);
+
+    h5::Group p = f.create_group("parameters");
+    p.set_attr("samples", s.params.samples);
+    p.set_attr("seed", std::to_string(s.params.seed));  // full 64-bit range as text
+    p.set_attr("nu", s.params.nu);
+    p.set_attr("eps", s.params.eps);
+    p.set_attr("theta_scale_factor", s.params.theta_scale_factor);
+    p.set_attr("theta_scale", s.params.theta_scale);
+    p.set_attr("depth_backend", s.params.depth_backend);
+    p.set_attr("max_attempts", s.params.max_attempts);
+
+    h5::Group st = f.create_group("sampling");
+    st.set_attr("box_xmin", s.box.xmin);
+    st.set_attr("box_ymin", s.box.ymin);
+    st.set_attr("box_xmax", s.box.xmax);
+    st.set_attr("box_ymax", s.box.ymax);
+    st.set_attr("attempts", s.attempts);
+    st.set_attr("acceptance_rate", s.acceptance_rate);
+    st.set_attr("kept", int64_t(s.size()));
+
+    auto params = sampling_parameter_text(s);
+    params["content_sha256"] = samples_content_sha256(s);
+    write_provenance(f, "ebcs-sample", s.threads, params);
+    write_timings(f, s.timings);
+    f.mark_complete();
+    f.close();
+  }
+  out.commit();
+}
+
+SampleSet read_samples(const std::string& path) {
+  h5::File f = h5::File::open(path, kSamplesFormat, kSamplesFormatVersion);
+  SampleSet s;
+  std::vector<double> poses = f.read_double("poses", 3);
+  size_t n = poses.size() / 3;
+  s.x.resize(n);
+  s.y.resize(n);
+  s.theta.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    s.x[i] = poses[3 * i];
+    s.y[i] = poses[3 * i + 1];
+    s.theta[i] = poses[3 * i + 2];
+  }
+  s.depth = f.read_double("depth");
+  s.radius = f.read_double("radius");
+  s.attempt = f.read_int64("attempt");
+  if (s.depth.size() != n || s.radius.size() != n || s.attempt.size() != n)
+    throw InputError(path + ": inconsistent array lengths (poses, depth, radius, attempt)");
+
+  s.geometry = read_geometry(f);
+
+  h5::Group p = f.open_group("parameters");
+  s.params.samples = p.attr_int("samples");
+  s.params.seed = std::stoull(p.attr_string("seed"));
+  s.params.nu = p.attr_double("nu");
+  s.params.eps = p.attr_double("eps");
+  s.params.theta_scale_factor = p.attr_double("theta_scale_factor");
+  s.params.theta_scale = p.attr_double("theta_scale");
+  s.params.depth_backend = p.attr_string("depth_backend");
+  s.params.max_attempts = p.attr_int("max_attempts");
+
+  h5::Group st = f.open_group("sampling");
+  s.box = {st.attr_double("box_xmin"), st.attr_double("box_ymin"), st.attr_double("box_xmax"),
+           st.attr_double("box_ymax")};
+  s.attempts = st.attr_int("attempts");
+  s.acceptance_rate = st.attr_double("acceptance_rate");
+  s.timings = read_timings(f);
+  s.threads = read_provenance(f).threads;
+  if (!(s.params.theta_scale > 0) || !(s.geometry.rho > 0))
+    throw InputError(path + ": theta scale and rho must be positive");
+  return s;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,57 @@
+#pragma once
+// The samples file (format "ebcs-samples", see docs/formats.md): what ebcs-sample writes and
+// ebcs-triangulate reads. This header is the one owner of that layout.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/geometry/shape.h"
+#include "common/io/embedded_geometry.h"
+
+namespace ebcs {
+
+constexpr const char* kSamplesFormat = "ebcs-samples";
+constexpr int64_t kSamplesFormatVersion = 1;
+
+struct SamplingParameters {
+  int64_t samples = 200000;  // kept samples to draw
+  uint64_t seed = 1;
+  double nu = 0;                  // shrink factor
+  double eps = 0;                 // depth tolerance
+  double theta_scale_factor = 0;  // s = factor * rho unless theta_scale > 0
+  double theta_scale = 0;         // the s used (resolved)
+  std::string depth_backend;
+  int64_t max_attempts = 0;  // 0 = no limit
+};
+
+struct SampleSet {
+  // Kept samples, in increasing attempt index.
+  std::vector<double> x, y, theta;  // theta in [0, 2 pi), radians
+  std::vector<double> depth;        // penetration-depth lower bound
+  std::vector<double> radius;       // sound ball radius in the lifted space
+  std::vector<int64_t> attempt;     // attempt index that produced the sample
+
+  SamplingParameters params;
+  EmbeddedGeometry geometry;  // so later stages need no other input
+  BBox box;  // the pose box (x, y) that provably contains every colliding pose
+  int64_t attempts = 0;
+  double acceptance_rate = 0;
+  int64_t threads = 0;
+  std::map<std::string, double> timings;  // phase -> seconds
+
+  size_t size() const { return x.size(); }
+};
+
+// A hash of the samples' content (arrays, geometry, parameters), independent of file
+// timestamps and thread count: what later stages record as their input's identity.
+std::string samples_content_sha256(const SampleSet& samples);
+// The sampling parameters as text, for provenance records.
+std::map<std::string, std::string> sampling_parameter_text(const SampleSet& samples);
+
+// Writes atomically (temporary file + fsync + rename).
+void write_samples(const std::string& path, const SampleSet& samples);
+// Throws InputError naming the file for a foreign, older, newer, incomplete or corrupt file.
+SampleSet read_samples(const std::string& path);
+
+}  // namespace ebcs

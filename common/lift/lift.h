@@ -1,0 +1,45 @@
+#pragma once
+// SE(2) <-> R^3: a pose (x, y, theta) lifts to X = (x, y, s * theta), s the theta scale.
+#include <array>
+#include <cmath>
+
+#include "common/geometry/shape.h"
+
+namespace ebcs {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+// The paper's default theta scale: s = 1.5 rho.
+constexpr double kDefaultThetaScaleFactor = 1.5;
+// Default shrink factor nu and depth tolerance eps (paper, App. C): r = nu * max(depth - eps, 0).
+constexpr double kDefaultNu = 0.95;
+constexpr double kDefaultEps = 1e-6;
+
+// Sound ball radius in the lifted space (DESIGN.md). A part point moves by at most
+// |dt| + rho |dtheta| <= sqrt(1 + rho^2 / s^2) * |(dt, s dtheta)| (Cauchy-Schwarz), and a
+// translation shorter than the penetration depth cannot separate the pieces, so every lifted
+// point within this radius of X is a pose in collision. nu and eps then add the paper's
+// margins for the depth's own rounding.
+inline double ball_radius(double depth, double rho, double theta_scale, double nu, double eps) {
+  double shrunk = depth - eps;
+  if (!(shrunk > 0)) return 0;
+  return nu * shrunk / std::sqrt(1.0 + (rho * rho) / (theta_scale * theta_scale));
+}
+
+inline std::array<double, 3> lift(const Pose& q, double theta_scale) {
+  return {q.x, q.y, theta_scale * q.theta};
+}
+
+// theta in [0, 2 pi).
+inline double wrap_theta(double theta) {
+  double t = std::fmod(theta, kTwoPi);
+  if (t < 0) t += kTwoPi;
+  if (t >= kTwoPi) t = 0;
+  return t;
+}
+
+inline Pose unlift(const std::array<double, 3>& X, double theta_scale) {
+  return {X[0], X[1], wrap_theta(X[2] / theta_scale)};
+}
+
+}  // namespace ebcs

@@ -1,0 +1,42 @@
+// ebcs-sample: draw colliding poses with sound ball radii (DESIGN.md, "Sampling").
+#include <iostream>
+
+#include "common/util/cli.h"
+#include "common/util/errors.h"
+#include "stages/sample/sample_stage.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Sample colliding part poses with penetration-depth ball radii", "ebcs-sample"};
+  ebcs::CommonOptions common;
+  ebcs::add_common_options(app, common);
+  ebcs::SampleStageOptions o;
+  std::string out;
+  std::vector<double> center;
+  app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh")
+      ->required();
+  app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon")->required();
+  app.add_option("--samples,-n", o.samples, "Kept (colliding) samples to draw")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+  app.add_option("--nu", o.nu, "Shrink factor nu of the ball radius")->capture_default_str();
+  app.add_option("--eps", o.eps, "Depth tolerance eps subtracted before shrinking")
+      ->capture_default_str();
+  app.add_option("--theta-scale-factor", o.theta_scale_factor,
+                 "Lifted z = s*theta with s = factor*rho")->capture_default_str();
+  app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
+  app.add_option("--depth-backend", o.depth_backend, "Penetration depth: exact or libccd")
+      ->capture_default_str()->check(CLI::IsMember({"exact", "libccd"}));
+  app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
+      ->expected(2)->delimiter(',');
+  app.add_option("--max-attempts", o.max_attempts, "Stop after this many attempts (0: no limit)");
+  app.add_option("-o,--output", out, "Output samples file (.h5)")->required();
+  return ebcs::run_cli(app, common, argc, argv, [&] {
+    o.quiet = common.quiet;
+    if (center.size() == 2) o.rotation_center = ebcs::Vec2{center[0], center[1]};
+    ebcs::SampleSet s = ebcs::run_sample_stage(o);
+    ebcs::write_samples(out, s);
+    if (!common.quiet)
+      std::cerr << "ebcs-sample: " << s.size() << " samples from " << s.attempts
+                << " attempts (acceptance " << s.acceptance_rate << ") -> " << out << "\n";
+  });
+}

@@ -1,0 +1,38 @@
+#pragma once
+// The sampling stage as a library function (ebcs-sample is a thin front end over it).
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "common/geometry/shape_io.h"
+#include "common/io/samples_file.h"
+
+namespace ebcs {
+
+struct SampleStageOptions {
+  std::string part_file, gripper_file;
+  std::optional<Vec2> rotation_center;  // default: the part's area centroid
+  int64_t samples = 200000;
+  uint64_t seed = 1;
+  double nu = 0.95;
+  double eps = 1e-6;
+  double theta_scale_factor = 1.5;
+  double theta_scale = 0;  // > 0 overrides factor * rho
+  std::string depth_backend = "exact";
+  int64_t max_attempts = 0;  // 0: no limit (a gripper the part never touches is an error)
+  bool quiet = true;
+};
+
+// The box of poses (x, y) that can collide: a colliding pose puts some part point (within rho
+// of (x, y)) inside the gripper, so (x, y) lies in the gripper's box grown by rho. Exactly
+// those poses matter; a pose outside is never in collision (closed box: touching is free).
+BBox colliding_pose_box(const BBox& gripper_box, double rho);
+
+// Reads and validates both shapes (InputError naming the file), then samples.
+SampleSet run_sample_stage(const SampleStageOptions& options);
+
+// The sampling kernel on prepared inputs: deterministic for any thread count.
+SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
+                       const SampleStageOptions& options);
+
+}  // namespace ebcs

@@ -1,0 +1,32 @@
+// ebcs-triangulate: the lifted, periodic weighted alpha complex of a samples file.
+#include <iostream>
+
+#include "common/util/cli.h"
+#include "stages/triangulate/triangulate_stage.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Build the periodic weighted Delaunay triangulation and its alpha complex",
+               "ebcs-triangulate"};
+  ebcs::CommonOptions common;
+  ebcs::add_common_options(app, common);
+  ebcs::TriangulateStageOptions o;
+  std::string in, out;
+  app.add_option("samples", in, "Samples file from ebcs-sample")->required();
+  app.add_option("-o,--output", out, "Output complex file (.h5)")->required();
+  app.add_option("--initial-padding", o.complex.initial_padding_fraction,
+                 "First padding band, as a fraction of the theta period (doubles until sound)")
+      ->capture_default_str()->check(CLI::Range(1e-3, 2.0));
+  app.add_option("--frame-margin", o.complex.frame_margin_fraction,
+                 "Frame distance outside the pose box, as a fraction of its larger side")
+      ->capture_default_str()->check(CLI::Range(1e-3, 10.0));
+  return ebcs::run_cli(app, common, argc, argv, [&] {
+    o.quiet = common.quiet;
+    ebcs::SampleSet s = ebcs::read_samples(in);
+    ebcs::ComplexFile c = ebcs::run_triangulate_stage(s, o);
+    ebcs::write_complex(out, c);
+    if (!common.quiet)
+      std::cerr << "ebcs-triangulate: " << c.complex.num_vertices() << " vertices, "
+                << c.complex.num_tetrahedra() << " tetrahedra (Euler characteristic "
+                << c.euler_whole << ") -> " << out << "\n";
+  });
+}

@@ -1,0 +1,43 @@
+#include "stages/triangulate/triangulate_stage.h"
+
+#include <tbb/global_control.h>
+
+#include <cstdio>
+
+#include "common/util/timer.h"
+
+namespace ebcs {
+
+std::map<std::string, std::string> triangulation_parameter_text(const TriangulateStageOptions& o) {
+  char buf[64];
+  std::map<std::string, std::string> p;
+  std::snprintf(buf, sizeof buf, "%.17g", o.complex.initial_padding_fraction);
+  p["initial_padding_fraction"] = buf;
+  std::snprintf(buf, sizeof buf, "%.17g", o.complex.frame_margin_fraction);
+  p["frame_margin_fraction"] = buf;
+  p["alpha"] = "0";
+  return p;
+}
+
+ComplexFile run_triangulate_stage(const SampleSet& s, const TriangulateStageOptions& o) {
+  Timer t;
+  ComplexFile out;
+  PeriodicComplexReport report;
+  out.complex = build_periodic_complex(s.x, s.y, s.theta, s.radius, s.params.theta_scale, s.box,
+                                       o.complex, &report);
+  out.geometry = s.geometry;
+  out.samples_content_sha256 = samples_content_sha256(s);
+  out.parameters = sampling_parameter_text(s);
+  for (const auto& [k, v] : triangulation_parameter_text(o)) out.parameters["triangulation." + k] = v;
+  out.euler_whole = report.euler_whole;
+  out.hidden_samples = report.hidden_samples;
+  out.frame_points = report.frame_points;
+  out.padding = report.padding;
+  out.threads =
+      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  out.timings = report.timings;
+  out.timings["stage"] = t.seconds();
+  return out;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,223 @@
+// The periodic weighted alpha complex on constructed point sets with known topology.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "common/complex/periodic_complex.h"
+#include "common/lift/lift.h"
+#include "support/betti.h"
+
+namespace ebcs {
+namespace {
+
+// Theta scale of the constructed cases: the period 2 pi * 2 is longer than the box is wide,
+// so even these sparse point sets triangulate the torus without self-loops.
+constexpr double kScale = 2.0;
+const double kPeriod = kTwoPi * kScale;
+
+struct Points {
+  std::vector<double> x, y, theta, r;
+  // z: the lifted coordinate, theta = z / kScale.
+  void add(double px, double py, double z, double rr) {
+    x.push_back(px);
+    y.push_back(py);
+    theta.push_back(z / kScale);
+    r.push_back(rr);
+  }
+};
+
+// Sparse filler points with tiny balls, so the triangulation is well spread out; they are
+// isolated vertices of A and change no Betti number beyond b0.
+void add_filler(Points& p, int count, double half, unsigned seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-half, half), t(0, kPeriod);
+  for (int i = 0; i < count; ++i) p.add(u(g), u(g), t(g), 1e-4);
+}
+
+const BBox kBox{-2.5, -2.5, 2.5, 2.5};
+
+Complex build(const Points& p, double theta_scale = kScale, PeriodicComplexReport* rep = nullptr) {
+  PeriodicComplexOptions o;
+  return build_periodic_complex(p.x, p.y, p.theta, p.r, theta_scale, kBox, o, rep);
+}
+
+void expect_manifold(const Complex& c) {
+  std::vector<int> seen(c.num_tetrahedra(), 0);
+  for (const auto& cf : c.triangle_cofaces) {
+    EXPECT_TRUE(cf[0] == kOutside || cf[0] < cf[1]);
+    for (int32_t t : cf)
+      if (t != kOutside) ++seen[t];
+  }
+  for (int s : seen) EXPECT_EQ(s, 4);
+}
+
+TEST(PeriodicComplex, RingOfBallsHasOneLoop) {
+  Points p;
+  const int n = 48;
+  for (int i = 0; i < n; ++i) {
+    double a = kTwoPi * i / n;
+    p.add(std::cos(a), std::sin(a), 3.0, 0.16);  // neighbours 0.13 apart: overlapping
+  }
+  PeriodicComplexReport rep;
+  Complex c = build(p, kScale, &rep);
+  EXPECT_EQ(rep.euler_whole, 0);
+  expect_manifold(c);
+  auto b = test::alpha_betti_numbers(c);
+  EXPECT_EQ(b[0], 1);
+  EXPECT_EQ(b[1], 1);
+  EXPECT_EQ(b[2], 0);
+}
+
+TEST(PeriodicComplex, HollowShellHasOneVoid) {
+  Points p;
+  const int n = 600;
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {  // Fibonacci sphere of radius 1 around (0, 0, z = 3)
+    double zz = 1 - 2 * (i + 0.5) / n, rr = std::sqrt(1 - zz * zz), a = golden * i;
+    p.add(rr * std::cos(a), rr * std::sin(a), 3.0 + zz, 0.2);
+  }
+  PeriodicComplexReport rep;
+  Complex c = build(p, kScale, &rep);
+  EXPECT_EQ(rep.euler_whole, 0);
+  expect_manifold(c);
+  auto b = test::alpha_betti_numbers(c);
+  EXPECT_EQ(b[0], 1);
+  EXPECT_EQ(b[1], 0);
+  EXPECT_EQ(b[2], 1);
+}
+
+// A tube of balls around the whole theta circle: A is a torus (circle x S^1), so b1 = 2 and
+// the free inside is a void that wraps around theta: exactly what stacked copies miss.
+TEST(PeriodicComplex, ShellAroundTheWholeThetaCircleIsATorus) {
+  Points p;
+  const int na = 24, nz = 60;
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < na; ++i) {
+      double a = kTwoPi * (i + 0.5 * (k % 2)) / na;
+      p.add(std::cos(a), std::sin(a), kPeriod * k / nz, 0.25);
+    }
+  PeriodicComplexReport rep;
+  Complex c = build(p, kScale, &rep);
+  EXPECT_EQ(rep.euler_whole, 0);
+  expect_manifold(c);
+  auto b = test::alpha_betti_numbers(c);
+  EXPECT_EQ(b[0], 1);
+  EXPECT_EQ(b[1], 2);
+  EXPECT_EQ(b[2], 1);
+}
+
+TEST(PeriodicComplex, WholeTriangulationIsASolidTorus) {
+  Points p;
+  add_filler(p, 3000, 2.0, 7);
+  PeriodicComplexReport rep;
+  Complex c = build(p, kScale, &rep);
+  EXPECT_EQ(rep.euler_whole, 0);
+  expect_manifold(c);
+  // Everything (all simplices, A or not) of the sample-only part plus the outside: its
+  // Betti numbers with all simplices kept are those of the region they cover; the whole
+  // triangulation's are checked through the Euler characteristic above.
+  EXPECT_GT(c.num_tetrahedra(), 3000u);
+}
+
+Points random_balls(int n, unsigned seed) {
+  Points p;
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-2, 2), t(0, kPeriod), r(0.05, 0.3);
+  for (int i = 0; i < n; ++i) p.add(u(g), u(g), t(g), r(g));
+  return p;
+}
+
+void expect_same(const Complex& a, const Complex& b, bool same_sample_index) {
+  ASSERT_EQ(a.num_vertices(), b.num_vertices());
+  for (size_t i = 0; i < a.num_vertices(); ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.vertex_position[i][k], b.vertex_position[i][k], 1e-12);
+  if (same_sample_index) EXPECT_EQ(a.vertex_sample, b.vertex_sample);
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.edge_shift, b.edge_shift);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.triangle_shift, b.triangle_shift);
+  EXPECT_EQ(a.tetrahedra, b.tetrahedra);
+  EXPECT_EQ(a.tetrahedron_shift, b.tetrahedron_shift);
+  EXPECT_EQ(a.triangle_cofaces, b.triangle_cofaces);
+  EXPECT_EQ(a.triangle_edges, b.triangle_edges);
+  EXPECT_EQ(a.tetrahedron_triangles, b.tetrahedron_triangles);
+  EXPECT_EQ(a.vertex_in_alpha, b.vertex_in_alpha);
+  EXPECT_EQ(a.edge_in_alpha, b.edge_in_alpha);
+  EXPECT_EQ(a.triangle_in_alpha, b.triangle_in_alpha);
+  EXPECT_EQ(a.tetrahedron_in_alpha, b.tetrahedron_in_alpha);
+}
+
+TEST(PeriodicComplex, InvariantUnderPermutationShiftAndThreads) {
+  Points p = random_balls(3000, 11);
+  Complex base = build(p);
+
+  Points perm;
+  std::vector<size_t> idx(p.x.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::shuffle(idx.begin(), idx.end(), std::mt19937_64(3));
+  for (size_t i : idx) perm.add(p.x[i], p.y[i], p.theta[i] * kScale, p.r[i]);
+  Complex permuted = build(perm);
+  expect_same(base, permuted, false);
+  for (size_t v = 0; v < base.num_vertices(); ++v)
+    EXPECT_EQ(idx[permuted.vertex_sample[v]], size_t(base.vertex_sample[v]));
+
+  Points shifted = p;
+  for (double& t : shifted.theta) t += kTwoPi;  // one whole turn
+  expect_same(base, build(shifted), true);
+
+  Complex one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = build(p);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = build(p);
+  }
+  expect_same(one, two, true);
+  expect_same(base, one, true);
+}
+
+// Random points of simplices in A lie in the union of their own vertices' balls (with the
+// periodic shifts applied): A is inside the union of balls.
+TEST(PeriodicComplex, AlphaSimplicesLieInTheirBalls) {
+  Points p = random_balls(2000, 5);
+  Complex c = build(p);
+  std::mt19937_64 g(1);
+  std::exponential_distribution<double> e(1.0);
+  const double L = c.period;
+  auto check = [&](const int32_t* v, const int8_t* s, int k) {
+    for (int trial = 0; trial < 20; ++trial) {
+      double w[4], sum = 0;
+      for (int i = 0; i < k; ++i) sum += (w[i] = e(g));
+      double q[3] = {0, 0, 0};
+      for (int i = 0; i < k; ++i)
+        for (int d = 0; d < 3; ++d)
+          q[d] += w[i] / sum * (c.vertex_position[v[i]][d] + (d == 2 ? s[i] * L : 0));
+      bool inside = false;
+      for (int i = 0; i < k && !inside; ++i) {
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d) {
+          double diff = q[d] - (c.vertex_position[v[i]][d] + (d == 2 ? s[i] * L : 0));
+          d2 += diff * diff;
+        }
+        inside = d2 <= c.vertex_radius[v[i]] * c.vertex_radius[v[i]] * (1 + 1e-9);
+      }
+      EXPECT_TRUE(inside);
+    }
+  };
+  int checked = 0;
+  for (size_t i = 0; i < c.num_tetrahedra(); ++i)
+    if (c.tetrahedron_in_alpha[i]) check(c.tetrahedra[i].data(), c.tetrahedron_shift[i].data(), 4), ++checked;
+  for (size_t i = 0; i < c.num_triangles(); ++i)
+    if (c.triangle_in_alpha[i]) check(c.triangles[i].data(), c.triangle_shift[i].data(), 3), ++checked;
+  for (size_t i = 0; i < c.num_edges(); ++i)
+    if (c.edge_in_alpha[i]) check(c.edges[i].data(), c.edge_shift[i].data(), 2), ++checked;
+  EXPECT_GT(checked, 1000);
+}
+
+}  // namespace
+}  // namespace ebcs
