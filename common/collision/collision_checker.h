@@ -44,16 +44,33 @@ class CollisionChecker {
   // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
   // overlapping convex pairs of their depth; 0 if not in collision.
   double penetration_depth(const Pose& q) const;
+  // Pushing reachability: is the straight corridor q + t d, t >= 0 (fixed theta) free, i.e.
+  // does the part placed at q, swept along direction d until it is past the gripper, touch
+  // the gripper's interior nowhere? Exact: the swept region of each convex piece is the
+  // convex hull of the piece and its translate (corridor_cgal.cpp), tested against every
+  // gripper piece with the exact interior-overlap test.
+  bool corridor_free(const Pose& q, Vec2 d) const;
 
   const std::vector<ConvexPiece>& part_pieces() const { return part_; }
   const std::vector<ConvexPiece>& gripper_pieces() const { return gripper_; }
   const PairDepthBackend& backend() const { return *backend_; }
 
  private:
+  // Bounding disc of one part piece in the part frame (for quick rejection).
+  struct Disc {
+    Vec2 c;
+    double r = 0;
+  };
+  template <class Visit>
+  bool for_each_overlapping_pair(const Pose& q, Visit&& visit) const;
+
   std::vector<ConvexPiece> part_;
   std::vector<ConvexPiece> gripper_;
   BBox gripper_box_;
   std::unique_ptr<PairDepthBackend> backend_;
+  std::vector<Disc> part_discs_;  // one per part piece
+  double part_radius_ = 0;        // max distance from the part origin to a part vertex
+  size_t max_piece_vertices_ = 0;
 };
 
 }  // namespace ebcs

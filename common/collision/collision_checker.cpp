@@ -1,0 +1,163 @@
+// The collision checker: places the part's convex pieces at a pose, rejects pairs by bounding
+// discs and boxes, decides overlap exactly (convex_interiors_overlap) and asks the depth backend
+// for the depth of each overlapping pair.
+//
+// Placement is one fixed formula (place_point) shared by place_pieces, in_collision and
+// penetration_depth, so all three see bit-identical placed coordinates; the exact overlap
+// decision is then exact for those coordinates, and penetration_depth(q) > 0 only where
+// in_collision(q).
+//
+// Thread safety: every method is const and the only scratch storage is thread_local.
+#include "common/collision/collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/collision/depth_backends.h"
+
+namespace ebcs {
+namespace {
+
+inline Vec2 place_point(double c, double s, const Pose& q, const Vec2& p) {
+  return {c * p.x - s * p.y + q.x, s * p.x + c * p.y + q.y};
+}
+
+BBox box_of(const std::vector<Vec2>& v) {
+  if (v.empty()) return {};
+  BBox b{v[0].x, v[0].y, v[0].x, v[0].y};
+  for (const Vec2& p : v) {
+    b.xmin = std::min(b.xmin, p.x);
+    b.xmax = std::max(b.xmax, p.x);
+    b.ymin = std::min(b.ymin, p.y);
+    b.ymax = std::max(b.ymax, p.y);
+  }
+  return b;
+}
+
+BBox union_box(const std::vector<ConvexPiece>& pieces) {
+  BBox b{};
+  bool first = true;
+  for (const ConvexPiece& p : pieces) {
+    if (p.vertices.empty()) continue;
+    if (first) {
+      b = p.box;
+      first = false;
+    } else {
+      b.xmin = std::min(b.xmin, p.box.xmin);
+      b.ymin = std::min(b.ymin, p.box.ymin);
+      b.xmax = std::max(b.xmax, p.box.xmax);
+      b.ymax = std::max(b.ymax, p.box.ymax);
+    }
+  }
+  return b;
+}
+
+// Could a disc of radius r around (cx, cy) meet the open box? Conservative: the radius is
+// padded by far more than the rounding of the placement, so a pair whose placed pieces have
+// overlapping interiors is never rejected.
+inline bool disc_may_hit_box(double cx, double cy, double r, const BBox& b) {
+  const double pad = 1e-12 * (1.0 + std::fabs(cx) + std::fabs(cy) + r);
+  const double dx = std::max({b.xmin - cx, 0.0, cx - b.xmax});
+  const double dy = std::max({b.ymin - cy, 0.0, cy - b.ymax});
+  const double rr = r + pad;
+  return dx * dx + dy * dy < rr * rr;
+}
+
+}  // namespace
+
+std::vector<ConvexPiece> place_pieces(const std::vector<ConvexPiece>& pieces, const Pose& q) {
+  const double c = std::cos(q.theta), s = std::sin(q.theta);
+  std::vector<ConvexPiece> out(pieces.size());
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    out[i].vertices.resize(pieces[i].vertices.size());
+    for (size_t k = 0; k < pieces[i].vertices.size(); ++k)
+      out[i].vertices[k] = place_point(c, s, q, pieces[i].vertices[k]);
+    out[i].box = box_of(out[i].vertices);
+  }
+  return out;
+}
+
+std::vector<std::string> depth_backend_names() { return {"exact", "libccd"}; }
+
+std::unique_ptr<PairDepthBackend> make_depth_backend(const std::string& name) {
+  if (name == "exact") return make_exact_depth_backend();
+  if (name == "libccd") return make_ccd_depth_backend();
+  std::string list;
+  for (const std::string& n : depth_backend_names()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown penetration-depth backend '" + name + "' (known: " + list +
+                              ")");
+}
+
+CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part,
+                                   std::vector<ConvexPiece> gripper,
+                                   const std::string& depth_backend)
+    : part_(std::move(part)),
+      gripper_(std::move(gripper)),
+      backend_(make_depth_backend(depth_backend)) {
+  for (ConvexPiece& p : part_) p.box = box_of(p.vertices);
+  for (ConvexPiece& g : gripper_) g.box = box_of(g.vertices);
+  gripper_box_ = union_box(gripper_);
+  part_discs_.reserve(part_.size());
+  for (const ConvexPiece& p : part_) {
+    Disc d;
+    d.c = {0.5 * (p.box.xmin + p.box.xmax), 0.5 * (p.box.ymin + p.box.ymax)};
+    for (const Vec2& v : p.vertices) {
+      d.r = std::max(d.r, std::hypot(v.x - d.c.x, v.y - d.c.y));
+      part_radius_ = std::max(part_radius_, std::hypot(v.x, v.y));
+    }
+    part_discs_.push_back(d);
+    max_piece_vertices_ = std::max(max_piece_vertices_, p.vertices.size());
+  }
+}
+
+CollisionChecker::~CollisionChecker() = default;
+
+// Calls visit(placed_part_piece, gripper_piece) for each pair whose interiors overlap, until
+// visit returns true (then returns true).
+template <class Visit>
+bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) const {
+  if (gripper_.empty() || part_.empty()) return false;
+  if (!disc_may_hit_box(q.x, q.y, part_radius_, gripper_box_)) return false;
+  const double c = std::cos(q.theta), s = std::sin(q.theta);
+  thread_local ConvexPiece placed;
+  if (placed.vertices.capacity() < max_piece_vertices_)
+    placed.vertices.reserve(max_piece_vertices_);
+  for (size_t i = 0; i < part_.size(); ++i) {
+    const Disc& d = part_discs_[i];
+    const Vec2 dc = place_point(c, s, q, d.c);
+    if (!disc_may_hit_box(dc.x, dc.y, d.r, gripper_box_)) continue;
+    bool is_placed = false;
+    for (const ConvexPiece& g : gripper_) {
+      if (!disc_may_hit_box(dc.x, dc.y, d.r, g.box)) continue;
+      if (!is_placed) {
+        const std::vector<Vec2>& src = part_[i].vertices;
+        placed.vertices.resize(src.size());
+        for (size_t k = 0; k < src.size(); ++k)
+          placed.vertices[k] = place_point(c, s, q, src[k]);
+        placed.box = box_of(placed.vertices);
+        is_placed = true;
+      }
+      if (!placed.box.overlaps(g.box)) continue;
+      if (!convex_interiors_overlap(placed, g)) continue;
+      if (visit(static_cast<const ConvexPiece&>(placed), g)) return true;
+    }
+  }
+  return false;
+}
+
+bool CollisionChecker::in_collision(const Pose& q) const {
+  return for_each_overlapping_pair(q, [](const ConvexPiece&, const ConvexPiece&) { return true; });
+}
+
+double CollisionChecker::penetration_depth(const Pose& q) const {
+  double best = 0;
+  const PairDepthBackend& backend = *backend_;
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b) {
+    best = std::max(best, backend.depth(a, b));
+    return false;
+  });
+  return best;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,166 @@
+// Exact interior overlap of convex polygons: touching is not overlap, tiny overlaps are,
+// degenerate input is handled, and random pairs agree with independent float checks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/collision/collision_checker.h"
+#include "common/collision/depth_backends.h"
+#include "unit/collision_test_util.h"
+
+namespace ebcs {
+namespace {
+
+using test::make_piece;
+using test::rect;
+
+bool overlap_both_ways(const ConvexPiece& a, const ConvexPiece& b) {
+  const bool ab = convex_interiors_overlap(a, b);
+  EXPECT_EQ(ab, convex_interiors_overlap(b, a)) << "asymmetric answer";
+  return ab;
+}
+
+TEST(Overlap, TouchingIsNotOverlap) {
+  const ConvexPiece sq = rect(0, 0, 1, 1);
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0, 2, 1)));        // shared edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0.5, 2, 1.5)));    // partly shared edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 1, 2, 2)));        // shared vertex
+  EXPECT_FALSE(overlap_both_ways(sq, rect(0, 1, 1, 2)));        // shared top edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(2, 2, 3, 3)));        // apart
+  // A triangle whose vertex touches the square's edge from outside.
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{0.5, 1}, {1, 2}, {0, 2}})));
+  // Diamond touching the square's corner with its own corner.
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{2, 1}, {3, 2}, {2, 3}, {1, 2}})));
+}
+
+TEST(Overlap, OverlappingAndNested) {
+  const ConvexPiece sq = rect(0, 0, 1, 1);
+  EXPECT_TRUE(overlap_both_ways(sq, rect(0.5, 0.5, 1.5, 1.5)));
+  EXPECT_TRUE(overlap_both_ways(sq, rect(0.25, 0.25, 0.75, 0.75)));  // nested
+  EXPECT_TRUE(overlap_both_ways(sq, rect(-1, -1, 2, 2)));            // contains
+  EXPECT_TRUE(overlap_both_ways(sq, sq));                            // identical
+  EXPECT_TRUE(overlap_both_ways(sq, rect(-5, 0.4, 5, 0.6)));         // crossing bar, no vertex inside
+  // Vertex touching from inside the other polygon's edge line but entering it.
+  EXPECT_TRUE(overlap_both_ways(sq, make_piece({{0.5, 0.9}, {1, 2}, {0, 2}})));
+}
+
+TEST(Overlap, TinyOverlaps) {
+  const ConvexPiece sq = rect(0, 0, 1, 1);
+  const double e = 1e-12;
+  EXPECT_TRUE(overlap_both_ways(sq, rect(1 - e, 0, 2, 1)));
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1 + e, 0, 2, 1)));
+  EXPECT_TRUE(overlap_both_ways(sq, rect(1 - e, 1 - e, 2, 2)));  // corner by 1e-12 both ways
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1 - e, 1, 2, 2)));      // overlap in x only
+  // The smallest possible: one ulp below 1.
+  const double below = std::nextafter(1.0, 0.0);
+  EXPECT_TRUE(overlap_both_ways(sq, rect(below, 0, 2, 1)));
+  // A triangle tip entering the square's top edge by 1e-15 at x = 1/3.
+  EXPECT_TRUE(overlap_both_ways(sq, make_piece({{0, 2}, {1.0 / 3, 1 - 1e-15}, {1, 2}})));
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{0, 2}, {1.0 / 3, 1}, {1, 2}})));
+}
+
+TEST(Overlap, DegenerateInput) {
+  const ConvexPiece sq = rect(0, 0, 1, 1);
+  // Repeated vertices: the zero-length edge must not count as a separating edge.
+  const ConvexPiece dup = make_piece({{0.5, 0.5}, {0.5, 0.5}, {2, 0.5}, {2, 2}, {0.5, 2}});
+  EXPECT_TRUE(overlap_both_ways(sq, dup));
+  const ConvexPiece dup_all = make_piece(
+      {{0.5, 0.5}, {0.5, 0.5}, {2, 0.5}, {2, 0.5}, {2, 2}, {2, 2}, {0.5, 2}, {0.5, 2}});
+  EXPECT_TRUE(overlap_both_ways(sq, dup_all));
+  EXPECT_FALSE(overlap_both_ways(rect(1, 0, 2, 1), make_piece({{0, 0}, {1, 0}, {1, 0}, {1, 1}})));
+  // Collinear vertices on the edges.
+  const ConvexPiece col = make_piece({{1, 0}, {1.5, 0}, {2, 0}, {2, 1}, {1.5, 1}, {1, 1}});
+  EXPECT_FALSE(overlap_both_ways(sq, col));
+  EXPECT_TRUE(overlap_both_ways(sq, test::translated(col, {-0.1, 0})));
+  // Zero-area "polygons" (segments, points, fewer than 3 vertices) overlap nothing.
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{-1, 0.5}, {0.5, 0.5}, {2, 0.5}})));
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{-1, -1}, {2, 2}, {0.5, 0.5}, {-1, -1}})));
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{0.5, 0.5}, {0.5, 0.5}, {0.5, 0.5}})));
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{0, 0}, {1, 1}})));
+  EXPECT_FALSE(overlap_both_ways(sq, ConvexPiece{}));
+  // Near-degenerate slivers: a needle 1e-13 thick through the square overlaps it; the same
+  // needle lying on the square's edge line from outside does not.
+  EXPECT_TRUE(overlap_both_ways(sq, make_piece({{-1, 0.5}, {2, 0.5}, {2, 0.5 + 1e-13}})));
+  EXPECT_FALSE(overlap_both_ways(sq, make_piece({{-1, 1}, {2, 1}, {2, 1 + 1e-13}})));
+  EXPECT_TRUE(overlap_both_ways(sq, make_piece({{-1, 1 - 1e-13}, {2, 1 - 1e-13}, {2, 1}})));
+  // Two slivers crossing each other, and two parallel ones sharing a line.
+  const ConvexPiece s1 = make_piece({{0, 0}, {10, 1e-9}, {10, 2e-9}});
+  const ConvexPiece s2 = make_piece({{5, -1}, {5 + 1e-9, -1}, {5, 1}});
+  EXPECT_TRUE(overlap_both_ways(s1, s2));
+  EXPECT_FALSE(overlap_both_ways(make_piece({{0, 0}, {10, 0}, {10, 1e-9}}),
+                                 make_piece({{0, 0}, {10, -1e-9}, {10, 0}})));
+}
+
+// Random pairs: the exact answer must agree with clear-cut float evidence either way.
+TEST(Overlap, RandomPairsAgreeWithSamplingAndSeparation) {
+  std::mt19937_64 rng(31337);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int overlapping = 0, separated = 0, witnessed = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double scale = std::pow(10.0, -1.0 + 2.0 * u(rng));
+    const Vec2 c{10 * (u(rng) - 0.5), 10 * (u(rng) - 0.5)};
+    const ConvexPiece a = test::random_convex(rng, c, scale);
+    const ConvexPiece b = test::random_convex(
+        rng, c + Vec2{3 * scale * (u(rng) - 0.5), 3 * scale * (u(rng) - 0.5)},
+        scale * (0.2 + u(rng)));
+    const bool ov = overlap_both_ways(a, b);
+    (ov ? overlapping : separated)++;
+    const double margin = 1e-9 * scale;
+    // Float SAT: a clearly positive minimum overlap means overlap; a clearly separating axis
+    // means none.
+    double min_ov = INFINITY;
+    for (const ConvexPiece* p : {&a, &b}) {
+      const size_t n = p->vertices.size();
+      for (size_t k = 0; k < n; ++k) {
+        const Vec2 e = p->vertices[(k + 1) % n] - p->vertices[k];
+        const double len = std::sqrt(dot(e, e));
+        const Vec2 nrm{e.y / len, -e.x / len};
+        min_ov = std::min({min_ov, test::overlap_along(a, b, nrm),
+                           test::overlap_along(b, a, nrm)});
+      }
+    }
+    if (min_ov > margin) EXPECT_TRUE(ov) << "pair " << i << " min overlap " << min_ov;
+    if (min_ov < -margin) EXPECT_FALSE(ov) << "pair " << i << " min overlap " << min_ov;
+    // Sampling: a point clearly inside both proves overlap.
+    bool found = false;
+    const BBox bb = a.box;
+    for (int k = 0; k < 200 && !found; ++k) {
+      const Vec2 x{bb.xmin + u(rng) * (bb.xmax - bb.xmin), bb.ymin + u(rng) * (bb.ymax - bb.ymin)};
+      found = test::clearly_inside(a, x, margin) && test::clearly_inside(b, x, margin);
+    }
+    if (found) {
+      ++witnessed;
+      EXPECT_TRUE(ov) << "pair " << i << ": a sample point lies inside both";
+    }
+    // Exact depth is positive exactly on the overlapping pairs (away from rounding level).
+    const double d = exact_penetration_depth(a, b);
+    if (!ov) EXPECT_EQ(d, 0.0) << "pair " << i;
+    if (ov && min_ov > margin) EXPECT_GT(d, 0.0) << "pair " << i;
+  }
+  EXPECT_GT(overlapping, 2000);
+  EXPECT_GT(separated, 2000);
+  EXPECT_GT(witnessed, 1000);
+}
+
+// Touching pairs built exactly: b is a copy of a's edge reflected outward (shares the edge).
+TEST(Overlap, RandomSharedEdgesTouchOnly) {
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 5000; ++i) {
+    const ConvexPiece a = test::random_convex(rng, {0, 0}, 1.0);
+    const size_t n = a.vertices.size();
+    const size_t k = i % n;
+    const Vec2 p = a.vertices[k], q = a.vertices[(k + 1) % n];
+    // A triangle on the outer side of edge pq sharing it (reversed, to stay CCW), with its apex
+    // displaced by an outward normal built from the same doubles.
+    const Vec2 apex{0.5 * (p.x + q.x) + (q.y - p.y), 0.5 * (p.y + q.y) - (q.x - p.x)};
+    const ConvexPiece b = make_piece({q, p, apex});
+    EXPECT_FALSE(overlap_both_ways(a, b)) << "pair " << i;
+    // Pushing the shared edge in by a hair makes them overlap.
+    const Vec2 in{-(q.y - p.y) * 1e-9, (q.x - p.x) * 1e-9};
+    EXPECT_TRUE(overlap_both_ways(a, test::translated(b, in))) << "pair " << i;
+  }
+}
+
+}  // namespace
+}  // namespace ebcs
