@@ -1,0 +1,113 @@
+#include "common/io/atomic_output.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+namespace ebcs {
+namespace {
+
+std::string errno_text() { return std::strerror(errno); }
+
+// The folder and the file name of a path ("." for a bare name).
+void split_path(const std::string& path, std::string& dir, std::string& name) {
+  size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) {
+    dir = ".";
+    name = path;
+  } else {
+    dir = slash == 0 ? "/" : path.substr(0, slash);
+    name = path.substr(slash + 1);
+  }
+}
+
+std::string random_suffix() {
+  std::random_device rd;
+  uint64_t r = (uint64_t(rd()) << 32) ^ rd();
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(r));
+  return buf;
+}
+
+void fsync_path(const std::string& path, int flags, const std::string& what) {
+  int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open " + what + " to sync: " + errno_text());
+  int rc = ::fsync(fd);
+  int err = errno;
+  ::close(fd);
+  // Some filesystems cannot sync a folder (EINVAL); the rename itself has happened.
+  if (rc != 0 && !(err == EINVAL && (flags & O_DIRECTORY)))
+    throw std::runtime_error(path + ": cannot sync " + what + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
+  std::string dir, name;
+  split_path(final_, dir, name);
+  if (name.empty() || name == "." || name == "..")
+    throw std::invalid_argument("output path '" + final_ + "' does not name a file");
+  struct stat st{};
+  if (::stat(final_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw std::runtime_error(final_ + ": is a folder; cannot write an output there");
+  std::string prefix = (dir == "/" ? "/" : dir + "/") + "." + name + ".tmp." +
+                       std::to_string(::getpid()) + ".";
+  // Reserve a fresh name (O_EXCL), which also checks early that the folder is writable.
+  for (int attempt = 0;; ++attempt) {
+    temp_ = prefix + random_suffix();
+    int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      break;
+    }
+    if (errno != EEXIST || attempt >= 16) {
+      std::string err = errno_text();
+      temp_.clear();
+      throw std::runtime_error(final_ + ": cannot create a temporary file in '" + dir +
+                               "': " + err);
+    }
+  }
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void AtomicOutput::commit() {
+  if (committed_) throw std::logic_error(final_ + ": output committed twice");
+  fsync_path(temp_, O_RDONLY, "the temporary file");
+  if (::rename(temp_.c_str(), final_.c_str()) != 0)
+    throw std::runtime_error(final_ + ": cannot rename the temporary file '" + temp_ +
+                             "' over it: " + errno_text());
+  committed_ = true;
+  std::string dir, name;
+  split_path(final_, dir, name);
+  fsync_path(dir, O_RDONLY | O_DIRECTORY, "the folder");
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  AtomicOutput out(path);
+  int fd = ::open(out.temp_path().c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(out.temp_path() + ": cannot open: " + errno_text());
+  size_t done = 0;
+  while (done < text.size()) {
+    ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      std::string err = errno_text();
+      ::close(fd);
+      throw std::runtime_error(path + ": cannot write: " + err);
+    }
+    done += size_t(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error(path + ": cannot write: " + errno_text());
+  out.commit();
+}
+
+}  // namespace ebcs
