@@ -214,39 +214,37 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
 
   Timer tb;
   const auto& cells = att.raw.cells;
-  auto sample_only = [&](const int32_t* r, int k) {
+  auto has_frame = [&](const int32_t* r, int k) {
     for (int i = 0; i < k; ++i)
-      if (r[i] >= int32_t(n)) return false;  // frame vertex or infinite
-    return true;
+      if (r[i] >= int32_t(n)) return true;
+    return false;
   };
 
   Complex cx;
   cx.theta_scale = theta_scale;
   cx.period = L;
 
-  // Vertices: present samples in rank order.
+  // Vertices: present samples in rank order, then the frame (sample index -1). A frame
+  // point is a free pose, so nothing with a frame vertex is ever in A.
   std::vector<int32_t> rank_to_vertex(num_base, -1);
-  int64_t present_all = 0;
+  int64_t present_samples = 0;
   for (int32_t r = 0; r < num_base; ++r) {
     if (!att.raw.base_vertex_present[r]) continue;
-    ++present_all;
-    if (r >= int32_t(n)) continue;
+    const bool frame = r >= int32_t(n);
+    present_samples += !frame;
     rank_to_vertex[r] = int32_t(cx.vertex_position.size());
     cx.vertex_position.push_back(in.position[r]);
     cx.vertex_radius.push_back(std::sqrt(in.weight[r]));
-    cx.vertex_sample.push_back(rank_to_sample[r]);
-    cx.vertex_in_alpha.push_back(att.raw.base_vertex_in_alpha[r]);
+    cx.vertex_sample.push_back(frame ? -1 : rank_to_sample[r]);
+    cx.vertex_in_alpha.push_back(frame ? 0 : att.raw.base_vertex_in_alpha[r]);
   }
-  rep.hidden_samples = int64_t(n) - int64_t(cx.vertex_position.size());
+  rep.hidden_samples = int64_t(n) - present_samples;
 
-  // Tetrahedra: owned finite cells of sample vertices, sorted canonically.
+  // Tetrahedra: owned finite cells, sorted canonically.
   std::vector<std::pair<TetKey, int32_t>> tets;
-  int64_t finite_cells_all = 0;
   for (size_t ci = 0; ci < cells.size(); ++ci) {
     const RawCell& c = cells[ci];
-    if (c.rank[3] == kInfiniteRank) continue;
-    ++finite_cells_all;
-    if (sample_only(c.rank.data(), 4)) tets.push_back({tet_key(c.rank.data(), c.shift.data()), int32_t(ci)});
+    if (c.rank[3] != kInfiniteRank) tets.push_back({tet_key(c.rank.data(), c.shift.data()), int32_t(ci)});
   }
   tbb::parallel_sort(tets.begin(), tets.end(),
                      [](const auto& p, const auto& q) { return p.first < q.first; });
@@ -261,21 +259,19 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
       cx.tetrahedra[t2][v] = rank_to_vertex[c.rank[v]];
       cx.tetrahedron_shift[t2][v] = int8_t(c.shift[v] - c.shift[0]);
     }
-    cx.tetrahedron_in_alpha[t2] = c.cell_in_alpha;
+    cx.tetrahedron_in_alpha[t2] = c.cell_in_alpha && !has_frame(c.rank.data(), 4);
   }
 
   // Triangles: each face key appears exactly twice (checked above).
   std::vector<Key> tri_keys;
-  int64_t triangles_all = int64_t(att.faces.size() / 2);
   for (size_t i = 0; i < att.faces.size(); i += 2) {
     const FaceRecord& f = att.faces[i];
     int32_t r[3] = {int32_t(f.key.a >> 32), int32_t(f.key.a & 0xffffffff), int32_t(f.key.b >> 32)};
-    if (!sample_only(r, 3)) continue;
     int8_t s1 = int8_t(int((f.key.b >> 8) & 0xff) - 128), s2 = int8_t(int(f.key.b & 0xff) - 128);
     tri_keys.push_back(f.key);
     cx.triangles.push_back({rank_to_vertex[r[0]], rank_to_vertex[r[1]], rank_to_vertex[r[2]]});
     cx.triangle_shift.push_back({0, s1, s2});
-    cx.triangle_in_alpha.push_back(f.in_alpha | att.faces[i + 1].in_alpha);
+    cx.triangle_in_alpha.push_back((f.in_alpha | att.faces[i + 1].in_alpha) && !has_frame(r, 3));
     int32_t c0 = cell_to_tet[f.cell], c1 = cell_to_tet[att.faces[i + 1].cell];
     if (c1 < c0) std::swap(c0, c1);  // kOutside (-1) first
     cx.triangle_cofaces.push_back({c0, c1});
@@ -295,19 +291,15 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   }
   tbb::parallel_sort(edges.begin(), edges.end());
   std::vector<Key> edge_keys;
-  int64_t edges_all = 0;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     uint8_t in_alpha = 0;
     while (j < edges.size() && edges[j].key == edges[i].key) in_alpha |= edges[j++].in_alpha;
-    ++edges_all;
-    int32_t r0 = int32_t(edges[i].key.a >> 32), r1 = int32_t(edges[i].key.a & 0xffffffff);
-    if (r0 < int32_t(n) && r1 < int32_t(n)) {
-      edge_keys.push_back(edges[i].key);
-      cx.edges.push_back({rank_to_vertex[r0], rank_to_vertex[r1]});
-      cx.edge_shift.push_back({0, int8_t(int(edges[i].key.b & 0xff) - 128)});
-      cx.edge_in_alpha.push_back(in_alpha);
-    }
+    int32_t r[2] = {int32_t(edges[i].key.a >> 32), int32_t(edges[i].key.a & 0xffffffff)};
+    edge_keys.push_back(edges[i].key);
+    cx.edges.push_back({rank_to_vertex[r[0]], rank_to_vertex[r[1]]});
+    cx.edge_shift.push_back({0, int8_t(int(edges[i].key.b & 0xff) - 128)});
+    cx.edge_in_alpha.push_back(in_alpha && !has_frame(r, 2));
     i = j;
   }
   for (const auto& e : cx.edges)
@@ -327,7 +319,7 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   // Vertex ids are monotone in rank, so keys can be rebuilt from (vertex id, shift) after
   // mapping back; simpler: keep a vertex -> rank map.
   std::vector<int32_t> vertex_to_rank(cx.vertex_position.size());
-  for (int32_t r = 0; r < int32_t(n); ++r)
+  for (int32_t r = 0; r < num_base; ++r)
     if (rank_to_vertex[r] >= 0) vertex_to_rank[rank_to_vertex[r]] = r;
   cx.triangle_edges.resize(cx.triangles.size());
   for (size_t i = 0; i < cx.triangles.size(); ++i) {
@@ -356,8 +348,7 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   }
   rep.timings["assemble"] = tb.seconds();
 
-  rep.euler_whole = present_all - edges_all + triangles_all - finite_cells_all;
-  rep.euler_samples = cx.euler_characteristic();
+  rep.euler_whole = cx.euler_characteristic();
   rep.timings["total"] = total.seconds();
   return cx;
 }

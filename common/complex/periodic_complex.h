@@ -10,11 +10,18 @@
 // are exactly the cells of the periodic regular triangulation, and (2) every triangle has
 // exactly two cofaces; otherwise the padding doubles (up to whole copies) and it retries.
 //
-// The outside: a frame of weight-0 points on a rectangle around the pose box (jittered so it
-// is in general position, periodic like the samples). Every cell with a frame vertex, and
-// every cell beyond the frame (CGAL's infinite cells), lies outside the pose box, where the
-// part is free and can reach infinity without climbing; all of them are the one outside
-// 3-cell. The stored complex holds the simplices made of sample vertices only.
+// The outside: a frame of weight-0 points around the pose box (periodic like the samples).
+// Frame points are free poses and ordinary vertices of the complex (sample index -1, never in
+// A): the free space between the box and the frame gets its real potential values, so a free
+// region inside the box is not declared escaped merely because a large Delaunay cell reaches
+// from it to the frame. Only CGAL's infinite cells, beyond the frame's hull and so outside the
+// box where the part is free and can reach infinity without climbing, are the outside 3-cell.
+//
+// Soundness needs a valid triangulation of the solid torus, with A inside the collision
+// space; it does not need cells to be Delaunay. Cells with a sample vertex are checked to be
+// exactly the periodic regular triangulation's (1); frame-only cells (slivers on the frame's
+// hull have orthospheres too large to check) are covered by the two-coface check (2), and the
+// Euler characteristic (0 for a solid torus) is recorded for the tests to verify.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -36,10 +43,8 @@ struct PeriodicComplexReport {
   int64_t frame_points = 0;
   int64_t hidden_samples = 0;
   int64_t points_inserted = 0;  // the last attempt's base points plus copies
-  // Euler characteristic of the whole periodic triangulation (samples and frame, a solid
-  // torus: 0) and of the stored sample-only subcomplex.
+  // Euler characteristic of the whole periodic complex (samples and frame): 0, a solid torus.
   int64_t euler_whole = 0;
-  int64_t euler_samples = 0;
   std::map<std::string, double> timings;
 };
 

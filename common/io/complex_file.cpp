@@ -47,7 +47,6 @@ void write_complex(const std::string& path, const ComplexFile& c) {
     f.set_attr("theta_scale", cx.theta_scale);
     f.set_attr("period", cx.period);
     f.set_attr("euler_characteristic", c.euler_whole);
-    f.set_attr("euler_characteristic_samples", cx.euler_characteristic());
     f.set_attr("num_vertices", int64_t(cx.num_vertices()));
     f.set_attr("num_edges", int64_t(cx.num_edges()));
     f.set_attr("num_triangles", int64_t(cx.num_triangles()));

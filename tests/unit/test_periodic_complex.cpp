@@ -64,6 +64,7 @@ TEST(PeriodicComplex, RingOfBallsHasOneLoop) {
   PeriodicComplexReport rep;
   Complex c = build(p, kScale, &rep);
   EXPECT_EQ(rep.euler_whole, 0);
+  EXPECT_EQ(c.euler_characteristic(), 0);
   expect_manifold(c);
   auto b = test::alpha_betti_numbers(c);
   EXPECT_EQ(b[0], 1);
@@ -82,6 +83,7 @@ TEST(PeriodicComplex, HollowShellHasOneVoid) {
   PeriodicComplexReport rep;
   Complex c = build(p, kScale, &rep);
   EXPECT_EQ(rep.euler_whole, 0);
+  EXPECT_EQ(c.euler_characteristic(), 0);
   expect_manifold(c);
   auto b = test::alpha_betti_numbers(c);
   EXPECT_EQ(b[0], 1);
@@ -102,6 +104,7 @@ TEST(PeriodicComplex, ShellAroundTheWholeThetaCircleIsATorus) {
   PeriodicComplexReport rep;
   Complex c = build(p, kScale, &rep);
   EXPECT_EQ(rep.euler_whole, 0);
+  EXPECT_EQ(c.euler_characteristic(), 0);
   expect_manifold(c);
   auto b = test::alpha_betti_numbers(c);
   EXPECT_EQ(b[0], 1);
@@ -115,6 +118,7 @@ TEST(PeriodicComplex, WholeTriangulationIsASolidTorus) {
   PeriodicComplexReport rep;
   Complex c = build(p, kScale, &rep);
   EXPECT_EQ(rep.euler_whole, 0);
+  EXPECT_EQ(c.euler_characteristic(), 0);
   expect_manifold(c);
   // Everything (all simplices, A or not) of the sample-only part plus the outside: its
   // Betti numbers with all simplices kept are those of the region they cover; the whole
@@ -161,8 +165,13 @@ TEST(PeriodicComplex, InvariantUnderPermutationShiftAndThreads) {
   for (size_t i : idx) perm.add(p.x[i], p.y[i], p.theta[i] * kScale, p.r[i]);
   Complex permuted = build(perm);
   expect_same(base, permuted, false);
-  for (size_t v = 0; v < base.num_vertices(); ++v)
+  for (size_t v = 0; v < base.num_vertices(); ++v) {
+    if (base.vertex_sample[v] < 0) {  // frame vertex
+      EXPECT_EQ(permuted.vertex_sample[v], -1);
+      continue;
+    }
     EXPECT_EQ(idx[permuted.vertex_sample[v]], size_t(base.vertex_sample[v]));
+  }
 
   Points shifted = p;
   for (double& t : shifted.theta) t += kTwoPi;  // one whole turn

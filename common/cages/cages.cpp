@@ -1,0 +1,126 @@
+#include "common/cages/cages.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "common/lift/lift.h"
+
+namespace ebcs {
+
+const char* pair_status_name(PairStatus s) {
+  switch (s) {
+    case PairStatus::kCage: return "cage";
+    case PairStatus::kZeroPersistence: return "zero-persistence";
+    case PairStatus::kNoFreeCandidate: return "no-free-candidate";
+    case PairStatus::kBelowMinEnergy: return "below-min-energy";
+    case PairStatus::kUnreachable: return "unreachable";
+  }
+  return "?";
+}
+
+namespace {
+std::array<double, 3> lifted_vertex(const Complex& c, int32_t t, int k) {
+  auto p = c.vertex_position[c.tetrahedra[t][k]];
+  p[2] += c.tetrahedron_shift[t][k] * c.period;
+  return p;
+}
+}  // namespace
+
+Pose tetrahedron_centroid_pose(const Complex& c, int32_t t) {
+  std::array<double, 3> s = {0, 0, 0};
+  for (int k = 0; k < 4; ++k) {
+    auto p = lifted_vertex(c, t, k);
+    for (int d = 0; d < 3; ++d) s[d] += 0.25 * p[d];
+  }
+  return unlift(s, c.theta_scale);
+}
+
+double tetrahedron_volume(const Complex& c, int32_t t) {
+  auto a = lifted_vertex(c, t, 0), b = lifted_vertex(c, t, 1), d = lifted_vertex(c, t, 2),
+       e = lifted_vertex(c, t, 3);
+  double u[3], v[3], w[3];
+  for (int k = 0; k < 3; ++k) u[k] = b[k] - a[k], v[k] = d[k] - a[k], w[k] = e[k] - a[k];
+  return std::abs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                  u[2] * (v[0] * w[1] - v[1] * w[0])) /
+         6.0;
+}
+
+DirectionCages extract_cages(const Complex& c, const Filtration& f, const PersistenceResult& pr,
+                             const CollisionChecker& checker, const CageOptions& o) {
+  DirectionCages out;
+  out.angle_deg = f.angle_deg;
+  out.force = f.force;
+  out.pairs = pr.pairs;
+  const size_t np = pr.pairs.size();
+  out.status.assign(np, PairStatus::kZeroPersistence);
+  const auto g = potential_gradient(f.angle_deg, f.force);
+  const auto& voids = pr.voids;
+  if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra())
+    throw std::invalid_argument("extract_cages: the persistence engine gave no void structure "
+                                "(use the union-find engine)");
+
+  std::vector<Cage> found(np);
+  std::vector<uint8_t> has(np, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, np, 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<std::pair<double, int32_t>> cand;
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const PersistencePair& p = pr.pairs[i];
+      if (!(p.birth > p.death)) continue;  // zero persistence (also +inf == +inf)
+      const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
+      cand.clear();
+      double volume = 0;
+      for (int64_t k = b; k < e; ++k) {
+        int32_t t = voids.void_tetrahedra[k];
+        volume += tetrahedron_volume(c, t);
+        if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
+        Pose q = tetrahedron_centroid_pose(c, t);
+        cand.push_back({g[0] * q.x + g[1] * q.y, t});
+      }
+      std::sort(cand.begin(), cand.end());
+      out.status[i] = PairStatus::kNoFreeCandidate;
+      for (const auto& [potential, t] : cand) {
+        Pose q = tetrahedron_centroid_pose(c, t);
+        if (checker.in_collision(q)) continue;
+        Cage cg;
+        cg.pair = int32_t(i);
+        cg.tetrahedron = t;
+        cg.pose = q;
+        cg.potential = potential;
+        cg.escape_level = voids.escape_level[t];
+        cg.escape_energy = cg.escape_level - potential;
+        cg.paper_energy = p.birth - potential;
+        cg.void_tetrahedra = e - b;
+        cg.void_volume = volume;
+        if (o.push_reachability) {
+          // The part must get there by a straight translation along the push direction from
+          // far ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
+          // collision-free (checked exactly on the swept polygon).
+          const double a = f.angle_deg * M_PI / 180.0;
+          cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
+        }
+        found[i] = cg;
+        has[i] = 1;
+        out.status[i] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
+                        : cg.reachable                      ? PairStatus::kCage
+                                                            : PairStatus::kUnreachable;
+        break;
+      }
+    }
+  });
+  for (size_t i = 0; i < np; ++i)
+    if (has[i] && (out.status[i] == PairStatus::kCage || out.status[i] == PairStatus::kUnreachable))
+      out.cages.push_back(found[i]);
+  std::sort(out.cages.begin(), out.cages.end(), [](const Cage& a, const Cage& b) {
+    if (a.reachable != b.reachable) return a.reachable;
+    if (a.escape_energy != b.escape_energy) return a.escape_energy > b.escape_energy;
+    if (a.paper_energy != b.paper_energy) return a.paper_energy > b.paper_energy;
+    return a.pair < b.pair;
+  });
+  return out;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,68 @@
+#pragma once
+// From voids to cages (DESIGN.md, "From voids to cages"; paper sec. IV-A).
+//
+// For each H2 pair with positive persistence, the void is the union-find component that died
+// at the pair's birth level. Candidate poses are its tetrahedra's centroids, from the lowest
+// potential up; the first that is collision-free by the exact test is the void's cage. Its
+// escape energy is the level at which its component first joins the outside minus P(q): a
+// lower bound, because the complement of the alpha complex contains the free space and
+// every simplex's value is at most the potential of any pose in it. The paper's value (birth
+// level minus P(q)) is kept beside it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/collision/collision_checker.h"
+#include "common/complex/complex.h"
+#include "common/persistence/filtration.h"
+#include "common/persistence/persistence_engine.h"
+
+namespace ebcs {
+
+// Why a pair did or did not become a cage.
+enum class PairStatus : uint8_t {
+  kCage = 0,             // a ranked cage
+  kZeroPersistence = 1,  // birth == death: no void
+  kNoFreeCandidate = 2,  // every candidate pose of the void is in collision
+  kBelowMinEnergy = 3,   // escape energy below --min-energy
+  kUnreachable = 4,      // pushing: the corridor from far ahead is blocked (kept, marked)
+};
+const char* pair_status_name(PairStatus s);
+
+struct Cage {
+  int32_t pair = -1;         // index into the direction's pairs
+  int32_t tetrahedron = -1;  // whose centroid is the pose
+  Pose pose;                 // theta in [0, 2 pi)
+  double potential = 0;      // P(q)
+  double escape_level = 0;   // first level joining the outside (+inf: complete cage)
+  double escape_energy = 0;  // escape_level - P(q)
+  double paper_energy = 0;   // birth - P(q)
+  int64_t void_tetrahedra = 0;
+  double void_volume = 0;    // lifted volume of the void's tetrahedra (units^2 * theta scale)
+  bool reachable = true;     // pushing only; always true under gravity
+};
+
+struct DirectionCages {
+  double angle_deg = 90;
+  double force = 1;
+  std::vector<PersistencePair> pairs;
+  std::vector<PairStatus> status;  // per pair
+  // Cages ranked best first: reachable before unreachable, then escape energy (inf first),
+  // then paper energy, then pair index. Unreachable ones appear only for pushing.
+  std::vector<Cage> cages;
+};
+
+struct CageOptions {
+  double min_energy = 0.5;        // u_t, the paper's pruning threshold
+  bool push_reachability = false; // check the straight corridor from far ahead (pushing)
+};
+
+// The pose at the centroid of a tetrahedron of the periodic complex.
+Pose tetrahedron_centroid_pose(const Complex& complex, int32_t tetrahedron);
+double tetrahedron_volume(const Complex& complex, int32_t tetrahedron);
+
+DirectionCages extract_cages(const Complex& complex, const Filtration& filtration,
+                             const PersistenceResult& persistence, const CollisionChecker& checker,
+                             const CageOptions& options);
+
+}  // namespace ebcs

@@ -1,0 +1,144 @@
+#include "common/io/cages_file.h"
+
+#include "common/io/atomic_output.h"
+#include "common/io/hdf5_file.h"
+#include "common/io/provenance.h"
+#include "common/io/sha256.h"
+#include "common/util/errors.h"
+
+namespace ebcs {
+
+std::string cages_content_sha256(const CagesFile& c) {
+  std::string text = c.filtration_content_sha256;
+  for (const auto& [k, v] : c.parameters) text += "\n" + k + "=" + v;
+  return sha256_hex(text);
+}
+
+void write_cages(const std::string& path, const CagesFile& cf) {
+  AtomicOutput out(path);
+  {
+    h5::File f = h5::File::create(out.temp_path());
+    f.set_format(kCagesFormat, kCagesFormatVersion);
+    f.set_attr("num_directions", int64_t(cf.directions.size()));
+    for (size_t k = 0; k < cf.directions.size(); ++k) {
+      const DirectionCages& d = cf.directions[k];
+      h5::Group g = f.create_group("directions/" + std::to_string(k));
+      g.set_attr("angle_deg", d.angle_deg);
+      g.set_attr("force", d.force);
+      std::vector<int32_t> bt, dt;
+      std::vector<double> bv, dv;
+      std::vector<uint8_t> st;
+      for (size_t i = 0; i < d.pairs.size(); ++i) {
+        bt.push_back(d.pairs[i].birth_triangle);
+        dt.push_back(d.pairs[i].death_tetrahedron);
+        bv.push_back(d.pairs[i].birth);
+        dv.push_back(d.pairs[i].death);
+        st.push_back(uint8_t(d.status[i]));
+      }
+      h5::Group p = g.create_group("diagram");
+      p.write("birth_triangle", bt);
+      p.write("death_tetrahedron", dt);
+      p.write("birth", bv);
+      p.write("death", dv);
+      p.write("status", st);
+      p.set_attr("status_codes", "0 cage, 1 zero-persistence, 2 no-free-candidate, "
+                                 "3 below-min-energy, 4 unreachable");
+      std::vector<double> pose, pot, esc_level, esc, paper, vol;
+      std::vector<int32_t> pair, tet;
+      std::vector<int64_t> size;
+      std::vector<uint8_t> reach;
+      for (const Cage& c : d.cages) {
+        pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
+        pot.push_back(c.potential);
+        esc_level.push_back(c.escape_level);
+        esc.push_back(c.escape_energy);
+        paper.push_back(c.paper_energy);
+        vol.push_back(c.void_volume);
+        pair.push_back(c.pair);
+        tet.push_back(c.tetrahedron);
+        size.push_back(c.void_tetrahedra);
+        reach.push_back(c.reachable);
+      }
+      h5::Group c = g.create_group("cages");
+      c.write("pose", pose, 3);
+      c.write("potential", pot);
+      c.write("escape_level", esc_level);
+      c.write("escape_energy", esc);
+      c.write("paper_energy", paper);
+      c.write("void_volume", vol);
+      c.write("pair", pair);
+      c.write("tetrahedron", tet);
+      c.write("void_tetrahedra", size);
+      c.write("reachable", reach);
+    }
+    std::map<std::string, std::string> params = cf.parameters;
+    params["filtration_content_sha256"] = cf.filtration_content_sha256;
+    params["cages_content_sha256"] = cages_content_sha256(cf);
+    write_provenance(f, "ebcs-persistence", cf.threads, params);
+    write_timings(f, cf.timings);
+    f.mark_complete();
+    f.close();
+  }
+  out.commit();
+}
+
+CagesFile read_cages(const std::string& path) {
+  h5::File f = h5::File::open(path, kCagesFormat, kCagesFormatVersion);
+  CagesFile cf;
+  const int64_t n = f.attr_int("num_directions");
+  for (int64_t k = 0; k < n; ++k) {
+    h5::Group g = f.open_group("directions/" + std::to_string(k));
+    DirectionCages d;
+    d.angle_deg = g.attr_double("angle_deg");
+    d.force = g.attr_double("force");
+    h5::Group p = g.open_group("diagram");
+    auto bt = p.read_int32("birth_triangle"), dt = p.read_int32("death_tetrahedron");
+    auto bv = p.read_double("birth"), dv = p.read_double("death");
+    auto st = p.read_uint8("status");
+    if (dt.size() != bt.size() || bv.size() != bt.size() || dv.size() != bt.size() || st.size() != bt.size())
+      throw InputError(path + ": inconsistent diagram arrays");
+    for (size_t i = 0; i < bt.size(); ++i) {
+      d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
+      if (st[i] > 4) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
+      d.status.push_back(PairStatus(st[i]));
+    }
+    h5::Group c = g.open_group("cages");
+    auto pose = c.read_double("pose", 3);
+    auto pot = c.read_double("potential"), esc_level = c.read_double("escape_level");
+    auto esc = c.read_double("escape_energy"), paper = c.read_double("paper_energy");
+    auto vol = c.read_double("void_volume");
+    auto pair = c.read_int32("pair"), tet = c.read_int32("tetrahedron");
+    auto size = c.read_int64("void_tetrahedra");
+    auto reach = c.read_uint8("reachable");
+    const size_t m = pot.size();
+    if (pose.size() != 3 * m || esc.size() != m || paper.size() != m || vol.size() != m ||
+        pair.size() != m || tet.size() != m || size.size() != m || reach.size() != m ||
+        esc_level.size() != m)
+      throw InputError(path + ": inconsistent cage arrays");
+    for (size_t i = 0; i < m; ++i) {
+      Cage cg;
+      cg.pose = {pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]};
+      cg.potential = pot[i];
+      cg.escape_level = esc_level[i];
+      cg.escape_energy = esc[i];
+      cg.paper_energy = paper[i];
+      cg.void_volume = vol[i];
+      cg.pair = pair[i];
+      cg.tetrahedron = tet[i];
+      cg.void_tetrahedra = size[i];
+      cg.reachable = reach[i];
+      d.cages.push_back(cg);
+    }
+    cf.directions.push_back(std::move(d));
+  }
+  Provenance prov = read_provenance(f);
+  cf.parameters = prov.parameters;
+  cf.filtration_content_sha256 = cf.parameters["filtration_content_sha256"];
+  cf.parameters.erase("filtration_content_sha256");
+  cf.parameters.erase("cages_content_sha256");
+  cf.threads = prov.threads;
+  cf.timings = read_timings(f);
+  return cf;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,33 @@
+#pragma once
+// The filtration file (format "ebcs-filtration", docs/formats.md): one or more directions'
+// simplex values and orders over one complex. The one owner of that layout.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/persistence/filtration.h"
+
+namespace ebcs {
+
+constexpr const char* kFiltrationFormat = "ebcs-filtration";
+constexpr int64_t kFiltrationFormatVersion = 1;
+
+struct FiltrationFile {
+  std::vector<Filtration> directions;
+  std::string complex_content_sha256;  // the complex these orders index
+  int64_t threads = 0;
+  std::map<std::string, double> timings;
+};
+
+// Identity of a filtration: the complex's content hash, the directions and the force.
+std::string filtration_content_sha256(const std::string& complex_content_sha256,
+                                      const std::vector<double>& angles_deg, double force);
+
+void write_filtration(const std::string& path, const FiltrationFile& f);
+// Reads every direction, or only direction `only` (index) when only >= 0 (the others are
+// skipped, so a persistence run over many directions holds one order at a time).
+FiltrationFile read_filtration(const std::string& path, int only = -1);
+// The directions' angles and the complex hash, without reading the orders.
+FiltrationFile read_filtration_header(const std::string& path);
+
+}  // namespace ebcs

@@ -1,0 +1,17 @@
+#pragma once
+// The filtration stage as a library function (ebcs-filtration is a thin front end).
+#include <vector>
+
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+
+namespace ebcs {
+
+struct FiltrationStageOptions {
+  std::vector<double> angles_deg = {90.0};
+  double force = 1.0;  // F, the force bound
+};
+
+FiltrationFile run_filtration_stage(const ComplexFile& complex, const FiltrationStageOptions& options);
+
+}  // namespace ebcs

@@ -1,0 +1,27 @@
+// ebcs-filtration: simplex values and the filtration order for one or more directions.
+#include <iostream>
+
+#include "common/util/cli.h"
+#include "stages/filtration/filtration_stage.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Order the simplices of a complex by decreasing potential", "ebcs-filtration"};
+  ebcs::CommonOptions common;
+  ebcs::add_common_options(app, common);
+  ebcs::FiltrationStageOptions o;
+  std::string in, out;
+  app.add_option("complex", in, "Complex file from ebcs-triangulate")->required();
+  app.add_option("--direction,-d", o.angles_deg,
+                 "Uphill direction(s) of the potential, degrees from +x (90: gravity down); "
+                 "repeat or comma-separate for several")
+      ->delimiter(',')->capture_default_str();
+  app.add_option("--force-bound,-F", o.force, "Force bound F of P = F d.(x, y)")->capture_default_str();
+  app.add_option("-o,--output", out, "Output filtration file (.h5)")->required();
+  return ebcs::run_cli(app, common, argc, argv, [&] {
+    ebcs::ComplexFile c = ebcs::read_complex(in);
+    ebcs::FiltrationFile f = ebcs::run_filtration_stage(c, o);
+    ebcs::write_filtration(out, f);
+    if (!common.quiet)
+      std::cerr << "ebcs-filtration: " << f.directions.size() << " direction(s) -> " << out << "\n";
+  });
+}

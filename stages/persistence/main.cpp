@@ -1,0 +1,33 @@
+// ebcs-persistence: H2 persistence pairs, voids and ranked cages.
+#include <iostream>
+
+#include "common/util/cli.h"
+#include "stages/persistence/persistence_stage.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Find the voids of free space and the cages they hold", "ebcs-persistence"};
+  ebcs::CommonOptions common;
+  ebcs::add_common_options(app, common);
+  ebcs::PersistenceStageOptions o;
+  std::string complex_in, filtration_in, out, mode = "gravity";
+  app.add_option("complex", complex_in, "Complex file from ebcs-triangulate")->required();
+  app.add_option("filtration", filtration_in, "Filtration file from ebcs-filtration")->required();
+  app.add_option("-o,--output", out, "Output cages file (.h5)")->required();
+  app.add_option("--engine", o.engine, "H2 engine: union-find (fast) or phat (reference)")
+      ->capture_default_str()->check(CLI::IsMember({"union-find", "phat"}));
+  app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
+      ->capture_default_str();
+  app.add_option("--mode", mode, "gravity, or push (check reachability along the direction)")
+      ->capture_default_str()->check(CLI::IsMember({"gravity", "push"}));
+  return ebcs::run_cli(app, common, argc, argv, [&] {
+    o.push = mode == "push";
+    ebcs::ComplexFile c = ebcs::read_complex(complex_in);
+    ebcs::CagesFile cages = ebcs::run_persistence_stage(c, filtration_in, o);
+    ebcs::write_cages(out, cages);
+    if (!common.quiet)
+      for (const auto& d : cages.directions)
+        std::cerr << "ebcs-persistence: direction " << d.angle_deg << " deg: " << d.cages.size()
+                  << " cage(s)" << (d.cages.empty() ? "" : ", best escape energy ")
+                  << (d.cages.empty() ? 0.0 : d.cages[0].escape_energy) << "\n";
+  });
+}

@@ -1,0 +1,87 @@
+#include "stages/persistence/persistence_stage.h"
+
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "common/collision/collision_checker.h"
+#include "common/geometry/shape_io.h"
+#include "common/util/errors.h"
+#include "common/util/timer.h"
+
+namespace ebcs {
+
+std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", o.min_energy);
+  return {{"engine", o.engine}, {"min_energy", buf}, {"mode", o.push ? "push" : "gravity"}};
+}
+
+std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& g) {
+  // The embedded part is already in its rotation frame; prepare both exactly as sampling did.
+  PreparedShape part = prepare_shape(parse_wkt(g.part_wkt, "embedded part"));
+  PreparedShape gripper = prepare_shape(parse_wkt(g.gripper_wkt, "embedded gripper"));
+  return std::make_unique<CollisionChecker>(part.pieces, gripper.pieces);
+}
+
+DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration& f,
+                                         const CollisionChecker& checker,
+                                         const PersistenceStageOptions& o,
+                                         std::map<std::string, double>* timings) {
+  Timer t;
+  auto uf = make_persistence_engine("union-find");
+  PersistenceResult r = uf->compute(c.complex, f);
+  double t_uf = t.seconds();
+  if (o.engine == "phat") {
+    Timer tp;
+    PersistenceResult p = make_persistence_engine("phat")->compute(c.complex, f);
+    if (!(p.pairs == r.pairs))
+      throw std::logic_error("PHAT and union-find disagree on the H2 pairs");
+    if (timings) (*timings)["persistence_phat"] += tp.seconds();
+  } else if (o.engine != "union-find") {
+    make_persistence_engine(o.engine);  // throws, naming the engines
+  }
+  Timer tc;
+  CageOptions co;
+  co.min_energy = o.min_energy;
+  co.push_reachability = o.push;
+  DirectionCages d = extract_cages(c.complex, f, r, checker, co);
+  if (timings) {
+    (*timings)["persistence_union_find"] += t_uf;
+    (*timings)["cages"] += tc.seconds();
+  }
+  return d;
+}
+
+CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtration_path,
+                                const PersistenceStageOptions& o) {
+  FiltrationFile header = read_filtration_header(filtration_path);
+  if (header.complex_content_sha256 != complex_content_sha256(c))
+    throw InputError(filtration_path + ": was built from another complex (content hash " +
+                     header.complex_content_sha256.substr(0, 12) + "..., the complex's is " +
+                     complex_content_sha256(c).substr(0, 12) + "...)");
+  auto checker = make_checker(c.geometry);
+  CagesFile out;
+  std::vector<double> angles;
+  for (const auto& d : header.directions) angles.push_back(d.angle_deg);
+  out.filtration_content_sha256 = filtration_content_sha256(
+      header.complex_content_sha256, angles, header.directions.empty() ? 1.0 : header.directions[0].force);
+  out.parameters = persistence_parameter_text(o);
+  out.threads =
+      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  for (size_t k = 0; k < header.directions.size(); ++k) {
+    FiltrationFile one = read_filtration(filtration_path, int(k));
+    const Filtration& f = one.directions[k];
+    for (int dim = 0; dim < 4; ++dim) {
+      size_t want = dim == 0 ? c.complex.num_vertices() : dim == 1 ? c.complex.num_edges()
+                    : dim == 2 ? c.complex.num_triangles() : c.complex.num_tetrahedra();
+      if (f.value[dim].size() != want)
+        throw InputError(filtration_path + ": simplex counts do not match the complex");
+    }
+    out.directions.push_back(run_persistence_direction(c, f, *checker, o, &out.timings));
+  }
+  return out;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,36 @@
+#pragma once
+// The persistence stage as a library function (ebcs-persistence is a thin front end):
+// H2 pairs per direction, then cages from the voids.
+#include <memory>
+#include <string>
+
+#include "common/collision/collision_checker.h"
+#include "common/io/cages_file.h"
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+
+namespace ebcs {
+
+struct PersistenceStageOptions {
+  std::string engine = "union-find";
+  double min_energy = 0.5;  // u_t
+  bool push = false;        // pushing: check reachability along the push direction
+};
+
+std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o);
+
+// A collision checker on the part and gripper embedded in the complex file.
+std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& geometry);
+
+// One direction: pairs and cages. PHAT gives pairs only; cages then come from union-find's
+// void structure, which is computed too (and the pairs checked equal).
+DirectionCages run_persistence_direction(const ComplexFile& complex, const Filtration& filtration,
+                                         const CollisionChecker& checker,
+                                         const PersistenceStageOptions& options,
+                                         std::map<std::string, double>* timings = nullptr);
+
+// Every direction of the filtration file, one at a time (so only one order is in memory).
+CagesFile run_persistence_stage(const ComplexFile& complex, const std::string& filtration_path,
+                                const PersistenceStageOptions& options);
+
+}  // namespace ebcs
