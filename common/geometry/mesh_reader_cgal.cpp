@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
@@ -12,6 +13,7 @@
 #include <cctype>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -81,6 +83,36 @@ Ring to_ring(const std::vector<EPoint>& pts) {
 template <class Iter>
 std::vector<EPoint> points_of(Iter b, Iter e) {
   return std::vector<EPoint>(b, e);
+}
+
+struct XyLess {
+  bool operator()(const EPoint& a, const EPoint& b) const {
+    return CGAL::compare_xy(a, b) == CGAL::SMALLER;
+  }
+};
+
+// A boundary of CGAL's Boolean operations may pass through a vertex twice (regions touching
+// at a point). Splits such a closed walk into simple closed cycles at its repeated vertices.
+std::vector<std::vector<EPoint>> split_at_repeated_vertices(const std::vector<EPoint>& walk) {
+  std::vector<std::vector<EPoint>> cycles;
+  std::vector<EPoint> stack;
+  std::map<EPoint, size_t, XyLess> where;  // point -> index in stack
+  for (const EPoint& p : walk) {
+    auto it = where.find(p);
+    if (it == where.end()) {
+      where.emplace(p, stack.size());
+      stack.push_back(p);
+      continue;
+    }
+    // stack[it->second] == p: the vertices after it close a cycle through p.
+    const size_t k = it->second;
+    std::vector<EPoint> cycle(stack.begin() + long(k), stack.end());
+    for (size_t j = k + 1; j < stack.size(); ++j) where.erase(stack[j]);
+    stack.resize(k + 1);
+    if (cycle.size() >= 3) cycles.push_back(std::move(cycle));
+  }
+  if (stack.size() >= 3) cycles.push_back(std::move(stack));
+  return cycles;
 }
 
 Shape read_mesh(const std::string& path) {
@@ -153,12 +185,48 @@ Shape read_mesh(const std::string& path) {
   Shape shape;
   for (const EPolygonWithHoles& pwh : out) {
     if (pwh.is_unbounded()) continue;
-    Polygon poly;
-    poly.outer = to_ring(simplify_ring(points_of(pwh.outer_boundary().vertices_begin(),
-                                            pwh.outer_boundary().vertices_end())));
+    // Outer boundary: counter-clockwise cycles are outlines, clockwise ones holes that touch
+    // the outline at a vertex (kept, so that validation names the problem).
+    std::vector<Polygon> outlines;
+    std::vector<Ring> holes;
+    for (auto& cycle : split_at_repeated_vertices(simplify_ring(
+             points_of(pwh.outer_boundary().vertices_begin(), pwh.outer_boundary().vertices_end())))) {
+      std::vector<EPoint> ring = simplify_ring(cycle);
+      if (ring.size() < 3) continue;
+      if (EPolygon(ring.begin(), ring.end()).orientation() == CGAL::COUNTERCLOCKWISE)
+        outlines.push_back({to_ring(ring), {}});
+      else
+        holes.push_back(to_ring(ring));
+    }
     for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
-      poly.holes.push_back(to_ring(simplify_ring(points_of(h->vertices_begin(), h->vertices_end()))));
-    shape.polygons.push_back(std::move(poly));
+      for (auto& cycle : split_at_repeated_vertices(
+               simplify_ring(points_of(h->vertices_begin(), h->vertices_end())))) {
+        std::vector<EPoint> ring = simplify_ring(cycle);
+        if (ring.size() >= 3) holes.push_back(to_ring(ring));
+      }
+    if (outlines.empty()) continue;
+    // Each hole goes to the outline that contains it (the first one if none is found: then
+    // validation reports it as lying outside).
+    for (Ring& hole : holes) {
+      size_t target = 0;
+      for (size_t k = 0; k < outlines.size() && outlines.size() > 1; ++k) {
+        std::vector<EPoint> pts;
+        for (const Vec2& v : outlines[k].outer) pts.emplace_back(v.x, v.y);
+        bool inside = false;
+        for (const Vec2& v : hole)
+          if (CGAL::bounded_side_2(pts.begin(), pts.end(), EPoint(v.x, v.y), Epeck()) ==
+              CGAL::ON_BOUNDED_SIDE) {
+            inside = true;
+            break;
+          }
+        if (inside) {
+          target = k;
+          break;
+        }
+      }
+      outlines[target].holes.push_back(std::move(hole));
+    }
+    for (Polygon& p : outlines) shape.polygons.push_back(std::move(p));
   }
   validate_and_orient(shape, path);
   return shape;

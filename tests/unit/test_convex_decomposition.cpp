@@ -155,6 +155,16 @@ TEST(ConvexDecomposition, AllSharedShapes) {
       size_t vertices = poly.outer.size();
       for (const Ring& h : poly.holes) vertices += h.size();
       EXPECT_LE(own.size(), vertices - 2);
+      if (poly.holes.empty()) {
+        // Hertel-Mehlhorn leaves only essential diagonals, at most two per reflex vertex.
+        size_t reflex = 0;
+        const Ring& r = poly.outer;
+        for (size_t i = 0; i < r.size(); ++i) {
+          Vec2 a = r[(i + r.size() - 1) % r.size()], b = r[i], c = r[(i + 1) % r.size()];
+          reflex += cross(b - a, c - b) < 0;
+        }
+        EXPECT_LE(own.size(), 2 * reflex + 1);
+      }
     }
     EXPECT_EQ(total, pieces.size());
     check_cover(s, pieces, 3000, 7);

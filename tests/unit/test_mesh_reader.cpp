@@ -171,6 +171,26 @@ TEST(MeshReader, BinaryStl) {
   EXPECT_DOUBLE_EQ(shape_area(s), 6.0);
 }
 
+TEST(MeshReader, TrianglesTouchingAtAVertexGiveTwoPolygons) {
+  test::TempDir dir;
+  test::write_file(dir.file("bow.off"),
+                   "OFF\n5 2 0\n0 0 0\n1 1 0\n0 2 0\n2 0 0\n2 2 0\n3 0 1 2\n3 1 3 4\n");
+  Shape s = read_shape_file(dir.file("bow.off"));
+  ASSERT_EQ(s.polygons.size(), 2u);
+  EXPECT_DOUBLE_EQ(shape_area(s), 2.0);
+}
+
+TEST(MeshReader, HoleTouchingTheOutlineAtAVertexIsRejectedClearly) {
+  // The silhouette is a valid region, but its hole touches the outer boundary at (2, 0):
+  // a pinched ring, which the Shape type (simple rings, holes strictly inside) cannot hold.
+  test::TempDir dir;
+  test::write_file(dir.file("pinch.off"),
+                   "OFF\n7 6 0\n0 0 0\n2 0 0\n4 0 0\n4 4 0\n0 4 0\n3 2 0\n1 2 0\n"
+                   "3 0 1 6\n3 1 2 5\n3 2 3 5\n3 3 4 6\n3 3 6 5\n3 4 0 6\n");
+  std::string msg = error_of(dir.file("pinch.off"));
+  EXPECT_NE(msg.find("hole 1 crosses or touches its outer ring"), std::string::npos) << msg;
+}
+
 TEST(MeshReader, Errors) {
   test::TempDir dir;
   EXPECT_NE(error_of(dir.file("missing.obj")).find("cannot open"), std::string::npos);
