@@ -64,6 +64,37 @@ inline bool disc_may_hit_box(double cx, double cy, double r, const BBox& b) {
   return dx * dx + dy * dy < rr * rr;
 }
 
+// The Lipschitz constant of phi -> h_P(n(phi)), P convex CCW, h its support function about
+// the origin: on the normal cone of vertex v, h = v . n(phi) and dh/dphi = v . n'(phi)
+// = |v| sin(alpha_v - phi). Its largest modulus on the cone is at an end of the cone, or |v|
+// where alpha_v - phi crosses +-pi/2 inside it. A relative margin covers rounding.
+double support_rotation_lipschitz(const std::vector<Vec2>& v) {
+  const size_t n = v.size();
+  if (n == 0) return 0;
+  double rmax = 0, best = 0;
+  for (const Vec2& p : v) rmax = std::max(rmax, std::hypot(p.x, p.y));
+  if (n < 3) return rmax;
+  auto normal_angle = [&](size_t a, size_t b) {  // outward normal of CCW edge a -> b
+    const Vec2 e = v[b] - v[a];
+    return std::atan2(-e.x, e.y);
+  };
+  for (size_t k = 0; k < n; ++k) {
+    const double r = std::hypot(v[k].x, v[k].y);
+    if (r == 0) continue;
+    double lo = normal_angle((k + n - 1) % n, k), hi = normal_angle(k, (k + 1) % n);
+    while (hi < lo) hi += 2 * M_PI;
+    const double alpha = std::atan2(v[k].y, v[k].x);
+    best = std::max({best, r * std::fabs(std::sin(alpha - lo)), r * std::fabs(std::sin(alpha - hi))});
+    for (double crit : {alpha - M_PI / 2, alpha + M_PI / 2}) {
+      double c = crit;
+      while (c < lo) c += 2 * M_PI;
+      while (c >= lo + 2 * M_PI) c -= 2 * M_PI;
+      if (c <= hi) best = r;
+    }
+  }
+  return std::min(rmax, best * (1 + 1e-9) + 1e-12 * rmax);
+}
+
 }  // namespace
 
 std::vector<ConvexPiece> place_pieces(const std::vector<ConvexPiece>& pieces, const Pose& q) {
@@ -107,6 +138,7 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part,
       part_radius_ = std::max(part_radius_, std::hypot(v.x, v.y));
     }
     part_discs_.push_back(d);
+    rotation_lipschitz_.push_back(support_rotation_lipschitz(p.vertices));
     max_piece_vertices_ = std::max(max_piece_vertices_, p.vertices.size());
   }
 }
@@ -140,24 +172,41 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       }
       if (!placed.box.overlaps(g.box)) continue;
       if (!convex_interiors_overlap(placed, g)) continue;
-      if (visit(static_cast<const ConvexPiece&>(placed), g)) return true;
+      if (visit(static_cast<const ConvexPiece&>(placed), g, i)) return true;
     }
   }
   return false;
 }
 
 bool CollisionChecker::in_collision(const Pose& q) const {
-  return for_each_overlapping_pair(q, [](const ConvexPiece&, const ConvexPiece&) { return true; });
+  return for_each_overlapping_pair(q, [](const ConvexPiece&, const ConvexPiece&, size_t) { return true; });
 }
 
 double CollisionChecker::penetration_depth(const Pose& q) const {
   double best = 0;
   const PairDepthBackend& backend = *backend_;
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b) {
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t) {
     best = std::max(best, backend.depth(a, b));
     return false;
   });
   return best;
+}
+
+CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
+    const Pose& q, double theta_scale, double eps, bool per_piece_rotation) const {
+  DepthAndClearance out;
+  const PairDepthBackend& backend = *backend_;
+  const double inv_s2 = 1.0 / (theta_scale * theta_scale);
+  const double rho_factor = 1.0 / std::sqrt(1.0 + part_radius_ * part_radius_ * inv_s2);
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i) {
+    const double d = backend.depth(a, b);
+    out.depth = std::max(out.depth, d);
+    const double lam = rotation_lipschitz_[i];
+    const double factor = per_piece_rotation ? 1.0 / std::sqrt(1.0 + lam * lam * inv_s2) : rho_factor;
+    if (d - eps > 0) out.clearance = std::max(out.clearance, (d - eps) * factor);
+    return false;
+  });
+  return out;
 }
 
 }  // namespace ebcs

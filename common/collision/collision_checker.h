@@ -44,6 +44,25 @@ class CollisionChecker {
   // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
   // overlapping convex pairs of their depth; 0 if not in collision.
   double penetration_depth(const Pose& q) const;
+  // The sound lifted ball radius before the shrink factor nu (DESIGN.md, "the ball radius"):
+  // max over overlapping pairs (i, j) of max(d_ij - eps, 0) / sqrt(1 + lambda_i^2 / s^2),
+  // where d_ij is the pair's depth and lambda_i bounds how fast part piece i's support
+  // function changes under rotation about the part origin. A motion (dt, dtheta) changes the
+  // pair's overlap along any direction by at most |dt| + lambda_i |dtheta|
+  // <= sqrt(1 + lambda_i^2 / s^2) |(dt, s dtheta)|, so the pair, and the pose, stay in
+  // collision inside the ball. lambda_i <= the piece's largest vertex distance <= rho, so
+  // this is never smaller than DESIGN.md's depth / sqrt(1 + rho^2 / s^2); with
+  // per_piece_rotation = false every lambda_i is rho and the result is exactly that formula.
+  struct DepthAndClearance {
+    double depth = 0;      // max pair depth (penetration_depth)
+    double clearance = 0;  // the radius above, before nu
+  };
+  DepthAndClearance depth_and_clearance(const Pose& q, double theta_scale, double eps,
+                                        bool per_piece_rotation) const;
+  // lambda_i of each part piece (see above).
+  const std::vector<double>& rotation_lipschitz() const { return rotation_lipschitz_; }
+  double part_radius() const { return part_radius_; }
+
   // Pushing reachability: is the straight corridor q + t d, t >= 0 (fixed theta) free, i.e.
   // does the part placed at q, swept along direction d until it is past the gripper, touch
   // the gripper's interior nowhere? Exact: the swept region of each convex piece is the
@@ -71,6 +90,7 @@ class CollisionChecker {
   std::vector<Disc> part_discs_;  // one per part piece
   double part_radius_ = 0;        // max distance from the part origin to a part vertex
   size_t max_piece_vertices_ = 0;
+  std::vector<double> rotation_lipschitz_;  // one per part piece
 };
 
 }  // namespace ebcs

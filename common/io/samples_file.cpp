@@ -31,6 +31,7 @@ std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
           {"theta_scale_factor", num(s.params.theta_scale_factor)},
           {"theta_scale", num(s.params.theta_scale)},
           {"depth_backend", s.params.depth_backend},
+          {"radius_bound", s.params.radius_bound},
           {"rho", num(s.geometry.rho)},
           {"part_sha256", s.geometry.part_sha256},
           {"gripper_sha256", s.geometry.gripper_sha256}};
@@ -73,6 +74,7 @@ void write_samples(const std::string& path, const SampleSet& s) {
     p.set_attr("theta_scale_factor", s.params.theta_scale_factor);
     p.set_attr("theta_scale", s.params.theta_scale);
     p.set_attr("depth_backend", s.params.depth_backend);
+    p.set_attr("radius_bound", s.params.radius_bound);
     p.set_attr("max_attempts", s.params.max_attempts);
 
     h5::Group st = f.create_group("sampling");
@@ -123,6 +125,7 @@ SampleSet read_samples(const std::string& path) {
   s.params.theta_scale_factor = p.attr_double("theta_scale_factor");
   s.params.theta_scale = p.attr_double("theta_scale");
   s.params.depth_backend = p.attr_string("depth_backend");
+  s.params.radius_bound = p.attr_string("radius_bound");
   s.params.max_attempts = p.attr_int("max_attempts");
 
   h5::Group st = f.open_group("sampling");

@@ -22,6 +22,7 @@ struct SamplingParameters {
   double theta_scale_factor = 0;  // s = factor * rho unless theta_scale > 0
   double theta_scale = 0;         // the s used (resolved)
   std::string depth_backend;
+  std::string radius_bound;  // "support" or "rho" (see SampleStageOptions)
   int64_t max_attempts = 0;  // 0 = no limit
 };
 

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
   app.add_option("--depth-backend", o.depth_backend, "exact or libccd")->capture_default_str()
       ->check(CLI::IsMember({"exact", "libccd"}));
+  app.add_option("--radius-bound", o.radius_bound, "support (tighter, default) or rho")
+      ->capture_default_str()->check(CLI::IsMember({"support", "rho"}));
   app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
       ->expected(2)->delimiter(',');
   app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str();

@@ -108,6 +108,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   so.theta_scale_factor = o.theta_scale_factor;
   so.theta_scale = o.theta_scale;
   so.depth_backend = o.depth_backend;
+  so.radius_bound = o.radius_bound;
   so.quiet = o.quiet;
   // The embedded shapes' hashes identify the inputs (content and rotation centre).
   Shape part_shape = read_shape_file(o.part_file);
@@ -122,7 +123,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
     return samples.geometry.part_sha256 == sha256_hex(part.shape.wkt) &&
            samples.geometry.gripper_sha256 == sha256_hex(gripper.wkt) && p.samples == o.samples &&
            p.seed == o.seed && p.nu == o.nu && p.eps == o.eps && p.theta_scale == ts &&
-           p.depth_backend == o.depth_backend && int64_t(samples.size()) == o.samples;
+           p.depth_backend == o.depth_backend && p.radius_bound == o.radius_bound && int64_t(samples.size()) == o.samples;
   });
   if (!res.reused["samples"]) {
     Timer t;
@@ -244,7 +245,8 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
      << "    \"nu\": " << num(o.nu) << ",\n    \"eps\": " << num(o.eps) << ",\n"
      << "    \"u_t\": " << num(o.min_energy) << ",\n"
      << "    \"mode\": " << str(o.mode) << ",\n    \"force_bound\": " << num(o.force_bound) << ",\n"
-     << "    \"engine\": " << str(o.engine) << ",\n    \"depth_backend\": " << str(o.depth_backend) << "\n  },\n";
+     << "    \"engine\": " << str(o.engine) << ",\n    \"depth_backend\": " << str(o.depth_backend)
+     << ",\n    \"radius_bound\": " << str(o.radius_bound) << "\n  },\n";
   js << "  \"complex\": {\"vertices\": " << complex.complex.num_vertices()
      << ", \"edges\": " << complex.complex.num_edges() << ", \"triangles\": " << complex.complex.num_triangles()
      << ", \"tetrahedra\": " << complex.complex.num_tetrahedra()

@@ -19,6 +19,7 @@ struct SynthesizeOptions {
   uint64_t seed = 1;
   double nu = 0.95, eps = 1e-6, theta_scale_factor = 1.5, theta_scale = 0;
   std::string depth_backend = "exact";
+  std::string radius_bound = "support";
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
   // evenly spaced over [center - limit, center + limit].
   std::string mode = "gravity";  // or "push"

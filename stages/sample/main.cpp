@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
   app.add_option("--depth-backend", o.depth_backend, "Penetration depth: exact or libccd")
       ->capture_default_str()->check(CLI::IsMember({"exact", "libccd"}));
+  app.add_option("--radius-bound", o.radius_bound,
+                 "Ball radius bound: support (per-piece rotation bound, tighter) or rho "
+                 "(depth / sqrt(1 + rho^2/s^2))")
+      ->capture_default_str()->check(CLI::IsMember({"support", "rho"}));
   app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
       ->expected(2)->delimiter(',');
   app.add_option("--max-attempts", o.max_attempts, "Stop after this many attempts (0: no limit)");

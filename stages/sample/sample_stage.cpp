@@ -50,6 +50,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.params.theta_scale = o.theta_scale > 0 ? o.theta_scale : o.theta_scale_factor * part.rho;
   if (!(s.params.theta_scale > 0)) throw std::invalid_argument("theta scale must be positive");
   s.params.depth_backend = o.depth_backend;
+  s.params.radius_bound = o.radius_bound;
   s.params.max_attempts = o.max_attempts;
   s.geometry.part_wkt = part.shape.wkt;
   s.geometry.gripper_wkt = gripper.wkt;
@@ -67,6 +68,9 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   const BBox box = s.box;
   const double w = box.xmax - box.xmin, h = box.ymax - box.ymin;
   const double rho = part.rho, ts = s.params.theta_scale, nu = o.nu, eps = o.eps;
+  if (o.radius_bound != "support" && o.radius_bound != "rho")
+    throw std::invalid_argument("--radius-bound must be support or rho");
+  const bool per_piece = o.radius_bound == "support";
 
   const size_t n = size_t(o.samples);
   s.x.reserve(n);
@@ -91,8 +95,15 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
                           const uint64_t a = base + k;
                           Pose q{box.xmin + w * rng.uniform(a, 0), box.ymin + h * rng.uniform(a, 1),
                                  kTwoPi * rng.uniform(a, 2)};
-                          double d = checker.penetration_depth(q);
-                          double r = ball_radius(d, rho, ts, nu, eps);
+                          double d, r;
+                          if (per_piece) {
+                            auto dc = checker.depth_and_clearance(q, ts, eps, true);
+                            d = dc.depth;
+                            r = nu * dc.clearance;
+                          } else {
+                            d = checker.penetration_depth(q);
+                            r = ball_radius(d, rho, ts, nu, eps);
+                          }
                           block[k] = {q.x, q.y, q.theta, d, r, r > 0};
                         }
                       });
