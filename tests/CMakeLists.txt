@@ -30,3 +30,27 @@ ebcs_add_tests(unit)
 if(NOT EBCS_UNIT_TESTS_ONLY)
   ebcs_add_tests(integration)
 endif()
+
+# Benchmarks (not tests): plain executables that print measured figures and ratios. Build
+# with `cmake --build build/release --target bench` and run the scripts in scripts/.
+if(NOT EBCS_UNIT_TESTS_ONLY)
+  add_custom_target(bench)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+  foreach(src ${bench_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} EXCLUDE_FROM_ALL ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ebcs_common)
+    foreach(lib ebcs_stage_sample ebcs_stage_triangulate ebcs_stage_filtration
+                ebcs_stage_persistence ebcs_pipeline_synthesize)
+      if(TARGET ${lib})
+        target_link_libraries(${name} PRIVATE ${lib})
+      endif()
+    endforeach()
+    target_compile_definitions(${name} PRIVATE
+      EBCS_SHARED_DIR="${EBCS_SHARED_DIR}" EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+      EBCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+    add_dependencies(bench ${name})
+  endforeach()
+endif()
