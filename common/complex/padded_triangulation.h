@@ -42,7 +42,11 @@ struct PaddedTriangulation {
   int64_t cells_failing_padding = 0;
   int64_t points_inserted = 0;   // base points plus copies
   int64_t finite_cells_total = 0;
-  bool degenerate = false;  // an owned simplex uses two copies of one point (period too short)
+  bool degenerate = false;
+  // The smallest padding that every owned finite cell with a sample vertex needed (an
+  // estimate for the next attempt when padding_sufficient is false).
+  double padding_needed = 0;
+  double insert_seconds = 0, alpha_seconds = 0, extract_seconds = 0;  // an owned simplex uses two copies of one point (period too short)
 };
 
 PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input);

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <utility>
 
+#include "common/util/timer.h"
+
 namespace ebcs {
 namespace {
 
@@ -93,9 +95,14 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
 
   PaddedTriangulation out;
   out.points_inserted = int64_t(points.size());
+  Timer t_insert;
   Rt rt;
   rt.insert(points.begin(), points.end());
+  out.insert_seconds = t_insert.seconds();
+  Timer t_alpha;
   Alpha alpha(rt, 0);  // takes over rt's content
+  out.alpha_seconds = t_alpha.seconds();
+  Timer t_extract;
 
   out.base_vertex_present.assign(n, 0);
   out.base_vertex_in_alpha.assign(n, 0);
@@ -155,6 +162,7 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
         // (power > r2) once its z-distance to the centre exceeds sqrt(r2 + wmax). A 1e-6
         // relative margin covers the rounding of the double-precision centre.
         double reach = std::sqrt(std::max(r2 + wmax, 0.0)) * (1 + 1e-6) + 1e-9 * L;
+        out.padding_needed = std::max({out.padding_needed, reach - centre[2], centre[2] + reach - L});
         ok = centre[2] - reach >= -pad && centre[2] + reach <= L + pad;
       }
       if (!ok) {
@@ -183,6 +191,7 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
     }
     out.cells.push_back(rc);
   }
+  out.extract_seconds = t_extract.seconds();
   return out;
 }
 

@@ -161,6 +161,9 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
     att = Attempt();
     att.raw = triangulate_padded(in);
     rep.timings["triangulation"] += ta.seconds();
+    rep.timings["cgal_insert"] += att.raw.insert_seconds;
+    rep.timings["cgal_alpha_shape"] += att.raw.alpha_seconds;
+    rep.timings["cgal_extract"] += att.raw.extract_seconds;
     rep.padding_attempts = attempt + 1;
     if (att.raw.degenerate) {
       throw std::runtime_error(
@@ -207,7 +210,9 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
                                                            : std::to_string(att.raw.cells_failing_padding) +
                                                                  " cells reach beyond the padding") +
                                "); are the samples far too sparse?");
-    padding = std::min(2 * padding, 2 * L);
+    // Next padding: what the failing cells reached, with a margin (cells change when the
+    // padding grows, so at least a 1.5x step), capped at two whole periods.
+    padding = std::min(std::max(1.5 * padding, 1.1 * att.raw.padding_needed), 2 * L);
   }
   rep.padding = padding;
   rep.points_inserted = att.raw.points_inserted;
