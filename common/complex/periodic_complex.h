@@ -32,7 +32,7 @@
 namespace ebcs {
 
 struct PeriodicComplexOptions {
-  double initial_padding_fraction = 0.125;  // of the period
+  double initial_padding_fraction = 0.2;  // of the period (enough for most parts in one go)
   double frame_margin_fraction = 0.05;      // of the pose box's larger side
   bool parallel = false;
 };
