@@ -89,7 +89,7 @@ double support_rotation_lipschitz(const std::vector<Vec2>& v) {
       double c = crit;
       while (c < lo) c += 2 * M_PI;
       while (c >= lo + 2 * M_PI) c -= 2 * M_PI;
-      if (c <= hi) best = r;
+      if (c <= hi) best = std::max(best, r);
     }
   }
   return std::min(rmax, best * (1 + 1e-9) + 1e-12 * rmax);

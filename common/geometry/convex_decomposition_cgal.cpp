@@ -136,6 +136,11 @@ void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
                          f->vertex(CDT::ccw(e->second))->info(), f->info().id, n->info().id});
   }
 
+  // Canonical merge order: the CDT's face and edge iteration order depends on memory layout.
+  std::sort(diagonals.begin(), diagonals.end(), [](const Diagonal& x, const Diagonal& y) {
+    return std::make_pair(std::min(x.a, x.b), std::max(x.a, x.b)) <
+           std::make_pair(std::min(y.a, y.b), std::max(y.a, y.b));
+  });
   std::vector<int> parent(pieces.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {
@@ -175,11 +180,18 @@ void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
     pieces[q].clear();
     parent[q] = p;
   }
+  std::vector<std::vector<int>> kept;
   for (int k = 0; k < int(pieces.size()); ++k) {
     if (find(k) != k) continue;
+    std::vector<int> c = pieces[k];
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    kept.push_back(std::move(c));
+  }
+  std::sort(kept.begin(), kept.end());
+  for (size_t k = 0; k < kept.size(); ++k) {
     std::vector<Vec2> v;
-    v.reserve(pieces[k].size());
-    for (int id : pieces[k]) v.push_back(pts[id]);
+    v.reserve(kept[k].size());
+    for (int id : kept[k]) v.push_back(pts[id]);
     ConvexPiece piece;
     piece.vertices = drop_collinear(v);
     piece.box = bounding_box(piece.vertices);
