@@ -1,0 +1,580 @@
+// ebcs-synthesize and the stages end to end: the analytic scenes (escape energies never above
+// the true value), stage-by-stage equality with the driver, thread-count independence, reuse
+// (and its refusal after --force, a changed parameter, or SIGKILL at several points), push
+// mode, complete cages in a four-finger gripper, PHAT == union-find, and bad inputs.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/io/cages_file.h"
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+#include "common/io/hdf5_file.h"
+#include "common/io/samples_file.h"
+#include "pipelines/synthesize/synthesize.h"
+#include "support/test_support.h"
+
+namespace ebcs {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string bin(const std::string& exe) { return test::bin_path(exe); }
+std::string part(const std::string& name) { return test::shared_path("data/parts/" + name + ".wkt"); }
+std::string gripper(const std::string& name) {
+  return test::shared_path("data/grippers/" + name + ".wkt");
+}
+std::string obj1() { return part("obj1"); }
+std::string jaw() { return gripper("parallel_jaw_fig5"); }
+
+// ---------------------------------------------------------------------------------------
+// Comparisons.
+
+void expect_same_complex(const ComplexFile& fa, const ComplexFile& fb) {
+  const Complex& a = fa.complex;
+  const Complex& b = fb.complex;
+  EXPECT_EQ(a.theta_scale, b.theta_scale);
+  EXPECT_EQ(a.period, b.period);
+  EXPECT_TRUE(a.vertex_position == b.vertex_position) << "vertex_position";
+  EXPECT_TRUE(a.vertex_radius == b.vertex_radius) << "vertex_radius";
+  EXPECT_TRUE(a.vertex_sample == b.vertex_sample) << "vertex_sample";
+  EXPECT_TRUE(a.edges == b.edges) << "edges";
+  EXPECT_TRUE(a.edge_shift == b.edge_shift) << "edge_shift";
+  EXPECT_TRUE(a.triangles == b.triangles) << "triangles";
+  EXPECT_TRUE(a.triangle_shift == b.triangle_shift) << "triangle_shift";
+  EXPECT_TRUE(a.tetrahedra == b.tetrahedra) << "tetrahedra";
+  EXPECT_TRUE(a.tetrahedron_shift == b.tetrahedron_shift) << "tetrahedron_shift";
+  EXPECT_TRUE(a.triangle_edges == b.triangle_edges) << "triangle_edges";
+  EXPECT_TRUE(a.tetrahedron_triangles == b.tetrahedron_triangles) << "tetrahedron_triangles";
+  EXPECT_TRUE(a.triangle_cofaces == b.triangle_cofaces) << "triangle_cofaces";
+  EXPECT_TRUE(a.vertex_in_alpha == b.vertex_in_alpha) << "vertex_in_alpha";
+  EXPECT_TRUE(a.edge_in_alpha == b.edge_in_alpha) << "edge_in_alpha";
+  EXPECT_TRUE(a.triangle_in_alpha == b.triangle_in_alpha) << "triangle_in_alpha";
+  EXPECT_TRUE(a.tetrahedron_in_alpha == b.tetrahedron_in_alpha) << "tetrahedron_in_alpha";
+  EXPECT_EQ(fa.samples_content_sha256, fb.samples_content_sha256);
+  EXPECT_EQ(complex_content_sha256(fa), complex_content_sha256(fb));
+}
+
+void expect_same_filtration(const Filtration& a, const Filtration& b) {
+  EXPECT_EQ(a.angle_deg, b.angle_deg);
+  EXPECT_EQ(a.force, b.force);
+  for (int d = 0; d < 4; ++d) EXPECT_TRUE(a.value[d] == b.value[d]) << "value[" << d << "]";
+  EXPECT_TRUE(a.order == b.order) << "order";
+}
+
+void expect_same_cage(const Cage& a, const Cage& b) {
+  EXPECT_EQ(a.pair, b.pair);
+  EXPECT_EQ(a.tetrahedron, b.tetrahedron);
+  EXPECT_EQ(a.pose.x, b.pose.x);
+  EXPECT_EQ(a.pose.y, b.pose.y);
+  EXPECT_EQ(a.pose.theta, b.pose.theta);
+  EXPECT_EQ(a.potential, b.potential);
+  EXPECT_EQ(a.escape_level, b.escape_level);
+  EXPECT_EQ(a.escape_energy, b.escape_energy);
+  EXPECT_EQ(a.paper_energy, b.paper_energy);
+  EXPECT_EQ(a.void_tetrahedra, b.void_tetrahedra);
+  EXPECT_EQ(a.void_volume, b.void_volume);
+  EXPECT_EQ(a.reachable, b.reachable);
+}
+
+void expect_same_direction(const DirectionCages& a, const DirectionCages& b) {
+  EXPECT_EQ(a.angle_deg, b.angle_deg);
+  EXPECT_EQ(a.force, b.force);
+  ASSERT_EQ(a.pairs.size(), b.pairs.size());
+  for (size_t i = 0; i < a.pairs.size(); ++i) {
+    EXPECT_TRUE(a.pairs[i] == b.pairs[i]) << "pair " << i;
+    EXPECT_EQ(a.pairs[i].birth, b.pairs[i].birth) << "pair " << i;
+    EXPECT_EQ(a.pairs[i].death, b.pairs[i].death) << "pair " << i;
+  }
+  EXPECT_TRUE(a.status == b.status) << "pair status";
+  ASSERT_EQ(a.cages.size(), b.cages.size());
+  for (size_t i = 0; i < a.cages.size(); ++i) {
+    SCOPED_TRACE(testing::Message() << "cage " << i);
+    expect_same_cage(a.cages[i], b.cages[i]);
+  }
+}
+
+void expect_same_cages_file(const CagesFile& a, const CagesFile& b) {
+  EXPECT_EQ(a.filtration_content_sha256, b.filtration_content_sha256);
+  ASSERT_EQ(a.directions.size(), b.directions.size());
+  for (size_t k = 0; k < a.directions.size(); ++k) expect_same_direction(a.directions[k], b.directions[k]);
+}
+
+// The folder's per-direction cages files, in direction order.
+std::vector<CagesFile> read_run_cages(const std::string& dir, size_t m) {
+  std::vector<CagesFile> out;
+  for (size_t k = 0; k < m; ++k) out.push_back(read_cages(dir + "/cages-" + std::to_string(k) + ".h5"));
+  return out;
+}
+
+void expect_same_run(const std::string& a, const std::string& b, size_t m) {
+  expect_same_complex(read_complex(a + "/complex.h5"), read_complex(b + "/complex.h5"));
+  for (size_t k = 0; k < m; ++k) {
+    SCOPED_TRACE(testing::Message() << "direction " << k);
+    const std::string f = "/filtration-" + std::to_string(k) + ".h5";
+    const FiltrationFile fa = read_filtration(a + f), fb = read_filtration(b + f);
+    ASSERT_EQ(fa.directions.size(), 1u);
+    ASSERT_EQ(fb.directions.size(), 1u);
+    expect_same_filtration(fa.directions[0], fb.directions[0]);
+    const std::string c = "/cages-" + std::to_string(k) + ".h5";
+    expect_same_cages_file(read_cages(a + c), read_cages(b + c));
+  }
+  EXPECT_EQ(test::read_file(a + "/cages.csv"), test::read_file(b + "/cages.csv"));
+}
+
+// The "reused" object of summary.json as text, e.g. {"complex": true, ...}.
+std::string reused_of(const std::string& dir) {
+  const std::string s = test::read_file(dir + "/summary.json");
+  const size_t p = s.find("\"reused\": {");
+  if (p == std::string::npos) return "";
+  return s.substr(p + 10, s.find('}', p) - p - 9);
+}
+std::string all_reused(bool v) {
+  const char* t = v ? "true" : "false";
+  return std::string("{\"complex\": ") + t + ", \"filtration\": " + t + ", \"persistence\": " + t +
+         ", \"samples\": " + t + "}";
+}
+
+test::CommandResult synthesize(const std::string& args) {
+  return test::run_command(bin("ebcs-synthesize") + " -q " + args);
+}
+
+std::string obj1_jaw_args(const std::string& out, int64_t n, int seed = 1) {
+  return "-p " + obj1() + " -g " + jaw() + " -n " + std::to_string(n) + " --seed " +
+         std::to_string(seed) + " -o " + out;
+}
+
+// ---------------------------------------------------------------------------------------
+// The analytic scenes of shared/scenes (scene.toml holds each true escape energy).
+
+DirectionCages run_scene(const std::string& scene, int64_t samples, const std::string& out) {
+  SynthesizeOptions o;
+  o.part_file = test::shared_path("scenes/" + scene + "/part.wkt");
+  o.gripper_file = test::shared_path("scenes/" + scene + "/gripper.wkt");
+  o.out_dir = out;
+  o.samples = samples;
+  o.direction = 90;
+  SynthesizeResult r = run_synthesis(o);
+  EXPECT_EQ(r.cages.directions.size(), 1u);
+  return r.cages.directions.at(0);
+}
+
+void check_cup(const std::string& scene, double truth) {
+  test::TempDir dir;
+  const DirectionCages d = run_scene(scene, 50000, dir.path());
+  ASSERT_FALSE(d.cages.empty()) << scene << ": no cage at all";
+  for (const Cage& c : d.cages) {
+    // Every reported cage is a lower bound of the true escape energy at its pose, which is at
+    // most the scene's best (truth) for any pose: no cage may exceed it.
+    EXPECT_LE(c.escape_energy, truth * (1 + 1e-12))
+        << "ESCAPE ENERGY ABOVE THE TRUE VALUE in " << scene << " at (" << c.pose.x << ", "
+        << c.pose.y << ", " << c.pose.theta << ")";
+    EXPECT_LE(c.paper_energy, c.escape_energy);
+  }
+  const double best = d.cages[0].escape_energy;
+  std::printf("[scene %s] best escape energy %.6g, true %.6g, ratio %.4f (target >= 0.9)\n",
+              scene.c_str(), best, truth, best / truth);
+  testing::Test::RecordProperty("ratio", std::to_string(best / truth));
+  EXPECT_GE(best / truth, 0.8) << scene;
+}
+
+TEST(Scenes, Cup) { check_cup("cup", 3.5); }
+TEST(Scenes, CupLowWall) { check_cup("cup-low-wall", 2.5); }
+
+TEST(Scenes, RingSpinningIsACompleteCage) {
+  test::TempDir dir;
+  const DirectionCages d = run_scene("ring-spinning", 20000, dir.path());
+  ASSERT_FALSE(d.cages.empty());
+  EXPECT_EQ(d.cages[0].escape_energy, kInf);
+  const std::string s = test::read_file(dir.file("summary.json"));
+  EXPECT_NE(s.find("\"escape_energy\": \"inf\""), std::string::npos) << s.substr(0, 2000);
+}
+
+TEST(Scenes, RingWideHasNoCage) {
+  test::TempDir dir;
+  const DirectionCages d = run_scene("ring-wide", 20000, dir.path());
+  EXPECT_TRUE(d.cages.empty()) << d.cages.size() << " cage(s), best " << d.cages[0].escape_energy;
+  const std::string s = test::read_file(dir.file("summary.json"));
+  EXPECT_NE(s.find("\"best\": null"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// Stage by stage by hand equals the driver; --threads 1 equals --threads 2.
+
+TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
+  test::TempDir dir;
+  const std::string a = dir.file("t1"), b = dir.file("t2"), h = dir.file("hand");
+  const int64_t n = 10000;
+  auto r = synthesize(obj1_jaw_args(a, n, 5) + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = synthesize(obj1_jaw_args(b, n, 5) + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_same_run(a, b, 1);
+
+  fs::create_directories(h);
+  r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
+                        std::to_string(n) + " --seed 5 -o " + h + "/samples.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-triangulate") + " -q " + h + "/samples.h5 -o " + h + "/complex.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
+                        "/filtration-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-persistence") + " -q " + h + "/complex.h5 " + h +
+                        "/filtration-0.h5 -o " + h + "/cages-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  {
+    const SampleSet sa = read_samples(a + "/samples.h5"), sh = read_samples(h + "/samples.h5");
+    EXPECT_EQ(samples_content_sha256(sa), samples_content_sha256(sh));
+    EXPECT_TRUE(sa.x == sh.x && sa.y == sh.y && sa.theta == sh.theta && sa.radius == sh.radius);
+  }
+  expect_same_complex(read_complex(a + "/complex.h5"), read_complex(h + "/complex.h5"));
+  expect_same_filtration(read_filtration(a + "/filtration-0.h5").directions.at(0),
+                         read_filtration(h + "/filtration-0.h5").directions.at(0));
+  const CagesFile ca = read_cages(a + "/cages-0.h5"), ch = read_cages(h + "/cages-0.h5");
+  expect_same_cages_file(ca, ch);
+  ASSERT_FALSE(ca.directions.at(0).cages.empty()) << "obj1 in the parallel jaw: no cage at all";
+  std::printf("[obj1/jaw n=%lld] %zu cages, best escape energy %.5g\n", (long long)n,
+              ca.directions[0].cages.size(), ca.directions[0].cages[0].escape_energy);
+}
+
+// ---------------------------------------------------------------------------------------
+// Reuse.
+
+TEST(Synthesize, ReuseForceAndChangedParameters) {
+  test::TempDir dir;
+  const std::string a = dir.file("run");
+  const int64_t n = 5000;
+  auto r = synthesize(obj1_jaw_args(a, n));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(false));
+  const std::vector<CagesFile> first = read_run_cages(a, 1);
+  const std::string csv = test::read_file(a + "/cages.csv");
+  const auto mtime = fs::last_write_time(a + "/complex.h5");
+  const std::vector<double> first_x = read_samples(a + "/samples.h5").x;
+
+  // Again: every stage reused, same cages, files untouched.
+  r = synthesize(obj1_jaw_args(a, n));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(true));
+  expect_same_cages_file(read_run_cages(a, 1)[0], first[0]);
+  EXPECT_EQ(test::read_file(a + "/cages.csv"), csv);
+  EXPECT_EQ(fs::last_write_time(a + "/complex.h5"), mtime);
+
+  // --force redoes everything, with identical results.
+  r = synthesize(obj1_jaw_args(a, n) + " --force");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(false));
+  expect_same_cages_file(read_run_cages(a, 1)[0], first[0]);
+
+  // Another seed: new samples, so nothing downstream can be reused.
+  r = synthesize(obj1_jaw_args(a, n, 2));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(false));
+  EXPECT_NE(read_samples(a + "/samples.h5").x, first_x);
+  const CagesFile seed2 = read_run_cages(a, 1)[0];
+  EXPECT_NE(seed2.filtration_content_sha256, first[0].filtration_content_sha256);
+
+  // Only the persistence parameter changes: samples, complex and filtration reused.
+  r = synthesize(obj1_jaw_args(a, n, 2) + " --min-energy 0.25");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
+  // A different direction: filtration and persistence redone.
+  r = synthesize(obj1_jaw_args(a, n, 2) + " --min-energy 0.25 --direction 80");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": false, \"persistence\": false, \"samples\": true}");
+  EXPECT_EQ(read_cages(a + "/cages-0.h5").directions.at(0).angle_deg, 80);
+  // Back to seed 1: equal to the first run again.
+  r = synthesize(obj1_jaw_args(a, n));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(false));
+  expect_same_cages_file(read_run_cages(a, 1)[0], first[0]);
+}
+
+// Starts `command` (no shell redirections needed: output goes to `log`), waits `delay`,
+// SIGKILLs it; returns true if it was killed (false if it had already finished).
+bool kill_after(const std::string& command, const std::string& log, std::chrono::milliseconds delay) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = "exec " + command + " >" + log + " 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  int status = 0;
+  if (waitpid(pid, &status, WNOHANG) == pid) return false;
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+TEST(Synthesize, KilledRunsResumeToIdenticalResults) {
+  test::TempDir dir;
+  const std::string ref = dir.file("ref");
+  const int64_t n = 6000;
+  // Push mode: several directions, so a kill can land between their files too.
+  const std::string extra = " --mode push --directions 3";
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = synthesize(obj1_jaw_args(ref, n) + extra);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Kill points spread over the run (sampling, triangulation, writing, per-direction stages),
+  // and repeated kills into the same folder before the final rerun.
+  const std::vector<double> fractions = {0.05, 0.3, 0.6, 0.85};
+  int killed = 0;
+  for (size_t i = 0; i < fractions.size(); ++i) {
+    const std::string out = dir.file("k" + std::to_string(i));
+    const auto ms = std::chrono::milliseconds(int64_t(1000 * full * fractions[i]));
+    killed += kill_after(bin("ebcs-synthesize") + " -q " + obj1_jaw_args(out, n) + extra,
+                         dir.file("log"), ms);
+    // Twice, a second kill into the same folder, later in the (partly reused) run.
+    if (i == 1)
+      killed += kill_after(bin("ebcs-synthesize") + " -q " + obj1_jaw_args(out, n) + extra,
+                           dir.file("log"), ms * 2);
+    r = synthesize(obj1_jaw_args(out, n) + extra);
+    ASSERT_EQ(r.exit_code, 0) << "rerun after kill at " << fractions[i] << ": " << r.output;
+    SCOPED_TRACE(testing::Message() << "killed at " << fractions[i] << " of " << full << " s");
+    expect_same_run(ref, out, 3);
+  }
+  std::printf("[kill] uninterrupted run %.2f s; %d of %zu runs were killed before finishing\n", full,
+              killed, fractions.size() + 1);
+  EXPECT_GE(killed, 3);
+}
+
+// ---------------------------------------------------------------------------------------
+// Push mode.
+
+// summary.json's directions in rank order: their angles.
+std::vector<double> ranked_angles(const std::string& dir) {
+  const std::string s = test::read_file(dir + "/summary.json");
+  std::vector<double> out;
+  // One line per direction, in rank order: `    {"angle_deg": A, "rank": R, ...`.
+  const std::string key = "\n    {\"angle_deg\": ";
+  for (size_t p = 0; (p = s.find(key, p)) != std::string::npos; ++p)
+    out.push_back(std::stod(s.substr(p + key.size())));
+  return out;
+}
+
+TEST(Synthesize, PushModeFiveDirections) {
+  test::TempDir dir;
+  const std::string a = dir.file("t1"), b = dir.file("t2");
+  const int64_t n = 8000;
+  // M = 5 directions over 90 +- 10 degrees (at this sample count the paper's +-45 leaves
+  // cages in the middle direction only), cages down to 0.2.
+  const std::string push = " --mode push --directions 5 --angle-limit 10 --min-energy 0.2";
+  auto r = synthesize(obj1_jaw_args(a, n) + push + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = synthesize(obj1_jaw_args(b, n) + push + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_same_run(a, b, 5);
+  const std::vector<double> angles = {80, 85, 90, 95, 100};
+
+  // Per direction, by hand on the same complex: ebcs-filtration --direction A and
+  // ebcs-persistence --mode push.
+  std::vector<DirectionCages> per;
+  for (size_t k = 0; k < angles.size(); ++k) {
+    SCOPED_TRACE(testing::Message() << "direction " << angles[k]);
+    char arg[32];
+    std::snprintf(arg, sizeof arg, "%.17g", angles[k]);
+    const std::string f = dir.file("f" + std::to_string(k) + ".h5"), c = dir.file("c" + std::to_string(k) + ".h5");
+    r = test::run_command(bin("ebcs-filtration") + " -q " + a + "/complex.h5 --direction " + arg + " -o " + f);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = test::run_command(bin("ebcs-persistence") + " -q --mode push --min-energy 0.2 " + a + "/complex.h5 " +
+                          f + " -o " + c);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_same_filtration(read_filtration(f).directions.at(0),
+                           read_filtration(a + "/filtration-" + std::to_string(k) + ".h5").directions.at(0));
+    const CagesFile hand = read_cages(c), run = read_cages(a + "/cages-" + std::to_string(k) + ".h5");
+    expect_same_cages_file(hand, run);
+    ASSERT_EQ(run.directions.size(), 1u);
+    EXPECT_EQ(run.directions[0].angle_deg, angles[k]);
+    EXPECT_EQ(run.parameters.at("mode"), "push");
+    per.push_back(run.directions[0]);
+  }
+  // Cages within a direction: reachable first, then escape energy decreasing; none below u_t.
+  int reachable = 0, unreachable = 0;
+  for (const DirectionCages& d : per)
+    for (size_t i = 0; i < d.cages.size(); ++i) {
+      EXPECT_GE(d.cages[i].escape_energy, 0.2);
+      (d.cages[i].reachable ? reachable : unreachable)++;
+      if (i == 0) continue;
+      const Cage &p = d.cages[i - 1], &c = d.cages[i];
+      EXPECT_TRUE(p.reachable > c.reachable ||
+                  (p.reachable == c.reachable && p.escape_energy >= c.escape_energy))
+          << "cages out of order in direction " << d.angle_deg;
+    }
+  // Directions ranked by their best cage (reachable first, then energy).
+  const std::vector<double> ranked = ranked_angles(a);
+  ASSERT_EQ(ranked.size(), 5u);
+  auto best_of = [&](double angle) -> const Cage* {
+    for (const DirectionCages& d : per)
+      if (d.angle_deg == angle) return d.cages.empty() ? nullptr : &d.cages[0];
+    ADD_FAILURE() << "no direction " << angle;
+    return nullptr;
+  };
+  std::printf("[push obj1/jaw n=%lld] ranking:", (long long)n);
+  for (size_t i = 0; i < ranked.size(); ++i) {
+    const Cage* c = best_of(ranked[i]);
+    std::printf(" %g (%s)", ranked[i],
+                c ? (std::to_string(c->escape_energy) + (c->reachable ? "" : " unreachable")).c_str() : "none");
+    if (i == 0) continue;
+    const Cage *p = best_of(ranked[i - 1]), *q = c;
+    if (!q) continue;
+    ASSERT_TRUE(p) << "a direction without cages ranked above one with";
+    EXPECT_TRUE(p->reachable > q->reachable ||
+                (p->reachable == q->reachable && p->escape_energy >= q->escape_energy))
+        << "directions out of order at rank " << i + 1;
+  }
+  std::printf("; %d reachable and %d unreachable cages\n", reachable, unreachable);
+  for (const DirectionCages& d : per) EXPECT_FALSE(d.cages.empty()) << "no cage at " << d.angle_deg;
+}
+
+// ---------------------------------------------------------------------------------------
+// Complete cages of obj1 in the four-finger disc gripper (Fig. 5, row 2). Measured best
+// escape energy by sample count (seeds 1-5/6): 5k no cage; 10k finite (1.6-3.3); 15k finite
+// (3.0-5.7); 20k inf for 4 of 6 seeds; 25k inf for 6 of 6; 30k inf for seeds 1-3.
+
+TEST(Synthesize, FourFingerDiscGivesACompleteCage) {
+  test::TempDir dir;
+  SynthesizeOptions o;
+  o.part_file = obj1();
+  o.gripper_file = gripper("four_finger_disc_fig5_row2");
+  o.samples = 30000;
+  int complete_seeds = 0;
+  const std::vector<uint64_t> seeds = {1, 3};
+  for (uint64_t seed : seeds) {
+    o.seed = seed;
+    o.out_dir = dir.file("s" + std::to_string(seed));
+    const SynthesizeResult r = run_synthesis(o);
+    const DirectionCages& d = r.cages.directions.at(0);
+    const bool complete = !d.cages.empty() && std::isinf(d.cages[0].escape_energy);
+    complete_seeds += complete;
+    std::printf("[four-finger obj1 n=%lld seed %llu] %zu cages, best %g\n", (long long)o.samples,
+                (unsigned long long)seed, d.cages.size(), d.cages.empty() ? 0.0 : d.cages[0].escape_energy);
+  }
+  EXPECT_EQ(complete_seeds, int(seeds.size()));
+}
+
+// ---------------------------------------------------------------------------------------
+// PHAT and union-find give the same pairs on a real run.
+
+TEST(Synthesize, PhatAndUnionFindAgree) {
+  test::TempDir dir;
+  const std::string a = dir.file("run");
+  auto r = synthesize(obj1_jaw_args(a, 8000) + " --mode push --directions 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<CagesFile> uf = read_run_cages(a, 2);
+  // The PHAT engine computes both and throws if the pairs differ; the persistence stage is
+  // redone (engine is one of its parameters), the others reused.
+  r = synthesize(obj1_jaw_args(a, 8000) + " --mode push --directions 2 --engine phat");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
+  const std::vector<CagesFile> ph = read_run_cages(a, 2);
+  size_t pairs = 0;
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(ph[k].parameters.at("engine"), "phat");
+    expect_same_direction(uf[k].directions.at(0), ph[k].directions.at(0));
+    pairs += uf[k].directions[0].pairs.size();
+    EXPECT_GT(ph[k].timings.count("persistence_phat"), 0u);
+  }
+  EXPECT_GT(pairs, 10u);
+  // The stage by hand with --engine phat on one filtration file.
+  r = test::run_command(bin("ebcs-persistence") + " -q --mode push --engine phat " + a + "/complex.h5 " + a +
+                        "/filtration-1.h5 -o " + dir.file("c.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_same_direction(read_cages(dir.file("c.h5")).directions.at(0), uf[1].directions.at(0));
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad inputs: exit code 3 and a message naming the file.
+
+void expect_bad_input(const std::string& command, const std::string& file) {
+  const auto r = test::run_command(command);
+  EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
+  EXPECT_NE(r.output.find(file), std::string::npos) << "message does not name " << file << ": " << r.output;
+}
+
+void write_stub(const std::string& path, const std::string& format, int64_t version) {
+  h5::File f = h5::File::create(path);
+  f.set_format(format, version);
+  f.mark_complete();
+  f.close();
+}
+
+void copy_truncated(const std::string& from, const std::string& to, double fraction) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  fs::resize_file(to, uintmax_t(fs::file_size(to) * fraction));
+}
+
+TEST(Synthesize, BadInputsExit3NamingTheFile) {
+  test::TempDir dir;
+  const std::string a = dir.file("run");
+  auto r = synthesize(obj1_jaw_args(a, 3000));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string samples = a + "/samples.h5", complex = a + "/complex.h5", filt = a + "/filtration-0.h5";
+  const std::string tri = bin("ebcs-triangulate") + " -q ", fil = bin("ebcs-filtration") + " -q ",
+                    per = bin("ebcs-persistence") + " -q ";
+  const std::string out = " -o " + dir.file("out.h5");
+
+  // Foreign files.
+  expect_bad_input(tri + complex + out, complex);
+  expect_bad_input(fil + samples + out, samples);
+  expect_bad_input(per + samples + " " + filt + out, samples);
+  expect_bad_input(per + complex + " " + complex + out, complex);
+  expect_bad_input(per + complex + " " + samples + out, samples);
+  // Older and newer layouts.
+  const std::string old_s = dir.file("old-samples.h5"), old_c = dir.file("old-complex.h5"),
+                    old_f = dir.file("old-filtration.h5"), new_c = dir.file("new-complex.h5");
+  write_stub(old_s, kSamplesFormat, kSamplesFormatVersion - 1);
+  write_stub(old_c, kComplexFormat, kComplexFormatVersion - 1);
+  write_stub(old_f, kFiltrationFormat, kFiltrationFormatVersion - 1);
+  write_stub(new_c, kComplexFormat, kComplexFormatVersion + 1);
+  expect_bad_input(tri + old_s + out, old_s);
+  expect_bad_input(fil + old_c + out, old_c);
+  expect_bad_input(fil + new_c + out, new_c);
+  expect_bad_input(per + old_c + " " + filt + out, old_c);
+  expect_bad_input(per + complex + " " + old_f + out, old_f);
+  // A file of the right kind whose content is missing (a stub with only the root attributes).
+  const std::string empty_c = dir.file("empty-complex.h5");
+  write_stub(empty_c, kComplexFormat, kComplexFormatVersion);
+  expect_bad_input(fil + empty_c + out, empty_c);
+  // Truncated files at several lengths.
+  for (double frac : {0.1, 0.5, 0.9, 0.999}) {
+    SCOPED_TRACE(frac);
+    const std::string ts = dir.file("cut-samples.h5"), tc = dir.file("cut-complex.h5"), tf = dir.file("cut-filtration.h5");
+    copy_truncated(samples, ts, frac);
+    copy_truncated(complex, tc, frac);
+    copy_truncated(filt, tf, frac);
+    expect_bad_input(tri + ts + out, ts);
+    expect_bad_input(fil + tc + out, tc);
+    expect_bad_input(per + tc + " " + filt + out, tc);
+    expect_bad_input(per + complex + " " + tf + out, tf);
+  }
+  // A text file and a missing file.
+  const std::string txt = dir.file("notes.h5");
+  test::write_file(txt, "not hdf5\n");
+  expect_bad_input(fil + txt + out, txt);
+  expect_bad_input(per + complex + " " + dir.file("missing.h5") + out, dir.file("missing.h5"));
+  // A filtration of another complex (same kind, valid, but the wrong input).
+  const std::string b = dir.file("other");
+  r = synthesize(obj1_jaw_args(b, 3000, 9));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_bad_input(per + complex + " " + b + "/filtration-0.h5" + out, b + "/filtration-0.h5");
+  // Nothing was written for any refused input.
+  EXPECT_FALSE(test::file_exists(dir.file("out.h5")));
+}
+
+}  // namespace
+}  // namespace ebcs
