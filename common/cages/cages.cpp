@@ -18,6 +18,7 @@ const char* pair_status_name(PairStatus s) {
     case PairStatus::kNoFreeCandidate: return "no-free-candidate";
     case PairStatus::kBelowMinEnergy: return "below-min-energy";
     case PairStatus::kUnreachable: return "unreachable";
+    case PairStatus::kDuplicatePose: return "duplicate-pose";
   }
   return "?";
 }
@@ -111,15 +112,28 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
       }
     }
   });
+  std::vector<Cage> ranked;
   for (size_t i = 0; i < np; ++i)
     if (has[i] && (out.status[i] == PairStatus::kCage || out.status[i] == PairStatus::kUnreachable))
-      out.cages.push_back(found[i]);
-  std::sort(out.cages.begin(), out.cages.end(), [](const Cage& a, const Cage& b) {
+      ranked.push_back(found[i]);
+  std::sort(ranked.begin(), ranked.end(), [](const Cage& a, const Cage& b) {
     if (a.reachable != b.reachable) return a.reachable;
     if (a.escape_energy != b.escape_energy) return a.escape_energy > b.escape_energy;
     if (a.paper_energy != b.paper_energy) return a.paper_energy > b.paper_energy;
     return a.pair < b.pair;
   });
+  // Nested voids (a shallow one that merged into a deeper one which died later) can pick the
+  // same candidate tetrahedron: the same pose and escape energy. Keep it once, under the
+  // best-ranked pair; the other pair is marked as a duplicate.
+  std::vector<uint8_t> used(c.num_tetrahedra(), 0);
+  for (const Cage& cg : ranked) {
+    if (used[cg.tetrahedron]) {
+      out.status[cg.pair] = PairStatus::kDuplicatePose;
+      continue;
+    }
+    used[cg.tetrahedron] = 1;
+    out.cages.push_back(cg);
+  }
   return out;
 }
 

@@ -26,6 +26,7 @@ enum class PairStatus : uint8_t {
   kNoFreeCandidate = 2,  // every candidate pose of the void is in collision
   kBelowMinEnergy = 3,   // escape energy below --min-energy
   kUnreachable = 4,      // pushing: the corridor from far ahead is blocked (kept, marked)
+  kDuplicatePose = 5,    // a nested void whose cage pose is already another pair's cage
 };
 const char* pair_status_name(PairStatus s);
 

@@ -42,7 +42,7 @@ void write_cages(const std::string& path, const CagesFile& cf) {
       p.write("death", dv);
       p.write("status", st);
       p.set_attr("status_codes", "0 cage, 1 zero-persistence, 2 no-free-candidate, "
-                                 "3 below-min-energy, 4 unreachable");
+                                 "3 below-min-energy, 4 unreachable, 5 duplicate-pose");
       std::vector<double> pose, pot, esc_level, esc, paper, vol;
       std::vector<int32_t> pair, tet;
       std::vector<int64_t> size;
@@ -99,7 +99,7 @@ CagesFile read_cages(const std::string& path) {
       throw InputError(path + ": inconsistent diagram arrays");
     for (size_t i = 0; i < bt.size(); ++i) {
       d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
-      if (st[i] > 4) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
+      if (st[i] > 5) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
       d.status.push_back(PairStatus(st[i]));
     }
     h5::Group c = g.open_group("cages");

@@ -12,6 +12,8 @@ namespace ebcs {
 void add_common_options(CLI::App& app, CommonOptions& common) {
   app.set_version_flag("--version", std::string(app.get_name()) + " (ebcs) " + EBCS_VERSION);
   app.set_config("--config", "", "Read options from a TOML file (see configs/)");
+  // A misspelt key in a config file is an error, not silently ignored.
+  app.allow_config_extras(CLI::config_extras_mode::error);
   app.add_option("--threads", common.threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", common.quiet, "No progress output on stderr");
