@@ -61,8 +61,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kEdgeDepth = 5;   // grid edges: up to 32 proved sub-segments
 constexpr int kLinkDepth = 10;  // cage pose to a grid cell: up to 1024
 
-// Largest gap between convex polygons a and b along the edge normals of either (a lower bound
-// on their distance; <= 0 when they overlap or touch).
+// Largest gap between convex polygons a and b along the edge normals of either: for any unit
+// direction n, min_b n.x - max_a n.x is at most their distance (projection is 1-Lipschitz),
+// so this is a lower bound on it (<= 0 when they overlap or touch).
 double pair_gap(const ConvexPiece& a, const ConvexPiece& b) {
   double best = -kInf;
   auto scan = [&](const ConvexPiece& p, const ConvexPiece& o) {
@@ -72,7 +73,10 @@ double pair_gap(const ConvexPiece& a, const ConvexPiece& b) {
       const double len = std::hypot(e.x, e.y);
       if (!(len > 0)) continue;
       const Vec2 nrm = {e.y / len, -e.x / len};  // outward for a CCW polygon
-      const double top = dot(nrm, p.vertices[i]);
+      // p's extent along nrm taken over all its vertices, so the bound holds for any unit
+      // direction, whatever the orientation of the piece.
+      double top = -kInf;
+      for (const Vec2& v : p.vertices) top = std::max(top, dot(nrm, v));
       double low = kInf;
       for (const Vec2& v : o.vertices) low = std::min(low, dot(nrm, v));
       best = std::max(best, low - top);

@@ -1,0 +1,209 @@
+// Pipeline benchmark (not a test: prints figures and ratios measured side by side in one run,
+// never asserts times).
+//   (a) triangulation stage vs bare CGAL regular triangulation of the same lifted weighted
+//       points, obj1 in the parallel jaw (target <= 2x), and peak RSS (target <= 1 GB);
+//   (b) one direction end to end for obj1..obj7 in the parallel jaw, per-stage times
+//       (paper: ~170 s single-threaded at s = 200k; target <= 5 s on 2 cores);
+//   (c) persistence: union-find vs PHAT twist on the same filtration (target >= 10x);
+//   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x).
+// Usage: bench_pipeline [samples=200000] [parts=obj1,...,obj7] [sections=abcd]
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/complex/padded_triangulation.h"
+#include "common/geometry/shape_io.h"
+#include "common/io/complex_file.h"
+#include "common/lift/lift.h"
+#include "common/persistence/filtration.h"
+#include "common/persistence/persistence_engine.h"
+#include "pipelines/synthesize/synthesize.h"
+#include "stages/sample/sample_stage.h"
+#include "stages/triangulate/triangulate_stage.h"
+#include "support/test_support.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // Linux: kilobytes
+}
+
+std::string part_path(const std::string& n) { return ebcs::test::shared_path("data/parts/" + n + ".wkt"); }
+std::string jaw_path() { return ebcs::test::shared_path("data/grippers/parallel_jaw_fig5.wkt"); }
+
+struct TempDir {
+  std::string path;
+  TempDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "ebcs-bench-XXXXXX").string();
+    if (!mkdtemp(t.data())) std::abort();
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+double get(const std::map<std::string, double>& m, const std::string& k) {
+  auto it = m.find(k);
+  return it == m.end() ? 0.0 : it->second;
+}
+
+ebcs::SynthesizeResult synth(const std::string& part, int64_t n, const std::string& out,
+                             const std::string& mode) {
+  ebcs::SynthesizeOptions o;
+  o.part_file = part_path(part);
+  o.gripper_file = jaw_path();
+  o.out_dir = out;
+  o.samples = n;
+  o.mode = mode;
+  o.force = true;
+  return ebcs::run_synthesis(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ebcs;
+  const int64_t n = argc > 1 ? std::atoll(argv[1]) : 200000;
+  std::vector<std::string> parts;
+  {
+    std::stringstream ss(argc > 2 ? argv[2] : "obj1,obj2,obj3,obj4,obj5,obj6,obj7");
+    for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
+  }
+  const std::string sections = argc > 3 ? argv[3] : "abcd";
+  const int threads =
+      int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  std::printf("bench_pipeline: s = %lld samples, %d threads, parallel-jaw gripper\n", (long long)n, threads);
+
+  ComplexFile obj1_complex;  // from (a), reused by (c)
+  if (sections.find('a') != std::string::npos || sections.find('c') != std::string::npos) {
+    SampleStageOptions so;
+    so.part_file = part_path("obj1");
+    so.gripper_file = jaw_path();
+    so.samples = n;
+    auto t0 = Clock::now();
+    const SampleSet s = run_sample_stage(so);
+    const double t_sample = since(t0);
+    const double rss_after_sampling = peak_rss_mb();
+    // Best of two (the first run also pays for the allocator's and TBB's warm-up).
+    double t_stage = 1e300;
+    for (int rep = 0; rep < 2; ++rep) {
+      obj1_complex = ComplexFile();
+      t0 = Clock::now();
+      obj1_complex = run_triangulate_stage(s, TriangulateStageOptions{});
+      t_stage = std::min(t_stage, since(t0));
+    }
+    const double rss_after_stage = peak_rss_mb();
+    if (sections.find('a') != std::string::npos) {
+      std::vector<std::array<double, 3>> pos(s.size());
+      std::vector<double> w(s.size());
+      for (size_t i = 0; i < s.size(); ++i) {
+        pos[i] = lift(Pose{s.x[i], s.y[i], s.theta[i]}, s.params.theta_scale);
+        w[i] = s.radius[i] * s.radius[i];
+      }
+      double t_bare = 1e300;
+      int64_t cells = 0;
+      for (int rep = 0; rep < 2; ++rep) {
+        t0 = Clock::now();
+        cells = bare_regular_triangulation(pos, w);
+        t_bare = std::min(t_bare, since(t0));
+      }
+      const Complex& c = obj1_complex.complex;
+      std::printf("\n(a) triangulation, obj1, s = %lld (sampling took %.2f s)\n", (long long)n, t_sample);
+      std::printf("    triangulation stage   %8.2f s   best of 2 (V %zu, E %zu, F %zu, T %zu; padding %.3g; hidden %lld)\n",
+                  t_stage, c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(),
+                  obj1_complex.padding, (long long)obj1_complex.hidden_samples);
+      for (const auto& [k, v] : obj1_complex.timings) std::printf("        %-22s %8.3f s\n", k.c_str(), v);
+      std::printf("    bare CGAL regular     %8.2f s   best of 2 (%lld finite cells, no copies, no alpha shape)\n",
+                  t_bare, (long long)cells);
+      std::printf("    ratio stage / bare    %8.2f x   (target <= 2x)\n", t_stage / t_bare);
+      std::printf("    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
+                  "(target <= 1024 MB)\n",
+                  peak_rss_mb(), rss_after_sampling, rss_after_stage);
+    }
+  }
+
+  if (sections.find('c') != std::string::npos) {
+    const Complex& c = obj1_complex.complex;
+    auto t0 = Clock::now();
+    const Filtration f = make_filtration(c, 90, 1.0);
+    const double t_f = since(t0);
+    t0 = Clock::now();
+    const PersistenceResult uf = make_persistence_engine("union-find")->compute(c, f);
+    const double t_uf = since(t0);
+    t0 = Clock::now();
+    const PersistenceResult ph = make_persistence_engine("phat")->compute(c, f);
+    const double t_ph = since(t0);
+    std::printf("\n(c) persistence, obj1, s = %lld, direction 90 (%zu simplices; filtration %.3f s)\n",
+                (long long)n, f.order.size(), t_f);
+    std::printf("    union-find            %8.3f s   (%zu pairs, with the void structure)\n", t_uf, uf.pairs.size());
+    std::printf("    PHAT twist            %8.3f s   (%zu pairs)%s\n", t_ph, ph.pairs.size(),
+                uf.pairs == ph.pairs ? "" : "  PAIRS DIFFER");
+    std::printf("    speed-up              %8.1f x   (target >= 10x)\n", t_ph / t_uf);
+  }
+  obj1_complex = ComplexFile();
+
+  double obj1_one_direction = 0;
+  if (sections.find('b') != std::string::npos) {
+    std::printf("\n(b) one direction end to end, s = %lld, %d threads (paper: ~170 s single-threaded; "
+                "target <= 5 s)\n", (long long)n, threads);
+    std::printf("    %-6s %9s %9s %9s %9s %9s %9s %7s %9s\n", "part", "sampling", "triang.", "filtr.",
+                "persist.", "total", "best", "cages", "RSS MB");
+    double sum = 0;
+    for (const std::string& p : parts) {
+      TempDir dir;
+      const auto t0 = Clock::now();
+      const SynthesizeResult r = synth(p, n, dir.path, "gravity");
+      const double wall = since(t0);
+      sum += wall;
+      if (p == "obj1") obj1_one_direction = wall;
+      const DirectionCages& d = r.cages.directions.at(0);
+      std::printf("    %-6s %9.2f %9.2f %9.2f %9.2f %9.2f %9.4g %7zu %9.0f\n", p.c_str(), get(r.timings, "sampling"),
+                  get(r.timings, "triangulation"), get(r.timings, "filtration"), get(r.timings, "persistence"),
+                  wall, d.cages.empty() ? 0.0 : d.cages[0].escape_energy, d.cages.size(), peak_rss_mb());
+      std::fflush(stdout);
+    }
+    std::printf("    mean %.2f s per part; paper 170 s -> %.0fx faster; target 5 s -> %.2fx of it\n",
+                sum / parts.size(), 170 / (sum / parts.size()), (sum / parts.size()) / 5);
+  }
+
+  if (sections.find('d') != std::string::npos) {
+    TempDir d1, d5;
+    if (obj1_one_direction == 0) {
+      const auto t0 = Clock::now();
+      synth("obj1", n, d1.path, "gravity");
+      obj1_one_direction = since(t0);
+    }
+    const auto t0 = Clock::now();
+    const SynthesizeResult r = synth("obj1", n, d5.path, "push");
+    const double t5 = since(t0);
+    std::printf("\n(d) push, obj1, s = %lld: M = 5 directions %.2f s (filtration %.2f, persistence %.2f "
+                "summed over directions) vs one direction %.2f s: %.2fx (target <= 1.6x)\n",
+                (long long)n, t5, get(r.timings, "filtration"), get(r.timings, "persistence"),
+                obj1_one_direction, t5 / obj1_one_direction);
+    std::printf("    ranking:");
+    for (size_t k : r.ranking) {
+      const DirectionCages& d = r.cages.directions[k];
+      std::printf(" %g (%s)", d.angle_deg,
+                  d.cages.empty() ? "none" : std::to_string(d.cages[0].escape_energy).c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf("\npeak RSS of the whole run: %.0f MB\n", peak_rss_mb());
+  return 0;
+}
