@@ -22,6 +22,10 @@ struct PaddedTriangulationInput {
   // samples' hull and cannot touch a sample simplex, so the padding check skips them.
   int32_t num_samples = 0;
   bool parallel = false;  // CGAL's Parallel_tag insertion (TBB); the result is canonicalised later
+  // Classify with CGAL::Fixed_alpha_shape_3 over the whole padded triangulation (the slow
+  // reference) instead of the direct classification of the owned simplices only. Both use
+  // the same exact predicates and give identical flags (tests/unit/test_alpha_classification).
+  bool reference_alpha_shape = false;
 };
 
 struct RawCell {
@@ -42,14 +46,21 @@ struct PaddedTriangulation {
   int64_t cells_failing_padding = 0;
   int64_t points_inserted = 0;   // base points plus copies
   int64_t finite_cells_total = 0;
-  bool degenerate = false;
+  bool degenerate = false;  // an owned simplex uses two copies of one point (period too short)
   // The smallest padding that every owned finite cell with a sample vertex needed (an
   // estimate for the next attempt when padding_sufficient is false).
   double padding_needed = 0;
-  double insert_seconds = 0, alpha_seconds = 0, extract_seconds = 0;  // an owned simplex uses two copies of one point (period too short)
+  // alpha_seconds: Fixed_alpha_shape_3 (reference only; the direct classification is part of
+  // the extraction).
+  double insert_seconds = 0, alpha_seconds = 0, extract_seconds = 0;
 };
 
 PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input);
+
+// Process-wide switch to the reference classification (as if every input had
+// reference_alpha_shape set), for tests and benchmarks that reach triangulate_padded through
+// build_periodic_complex. Returns the previous value.
+bool set_reference_alpha_shape(bool on);
 
 // The bare CGAL regular triangulation of the points (no copies, no alpha shape), for the
 // benchmark's baseline; returns the number of finite cells.

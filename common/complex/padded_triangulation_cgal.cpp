@@ -1,3 +1,9 @@
+// CGAL's parallel triangulation code (Parallel_tag, Spatial_lock_grid_3) is compiled only with
+// CGAL_LINKED_WITH_TBB, which CGAL::TBB_support would define; TBB is linked anyway, and the
+// triangulation templates are instantiated in this translation unit only.
+#ifndef CGAL_LINKED_WITH_TBB
+#define CGAL_LINKED_WITH_TBB
+#endif
 #include "common/complex/padded_triangulation.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -7,9 +13,13 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Spatial_lock_grid_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <utility>
 
@@ -22,20 +32,226 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Wp = K::Weighted_point_3;
 using P3 = K::Point_3;
 
-// Vertex info: index into the padded point array.
+// Vertex info: which base point, shifted by how many periods.
+struct Copy {
+  int32_t base = 0;
+  int8_t shift = 0;
+};
+
+// Cell info of the direct classification: cached in-A flags (see DirectClassifier).
+struct CellFlags {
+  uint32_t bits = 0;
+};
+
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
-using Vbi = CGAL::Triangulation_vertex_base_with_info_3<int32_t, K, Vb0>;
-using Vb = CGAL::Fixed_alpha_shape_vertex_base_3<K, Vbi>;
+using Vbi = CGAL::Triangulation_vertex_base_with_info_3<Copy, K, Vb0>;
 using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
                                                     CGAL::Discard_hidden_points>;
-using Cb = CGAL::Fixed_alpha_shape_cell_base_3<K, Cb0>;
-using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
-using Rt = CGAL::Regular_triangulation_3<K, Tds>;
-using Alpha = CGAL::Fixed_alpha_shape_3<Rt>;
 
-struct Copy {
-  int32_t base;
-  int8_t shift;
+// The reference: CGAL's Fixed_alpha_shape_3 over the whole padded triangulation.
+using VbRef = CGAL::Fixed_alpha_shape_vertex_base_3<K, Vbi>;
+using CbRef = CGAL::Fixed_alpha_shape_cell_base_3<K, Cb0>;
+using RtRef = CGAL::Regular_triangulation_3<K, CGAL::Triangulation_data_structure_3<VbRef, CbRef>>;
+using Alpha = CGAL::Fixed_alpha_shape_3<RtRef>;
+
+// The direct classification, with sequential or parallel (TBB) insertion.
+using CbDirect = CGAL::Triangulation_cell_base_with_info_3<CellFlags, K, Cb0>;
+using RtSeq = CGAL::Regular_triangulation_3<
+    K, CGAL::Triangulation_data_structure_3<Vbi, CbDirect, CGAL::Sequential_tag>>;
+#if EBCS_PARALLEL_INSERTION
+using Lock = CGAL::Spatial_lock_grid_3<CGAL::Tag_priority_blocking>;
+using RtPar = CGAL::Regular_triangulation_3<
+    K, CGAL::Triangulation_data_structure_3<Vbi, CbDirect, CGAL::Parallel_tag>, Lock>;
+#endif
+
+// Index of the edge (i, j) of a cell, i != j, in the order 01, 02, 03, 12, 13, 23.
+constexpr int kEdgeIndex[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
+// The two other indices of edge e.
+constexpr int kOther[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
+
+// Fixed_alpha_shape_3's classification at alpha = 0 (CGAL/Fixed_alpha_shape_3.h), reproduced
+// exactly with the same kernel predicates, but evaluated lazily: only for the simplices asked
+// for (the owned ones) and what their classification depends on, each once, cached in the
+// cells' flags. A simplex is "in A" when Fixed_alpha_shape_3 does not classify it EXTERIOR:
+//  - cell: finite and the squared radius of its orthogonal sphere is <= 0 (INTERIOR);
+//  - finite facet: a coface cell is in A, or (its smallest orthogonal sphere's squared radius
+//    is <= 0 and it is Gabriel: no finite opposite vertex of a coface is on the bounded side
+//    of that sphere);
+//  - finite edge: an incident finite facet is in A, or (squared radius of the smallest
+//    orthogonal sphere <= 0 and no finite vertex of its link is on the bounded side of it);
+//  - finite vertex: an incident finite edge is in A, or (weight >= 0 and Gabriel: its nearest
+//    power vertex is not on the bounded side of its own sphere).
+// Infinite simplices are EXTERIOR. Cell flag bits: 0 cell done, 1 cell in A; 2 + 2i facet i
+// done, 3 + 2i facet i in A; 10 + 2e edge e done, 11 + 2e edge e in A (e = kEdgeIndex).
+template <class Tr>
+class DirectClassifier {
+ public:
+  using Cell_handle = typename Tr::Cell_handle;
+  using Vertex_handle = typename Tr::Vertex_handle;
+
+  // vertex_mark: per base point, set to 1 when an edge in A with that unshifted point as an
+  // endpoint is found (so such vertices need no further test).
+  DirectClassifier(const Tr& tr, std::vector<uint8_t>* vertex_mark)
+      : tr_(tr),
+        radius_(tr.geom_traits().compare_weighted_squared_radius_3_object()),
+        side_(tr.geom_traits().power_side_of_bounded_power_sphere_3_object()),
+        vertex_mark_(vertex_mark) {
+    ring_.reserve(32);
+    star_.reserve(64);
+  }
+
+  bool cell(Cell_handle c) {
+    const uint32_t b = c->info().bits;
+    if (b & 1u) return (b & 2u) != 0;
+    const bool in = !tr_.is_infinite(c) &&
+                    radius_(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                            c->vertex(3)->point(), 0) != CGAL::POSITIVE;
+    c->info().bits |= 1u | (in ? 2u : 0u);
+    return in;
+  }
+
+  // (c, i) must be a finite facet.
+  bool facet(Cell_handle c, int i) {
+    const uint32_t done = 4u << (2 * i);
+    if (c->info().bits & done) return (c->info().bits & (done << 1)) != 0;
+    if (cell(c)) {
+      c->info().bits |= done | (done << 1);
+      return true;
+    }
+    const Cell_handle n = c->neighbor(i);
+    const int ni = n->index(c);
+    bool in = cell(n);
+    if (!in) {
+      const Wp& a = c->vertex((i + 1) & 3)->point();
+      const Wp& b = c->vertex((i + 2) & 3)->point();
+      const Wp& d = c->vertex((i + 3) & 3)->point();
+      in = radius_(a, b, d, 0) != CGAL::POSITIVE &&
+           (tr_.is_infinite(c->vertex(i)) ||
+            side_(a, b, d, c->vertex(i)->point()) != CGAL::ON_BOUNDED_SIDE) &&
+           (tr_.is_infinite(n->vertex(ni)) ||
+            side_(a, b, d, n->vertex(ni)->point()) != CGAL::ON_BOUNDED_SIDE);
+    }
+    c->info().bits |= done | (in ? done << 1 : 0u);
+    const uint32_t ndone = 4u << (2 * ni);
+    n->info().bits |= ndone | (in ? ndone << 1 : 0u);
+    return in;
+  }
+
+  // (c, i, j) must be a finite edge.
+  bool edge(Cell_handle c, int i, int j) {
+    const uint32_t done = 1u << (10 + 2 * kEdgeIndex[i][j]);
+    if (c->info().bits & done) return (c->info().bits & (done << 1)) != 0;
+    const Vertex_handle v1 = c->vertex(i), v2 = c->vertex(j);
+    // Shortcuts without going round the edge: c or one of its two facets through the edge
+    // is in A.
+    const int k = other(i, j, 0), l = other(i, j, 1);
+    if (cell(c) || (!tr_.is_infinite(c->vertex(l)) && facet(c, k)) ||
+        (!tr_.is_infinite(c->vertex(k)) && facet(c, l))) {
+      c->info().bits |= done | (done << 1);
+      mark(v1, v2);
+      return true;
+    }
+    ring_.clear();
+    auto circ = tr_.incident_cells(c, i, j), end = circ;
+    do {
+      const Cell_handle r = circ;
+      ring_.push_back({r, r->index(v1), r->index(v2)});
+    } while (++circ != end);
+    bool in = false;
+    for (const RingCell& r : ring_)
+      if (cell(r.c)) {  // its two facets through the edge are in A
+        in = true;
+        break;
+      }
+    for (size_t m = 0; m < ring_.size() && !in; ++m) {
+      const RingCell& r = ring_[m];
+      const int o1 = other(r.a, r.b, 0), o2 = other(r.a, r.b, 1);
+      // The facet opposite o1 contains the edge and o2 (finite iff o2 is).
+      in = (!tr_.is_infinite(r.c->vertex(o2)) && facet(r.c, o1)) ||
+           (!tr_.is_infinite(r.c->vertex(o1)) && facet(r.c, o2));
+    }
+    if (!in) {
+      const Wp& p = v1->point();
+      const Wp& q = v2->point();
+      in = radius_(p, q, 0) != CGAL::POSITIVE;
+      for (size_t m = 0; m < ring_.size() && in; ++m) {
+        const RingCell& r = ring_[m];
+        for (int o = 0; o < 2 && in; ++o) {
+          const Vertex_handle w = r.c->vertex(other(r.a, r.b, o));
+          if (!tr_.is_infinite(w) && side_(p, q, w->point()) == CGAL::ON_BOUNDED_SIDE) in = false;
+        }
+      }
+    }
+    // Cache the result in every cell round the edge.
+    for (const RingCell& r : ring_) {
+      const uint32_t d = 1u << (10 + 2 * kEdgeIndex[r.a][r.b]);
+      r.c->info().bits |= d | (in ? d << 1 : 0u);
+    }
+    if (in) mark(v1, v2);
+    return in;
+  }
+
+  // v finite.
+  bool vertex(Vertex_handle v) {
+    star_.clear();
+    tr_.incident_cells(v, std::back_inserter(star_));
+    // An incident edge already classified in A.
+    for (const Cell_handle& r : star_) {
+      const int iv = r->index(v);
+      for (int k = 0; k < 4; ++k) {
+        if (k == iv) continue;
+        const uint32_t d = 1u << (10 + 2 * kEdgeIndex[iv][k]);
+        if ((r->info().bits & (d << 1)) && !tr_.is_infinite(r->vertex(k))) return true;
+      }
+    }
+    if (radius_(v->point(), 0) != CGAL::POSITIVE) {
+      const Vertex_handle nearest =
+          tr_.nearest_power_vertex(tr_.geom_traits().construct_point_3_object()(v->point()), v->cell());
+      if (side_(v->point(), nearest->point()) != CGAL::ON_BOUNDED_SIDE) return true;
+    }
+    for (const Cell_handle& r : star_) {
+      const int iv = r->index(v);
+      for (int k = 0; k < 4; ++k)
+        if (k != iv && !tr_.is_infinite(r->vertex(k)) && edge(r, iv, k)) return true;
+    }
+    return false;
+  }
+
+ private:
+  struct RingCell {
+    Cell_handle c;
+    int a, b;  // the edge's vertices in c
+  };
+  void mark(Vertex_handle v1, Vertex_handle v2) {
+    if (!vertex_mark_) return;
+    if (v1->info().shift == 0) (*vertex_mark_)[v1->info().base] = 1;
+    if (v2->info().shift == 0) (*vertex_mark_)[v2->info().base] = 1;
+  }
+  // The m-th (0 or 1) index of {0, 1, 2, 3} other than a and b.
+  static int other(int a, int b, int m) { return kOther[kEdgeIndex[a][b]][m]; }
+
+  const Tr& tr_;
+  K::Compare_weighted_squared_radius_3 radius_;
+  K::Power_side_of_bounded_power_sphere_3 side_;
+  std::vector<uint8_t>* vertex_mark_;
+  std::vector<RingCell> ring_;
+  std::vector<Cell_handle> star_;
+};
+
+class ReferenceClassifier {
+ public:
+  using Cell_handle = Alpha::Cell_handle;
+  using Vertex_handle = Alpha::Vertex_handle;
+  explicit ReferenceClassifier(const Alpha& alpha) : a_(alpha) {}
+  bool cell(Cell_handle c) { return a_.classify(c) != Alpha::EXTERIOR; }
+  bool facet(Cell_handle c, int i) { return a_.classify(Alpha::Facet(c, i)) != Alpha::EXTERIOR; }
+  bool edge(Cell_handle c, int i, int j) {
+    return a_.classify(Alpha::Edge(c, i, j)) != Alpha::EXTERIOR;
+  }
+  bool vertex(Vertex_handle v) { return a_.classify(v) != Alpha::EXTERIOR; }
+
+ private:
+  const Alpha& a_;
 };
 
 // Power centre and radius^2 of four weighted points, relative to the first (in doubles; the
@@ -70,83 +286,49 @@ bool orthosphere(const std::array<std::array<double, 3>, 4>& p, const std::array
   return std::isfinite(radius2);
 }
 
-}  // namespace
-
-PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
+// Owned cells (with their in-A flags from the classifier), the padding check, and the base
+// vertices.
+template <class Tr, class Classifier>
+void extract(const Tr& tr, const PaddedTriangulationInput& in, double wmax, Classifier& cl,
+             PaddedTriangulation& out) {
+  using Cell_handle = typename Tr::Cell_handle;
   const double L = in.period, pad = in.padding;
-  const int32_t n = int32_t(in.position.size());
-  const int kmax = int(std::ceil(pad / L)) + 1;
-
-  std::vector<Copy> copies;
-  std::vector<std::pair<Wp, int32_t>> points;
-  copies.reserve(n + n / 2);
-  points.reserve(n + n / 2);
-  double wmax = 0;
-  for (int32_t i = 0; i < n; ++i) wmax = std::max(wmax, in.weight[i]);
-  for (int k = -kmax; k <= kmax; ++k) {
-    for (int32_t i = 0; i < n; ++i) {
-      const auto& p = in.position[i];
-      double z = k == 0 ? p[2] : p[2] + k * L;
-      if (k != 0 && !(z >= -pad && z < L + pad)) continue;
-      points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), int32_t(copies.size()));
-      copies.push_back({i, int8_t(k)});
-    }
-  }
-
-  PaddedTriangulation out;
-  out.points_inserted = int64_t(points.size());
-  Timer t_insert;
-  Rt rt;
-  rt.insert(points.begin(), points.end());
-  out.insert_seconds = t_insert.seconds();
-  Timer t_alpha;
-  Alpha alpha(rt, 0);  // takes over rt's content
-  out.alpha_seconds = t_alpha.seconds();
-  Timer t_extract;
-
-  out.base_vertex_present.assign(n, 0);
-  out.base_vertex_in_alpha.assign(n, 0);
-  for (auto v = alpha.finite_vertices_begin(); v != alpha.finite_vertices_end(); ++v) {
-    const Copy& c = copies[v->info()];
-    if (c.shift != 0) continue;
-    out.base_vertex_present[c.base] = 1;
-    out.base_vertex_in_alpha[c.base] = alpha.classify(Rt::Vertex_handle(v)) != Alpha::EXTERIOR;
-  }
-
+  const auto vkey = [&](typename Tr::Vertex_handle v) {
+    return tr.is_infinite(v) ? (int64_t(kInfiniteRank) << 8)
+                             : (int64_t(v->info().base) << 8) + (v->info().shift + 128);
+  };
   static const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  for (auto c = alpha.all_cells_begin(); c != alpha.all_cells_end(); ++c) {
-    const bool infinite = alpha.is_infinite(c);
+  // Owned cells are about 1 in (points / base points) of all.
+  out.cells.reserve(size_t(double(tr.number_of_cells()) * in.position.size() /
+                           std::max<size_t>(1, tr.number_of_vertices())) * 11 / 10);
+  for (auto it = tr.all_cells_begin(); it != tr.all_cells_end(); ++it) {
+    const Cell_handle c = it;
+    const bool infinite = tr.is_infinite(c);
     if (!infinite) ++out.finite_cells_total;
     // Local vertex order by (rank, shift); the infinite vertex sorts last.
     std::array<std::pair<int64_t, int>, 4> order;
-    for (int j = 0; j < 4; ++j) {
-      auto v = c->vertex(j);
-      int64_t key = alpha.is_infinite(v) ? (int64_t(kInfiniteRank) << 8)
-                                         : (int64_t(copies[v->info()].base) << 8) +
-                                               (copies[v->info()].shift + 128);
-      order[j] = {key, j};
-    }
+    for (int j = 0; j < 4; ++j) order[j] = {vkey(c->vertex(j)), j};
+    const auto lowest = *std::min_element(order.begin(), order.end());
+    if (c->vertex(lowest.second)->info().shift != 0) continue;  // not owned by the base period
     std::sort(order.begin(), order.end());
-    const Copy first = copies[c->vertex(order[0].second)->info()];
-    if (first.shift != 0) continue;  // not owned by the base period
     RawCell rc;
     std::array<int, 4> local;  // position in rank order -> CGAL index
     bool degenerate = false;
     for (int j = 0; j < 4; ++j) {
       local[j] = order[j].second;
       auto v = c->vertex(local[j]);
-      if (alpha.is_infinite(v)) {
+      if (tr.is_infinite(v)) {
         rc.rank[j] = kInfiniteRank;
         rc.shift[j] = 0;
       } else {
-        rc.rank[j] = copies[v->info()].base;
-        rc.shift[j] = copies[v->info()].shift;
+        rc.rank[j] = v->info().base;
+        rc.shift[j] = v->info().shift;
       }
       if (j > 0 && rc.rank[j] == rc.rank[j - 1]) degenerate = true;
     }
     if (!infinite) {
       const bool frame_only = rc.rank[0] >= in.num_samples;
-      rc.cell_in_alpha = alpha.classify(Rt::Cell_handle(c)) != Alpha::EXTERIOR;
+      rc.cell_in_alpha = cl.cell(c);
       std::array<std::array<double, 3>, 4> p;
       std::array<double, 4> w;
       for (int j = 0; j < 4; ++j) {
@@ -182,18 +364,105 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
     }
     if (degenerate) continue;
     for (int j = 0; j < 4; ++j) {
-      if (alpha.classify(Rt::Facet(c, local[j])) != Alpha::EXTERIOR) rc.facet_in_alpha |= 1 << j;
+      // Facets with the infinite vertex (rank order: it is last) are EXTERIOR.
+      if (j != 3 && rc.rank[3] == kInfiniteRank) continue;
+      if (cl.facet(c, local[j])) rc.facet_in_alpha |= 1 << j;
     }
     for (int e = 0; e < 6; ++e) {
-      int a = local[kEdge[e][0]], b = local[kEdge[e][1]];
       if (rc.rank[kEdge[e][1]] == kInfiniteRank) continue;
-      if (alpha.classify(Rt::Edge(c, a, b)) != Alpha::EXTERIOR) rc.edge_in_alpha |= 1 << e;
+      if (cl.edge(c, local[kEdge[e][0]], local[kEdge[e][1]])) rc.edge_in_alpha |= 1 << e;
     }
     out.cells.push_back(rc);
   }
-  out.extract_seconds = t_extract.seconds();
+
+  for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+    const Copy& c = v->info();
+    if (c.shift != 0) continue;
+    out.base_vertex_present[c.base] = 1;
+    if (!out.base_vertex_in_alpha[c.base]) out.base_vertex_in_alpha[c.base] = cl.vertex(v);
+  }
+}
+
+std::atomic<bool> g_reference_alpha_shape{false};
+
+// Parallel insertion pays from about this many points on (TBB start-up and the lock grid).
+constexpr size_t kParallelMinPoints = 20000;
+
+}  // namespace
+
+PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
+  const double L = in.period, pad = in.padding;
+  const int32_t n = int32_t(in.position.size());
+  const int kmax = int(std::ceil(pad / L)) + 1;
+
+  std::vector<std::pair<Wp, Copy>> points;
+  points.reserve(n + n / 2);
+  double wmax = 0;
+  CGAL::Bbox_3 bbox;
+  for (int32_t i = 0; i < n; ++i) wmax = std::max(wmax, in.weight[i]);
+  for (int k = -kmax; k <= kmax; ++k) {
+    for (int32_t i = 0; i < n; ++i) {
+      const auto& p = in.position[i];
+      double z = k == 0 ? p[2] : p[2] + k * L;
+      if (k != 0 && !(z >= -pad && z < L + pad)) continue;
+      points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
+      bbox += points.back().first.bbox();
+    }
+  }
+
+  PaddedTriangulation out;
+  out.points_inserted = int64_t(points.size());
+  out.base_vertex_present.assign(n, 0);
+  out.base_vertex_in_alpha.assign(n, 0);
+
+  if (in.reference_alpha_shape || g_reference_alpha_shape.load()) {
+    Timer t_insert;
+    RtRef rt;
+    rt.insert(points.begin(), points.end());
+    out.insert_seconds = t_insert.seconds();
+    Timer t_alpha;
+    Alpha alpha(rt, 0);  // takes over rt's content
+    out.alpha_seconds = t_alpha.seconds();
+    Timer t_extract;
+    ReferenceClassifier cl(alpha);
+    extract(alpha, in, wmax, cl, out);
+    out.extract_seconds = t_extract.seconds();
+    return out;
+  }
+
+#if EBCS_PARALLEL_INSERTION
+  const bool parallel =
+      in.parallel ||
+      (points.size() >= kParallelMinPoints &&
+       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1);
+  if (parallel) {
+    Timer t_insert;
+    Lock lock(bbox, 50);
+    RtPar rt(K(), &lock);
+    rt.insert(points.begin(), points.end());
+    rt.set_lock_data_structure(nullptr);  // the rest is sequential
+    out.insert_seconds = t_insert.seconds();
+    Timer t_extract;
+    DirectClassifier<RtPar> cl(rt, &out.base_vertex_in_alpha);
+    extract(rt, in, wmax, cl, out);
+    out.extract_seconds = t_extract.seconds();
+    return out;
+  }
+#endif
+  {
+    Timer t_insert;
+    RtSeq rt;
+    rt.insert(points.begin(), points.end());
+    out.insert_seconds = t_insert.seconds();
+    Timer t_extract;
+    DirectClassifier<RtSeq> cl(rt, &out.base_vertex_in_alpha);
+    extract(rt, in, wmax, cl, out);
+    out.extract_seconds = t_extract.seconds();
+  }
   return out;
 }
+
+bool set_reference_alpha_shape(bool on) { return g_reference_alpha_shape.exchange(on); }
 
 int64_t bare_regular_triangulation(const std::vector<std::array<double, 3>>& position,
                                    const std::vector<double>& weight) {
