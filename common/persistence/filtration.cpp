@@ -2,11 +2,14 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +18,7 @@ namespace ebcs {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 void check_alpha_size(const std::vector<uint8_t>& flags, size_t count, const char* what) {
   if (flags.size() != count)
@@ -23,41 +27,226 @@ void check_alpha_size(const std::vector<uint8_t>& flags, size_t count, const cha
                                 std::to_string(count) + " simplices");
 }
 
-// value[index] and rank[index] of the simplices of one dimension with K vertices each.
-// rank 0 is +inf (in A); rank r >= 1 is the r-th largest distinct vertex potential.
+void check_size(size_t got, size_t count, const char* what) {
+  if (got != count)
+    throw std::invalid_argument(std::string("make_filtration: ") + what + " has " + std::to_string(got) +
+                                " entries for " + std::to_string(count));
+}
+
+// ---- Small vector algebra in the lifted space ---------------------------------------------
+using Vec3 = std::array<double, 3>;
+inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+// Edge-direction error bound above which a simplex is not refined (b = P(v0)).
+constexpr double kMaxDirectionError = 1e-6;
+
+}  // namespace
+
+double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const double* potential,
+                                const double* radius, int num_vertices, const std::array<double, 2>& g) {
+  if (num_vertices < 1 || num_vertices > 4)
+    throw std::invalid_argument("ball_aware_simplex_bound: 1 to 4 vertices");
+  int i0 = 0;
+  for (int k = 1; k < num_vertices; ++k)
+    if (potential[k] < potential[i0]) i0 = k;
+  const double p0 = potential[i0];
+  const double r0 = radius[i0];
+  double second = kInf;
+  for (int k = 0; k < num_vertices; ++k)
+    if (k != i0) second = std::min(second, potential[k]);
+  // No ball, or the opposite face is no higher than v0: nothing to gain.
+  if (!(r0 > 0) || !std::isfinite(r0) || !(second > p0)) return p0;
+  const Vec3 g3{g[0], g[1], 0.0};
+  const double gn = std::sqrt(g[0] * g[0] + g[1] * g[1]);
+  if (!(gn > 0) || !std::isfinite(gn)) return p0;
+
+  // m = min_k g3.e_k / |e_k| over the edge vectors e_k = v_k - v0, and a bound `delta` on
+  // the error of the computed unit directions: each lifted coordinate (shift included) and
+  // each difference is rounded once, at most ~2 eps M per component (M the largest coordinate
+  // magnitude), so the direction is off by less than ~4 eps M / |e| plus the normalisation;
+  // 8 eps M / |e| + 4 eps bounds it.
+  double mag = 0;
+  for (int k = 0; k < num_vertices; ++k)
+    for (int c = 0; c < 3; ++c) mag = std::max(mag, std::fabs(lifted[k][size_t(c)]));
+  double m = kInf, delta = 0;
+  for (int k = 0; k < num_vertices; ++k) {
+    if (k == i0) continue;
+    const Vec3 e = sub(lifted[k], lifted[i0]);
+    const double len = norm(e);
+    if (!(len > 0) || !std::isfinite(len)) return p0;
+    m = std::min(m, dot(g3, e) / len);
+    delta = std::max(delta, 8 * kEps * mag / len + 4 * kEps);
+  }
+  if (!(delta <= kMaxDirectionError)) return p0;
+  // The cone of the e_k: every unit u in it is u = sum l_k e_k / |sum l_k e_k|, l_k >= 0, and
+  // g3.u = sum l_k (g3.e_k) / |sum l_k e_k| >= m sum l_k |e_k| / |sum l_k e_k| >= m as soon
+  // as m >= 0 (triangle inequality). So the minimum over the cone is the minimum over the
+  // rays. (v0 is the lowest vertex, so m >= 0 up to rounding: the candidates of a general cone
+  // -- -|proj| on a face, -|g3| inside -- are never attained.) A lower bound of m that is not
+  // positive gives nothing.
+  const double m_low = m - gn * (4 * delta + 1e-13);
+  if (!(m_low > 0)) return p0;
+  // Then the final product and sum (1e-12 relative) and the rounding of P(v0) itself at
+  // coordinates of magnitude M (4 eps |g| M; the clamp below and `second` take the vertex
+  // potentials as computed, exactly as kMinVertex does).
+  const double lifted_bound = p0 + r0 * m_low - 1e-12 * (std::fabs(p0) + r0 * gn) - 4 * kEps * gn * mag;
+  const double b = std::min(second, lifted_bound);
+  return std::max(p0, b);
+}
+
+namespace {
+
+// b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
+// vertices; +inf in A. Vertex indices are checked.
 template <size_t K>
-void fill_dimension(const std::vector<std::array<int32_t, K>>& simplices,
-                    const std::vector<uint8_t>& in_alpha, const std::vector<double>& potential,
-                    const std::vector<int32_t>& vertex_rank, std::vector<double>& value,
-                    std::vector<int32_t>& rank) {
+void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t, K>>& simplices,
+                    const std::vector<std::array<int8_t, K>>* shifts, const std::vector<uint8_t>& in_alpha,
+                    const std::vector<double>& potential, const std::vector<double>* radius,
+                    const std::array<double, 2>& g, std::vector<double>& value) {
   const size_t n = simplices.size();
   const int64_t num_vertices = int64_t(potential.size());
   value.resize(n);
-  rank.resize(n);
   std::atomic<bool> bad_vertex{false};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    std::array<double, 3> lifted[K];
+    double pot[K], rad[K];
     for (size_t i = r.begin(); i != r.end(); ++i) {
-      if (in_alpha[i]) {
-        value[i] = kInf;
-        rank[i] = 0;
-        continue;
-      }
-      double v = kInf;
-      int32_t rk = 0;
+      bool ok = true;
       for (size_t k = 0; k < K; ++k) {
         const int32_t u = simplices[i][k];
         if (u < 0 || u >= num_vertices) {
-          bad_vertex = true;
+          ok = false;
           break;
         }
-        v = std::min(v, potential[u]);
-        rk = std::max(rk, vertex_rank[u]);
+        pot[k] = potential[size_t(u)];
+      }
+      if (!ok) {
+        bad_vertex = true;
+        value[i] = kInf;
+        continue;
+      }
+      if (in_alpha[i]) {
+        value[i] = kInf;
+        continue;
+      }
+      double v = kInf;
+      for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
+      if (radius) {
+        for (size_t k = 0; k < K; ++k) {
+          const size_t u = size_t(simplices[i][k]);
+          lifted[k] = complex.vertex_position[u];
+          lifted[k][2] += double((*shifts)[i][k]) * complex.period;
+          rad[k] = (*radius)[u];
+        }
+        v = ball_aware_simplex_bound(lifted, pot, rad, int(K), g);
       }
       value[i] = v;
-      rank[i] = rk;
     }
   });
   if (bad_vertex) throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
+}
+
+// value[i] = min(value[i], value of its faces), faces given by index into face_value.
+template <size_t K>
+void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces, const std::vector<double>& face_value,
+                    std::vector<double>& value, const char* what) {
+  std::atomic<bool> bad{false};
+  const int64_t nf = int64_t(face_value.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, value.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      double v = value[i];
+      for (size_t k = 0; k < K; ++k) {
+        const int32_t f = faces[i][k];
+        if (f < 0 || f >= nf) {
+          bad = true;
+          continue;
+        }
+        v = std::min(v, face_value[size_t(f)]);
+      }
+      value[i] = v;
+    }
+  });
+  if (bad) throw std::invalid_argument(std::string("make_filtration: ") + what + " holds an index out of range");
+}
+
+// Order-preserving map of a non-NaN double to uint64 (-0 and +0 both map like +0), inverted so
+// that larger values come first.
+inline uint64_t decreasing_key(double v) {
+  if (v == 0) v = 0;  // -0 -> +0: the order compares values, and -0 == +0
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits = (bits >> 63) ? ~bits : (bits | (uint64_t(1) << 63));
+  return ~bits;
+}
+
+struct OrderItem {
+  uint64_t key;
+  int64_t id;
+  bool operator<(const OrderItem& o) const { return key != o.key ? key < o.key : id < o.id; }
+};
+
+// All simplices in decreasing value, then lower dim, then lower index. A bucket sort: bucket
+// 0 holds +inf, buckets 1..B split [vmin, vmax] by a map that is monotone in the value, so
+// equal values share a bucket and buckets come in order; a sequential, stable scatter in
+// (dim, index) order fills them, then each bucket is sorted on (key, SimplexId), a strict
+// total order. Every step is either sequential or has a unique result: the order does not
+// depend on the number of threads.
+std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
+  size_t total = 0;
+  double vmin = kInf, vmax = -kInf;
+  for (int d = 0; d < 4; ++d) {
+    total += value[d].size();
+    for (const double v : value[d])
+      if (v != kInf) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+  }
+  size_t num_buckets = std::min<size_t>(2048, std::max<size_t>(1, total / 512));
+  double scale = 0;
+  if (vmax > vmin) {
+    scale = double(num_buckets) / (vmax - vmin);
+    if (!std::isfinite(scale) || !std::isfinite(vmax - vmin)) scale = 0;
+  }
+  if (scale == 0) num_buckets = 1;
+  const double top = double(num_buckets - 1);
+  auto bucket = [&](double v) -> size_t {
+    if (v == kInf) return 0;
+    return 1 + size_t(std::min(top, (vmax - v) * scale));
+  };
+  std::vector<size_t> start(num_buckets + 2, 0);
+  for (int d = 0; d < 4; ++d)
+    for (const double v : value[d]) ++start[bucket(v) + 1];
+  for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+  // Scatter (key, id) pairs; the scatter is sequential and stable, so each bucket holds its
+  // ids ascending.
+  std::unique_ptr<OrderItem[]> items(new OrderItem[total]);
+  {
+    std::vector<size_t> cursor(start.begin(), start.end() - 1);
+    for (int d = 0; d < 4; ++d)
+      for (size_t i = 0; i < value[d].size(); ++i) {
+        const double v = value[d][i];
+        items[cursor[bucket(v)]++] = {decreasing_key(v), SimplexId::make(d, int64_t(i))};
+      }
+  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_buckets + 1, 16), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) {
+      OrderItem* lo = items.get() + start[k];
+      OrderItem* hi = items.get() + start[k + 1];
+      if (hi - lo < 2) continue;
+      bool sorted = true;  // all-equal keys (ids ascending) are already sorted
+      for (OrderItem* it = lo + 1; it != hi && sorted; ++it) sorted = !(*it < *(it - 1));
+      if (sorted) continue;
+      if (hi - lo > (1 << 16))
+        tbb::parallel_sort(lo, hi);
+      else
+        std::sort(lo, hi);
+    }
+  });
+  std::vector<int64_t> order(total);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t p = r.begin(); p != r.end(); ++p) order[p] = items[p].id;
+  });
+  return order;
 }
 
 }  // namespace
@@ -84,7 +273,7 @@ std::array<double, 2> potential_gradient(double angle_deg, double force) {
   return {force * c, force * s};
 }
 
-Filtration make_filtration(const Complex& complex, double angle_deg, double force) {
+Filtration make_filtration(const Complex& complex, double angle_deg, double force, FiltrationValues values) {
   const std::array<double, 2> g = potential_gradient(angle_deg, force);
   const size_t nv = complex.num_vertices();
   check_alpha_size(complex.vertex_in_alpha, nv, "vertex_in_alpha");
@@ -93,12 +282,14 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   check_alpha_size(complex.tetrahedron_in_alpha, complex.num_tetrahedra(), "tetrahedron_in_alpha");
   if (nv >= size_t(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("make_filtration: too many vertices");
+  const bool ball_aware = values == FiltrationValues::kBallAware;
+  if (!ball_aware && values != FiltrationValues::kMinVertex)
+    throw std::invalid_argument("make_filtration: unknown value rule");
 
   Filtration f;
   f.angle_deg = angle_deg;
   f.force = force;
 
-  // Vertex potentials and their ranks among the distinct values (largest first, from 1).
   std::vector<double> potential(nv);
   tbb::parallel_for(size_t(0), nv, [&](size_t v) {
     potential[v] = g[0] * complex.vertex_position[v][0] + g[1] * complex.vertex_position[v][1];
@@ -106,41 +297,43 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   for (size_t v = 0; v < nv; ++v)
     if (!std::isfinite(potential[v]))
       throw std::invalid_argument("make_filtration: non-finite potential at vertex " + std::to_string(v));
-  std::vector<double> distinct(potential);
-  std::sort(distinct.begin(), distinct.end(), std::greater<double>());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  std::vector<int32_t> vertex_rank(nv);
-  tbb::parallel_for(size_t(0), nv, [&](size_t v) {
-    const auto it = std::lower_bound(distinct.begin(), distinct.end(), potential[v], std::greater<double>());
-    vertex_rank[v] = int32_t(it - distinct.begin()) + 1;
-  });
-  const size_t num_ranks = distinct.size() + 1;
 
-  // Values and ranks per dimension.
-  std::array<std::vector<int32_t>, 4> rank;
-  f.value[0].resize(nv);
-  rank[0].resize(nv);
-  tbb::parallel_for(size_t(0), nv, [&](size_t v) {
-    const bool a = complex.vertex_in_alpha[v];
-    f.value[0][v] = a ? kInf : potential[v];
-    rank[0][v] = a ? 0 : vertex_rank[v];
-  });
-  fill_dimension(complex.edges, complex.edge_in_alpha, potential, vertex_rank, f.value[1], rank[1]);
-  fill_dimension(complex.triangles, complex.triangle_in_alpha, potential, vertex_rank, f.value[2], rank[2]);
-  fill_dimension(complex.tetrahedra, complex.tetrahedron_in_alpha, potential, vertex_rank, f.value[3], rank[3]);
-
-  // Counting sort on bucket (rank, dim); scanning each dimension by increasing index keeps
-  // the sort stable, which gives the index tie-break. Sequential, hence thread-independent.
-  std::vector<int64_t> cursor(num_ranks * 4 + 1, 0);
-  for (int d = 0; d < 4; ++d)
-    for (const int32_t r : rank[d]) ++cursor[size_t(r) * 4 + size_t(d) + 1];
-  for (size_t b = 1; b < cursor.size(); ++b) cursor[b] += cursor[b - 1];
-  f.order.resize(size_t(cursor.back()));
-  for (int d = 0; d < 4; ++d) {
-    const std::vector<int32_t>& rd = rank[d];
-    for (size_t i = 0; i < rd.size(); ++i)
-      f.order[size_t(cursor[size_t(rd[i]) * 4 + size_t(d)]++)] = SimplexId::make(d, int64_t(i));
+  // Effective radii (frame vertices are free: radius 0 whatever is stored).
+  std::vector<double> radius;
+  if (ball_aware) {
+    check_size(complex.vertex_radius.size(), nv, "vertex_radius");
+    check_size(complex.vertex_sample.size(), nv, "vertex_sample");
+    check_size(complex.edge_shift.size(), complex.num_edges(), "edge_shift");
+    check_size(complex.triangle_shift.size(), complex.num_triangles(), "triangle_shift");
+    check_size(complex.tetrahedron_shift.size(), complex.num_tetrahedra(), "tetrahedron_shift");
+    check_size(complex.triangle_edges.size(), complex.num_triangles(), "triangle_edges");
+    check_size(complex.tetrahedron_triangles.size(), complex.num_tetrahedra(), "tetrahedron_triangles");
+    if (!std::isfinite(complex.period)) throw std::invalid_argument("make_filtration: non-finite period");
+    radius.resize(nv);
+    for (size_t v = 0; v < nv; ++v) {
+      const double r = complex.vertex_radius[v];
+      if (!(r >= 0) || !std::isfinite(r))
+        throw std::invalid_argument("make_filtration: bad ball radius at vertex " + std::to_string(v));
+      radius[v] = complex.vertex_sample[v] < 0 ? 0.0 : r;
+    }
   }
+  const std::vector<double>* rad = ball_aware ? &radius : nullptr;
+
+  f.value[0].resize(nv);
+  tbb::parallel_for(size_t(0), nv, [&](size_t v) { f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v]; });
+  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, potential, rad, g, f.value[1]);
+  fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha, potential, rad, g,
+                 f.value[2]);
+  fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift, complex.tetrahedron_in_alpha, potential,
+                 rad, g, f.value[3]);
+  if (ball_aware) {
+    // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
+    lower_to_faces(complex.edges, f.value[0], f.value[1], "edges");
+    lower_to_faces(complex.triangle_edges, f.value[1], f.value[2], "triangle_edges");
+    lower_to_faces(complex.tetrahedron_triangles, f.value[2], f.value[3], "tetrahedron_triangles");
+  }
+
+  f.order = filtration_order(f.value);
   return f;
 }
 

@@ -1,10 +1,38 @@
 #pragma once
 // The filtration of one direction: every simplex's value and the simplexwise order.
 //
-// f(sigma) = +inf for sigma in A, else min over its vertices of P, P(x, y) = F d.(x, y).
-// Simplices enter in *decreasing* f, faces before cofaces on ties (lower dimension first),
-// then by their canonical index within the dimension: a total order that depends on nothing
-// but the complex and the direction.
+// Simplices enter in *decreasing* value, faces before cofaces on ties (lower dimension
+// first), then by their canonical index within the dimension: a total order that depends on
+// nothing but the complex and the direction. Two value rules (FiltrationValues):
+//
+// kMinVertex (the paper's rule): f(sigma) = +inf for sigma in A, else min over its vertices
+//   of P, P(x, y) = F d.(x, y).
+//
+// kBallAware (the default): vertices as above; a simplex sigma not in A gets
+//   f(sigma) = min( b(sigma), min over the faces tau of sigma of f(tau) ),
+//   b(sigma) = max( P(v0), min( min_{k != 0} P(v_k), P(v0) + r0 * m - margin ) ),
+//   computed bottom-up (edges, triangles, tetrahedra); v0 is the lowest vertex of sigma (first
+//   in the simplex's vertex order on ties), r0 its ball radius (0 for frame vertices), and
+//   m = min_k g3.(v_k - v0) / |v_k - v0|, g3 = (g[0], g[1], 0) the lifted gradient, vertex
+//   positions lifted with the simplex's period shifts.
+//   Why it is sound (every escape level stays a lower bound): what the filtration needs is
+//   that every collision-free pose q with P(q) <= c lies in the relative interior of some
+//   simplex sigma not in A with f(sigma) <= c. The open ball of radius r0 around v0 lies in
+//   the collision space, so a free q in sigma is p = v0 + t u with t >= r0 and u a unit vector
+//   of the cone spanned by the edge vectors e_k = v_k - v0. If g3.u >= 0,
+//   P(p) >= P(v0) + r0 g3.u; if g3.u < 0, P decreases along the ray until it leaves sigma
+//   through the face opposite v0, where P >= min_{k != 0} P(v_k). The minimum of g3.u over the
+//   cone is m: u = sum l_k e_k / |sum l_k e_k| (l_k >= 0) gives
+//   g3.u = sum l_k g3.e_k / |sum l_k e_k| >= m sum l_k |e_k| / |sum l_k e_k| >= m when m >= 0,
+//   and m >= 0 because v0 is the lowest vertex (g3.e_k = P(v_k) - P(v0)); so the planar-face
+//   and interior candidates of a general cone never occur. Hence b(sigma) <= min P over the
+//   free part of sigma (the clamp to P(v0) is harmless: P >= P(v0) on all of sigma). Taking
+//   the min with the faces' values only lowers values, so the property survives, and it makes
+//   f monotone: f(face) >= f(coface). `margin` covers rounding: a bound on the error of the
+//   computed edge directions (from the coordinates' magnitude over the edge length) times
+//   |g|, plus 1e-12 relative; a simplex whose lower bound of m is not positive, or whose
+//   edges are too short for their coordinates (direction error above 1e-6), keeps P(v0).
+//   With every radius 0, kBallAware equals kMinVertex exactly.
 #include <array>
 #include <cstddef>  // complex.h uses size_t without including it
 #include <cstdint>
@@ -36,12 +64,24 @@ struct Filtration {
 // along an axis ties every vertex of a grid row exactly.
 std::array<double, 2> potential_gradient(double angle_deg, double force);
 
+enum class FiltrationValues { kMinVertex, kBallAware };
+
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3
-// and `order` (decreasing value; ties: lower dim first, then lower index) in O(V log V + N) (a
-// counting sort over the ranks of the distinct vertex potentials); the result does not depend
-// on the number of threads. Throws std::invalid_argument on a non-finite angle or force, a
-// non-finite vertex potential, or alpha flags whose sizes do not match the simplex counts.
-Filtration make_filtration(const Complex& complex, double angle_deg, double force);
+// and `order` (decreasing value; ties: lower dim first, then lower index), sorted with
+// tbb::parallel_sort on a strict total order (order-preserving 64-bit key of the value, then
+// SimplexId), so the result does not depend on the number of threads. Throws
+// std::invalid_argument on a non-finite angle or force, a non-finite vertex potential, alpha
+// flags whose sizes do not match the simplex counts, a vertex index out of range, and for
+// kBallAware also on radii, samples, shifts or boundary relations of the wrong size or range,
+// a negative or non-finite radius, or a non-finite period.
+Filtration make_filtration(const Complex& complex, double angle_deg, double force,
+                           FiltrationValues values = FiltrationValues::kBallAware);
+
+// b(sigma) of kBallAware for one simplex of 1 to 4 vertices (before the min with its faces):
+// lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),
+// radius[k] its ball radius (0 if free), g the gradient of P. Exposed for tests.
+double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const double* potential,
+                                const double* radius, int num_vertices, const std::array<double, 2>& g);
 
 // position[dim][index]: where simplex (dim, index) stands in filtration.order.
 using FiltrationPositions = std::array<std::vector<int64_t>, 4>;
