@@ -59,7 +59,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kEdgeDepth = 5;   // grid edges: up to 32 proved sub-segments
-constexpr int kLinkDepth = 10;  // cage pose to a grid cell: up to 1024
+constexpr int kLinkDepth = 8;   // cage pose to a grid cell: up to 256 by bisection,
+constexpr int kLinkWalk = 2000; // or walking up to 2000 steps
 
 // Largest gap between convex polygons a and b along the edge normals of either: for any unit
 // direction n, min_b n.x - max_a n.x is at most their distance (projection is 1-Lipschitz),
@@ -128,6 +129,26 @@ bool certify(const CollisionChecker& cc, double rho, const Pose& a, double da, c
   const double dm = clearance(cc, m, cap);
   return dm > 0 && certify(cc, rho, a, da, m, dm, depth - 1, cap) &&
          certify(cc, rho, m, dm, b, db, depth - 1, cap);
+}
+
+// Proves the segment a-b collision-free by walking it from a: at a proved-free point p with
+// clearance d(p), the whole stretch within motion distance d(p) of p is free, so step 0.999
+// d(p) further, until b's own clearance covers the rest. Suited to a tight start (a cage pose
+// touching-close to the gripper) where the clearance grows along the way. Gives up after
+// `max_steps`.
+bool certify_walk(const CollisionChecker& cc, double rho, const Pose& a, double da, const Pose& b,
+                  double db, int max_steps, double cap) {
+  const double D = std::hypot(b.x - a.x, b.y - a.y) + rho * wrap_dtheta(a.theta, b.theta);
+  if (!(D > 0)) return da > 0 || db > 0;
+  double s = 0, d = da;
+  for (int step = 0; step < max_steps; ++step) {
+    if (!(d > 0)) return false;
+    if (d + db > (1 - s) * D * (1 + 1e-9)) return true;  // p's and b's balls cover the rest
+    s += 0.999 * d / D;
+    if (s >= 1) return true;  // (not reached: the check above already covers it)
+    d = clearance(cc, lerp(a, b, s), cap);
+  }
+  return false;
 }
 
 struct GridCheck {
@@ -288,6 +309,9 @@ Bound upper_bound(const CollisionChecker& cc, const GridCheck& G, const Pose& q)
   double best_grid_dist = kInf;
   if (std::getenv("EBCS_LB_DEBUG"))
     std::printf("    q clearance %.4g, cell steps dx %.4g dy %.4g rho*dt %.4g\n", dq, G.dx, G.dy, G.rho * G.dt);
+  // Candidate cells around q, best escape first: the first one q reaches by a proved
+  // segment gives the bound.
+  std::vector<std::pair<double, size_t>> cand;
   for (int ox = -3; ox <= 3; ++ox)
     for (int oy = -3; oy <= 3; ++oy)
       for (int ot = -3; ot <= 3; ++ot) {
@@ -295,12 +319,7 @@ Bound upper_bound(const CollisionChecker& cc, const GridCheck& G, const Pose& q)
         if (ix < 0 || iy < 0 || ix >= G.nx || iy >= G.ny) continue;
         const size_t c = G.id(ix, iy, it);
         const Pose p = G.centre(ix, iy, it);
-        // A certified segment from q to this cell gives an escape at max(P(q), L(c)).
-        const double via = std::max(Pq, G.L_cert[c]) - Pq;
-        if (via < b.certified && certify(cc, G.rho, q, dq, p, G.cl(c), kLinkDepth, cap)) {
-          b.linked = true;
-          b.certified = via;
-        }
+        if (G.L_cert[c] < kInf) cand.push_back({std::max(Pq, G.L_cert[c]) - Pq, c});
         // The grid estimate: from the nearest free centre.
         const double dist = std::hypot((p.x - q.x) / G.dx, (p.y - q.y) / G.dy) +
                             wrap_dtheta(p.theta, q.theta) / G.dt;
@@ -309,6 +328,18 @@ Bound upper_bound(const CollisionChecker& cc, const GridCheck& G, const Pose& q)
           b.grid = std::max(Pq, G.L_grid[c]) - Pq;
         }
       }
+  std::sort(cand.begin(), cand.end());
+  for (const auto& [via, c] : cand) {
+    const int ix = int(c % G.nx), iy = int(c / G.nx % G.ny), it = int(c / (size_t(G.nx) * G.ny));
+    const Pose p = G.centre(ix, iy, it);
+    // A certified segment from q to this cell gives an escape at max(P(q), L(c)).
+    if (certify(cc, G.rho, q, dq, p, G.cl(c), kLinkDepth, cap) ||
+        certify_walk(cc, G.rho, q, dq, p, G.cl(c), kLinkWalk, cap)) {
+      b.linked = true;
+      b.certified = via;
+      break;
+    }
+  }
   return b;
 }
 
