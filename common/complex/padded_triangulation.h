@@ -21,7 +21,9 @@ struct PaddedTriangulationInput {
   // Ranks >= num_samples are frame points. Cells made of frame points only lie beyond the
   // samples' hull and cannot touch a sample simplex, so the padding check skips them.
   int32_t num_samples = 0;
-  bool parallel = false;  // CGAL's Parallel_tag insertion (TBB); the result is canonicalised later
+  // CGAL's Parallel_tag insertion (TBB). Ignored for now: it measured slower than sequential
+  // insertion on 2 shared cores and needs libtbbmalloc (see padded_triangulation_cgal.cpp).
+  bool parallel = false;
   // Classify with CGAL::Fixed_alpha_shape_3 over the whole padded triangulation (the slow
   // reference) instead of the direct classification of the owned simplices only. Both use
   // the same exact predicates and give identical flags (tests/unit/test_alpha_classification).

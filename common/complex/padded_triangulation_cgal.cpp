@@ -1,9 +1,3 @@
-// CGAL's parallel triangulation code (Parallel_tag, Spatial_lock_grid_3) is compiled only with
-// CGAL_LINKED_WITH_TBB, which CGAL::TBB_support would define; TBB is linked anyway, and the
-// triangulation templates are instantiated in this translation unit only.
-#ifndef CGAL_LINKED_WITH_TBB
-#define CGAL_LINKED_WITH_TBB
-#endif
 #include "common/complex/padded_triangulation.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -13,10 +7,8 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
-#include <CGAL/Spatial_lock_grid_3.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <atomic>
@@ -54,15 +46,12 @@ using CbRef = CGAL::Fixed_alpha_shape_cell_base_3<K, Cb0>;
 using RtRef = CGAL::Regular_triangulation_3<K, CGAL::Triangulation_data_structure_3<VbRef, CbRef>>;
 using Alpha = CGAL::Fixed_alpha_shape_3<RtRef>;
 
-// The direct classification, with sequential or parallel (TBB) insertion.
+// The direct classification. (CGAL's Parallel_tag insertion was tried: on 2 shared cores it
+// was 1.5-4x slower than sequential insertion for 286k points, and its Concurrent_compact_container
+// needs TBB's scalable allocator, libtbbmalloc, which is not linked.)
 using CbDirect = CGAL::Triangulation_cell_base_with_info_3<CellFlags, K, Cb0>;
 using RtSeq = CGAL::Regular_triangulation_3<
     K, CGAL::Triangulation_data_structure_3<Vbi, CbDirect, CGAL::Sequential_tag>>;
-#if EBCS_PARALLEL_INSERTION
-using Lock = CGAL::Spatial_lock_grid_3<CGAL::Tag_priority_blocking>;
-using RtPar = CGAL::Regular_triangulation_3<
-    K, CGAL::Triangulation_data_structure_3<Vbi, CbDirect, CGAL::Parallel_tag>, Lock>;
-#endif
 
 // Index of the edge (i, j) of a cell, i != j, in the order 01, 02, 03, 12, 13, 23.
 constexpr int kEdgeIndex[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
@@ -385,9 +374,6 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double wmax, Clas
 
 std::atomic<bool> g_reference_alpha_shape{false};
 
-// Parallel insertion pays from about this many points on (TBB start-up and the lock grid).
-constexpr size_t kParallelMinPoints = 20000;
-
 }  // namespace
 
 PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
@@ -398,7 +384,6 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
   std::vector<std::pair<Wp, Copy>> points;
   points.reserve(n + n / 2);
   double wmax = 0;
-  CGAL::Bbox_3 bbox;
   for (int32_t i = 0; i < n; ++i) wmax = std::max(wmax, in.weight[i]);
   for (int k = -kmax; k <= kmax; ++k) {
     for (int32_t i = 0; i < n; ++i) {
@@ -406,7 +391,6 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
       double z = k == 0 ? p[2] : p[2] + k * L;
       if (k != 0 && !(z >= -pad && z < L + pad)) continue;
       points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
-      bbox += points.back().first.bbox();
     }
   }
 
@@ -430,25 +414,6 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
     return out;
   }
 
-#if EBCS_PARALLEL_INSERTION
-  const bool parallel =
-      in.parallel ||
-      (points.size() >= kParallelMinPoints &&
-       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1);
-  if (parallel) {
-    Timer t_insert;
-    Lock lock(bbox, 50);
-    RtPar rt(K(), &lock);
-    rt.insert(points.begin(), points.end());
-    rt.set_lock_data_structure(nullptr);  // the rest is sequential
-    out.insert_seconds = t_insert.seconds();
-    Timer t_extract;
-    DirectClassifier<RtPar> cl(rt, &out.base_vertex_in_alpha);
-    extract(rt, in, wmax, cl, out);
-    out.extract_seconds = t_extract.seconds();
-    return out;
-  }
-#endif
   {
     Timer t_insert;
     RtSeq rt;
