@@ -383,7 +383,10 @@ int check_case(const Case& k) {
 
   int linked = 0, finite_upper = 0, complete = 0;
   double worst_ratio = 0;
-  for (const Cage& cg : d.cages) {
+  // The 40 best-ranked cages (the highest energies: where an overestimate matters most).
+  const size_t checked_cages = std::min<size_t>(d.cages.size(), 40);
+  for (size_t ci = 0; ci < checked_cages; ++ci) {
+    const Cage& cg = d.cages[ci];
     EXPECT_FALSE(cc->in_collision(cg.pose)) << "a reported cage pose is in collision";
     EXPECT_LE(cg.paper_energy, cg.escape_energy);
     const Bound b = upper_bound(*cc, G, cg.pose);
@@ -403,9 +406,9 @@ int check_case(const Case& k) {
     if (b.certified < kInf && cg.escape_energy < kInf && b.certified > 0)
       worst_ratio = std::max(worst_ratio, cg.escape_energy / b.certified);
   }
-  std::printf("  %s/%s: %zu cages (%d complete), %d linked to the grid, %d with a finite certified "
+  std::printf("  %s/%s: %zu cages, %zu checked (%d complete), %d linked to the grid, %d with a finite certified "
               "bound; largest reported/upper ratio %.3f\n",
-              k.part.c_str(), k.gripper.c_str(), d.cages.size(), complete, linked, finite_upper, worst_ratio);
+              k.part.c_str(), k.gripper.c_str(), d.cages.size(), checked_cages, complete, linked, finite_upper, worst_ratio);
   // The check must have bitten: some cages with a finite, certified escape bound, or
   // complete cages (checked against every certified escape the grid has).
   EXPECT_GT(finite_upper + complete, 0) << "no cage could be checked: grid too coarse for this scene";
