@@ -96,7 +96,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
         cg.paper_energy = p.birth - potential;
         cg.void_tetrahedra = e - b;
         cg.void_volume = volume;
-        if (o.push_reachability) {
+        if (o.push_reachability && cg.escape_energy >= o.min_energy) {  // pruned ones need no check
           // The part must get there by a straight translation along the push direction from
           // far ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
           // collision-free (checked exactly on the swept polygon).

@@ -50,6 +50,7 @@ TetKey tet_key(const int32_t* r, const int8_t* s) {
 struct FaceRecord {
   Key key;
   int32_t cell;    // index into the owned cells
+  uint8_t local;   // the facet opposite this vertex of the cell
   uint8_t in_alpha;
   bool operator<(const FaceRecord& o) const {
     return key < o.key || (key == o.key && cell < o.cell);
@@ -57,11 +58,15 @@ struct FaceRecord {
 };
 struct EdgeRecord {
   Key key;
+  int32_t cell;   // index into the owned cells
+  uint8_t local;  // the cell's edge kEdgeVerts[local]
   uint8_t in_alpha;
   bool operator<(const EdgeRecord& o) const { return key < o.key; }
 };
 
 const int kEdgeVerts[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+// kEdgeIndex[a][b]: which of a cell's six edges joins its vertices a and b.
+const int kEdgeIndex[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
 
 struct Attempt {
   PaddedTriangulation raw;
@@ -185,7 +190,7 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
           for (int v = 0; v < 4; ++v)
             if (v != j) r[k] = c.rank[v], s[k] = c.shift[v], ++k;
           if (r[2] == kInfiniteRank) continue;
-          att.faces.push_back({triangle_key(r, s), int32_t(ci), uint8_t((c.facet_in_alpha >> j) & 1)});
+          att.faces.push_back({triangle_key(r, s), int32_t(ci), uint8_t(j), uint8_t((c.facet_in_alpha >> j) & 1)});
         }
       }
       tbb::parallel_sort(att.faces.begin(), att.faces.end());
@@ -267,13 +272,19 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
     cx.tetrahedron_in_alpha[t2] = c.cell_in_alpha && !has_frame(c.rank.data(), 4);
   }
 
-  // Triangles: each face key appears exactly twice (checked above).
-  std::vector<Key> tri_keys;
+  // Triangles: each face key appears exactly twice (checked above). Boundary relations are
+  // filled straight from the records: cell_face[cell][j] is the triangle opposite vertex j.
+  std::vector<std::array<int32_t, 4>> cell_face(cells.size(), {-1, -1, -1, -1});
+  std::vector<int32_t> tri_record;  // the first record of each triangle
+  tri_record.reserve(att.faces.size() / 2);
   for (size_t i = 0; i < att.faces.size(); i += 2) {
     const FaceRecord& f = att.faces[i];
+    const int32_t t = int32_t(cx.triangles.size());
+    cell_face[f.cell][f.local] = t;
+    cell_face[att.faces[i + 1].cell][att.faces[i + 1].local] = t;
+    tri_record.push_back(int32_t(i));
     int32_t r[3] = {int32_t(f.key.a >> 32), int32_t(f.key.a & 0xffffffff), int32_t(f.key.b >> 32)};
     int8_t s1 = int8_t(int((f.key.b >> 8) & 0xff) - 128), s2 = int8_t(int(f.key.b & 0xff) - 128);
-    tri_keys.push_back(f.key);
     cx.triangles.push_back({rank_to_vertex[r[0]], rank_to_vertex[r[1]], rank_to_vertex[r[2]]});
     cx.triangle_shift.push_back({0, s1, s2});
     cx.triangle_in_alpha.push_back((f.in_alpha | att.faces[i + 1].in_alpha) && !has_frame(r, 3));
@@ -285,23 +296,27 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   // Edges of all owned cells, deduplicated.
   std::vector<EdgeRecord> edges;
   edges.reserve(cells.size() * 6);
-  for (const RawCell& c : cells) {
+  for (size_t ci = 0; ci < cells.size(); ++ci) {
+    const RawCell& c = cells[ci];
     for (int e = 0; e < 6; ++e) {
       int a = kEdgeVerts[e][0], b = kEdgeVerts[e][1];
       if (c.rank[b] == kInfiniteRank) continue;
       int32_t r[2] = {c.rank[a], c.rank[b]};
       int8_t s[2] = {c.shift[a], c.shift[b]};
-      edges.push_back({edge_key(r, s), uint8_t((c.edge_in_alpha >> e) & 1)});
+      edges.push_back({edge_key(r, s), int32_t(ci), uint8_t(e), uint8_t((c.edge_in_alpha >> e) & 1)});
     }
   }
   tbb::parallel_sort(edges.begin(), edges.end());
-  std::vector<Key> edge_keys;
+  std::vector<std::array<int32_t, 6>> cell_edge(cells.size(), {-1, -1, -1, -1, -1, -1});
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     uint8_t in_alpha = 0;
-    while (j < edges.size() && edges[j].key == edges[i].key) in_alpha |= edges[j++].in_alpha;
+    const int32_t index = int32_t(cx.edges.size());
+    while (j < edges.size() && edges[j].key == edges[i].key) {
+      cell_edge[edges[j].cell][edges[j].local] = index;
+      in_alpha |= edges[j++].in_alpha;
+    }
     int32_t r[2] = {int32_t(edges[i].key.a >> 32), int32_t(edges[i].key.a & 0xffffffff)};
-    edge_keys.push_back(edges[i].key);
     cx.edges.push_back({rank_to_vertex[r[0]], rank_to_vertex[r[1]]});
     cx.edge_shift.push_back({0, int8_t(int(edges[i].key.b & 0xff) - 128)});
     cx.edge_in_alpha.push_back(in_alpha && !has_frame(r, 2));
@@ -310,45 +325,28 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   for (const auto& e : cx.edges)
     if (e[0] < 0 || e[1] < 0) throw std::runtime_error("periodic triangulation: edge to a hidden vertex");
 
-  // Boundary relations by binary search in the canonical arrays.
-  auto find_edge = [&](const Key& k) {
-    auto it = std::lower_bound(edge_keys.begin(), edge_keys.end(), k);
-    if (it == edge_keys.end() || !(*it == k)) throw std::runtime_error("periodic triangulation: missing edge");
-    return int32_t(it - edge_keys.begin());
-  };
-  auto find_triangle = [&](const Key& k) {
-    auto it = std::lower_bound(tri_keys.begin(), tri_keys.end(), k);
-    if (it == tri_keys.end() || !(*it == k)) throw std::runtime_error("periodic triangulation: missing triangle");
-    return int32_t(it - tri_keys.begin());
-  };
-  // Vertex ids are monotone in rank, so keys can be rebuilt from (vertex id, shift) after
-  // mapping back; simpler: keep a vertex -> rank map.
-  std::vector<int32_t> vertex_to_rank(cx.vertex_position.size());
-  for (int32_t r = 0; r < num_base; ++r)
-    if (rank_to_vertex[r] >= 0) vertex_to_rank[rank_to_vertex[r]] = r;
+  // Boundary relations. A triangle's vertices are its first cell's vertices other than the
+  // facet's opposite vertex, in the same (rank) order, so the edge opposite its vertex k is
+  // the cell edge joining the other two.
   cx.triangle_edges.resize(cx.triangles.size());
-  for (size_t i = 0; i < cx.triangles.size(); ++i) {
-    const auto& tv = cx.triangles[i];
-    const auto& ts = cx.triangle_shift[i];
-    static const int kTriEdge[3][2] = {{1, 2}, {0, 2}, {0, 1}};  // edge opposite vertex k
+  for (size_t t = 0; t < cx.triangles.size(); ++t) {
+    const FaceRecord& f = att.faces[tri_record[t]];
+    int pos[3], m = 0;
+    for (int v = 0; v < 4; ++v)
+      if (v != f.local) pos[m++] = v;
+    static const int kOther[3][2] = {{1, 2}, {0, 2}, {0, 1}};
     for (int k = 0; k < 3; ++k) {
-      int a = kTriEdge[k][0], b = kTriEdge[k][1];
-      int32_t r[2] = {vertex_to_rank[tv[a]], vertex_to_rank[tv[b]]};
-      int8_t s[2] = {ts[a], ts[b]};
-      cx.triangle_edges[i][k] = find_edge(edge_key(r, s));
+      const int32_t e = cell_edge[f.cell][kEdgeIndex[pos[kOther[k][0]]][pos[kOther[k][1]]]];
+      if (e < 0) throw std::runtime_error("periodic triangulation: missing edge");
+      cx.triangle_edges[t][k] = e;
     }
   }
   cx.tetrahedron_triangles.resize(cx.tetrahedra.size());
-  for (size_t i = 0; i < cx.tetrahedra.size(); ++i) {
-    const auto& tv = cx.tetrahedra[i];
-    const auto& ts = cx.tetrahedron_shift[i];
+  for (size_t t = 0; t < cx.tetrahedra.size(); ++t) {
     for (int k = 0; k < 4; ++k) {
-      int32_t r[3];
-      int8_t s[3];
-      int m = 0;
-      for (int v = 0; v < 4; ++v)
-        if (v != k) r[m] = vertex_to_rank[tv[v]], s[m] = ts[v], ++m;
-      cx.tetrahedron_triangles[i][k] = find_triangle(triangle_key(r, s));
+      const int32_t f = cell_face[tets[t].second][k];
+      if (f < 0) throw std::runtime_error("periodic triangulation: missing triangle");
+      cx.tetrahedron_triangles[t][k] = f;
     }
   }
   rep.timings["assemble"] = tb.seconds();

@@ -136,11 +136,43 @@ void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
                          f->vertex(CDT::ccw(e->second))->info(), f->info().id, n->info().id});
   }
 
-  // Canonical merge order: the CDT's face and edge iteration order depends on memory layout.
-  std::sort(diagonals.begin(), diagonals.end(), [](const Diagonal& x, const Diagonal& y) {
-    return std::make_pair(std::min(x.a, x.b), std::max(x.a, x.b)) <
-           std::make_pair(std::min(y.a, y.b), std::max(y.a, y.b));
+  // Canonical merge order (the CDT's face and edge iteration order depends on memory
+  // layout): the most convex merge of the two initial triangles first (the smaller of the
+  // two new corner angles' sines, so merges that would leave a corner straight or nearly
+  // reflex wait until the others are done), then by vertex ids.
+  auto third = [&](int face, int a, int b) {
+    for (int v : pieces[face])
+      if (v != a && v != b) return v;
+    return a;
+  };
+  auto turn = [&](const Vec2& p, const Vec2& q, const Vec2& r) {  // sine of the turn at q
+    const Vec2 u = q - p, w = r - q;
+    const double n = std::hypot(u.x, u.y) * std::hypot(w.x, w.y);
+    return n > 0 ? cross(u, w) / n : 0.0;
+  };
+  std::vector<double> margin(diagonals.size());
+  for (size_t k = 0; k < diagonals.size(); ++k) {
+    const Diagonal& d = diagonals[k];
+    const Vec2 A = pts[d.a], B = pts[d.b];
+    const Vec2 X = pts[third(d.fa, d.a, d.b)], Y = pts[third(d.fb, d.a, d.b)];
+    // |sine| of the merged quadrilateral's corners at A and B: near 0 means a straight (or
+    // barely bent) corner. Reflex merges are refused below whatever their rank.
+    const double at_a = std::fabs(turn(X, A, Y)), at_b = std::fabs(turn(X, B, Y));
+    margin[k] = std::min(at_a, at_b);
+  }
+  std::vector<size_t> order(diagonals.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    if (margin[x] != margin[y]) return margin[x] > margin[y];
+    const Diagonal &dx = diagonals[x], &dy = diagonals[y];
+    return std::make_pair(std::min(dx.a, dx.b), std::max(dx.a, dx.b)) <
+           std::make_pair(std::min(dy.a, dy.b), std::max(dy.a, dy.b));
   });
+  {
+    std::vector<Diagonal> sorted;
+    for (size_t k : order) sorted.push_back(diagonals[k]);
+    diagonals.swap(sorted);
+  }
   std::vector<int> parent(pieces.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"union-find", "phat"}));
   app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str();
   app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str();
-  app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho")->capture_default_str();
+  app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")->capture_default_str();
   app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
   app.add_option("--depth-backend", o.depth_backend, "exact or libccd")->capture_default_str()
       ->check(CLI::IsMember({"exact", "libccd"}));

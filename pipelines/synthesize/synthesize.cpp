@@ -119,7 +119,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   res.reused["samples"] = try_reuse(o.force, samples_path, [&] {
     samples = read_samples(samples_path);
     const auto& p = samples.params;
-    const double ts = o.theta_scale > 0 ? o.theta_scale : o.theta_scale_factor * part.rho;
+    const double ts = resolve_theta_scale(part, so);
     return samples.geometry.part_sha256 == sha256_hex(part.shape.wkt) &&
            samples.geometry.gripper_sha256 == sha256_hex(gripper.wkt) && p.samples == o.samples &&
            p.seed == o.seed && p.nu == o.nu && p.eps == o.eps && p.theta_scale == ts &&

@@ -8,6 +8,7 @@
 
 #include "common/geometry/shape.h"
 #include "common/io/cages_file.h"
+#include "common/lift/lift.h"
 
 namespace ebcs {
 
@@ -17,7 +18,8 @@ struct SynthesizeOptions {
   // Sampling.
   int64_t samples = 200000;
   uint64_t seed = 1;
-  double nu = 0.95, eps = 1e-6, theta_scale_factor = 1.5, theta_scale = 0;
+  double nu = kDefaultNu, eps = kDefaultEps, theta_scale_factor = kDefaultThetaScaleFactor,
+         theta_scale = 0;
   std::string depth_backend = "exact";
   std::string radius_bound = "support";
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("--eps", o.eps, "Depth tolerance eps subtracted before shrinking")
       ->capture_default_str();
   app.add_option("--theta-scale-factor", o.theta_scale_factor,
-                 "Lifted z = s*theta with s = factor*rho")->capture_default_str();
+                 "Lifted z = s*theta with s = factor*rho (0: auto, see common/lift/lift.h)")->capture_default_str();
   app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
   app.add_option("--depth-backend", o.depth_backend, "Penetration depth: exact or libccd")
       ->capture_default_str()->check(CLI::IsMember({"exact", "libccd"}));

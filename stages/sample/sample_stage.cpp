@@ -21,6 +21,15 @@ BBox colliding_pose_box(const BBox& g, double rho) {
   return {g.xmin - rho, g.ymin - rho, g.xmax + rho, g.ymax + rho};
 }
 
+double resolve_theta_scale(const PartFrame& part, const SampleStageOptions& o) {
+  if (o.theta_scale > 0) return o.theta_scale;
+  if (o.theta_scale_factor > 0) return o.theta_scale_factor * part.rho;
+  CollisionChecker checker(part.shape.pieces, {}, "exact");
+  double lambda_max = 0;
+  for (double l : checker.rotation_lipschitz()) lambda_max = std::max(lambda_max, l);
+  return auto_theta_scale(part.rho, lambda_max);
+}
+
 namespace {
 
 // Attempts are evaluated in blocks; within a block every attempt is independent (its pose is
@@ -47,7 +56,8 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.params.nu = o.nu;
   s.params.eps = o.eps;
   s.params.theta_scale_factor = o.theta_scale_factor;
-  s.params.theta_scale = o.theta_scale > 0 ? o.theta_scale : o.theta_scale_factor * part.rho;
+  CollisionChecker checker(part.shape.pieces, gripper.pieces, o.depth_backend);
+  s.params.theta_scale = resolve_theta_scale(part, o);
   if (!(s.params.theta_scale > 0)) throw std::invalid_argument("theta scale must be positive");
   s.params.depth_backend = o.depth_backend;
   s.params.radius_bound = o.radius_bound;
@@ -63,7 +73,6 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.box = colliding_pose_box(gripper.box, part.rho);
   s.threads = int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 
-  CollisionChecker checker(part.shape.pieces, gripper.pieces, o.depth_backend);
   const CounterRandom rng(o.seed);
   const BBox box = s.box;
   const double w = box.xmax - box.xmin, h = box.ymax - box.ymin;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/geometry/shape_io.h"
+#include "common/lift/lift.h"
 #include "common/io/samples_file.h"
 
 namespace ebcs {
@@ -16,7 +17,7 @@ struct SampleStageOptions {
   uint64_t seed = 1;
   double nu = 0.95;
   double eps = 1e-6;
-  double theta_scale_factor = 1.5;
+  double theta_scale_factor = kDefaultThetaScaleFactor;
   double theta_scale = 0;  // > 0 overrides factor * rho
   std::string depth_backend = "exact";
   // "support": per-piece rotation bound (never smaller, see CollisionChecker::
@@ -30,6 +31,10 @@ struct SampleStageOptions {
 // of (x, y)) inside the gripper, so (x, y) lies in the gripper's box grown by rho. Exactly
 // those poses matter; a pose outside is never in collision (closed box: touching is free).
 BBox colliding_pose_box(const BBox& gripper_box, double rho);
+
+// The theta scale s the options ask for: --theta-scale, else factor * rho, else (factor 0)
+// auto_theta_scale from the part's pieces (common/lift/lift.h).
+double resolve_theta_scale(const PartFrame& part, const SampleStageOptions& options);
 
 // Reads and validates both shapes (InputError naming the file), then samples.
 SampleSet run_sample_stage(const SampleStageOptions& options);

@@ -144,7 +144,8 @@ void check_basic_invariants(const Case& c, const Prepared& p, const CollisionChe
   EXPECT_EQ(s.box.xmax, want.xmax);
   EXPECT_EQ(s.box.ymax, want.ymax);
   EXPECT_EQ(s.geometry.rho, p.part.rho);
-  EXPECT_EQ(s.params.theta_scale, 1.5 * p.part.rho);
+  EXPECT_GE(s.params.theta_scale, p.part.rho);
+  EXPECT_LE(s.params.theta_scale, 1.5 * p.part.rho);
   EXPECT_EQ(s.params.seed, seed);
   EXPECT_EQ(s.params.samples, n);
 
