@@ -46,6 +46,9 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
     write_provenance(f, "ebcs-filtration", ff.threads,
                      {{"complex_content_sha256", ff.complex_content_sha256},
                       {"force", num(force)},
+                      // The value rule (common/persistence/filtration.h): ebcs-filtration
+                      // always uses the ball-aware bound.
+                      {"values", "ball-aware"},
                       {"filtration_content_sha256",
                        filtration_content_sha256(ff.complex_content_sha256, angles, force)}});
     write_timings(f, ff.timings);
