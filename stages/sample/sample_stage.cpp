@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <stdexcept>
 
@@ -90,13 +91,19 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.attempt.reserve(n);
 
   ProgressBar bar("sampling", o.samples, o.quiet);
-  std::vector<AttemptResult> block;
+  // Results of one block, allocated without initialisation so the parallel loop is the first
+  // to touch the memory (a zero-filling resize would be a serial pass over it).
+  std::unique_ptr<AttemptResult[]> block;
+  size_t block_capacity = 0;
   uint64_t next_attempt = 0;
   size_t block_size = 1 << 14;
   while (s.x.size() < n) {
     if (o.max_attempts > 0 && next_attempt >= uint64_t(o.max_attempts)) break;
     if (o.max_attempts > 0) block_size = std::min<size_t>(block_size, o.max_attempts - next_attempt);
-    block.resize(block_size);
+    if (block_size > block_capacity) {
+      block.reset(new AttemptResult[block_size]);
+      block_capacity = block_size;
+    }
     const uint64_t base = next_attempt;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, block_size, 256),
                       [&](const tbb::blocked_range<size_t>& r) {
