@@ -61,8 +61,10 @@ bool better(const Cage* a, const Cage* b) {  // a strictly better than b (null i
   return a->escape_energy > b->escape_energy;
 }
 
+// A direction's best cage is its best reachable one (cages are ranked reachable first);
+// unreachable cages stay listed and marked but never make a direction "best".
 const Cage* best_cage(const DirectionCages& d) {
-  return d.cages.empty() ? nullptr : &d.cages[0];
+  return d.cages.empty() || !d.cages[0].reachable ? nullptr : &d.cages[0];
 }
 
 template <typename F>
@@ -255,17 +257,17 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   for (size_t r = 0; r < m; ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     js << (r ? "," : "") << "\n    {\"angle_deg\": " << num(d.angle_deg) << ", \"rank\": " << r + 1
-       << ", \"best\": " << (d.cages.empty() ? "null" : cage_json(d.cages[0], "")) << ", \"cages\": [";
+       << ", \"best\": " << (best_cage(d) ? cage_json(*best_cage(d), "") : "null") << ", \"cages\": [";
     for (size_t i = 0; i < d.cages.size(); ++i)
       js << (i ? "," : "") << "\n      " << cage_json(d.cages[i], "");
     js << (d.cages.empty() ? "" : "\n    ") << "]}";
   }
   js << "\n  ],\n";
   const DirectionCages& top = res.cages.directions[res.ranking[0]];
-  if (top.cages.empty()) {
+  if (!best_cage(top)) {
     js << "  \"best\": null,\n";
   } else {
-    std::string c = cage_json(top.cages[0], "");
+    std::string c = cage_json(*best_cage(top), "");
     js << "  \"best\": {\"angle_deg\": " << num(top.angle_deg) << ", " << c.substr(1) << ",\n";
   }
   js << "  \"reused\": {";
