@@ -23,18 +23,6 @@ inline Vec2 place_point(double c, double s, const Pose& q, const Vec2& p) {
   return {c * p.x - s * p.y + q.x, s * p.x + c * p.y + q.y};
 }
 
-BBox box_of(const std::vector<Vec2>& v) {
-  if (v.empty()) return {};
-  BBox b{v[0].x, v[0].y, v[0].x, v[0].y};
-  for (const Vec2& p : v) {
-    b.xmin = std::min(b.xmin, p.x);
-    b.xmax = std::max(b.xmax, p.x);
-    b.ymin = std::min(b.ymin, p.y);
-    b.ymax = std::max(b.ymax, p.y);
-  }
-  return b;
-}
-
 BBox union_box(const std::vector<ConvexPiece>& pieces) {
   BBox b{};
   bool first = true;
@@ -104,7 +92,7 @@ std::vector<ConvexPiece> place_pieces(const std::vector<ConvexPiece>& pieces, co
     out[i].vertices.resize(pieces[i].vertices.size());
     for (size_t k = 0; k < pieces[i].vertices.size(); ++k)
       out[i].vertices[k] = place_point(c, s, q, pieces[i].vertices[k]);
-    out[i].box = box_of(out[i].vertices);
+    out[i].box = bounding_box(out[i].vertices);
   }
   return out;
 }
@@ -126,8 +114,8 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part,
     : part_(std::move(part)),
       gripper_(std::move(gripper)),
       backend_(make_depth_backend(depth_backend)) {
-  for (ConvexPiece& p : part_) p.box = box_of(p.vertices);
-  for (ConvexPiece& g : gripper_) g.box = box_of(g.vertices);
+  for (ConvexPiece& p : part_) p.box = bounding_box(p.vertices);
+  for (ConvexPiece& g : gripper_) g.box = bounding_box(g.vertices);
   gripper_box_ = union_box(gripper_);
   part_discs_.reserve(part_.size());
   for (const ConvexPiece& p : part_) {
@@ -167,7 +155,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         placed.vertices.resize(src.size());
         for (size_t k = 0; k < src.size(); ++k)
           placed.vertices[k] = place_point(c, s, q, src[k]);
-        placed.box = box_of(placed.vertices);
+        placed.box = bounding_box(placed.vertices);
         is_placed = true;
       }
       if (!placed.box.overlaps(g.box)) continue;

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "common/io/atomic_output.h"
+#include "common/util/text.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
@@ -10,18 +11,13 @@
 
 namespace ebcs {
 namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 const char* kDimName[4] = {"vertex_value", "edge_value", "triangle_value", "tetrahedron_value"};
 }  // namespace
 
 std::string filtration_content_sha256(const std::string& complex_hash,
                                       const std::vector<double>& angles, double force) {
-  std::string text = complex_hash + "\nforce=" + num(force);
-  for (double a : angles) text += "\nangle=" + num(a);
+  std::string text = complex_hash + "\nforce=" + exact_text(force);
+  for (double a : angles) text += "\nangle=" + exact_text(a);
   return sha256_hex(text);
 }
 
@@ -45,7 +41,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
     f.write("angles_deg", angles);
     write_provenance(f, "ebcs-filtration", ff.threads,
                      {{"complex_content_sha256", ff.complex_content_sha256},
-                      {"force", num(force)},
+                      {"force", exact_text(force)},
                       // The value rule (common/persistence/filtration.h): ebcs-filtration
                       // always uses the ball-aware bound.
                       {"values", "ball-aware"},

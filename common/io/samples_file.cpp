@@ -1,6 +1,7 @@
 #include "common/io/samples_file.h"
 
 #include "common/io/atomic_output.h"
+#include "common/util/text.h"
 #include "common/io/embedded_geometry.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
@@ -12,11 +13,6 @@
 namespace ebcs {
 
 namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 template <typename T>
 void append_bytes(std::string& out, const std::vector<T>& v) {
   out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
@@ -26,13 +22,13 @@ void append_bytes(std::string& out, const std::vector<T>& v) {
 std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
   return {{"samples", std::to_string(s.params.samples)},
           {"seed", std::to_string(s.params.seed)},
-          {"nu", num(s.params.nu)},
-          {"eps", num(s.params.eps)},
-          {"theta_scale_factor", num(s.params.theta_scale_factor)},
-          {"theta_scale", num(s.params.theta_scale)},
+          {"nu", exact_text(s.params.nu)},
+          {"eps", exact_text(s.params.eps)},
+          {"theta_scale_factor", exact_text(s.params.theta_scale_factor)},
+          {"theta_scale", exact_text(s.params.theta_scale)},
           {"depth_backend", s.params.depth_backend},
           {"radius_bound", s.params.radius_bound},
-          {"rho", num(s.geometry.rho)},
+          {"rho", exact_text(s.geometry.rho)},
           {"part_sha256", s.geometry.part_sha256},
           {"gripper_sha256", s.geometry.gripper_sha256}};
 }

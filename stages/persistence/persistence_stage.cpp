@@ -8,14 +8,13 @@
 #include "common/collision/collision_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
+#include "common/util/text.h"
 #include "common/util/timer.h"
 
 namespace ebcs {
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", o.min_energy);
-  return {{"engine", o.engine}, {"min_energy", buf}, {"mode", o.push ? "push" : "gravity"}};
+  return {{"engine", o.engine}, {"min_energy", exact_text(o.min_energy)}, {"mode", o.push ? "push" : "gravity"}};
 }
 
 std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& g) {

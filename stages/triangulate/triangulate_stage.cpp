@@ -4,17 +4,15 @@
 
 #include <cstdio>
 
+#include "common/util/text.h"
 #include "common/util/timer.h"
 
 namespace ebcs {
 
 std::map<std::string, std::string> triangulation_parameter_text(const TriangulateStageOptions& o) {
-  char buf[64];
   std::map<std::string, std::string> p;
-  std::snprintf(buf, sizeof buf, "%.17g", o.complex.initial_padding_fraction);
-  p["initial_padding_fraction"] = buf;
-  std::snprintf(buf, sizeof buf, "%.17g", o.complex.frame_margin_fraction);
-  p["frame_margin_fraction"] = buf;
+  p["initial_padding_fraction"] = exact_text(o.complex.initial_padding_fraction);
+  p["frame_margin_fraction"] = exact_text(o.complex.frame_margin_fraction);
   p["alpha"] = "0";
   return p;
 }
