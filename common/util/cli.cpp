@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common/util/errors.h"
+#include "common/util/huge_pages.h"
 
 namespace ebcs {
 
@@ -22,6 +23,7 @@ void add_common_options(CLI::App& app, CommonOptions& common) {
 
 int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,
             const std::function<void()>& body) {
+  relaunch_with_huge_pages(argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

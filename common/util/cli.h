@@ -18,7 +18,8 @@ struct CommonOptions {
 // Adds the shared flags to `app`. Call before declaring the tool's own options.
 void add_common_options(CLI::App& app, CommonOptions& common);
 
-// Parses argv, sets up the TBB thread limit for the duration of `body`, runs it and maps
+// Relaunches the process once with huge pages for the heap where that helps
+// (common/util/huge_pages.h), then parses argv, sets up the TBB thread limit for the duration of `body`, runs it and maps
 // exceptions to exit codes: CLI11 errors -> 2 (or 0 for --help/--version), InputError -> 3
 // (message on stderr, prefixed with the tool's name), anything else -> 1.
 int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,

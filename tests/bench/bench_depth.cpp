@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/util/huge_pages.h"
 #include "common/collision/collision_checker.h"
 #include "common/geometry/shape_io.h"
 #include "support/test_support.h"
@@ -38,6 +39,7 @@ double rate(const std::vector<Pose>& poses, double seconds, F&& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ebcs::relaunch_with_huge_pages(argv);  // as the executables do (common/util/cli.h)
   const double seconds = argc > 1 ? std::atof(argv[1]) : 0.5;
   const PreparedShape gripper =
       prepare_shape(read_shape_file(test::shared_path("data/grippers/parallel_jaw_fig5.wkt")));

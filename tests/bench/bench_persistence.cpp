@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "common/util/huge_pages.h"
 #include "common/persistence/filtration.h"
 #include "common/persistence/persistence_engine.h"
 #include "support/synthetic_complex.h"
@@ -35,6 +36,7 @@ double best_of(int repeats, F&& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ebcs::relaunch_with_huge_pages(argv);  // as the executables do (common/util/cli.h)
   using namespace ebcs;
   const size_t n = argc > 1 ? size_t(std::atol(argv[1])) : 35000;
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;

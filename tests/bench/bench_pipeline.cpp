@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "common/util/huge_pages.h"
 #include "common/complex/padded_triangulation.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/complex_file.h"
@@ -78,6 +79,7 @@ ebcs::SynthesizeResult synth(const std::string& part, int64_t n, const std::stri
 }  // namespace
 
 int main(int argc, char** argv) {
+  ebcs::relaunch_with_huge_pages(argv);  // as the executables do (common/util/cli.h)
   using namespace ebcs;
   const int64_t n = argc > 1 ? std::atoll(argv[1]) : 200000;
   std::vector<std::string> parts;

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "common/util/huge_pages.h"
 #include "common/geometry/shape_io.h"
 #include "stages/sample/sample_stage.h"
 #include "support/test_support.h"
@@ -53,6 +54,7 @@ Timing time_sampling(const PartFrame& part, const PreparedShape& gripper,
 }  // namespace
 
 int main(int argc, char** argv) {
+  ebcs::relaunch_with_huge_pages(argv);  // as the executables do (common/util/cli.h)
   const long samples = argc > 1 ? std::atol(argv[1]) : 200000;
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const std::string bound = argc > 3 ? argv[3] : "support";

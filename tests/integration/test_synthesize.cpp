@@ -211,7 +211,7 @@ TEST(Scenes, RingWideHasNoCage) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Stage by stage by hand equals the driver; --threads 1 equals --threads 2.
+// Stage by stage by hand equals the driver; --threads 1 equals --threads 2; huge pages or not.
 
 TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   test::TempDir dir;
@@ -227,7 +227,9 @@ TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
                         std::to_string(n) + " --seed 5 -o " + h + "/samples.h5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-triangulate") + " -q " + h + "/samples.h5 -o " + h + "/complex.h5");
+  // Without the huge-page relaunch (common/util/huge_pages.h): results must not depend on it.
+  r = test::run_command("EBCS_HUGE_PAGES=0 " + bin("ebcs-triangulate") + " -q " + h +
+                        "/samples.h5 -o " + h + "/complex.h5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
                         "/filtration-0.h5");
