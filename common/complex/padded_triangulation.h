@@ -6,6 +6,7 @@
 // unshifted base point. Each periodic cell has exactly one owned representative.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace ebcs {
@@ -49,14 +50,37 @@ struct PaddedTriangulation {
   int64_t points_inserted = 0;   // base points plus copies
   int64_t finite_cells_total = 0;
   bool degenerate = false;  // an owned simplex uses two copies of one point (period too short)
-  // The smallest padding that every owned finite cell with a sample vertex needed (an
-  // estimate for the next attempt when padding_sufficient is false).
+  // When padding_sufficient is false: how far beyond the base period the conflicting copies
+  // lay (an estimate for the next attempt's padding).
   double padding_needed = 0;
   // alpha_seconds: Fixed_alpha_shape_3 (reference only; the direct classification is part of
   // the extraction).
   double insert_seconds = 0, alpha_seconds = 0, extract_seconds = 0;
 };
 
+// The CGAL triangulation, kept between attempts: when the padding turns out too thin, only
+// the copies of the wider band are inserted (the regular triangulation of a point set does not
+// depend on insertion order, so this equals inserting everything afresh).
+class PaddedTriangulator {
+ public:
+  explicit PaddedTriangulator(const PaddedTriangulationInput& input);  // inserts input.padding
+  ~PaddedTriangulator();
+  PaddedTriangulator(const PaddedTriangulator&) = delete;
+  PaddedTriangulator& operator=(const PaddedTriangulator&) = delete;
+
+  // Inserts the copies in [-padding, -current) and [period + current, period + padding).
+  void extend_padding(double padding);
+  // Owned cells with their in-A flags, and the padding checks.
+  PaddedTriangulation extract();
+  double padding() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// PaddedTriangulator(input).extract().
 PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input);
 
 // Process-wide switch to the reference classification (as if every input had

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <utility>
 
+#include "common/complex/omitted_copies.h"
 #include "common/util/timer.h"
 
 namespace ebcs {
@@ -278,10 +279,10 @@ bool orthosphere(const std::array<std::array<double, 3>, 4>& p, const std::array
 // Owned cells (with their in-A flags from the classifier), the padding check, and the base
 // vertices.
 template <class Tr, class Classifier>
-void extract(const Tr& tr, const PaddedTriangulationInput& in, double wmax, Classifier& cl,
-             PaddedTriangulation& out) {
+void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
+             const OmittedCopies& omitted, Classifier& cl, PaddedTriangulation& out) {
   using Cell_handle = typename Tr::Cell_handle;
-  const double L = in.period, pad = in.padding;
+  const double L = in.period, wmax = omitted.max_weight();
   const auto vkey = [&](typename Tr::Vertex_handle v) {
     return tr.is_infinite(v) ? (int64_t(kInfiniteRank) << 8)
                              : (int64_t(v->info().base) << 8) + (v->info().shift + 128);
@@ -329,12 +330,16 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double wmax, Clas
       double r2 = 0;
       bool ok = frame_only || orthosphere(p, w, centre, r2);
       if (ok && !frame_only) {
-        // Any point beyond the padding has weight <= wmax, so it is outside the orthosphere
-        // (power > r2) once its z-distance to the centre exceeds sqrt(r2 + wmax). A 1e-6
-        // relative margin covers the rounding of the double-precision centre.
-        double reach = std::sqrt(std::max(r2 + wmax, 0.0)) * (1 + 1e-6) + 1e-9 * L;
-        out.padding_needed = std::max({out.padding_needed, reach - centre[2], centre[2] + reach - L});
-        ok = centre[2] - reach >= -pad && centre[2] + reach <= L + pad;
+        // Any copy beyond the padding has weight <= wmax, so it is outside the orthosphere
+        // (power > 0) once its z-distance to the centre exceeds sqrt(r2 + wmax): then the cell
+        // is certainly fine. A 1e-6 relative margin covers the rounding of the centre.
+        // Otherwise the left-out copies near the sphere decide (omitted_copies.h).
+        const double reach = std::sqrt(std::max(r2 + wmax, 0.0)) * (1 + 1e-6) + 1e-9 * L;
+        if (centre[2] - reach < -pad || centre[2] + reach > L + pad) {
+          const double depth = omitted.conflict_depth(centre, r2, pad);
+          out.padding_needed = std::max(out.padding_needed, depth);
+          ok = depth == 0;
+        }
       }
       if (!ok) {
         out.padding_sufficient = false;
@@ -374,57 +379,133 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double wmax, Clas
 
 std::atomic<bool> g_reference_alpha_shape{false};
 
-}  // namespace
+using CopyPoint = std::pair<Wp, Copy>;
 
-PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& in) {
-  const double L = in.period, pad = in.padding;
+// The shifted copies (k != 0) with z + kL in [-hi, -lo) or [L + lo, L + hi), plus the base
+// points themselves when lo == 0 (the first insertion).
+std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo, double hi) {
+  const double L = in.period;
   const int32_t n = int32_t(in.position.size());
-  const int kmax = int(std::ceil(pad / L)) + 1;
-
-  std::vector<std::pair<Wp, Copy>> points;
-  points.reserve(n + n / 2);
-  double wmax = 0;
-  for (int32_t i = 0; i < n; ++i) wmax = std::max(wmax, in.weight[i]);
+  const int kmax = int(std::ceil(hi / L)) + 1;
+  std::vector<CopyPoint> points;
+  if (lo == 0) points.reserve(size_t(n) + size_t(double(n) * 2 * hi / L * 1.05));
   for (int k = -kmax; k <= kmax; ++k) {
+    if (k == 0 && lo > 0) continue;
     for (int32_t i = 0; i < n; ++i) {
       const auto& p = in.position[i];
-      double z = k == 0 ? p[2] : p[2] + k * L;
-      if (k != 0 && !(z >= -pad && z < L + pad)) continue;
-      points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
+      const double z = k == 0 ? p[2] : p[2] + k * L;
+      const bool take = k == 0 || (k > 0 ? (z >= L + lo && z < L + hi) : (z >= -hi && z < -lo));
+      if (take) points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
     }
   }
+  return points;
+}
 
-  PaddedTriangulation out;
-  out.points_inserted = int64_t(points.size());
-  out.base_vertex_present.assign(n, 0);
-  out.base_vertex_in_alpha.assign(n, 0);
+}  // namespace
 
-  if (in.reference_alpha_shape || g_reference_alpha_shape.load()) {
-    Timer t_insert;
-    RtRef rt;
-    rt.insert(points.begin(), points.end());
-    out.insert_seconds = t_insert.seconds();
-    Timer t_alpha;
-    Alpha alpha(rt, 0);  // takes over rt's content
-    out.alpha_seconds = t_alpha.seconds();
-    Timer t_extract;
-    ReferenceClassifier cl(alpha);
-    extract(alpha, in, wmax, cl, out);
-    out.extract_seconds = t_extract.seconds();
+struct PaddedTriangulator::Impl {
+  virtual ~Impl() = default;
+  virtual void insert(const std::vector<CopyPoint>& points) = 0;
+  virtual PaddedTriangulation extract() = 0;
+
+  explicit Impl(const PaddedTriangulationInput& input)
+      : in(input), omitted(input.position, input.weight, input.period) {}
+  // The result's bookkeeping, before extraction.
+  PaddedTriangulation blank() const {
+    PaddedTriangulation out;
+    out.points_inserted = points_inserted;
+    out.insert_seconds = insert_seconds;
+    out.base_vertex_present.assign(in.position.size(), 0);
+    out.base_vertex_in_alpha.assign(in.position.size(), 0);
     return out;
   }
 
-  {
-    Timer t_insert;
-    RtSeq rt;
-    rt.insert(points.begin(), points.end());
-    out.insert_seconds = t_insert.seconds();
-    Timer t_extract;
-    DirectClassifier<RtSeq> cl(rt, &out.base_vertex_in_alpha);
-    extract(rt, in, wmax, cl, out);
-    out.extract_seconds = t_extract.seconds();
+  PaddedTriangulationInput in;  // in.padding: the current padding
+  OmittedCopies omitted;
+  int64_t points_inserted = 0;
+  double insert_seconds = 0;
+};
+
+namespace {
+
+class DirectImpl final : public PaddedTriangulator::Impl {
+ public:
+  using Impl::Impl;
+  void insert(const std::vector<CopyPoint>& points) override {
+    Timer t;
+    rt_.insert(points.begin(), points.end());
+    insert_seconds += t.seconds();
+    points_inserted += int64_t(points.size());
   }
-  return out;
+  PaddedTriangulation extract() override {
+    PaddedTriangulation out = blank();
+    Timer t;
+    // The classifier's cached flags belong to one attempt.
+    for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
+    DirectClassifier<RtSeq> cl(rt_, &out.base_vertex_in_alpha);
+    ::ebcs::extract(rt_, in, in.padding, omitted, cl, out);
+    out.extract_seconds = t.seconds();
+    return out;
+  }
+
+ private:
+  RtSeq rt_;
+};
+
+class ReferenceImpl final : public PaddedTriangulator::Impl {
+ public:
+  using Impl::Impl;
+  // The reference rebuilds at every extraction (Fixed_alpha_shape_3 takes over its
+  // triangulation; it is for tests only), inserting the same batches in the same order as
+  // DirectImpl, so that ties (identical points: which copy stays) are decided alike.
+  void insert(const std::vector<CopyPoint>& points) override {
+    batches_.push_back(points);
+    points_inserted += int64_t(points.size());
+  }
+  PaddedTriangulation extract() override {
+    Timer t_insert;
+    RtRef rt;
+    for (const auto& b : batches_) rt.insert(b.begin(), b.end());
+    insert_seconds = t_insert.seconds();
+    PaddedTriangulation out = blank();
+    Timer t_alpha;
+    Alpha alpha(rt, 0);
+    out.alpha_seconds = t_alpha.seconds();
+    Timer t;
+    ReferenceClassifier cl(alpha);
+    ::ebcs::extract(alpha, in, in.padding, omitted, cl, out);
+    out.extract_seconds = t.seconds();
+    return out;
+  }
+
+ private:
+  std::vector<std::vector<CopyPoint>> batches_;
+};
+
+}  // namespace
+
+PaddedTriangulator::PaddedTriangulator(const PaddedTriangulationInput& input) {
+  if (input.reference_alpha_shape || g_reference_alpha_shape.load())
+    impl_ = std::make_unique<ReferenceImpl>(input);
+  else
+    impl_ = std::make_unique<DirectImpl>(input);
+  impl_->insert(band(impl_->in, 0, input.padding));
+}
+
+PaddedTriangulator::~PaddedTriangulator() = default;
+
+void PaddedTriangulator::extend_padding(double padding) {
+  if (!(padding > impl_->in.padding)) return;
+  impl_->insert(band(impl_->in, impl_->in.padding, padding));
+  impl_->in.padding = padding;
+}
+
+PaddedTriangulation PaddedTriangulator::extract() { return impl_->extract(); }
+
+double PaddedTriangulator::padding() const { return impl_->in.padding; }
+
+PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input) {
+  return PaddedTriangulator(input).extract();
 }
 
 bool set_reference_alpha_shape(bool on) { return g_reference_alpha_shape.exchange(on); }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
@@ -106,13 +107,14 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
 
   Attempt att;
   double padding = options.initial_padding_fraction * L;
+  in.padding = padding;
+  Timer ta;
+  // Freed as soon as the cells are out, so that the assembly reuses its memory.
+  auto tri = std::make_unique<PaddedTriangulator>(in);
   for (int attempt = 0;; ++attempt) {
-    Timer ta;
-    in.padding = padding;
     att = Attempt();
-    att.raw = triangulate_padded(in);
-    rep.timings["triangulation"] += ta.seconds();
-    rep.timings["cgal_insert"] += att.raw.insert_seconds;
+    att.raw = tri->extract();
+    rep.timings["cgal_insert"] = att.raw.insert_seconds;  // all insertions so far
     rep.timings["cgal_alpha_shape"] += att.raw.alpha_seconds;
     rep.timings["cgal_extract"] += att.raw.extract_seconds;
     rep.padding_attempts = attempt + 1;
@@ -134,10 +136,14 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
                                                            : std::to_string(att.raw.cells_failing_padding) +
                                                                  " cells reach beyond the padding") +
                                "); are the samples far too sparse?");
-    // Next padding: what the failing cells reached, with a margin (cells change when the
-    // padding grows, so at least a 1.5x step), capped at two whole periods.
+    // Next padding: how deep the conflicting copies lay, with a margin (cells change when the
+    // padding grows, so at least a 1.5x step), capped at two whole periods. Only the copies
+    // of the wider band are inserted.
     padding = std::min(std::max(1.5 * padding, 1.1 * att.raw.padding_needed), 2 * L);
+    tri->extend_padding(padding);
   }
+  tri.reset();
+  rep.timings["triangulation"] = ta.seconds();
   rep.padding = padding;
   rep.points_inserted = att.raw.points_inserted;
 

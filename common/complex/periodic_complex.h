@@ -6,9 +6,11 @@
 // `padding` on both sides of the base period. A cell is *owned* when its lowest-rank vertex
 // is an unshifted point; each periodic cell has one owned representative, and identifying a
 // simplex with its shifts gives the complex of R^2 x S^1. The result is accepted only if
-// (1) every owned cell's orthosphere provably meets no point beyond the padding, so owned cells
+// (1) no copy left out of the padding conflicts with an owned cell's orthosphere (checked
+// against the actual left-out copies near it, omitted_copies.h), so owned cells
 // are exactly the cells of the periodic regular triangulation, and (2) every triangle has
-// exactly two cofaces; otherwise the padding doubles (up to whole copies) and it retries.
+// exactly two cofaces; otherwise the padding grows (up to two whole periods), only the copies
+// of the wider band are inserted into the same triangulation, and it retries.
 //
 // The outside: a frame of weight-0 points around the pose box (periodic like the samples).
 // Frame points are free poses and ordinary vertices of the complex (sample index -1, never in
@@ -32,7 +34,9 @@
 namespace ebcs {
 
 struct PeriodicComplexOptions {
-  double initial_padding_fraction = 0.2;  // of the period (enough for most parts in one go)
+  // Of the period. 0.12 suffices in one go for obj1..obj7 in the parallel jaw at 5k-200k
+  // samples (0.08 fails for some); a failure costs an extension and a second extraction.
+  double initial_padding_fraction = 0.12;
   double frame_margin_fraction = 0.05;      // of the pose box's larger side
   bool parallel = false;
 };

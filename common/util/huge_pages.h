@@ -1,13 +1,18 @@
 #pragma once
-// Transparent huge pages for the heap (glibc on Linux).
+// Transparent huge pages for the heap, and a heap that keeps what it was given (glibc on Linux).
 //
 // Why: the stages allocate a few hundred MB in large arrays and CGAL containers, and on the
-// virtualised machines this tool runs on, the kernel's first-touch fault for every 4 KiB page
-// is a large share of the run: for the triangulation of 200k samples, about 120k faults and a
-// quarter of the stage's time (measured with perf). glibc >= 2.35 can ask for transparent huge
-// pages on its heap (the tunable glibc.malloc.hugetlb=1), which cuts the faults about tenfold,
-// but tunables are read only at process start. So the executables relaunch themselves once,
-// early, with the tunable added to GLIBC_TUNABLES. Results do not depend on it.
+// virtualised machines this tool runs on, first touching fresh memory is expensive (about
+// 3 ms per MB with 4 KiB pages, measured): for the triangulation of 200k samples, about 120k
+// page faults and a quarter of the stage's time (perf). Two glibc tunables fix it:
+//  - glibc.malloc.hugetlb=1 (glibc >= 2.35): transparent huge pages on the heap, about ten
+//    times fewer faults;
+//  - glibc.malloc.mmap_max=0 and a large glibc.malloc.trim_threshold: large blocks come from
+//    the heap and freed memory stays there, so a later stage step (the complex's assembly
+//    after the CGAL triangulation is freed, the file writer) reuses it instead of faulting in
+//    fresh pages. Peak memory is unchanged; memory is returned to the system at exit.
+// Tunables are read only at process start, so the executables relaunch themselves once, early,
+// with them added to GLIBC_TUNABLES. Results do not depend on it.
 //
 // Nothing happens when: EBCS_HUGE_PAGES=0 is set; GLIBC_TUNABLES already names the tunable
 // (the relaunched process, or a user's own choice); the kernel does not offer huge pages on

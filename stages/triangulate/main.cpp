@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   app.add_option("samples", in, "Samples file from ebcs-sample")->required();
   app.add_option("-o,--output", out, "Output complex file (.h5)")->required();
   app.add_option("--initial-padding", o.complex.initial_padding_fraction,
-                 "First padding band, as a fraction of the theta period (doubles until sound)")
+                 "First padding band, as a fraction of the theta period (grows until sound)")
       ->capture_default_str()->check(CLI::Range(1e-3, 2.0));
   app.add_option("--frame-margin", o.complex.frame_margin_fraction,
                  "Frame distance outside the pose box, as a fraction of its larger side")

@@ -63,7 +63,9 @@ TEST_P(ComplexOnRealShapes, AlphaComplexIsInsideTheCollisionSpace) {
 
   // Nothing with a frame vertex is in A (frame points are free poses).
   for (size_t i = 0; i < c.num_vertices(); ++i)
-    if (c.vertex_sample[i] < 0) EXPECT_FALSE(c.vertex_in_alpha[i]);
+    if (c.vertex_sample[i] < 0) {
+      EXPECT_FALSE(c.vertex_in_alpha[i]);
+    }
 
   // The file round trip keeps every array.
   test::TempDir dir;

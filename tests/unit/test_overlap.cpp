@@ -120,8 +120,12 @@ TEST(Overlap, RandomPairsAgreeWithSamplingAndSeparation) {
                            test::overlap_along(b, a, nrm)});
       }
     }
-    if (min_ov > margin) EXPECT_TRUE(ov) << "pair " << i << " min overlap " << min_ov;
-    if (min_ov < -margin) EXPECT_FALSE(ov) << "pair " << i << " min overlap " << min_ov;
+    if (min_ov > margin) {
+      EXPECT_TRUE(ov) << "pair " << i << " min overlap " << min_ov;
+    }
+    if (min_ov < -margin) {
+      EXPECT_FALSE(ov) << "pair " << i << " min overlap " << min_ov;
+    }
     // Sampling: a point clearly inside both proves overlap.
     bool found = false;
     const BBox bb = a.box;
@@ -135,8 +139,12 @@ TEST(Overlap, RandomPairsAgreeWithSamplingAndSeparation) {
     }
     // Exact depth is positive exactly on the overlapping pairs (away from rounding level).
     const double d = exact_penetration_depth(a, b);
-    if (!ov) EXPECT_EQ(d, 0.0) << "pair " << i;
-    if (ov && min_ov > margin) EXPECT_GT(d, 0.0) << "pair " << i;
+    if (!ov) {
+      EXPECT_EQ(d, 0.0) << "pair " << i;
+    }
+    if (ov && min_ov > margin) {
+      EXPECT_GT(d, 0.0) << "pair " << i;
+    }
   }
   EXPECT_GT(overlapping, 2000);
   EXPECT_GT(separated, 2000);

@@ -39,8 +39,10 @@ void add_filler(Points& p, int count, double half, unsigned seed) {
 
 const BBox kBox{-2.5, -2.5, 2.5, 2.5};
 
-Complex build(const Points& p, double theta_scale = kScale, PeriodicComplexReport* rep = nullptr) {
+Complex build(const Points& p, double theta_scale = kScale, PeriodicComplexReport* rep = nullptr,
+              double initial_padding = PeriodicComplexOptions().initial_padding_fraction) {
   PeriodicComplexOptions o;
+  o.initial_padding_fraction = initial_padding;
   return build_periodic_complex(p.x, p.y, p.theta, p.r, theta_scale, kBox, o, rep);
 }
 
@@ -138,7 +140,9 @@ void expect_same(const Complex& a, const Complex& b, bool same_sample_index) {
   ASSERT_EQ(a.num_vertices(), b.num_vertices());
   for (size_t i = 0; i < a.num_vertices(); ++i)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.vertex_position[i][k], b.vertex_position[i][k], 1e-12);
-  if (same_sample_index) EXPECT_EQ(a.vertex_sample, b.vertex_sample);
+  if (same_sample_index) {
+    EXPECT_EQ(a.vertex_sample, b.vertex_sample);
+  }
   EXPECT_EQ(a.edges, b.edges);
   EXPECT_EQ(a.edge_shift, b.edge_shift);
   EXPECT_EQ(a.triangles, b.triangles);
@@ -188,6 +192,20 @@ TEST(PeriodicComplex, InvariantUnderPermutationShiftAndThreads) {
   }
   expect_same(one, two, true);
   expect_same(base, one, true);
+}
+
+// A padding far too thin at first grows by inserting the wider band into the same
+// triangulation: the result equals a padding wide enough from the start.
+TEST(PeriodicComplex, GrownPaddingEqualsAWidePaddingFromTheStart) {
+  Points p = random_balls(2000, 5);
+  PeriodicComplexReport thin, wide;
+  const Complex a = build(p, kScale, &thin, 0.002);
+  const Complex b = build(p, kScale, &wide, 0.6);
+  EXPECT_GT(thin.padding_attempts, 1);
+  EXPECT_EQ(wide.padding_attempts, 1);
+  EXPECT_GT(thin.padding, 0.002 * kPeriod);
+  expect_same(a, b, true);
+  EXPECT_EQ(thin.euler_whole, 0);
 }
 
 // Random points of simplices in A lie in the union of their own vertices' balls (with the
