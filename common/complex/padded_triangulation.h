@@ -56,6 +56,7 @@ struct PaddedTriangulation {
   // alpha_seconds: Fixed_alpha_shape_3 (reference only; the direct classification is part of
   // the extraction).
   double insert_seconds = 0, alpha_seconds = 0, extract_seconds = 0;
+  double vertex_seconds = 0;  // the part of extract_seconds spent on the base vertices
 };
 
 // The CGAL triangulation, kept between attempts: when the padding turns out too thin, only

@@ -10,6 +10,9 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -31,10 +34,16 @@ struct Copy {
   int8_t shift = 0;
 };
 
-// Cell info of the direct classification: cached in-A flags (see DirectClassifier).
+// Cell info of the direct classification: cached in-A flags (see DirectClassifier). The
+// extraction runs on several threads, and a flag may be cached into a neighbouring cell that
+// another thread is working on: flags are only ever ORed in, atomically, together with their
+// "done" bit, and every thread computes the same value for the same simplex, so the races
+// are benign (at worst a simplex is classified twice).
 struct CellFlags {
   uint32_t bits = 0;
 };
+inline uint32_t load_bits(const CellFlags& f) { return __atomic_load_n(&f.bits, __ATOMIC_RELAXED); }
+inline void or_bits(CellFlags& f, uint32_t b) { __atomic_fetch_or(&f.bits, b, __ATOMIC_RELAXED); }
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vbi = CGAL::Triangulation_vertex_base_with_info_3<Copy, K, Vb0>;
@@ -91,21 +100,22 @@ class DirectClassifier {
   }
 
   bool cell(Cell_handle c) {
-    const uint32_t b = c->info().bits;
+    const uint32_t b = load_bits(c->info());
     if (b & 1u) return (b & 2u) != 0;
     const bool in = !tr_.is_infinite(c) &&
                     radius_(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
                             c->vertex(3)->point(), 0) != CGAL::POSITIVE;
-    c->info().bits |= 1u | (in ? 2u : 0u);
+    or_bits(c->info(), 1u | (in ? 2u : 0u));
     return in;
   }
 
   // (c, i) must be a finite facet.
   bool facet(Cell_handle c, int i) {
     const uint32_t done = 4u << (2 * i);
-    if (c->info().bits & done) return (c->info().bits & (done << 1)) != 0;
+    const uint32_t b = load_bits(c->info());
+    if (b & done) return (b & (done << 1)) != 0;
     if (cell(c)) {
-      c->info().bits |= done | (done << 1);
+      or_bits(c->info(), done | (done << 1));
       return true;
     }
     const Cell_handle n = c->neighbor(i);
@@ -121,23 +131,24 @@ class DirectClassifier {
            (tr_.is_infinite(n->vertex(ni)) ||
             side_(a, b, d, n->vertex(ni)->point()) != CGAL::ON_BOUNDED_SIDE);
     }
-    c->info().bits |= done | (in ? done << 1 : 0u);
+    or_bits(c->info(), done | (in ? done << 1 : 0u));
     const uint32_t ndone = 4u << (2 * ni);
-    n->info().bits |= ndone | (in ? ndone << 1 : 0u);
+    or_bits(n->info(), ndone | (in ? ndone << 1 : 0u));
     return in;
   }
 
   // (c, i, j) must be a finite edge.
   bool edge(Cell_handle c, int i, int j) {
     const uint32_t done = 1u << (10 + 2 * kEdgeIndex[i][j]);
-    if (c->info().bits & done) return (c->info().bits & (done << 1)) != 0;
+    const uint32_t bits = load_bits(c->info());
+    if (bits & done) return (bits & (done << 1)) != 0;
     const Vertex_handle v1 = c->vertex(i), v2 = c->vertex(j);
     // Shortcuts without going round the edge: c or one of its two facets through the edge
     // is in A.
     const int k = other(i, j, 0), l = other(i, j, 1);
     if (cell(c) || (!tr_.is_infinite(c->vertex(l)) && facet(c, k)) ||
         (!tr_.is_infinite(c->vertex(k)) && facet(c, l))) {
-      c->info().bits |= done | (done << 1);
+      or_bits(c->info(), done | (done << 1));
       mark(v1, v2);
       return true;
     }
@@ -175,7 +186,7 @@ class DirectClassifier {
     // Cache the result in every cell round the edge.
     for (const RingCell& r : ring_) {
       const uint32_t d = 1u << (10 + 2 * kEdgeIndex[r.a][r.b]);
-      r.c->info().bits |= d | (in ? d << 1 : 0u);
+      or_bits(r.c->info(), d | (in ? d << 1 : 0u));
     }
     if (in) mark(v1, v2);
     return in;
@@ -191,7 +202,7 @@ class DirectClassifier {
       for (int k = 0; k < 4; ++k) {
         if (k == iv) continue;
         const uint32_t d = 1u << (10 + 2 * kEdgeIndex[iv][k]);
-        if ((r->info().bits & (d << 1)) && !tr_.is_infinite(r->vertex(k))) return true;
+        if ((load_bits(r->info()) & (d << 1)) && !tr_.is_infinite(r->vertex(k))) return true;
       }
     }
     if (radius_(v->point(), 0) != CGAL::POSITIVE) {
@@ -214,8 +225,9 @@ class DirectClassifier {
   };
   void mark(Vertex_handle v1, Vertex_handle v2) {
     if (!vertex_mark_) return;
-    if (v1->info().shift == 0) (*vertex_mark_)[v1->info().base] = 1;
-    if (v2->info().shift == 0) (*vertex_mark_)[v2->info().base] = 1;
+    for (Vertex_handle v : {v1, v2})
+      if (v->info().shift == 0)
+        __atomic_store_n(&(*vertex_mark_)[v->info().base], uint8_t(1), __ATOMIC_RELAXED);
   }
   // The m-th (0 or 1) index of {0, 1, 2, 3} other than a and b.
   static int other(int a, int b, int m) { return kOther[kEdgeIndex[a][b]][m]; }
@@ -276,11 +288,23 @@ bool orthosphere(const std::array<std::array<double, 3>, 4>& p, const std::array
   return std::isfinite(radius2);
 }
 
+// What one chunk of cells contributes to the extraction.
+struct ChunkResult {
+  std::vector<RawCell> cells;
+  int64_t finite = 0, failing = 0;
+  double padding_needed = 0;
+  bool degenerate = false;
+};
+
 // Owned cells (with their in-A flags from the classifier), the padding check, and the base
-// vertices.
-template <class Tr, class Classifier>
+// vertices. Cells are processed in fixed chunks of CGAL's cell order on all threads, each
+// with its own classifier, and concatenated in chunk order, so the result does not depend on
+// the thread count. make_classifier() gives a classifier; vertices are classified on one
+// thread (CGAL's incident_cells marks cells as it visits them).
+template <class Tr, class MakeClassifier>
 void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
-             const OmittedCopies& omitted, Classifier& cl, PaddedTriangulation& out) {
+             const OmittedCopies& omitted, MakeClassifier make_classifier,
+             PaddedTriangulation& out) {
   using Cell_handle = typename Tr::Cell_handle;
   const double L = in.period, wmax = omitted.max_weight();
   const auto vkey = [&](typename Tr::Vertex_handle v) {
@@ -288,18 +312,21 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
                              : (int64_t(v->info().base) << 8) + (v->info().shift + 128);
   };
   static const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  // Owned cells are about 1 in (points / base points) of all.
-  out.cells.reserve(size_t(double(tr.number_of_cells()) * in.position.size() /
-                           std::max<size_t>(1, tr.number_of_vertices())) * 11 / 10);
-  for (auto it = tr.all_cells_begin(); it != tr.all_cells_end(); ++it) {
-    const Cell_handle c = it;
+
+  std::vector<Cell_handle> all;
+  all.reserve(tr.number_of_cells());
+  for (auto it = tr.all_cells_begin(); it != tr.all_cells_end(); ++it) all.push_back(it);
+  constexpr size_t kChunk = 8192;
+  std::vector<ChunkResult> chunks((all.size() + kChunk - 1) / kChunk);
+
+  const auto process = [&](Cell_handle c, auto& cl, ChunkResult& o) {
     const bool infinite = tr.is_infinite(c);
-    if (!infinite) ++out.finite_cells_total;
+    if (!infinite) ++o.finite;
     // Local vertex order by (rank, shift); the infinite vertex sorts last.
     std::array<std::pair<int64_t, int>, 4> order;
     for (int j = 0; j < 4; ++j) order[j] = {vkey(c->vertex(j)), j};
     const auto lowest = *std::min_element(order.begin(), order.end());
-    if (c->vertex(lowest.second)->info().shift != 0) continue;  // not owned by the base period
+    if (c->vertex(lowest.second)->info().shift != 0) return;  // not owned by the base period
     std::sort(order.begin(), order.end());
     RawCell rc;
     std::array<int, 4> local;  // position in rank order -> CGAL index
@@ -337,26 +364,24 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
         const double reach = std::sqrt(std::max(r2 + wmax, 0.0)) * (1 + 1e-6) + 1e-9 * L;
         if (centre[2] - reach < -pad || centre[2] + reach > L + pad) {
           const double depth = omitted.conflict_depth(centre, r2, pad);
-          out.padding_needed = std::max(out.padding_needed, depth);
+          o.padding_needed = std::max(o.padding_needed, depth);
           ok = depth == 0;
         }
       }
       if (!ok) {
-        out.padding_sufficient = false;
-        ++out.cells_failing_padding;
+        ++o.failing;
       } else if (degenerate && frame_only) {
         // Frame-only cells are not padding-checked (the frame's hull layer makes slivers with
         // huge orthospheres); one that joins a point to its own copy is an artefact of too
         // little padding.
-        out.padding_sufficient = false;
-        ++out.cells_failing_padding;
+        ++o.failing;
       } else if (degenerate) {
         // A true periodic cell with two copies of one point: the period is too short for
         // the samples to form a simplicial complex of the torus.
-        out.degenerate = true;
+        o.degenerate = true;
       }
     }
-    if (degenerate) continue;
+    if (degenerate) return;
     for (int j = 0; j < 4; ++j) {
       // Facets with the infinite vertex (rank order: it is last) are EXTERIOR.
       if (j != 3 && rc.rank[3] == kInfiniteRank) continue;
@@ -366,15 +391,41 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
       if (rc.rank[kEdge[e][1]] == kInfiniteRank) continue;
       if (cl.edge(c, local[kEdge[e][0]], local[kEdge[e][1]])) rc.edge_in_alpha |= 1 << e;
     }
-    out.cells.push_back(rc);
-  }
+    o.cells.push_back(rc);
+  };
 
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks.size(), 1),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      auto cl = make_classifier();
+                      for (size_t k = r.begin(); k != r.end(); ++k) {
+                        ChunkResult& o = chunks[k];
+                        const size_t end = std::min(all.size(), (k + 1) * kChunk);
+                        o.cells.reserve((end - k * kChunk) * 3 / 4);
+                        for (size_t i = k * kChunk; i < end; ++i) process(all[i], cl, o);
+                      }
+                    });
+  size_t total = 0;
+  for (const ChunkResult& o : chunks) total += o.cells.size();
+  out.cells.reserve(total);
+  for (ChunkResult& o : chunks) {
+    out.cells.insert(out.cells.end(), o.cells.begin(), o.cells.end());
+    std::vector<RawCell>().swap(o.cells);
+    out.finite_cells_total += o.finite;
+    out.cells_failing_padding += o.failing;
+    out.padding_needed = std::max(out.padding_needed, o.padding_needed);
+    out.degenerate = out.degenerate || o.degenerate;
+  }
+  out.padding_sufficient = out.cells_failing_padding == 0;
+
+  Timer t_vertices;
+  auto cl = make_classifier();
   for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
     const Copy& c = v->info();
     if (c.shift != 0) continue;
     out.base_vertex_present[c.base] = 1;
     if (!out.base_vertex_in_alpha[c.base]) out.base_vertex_in_alpha[c.base] = cl.vertex(v);
   }
+  out.vertex_seconds = t_vertices.seconds();
 }
 
 std::atomic<bool> g_reference_alpha_shape{false};
@@ -442,8 +493,8 @@ class DirectImpl final : public PaddedTriangulator::Impl {
     Timer t;
     // The classifier's cached flags belong to one attempt.
     for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
-    DirectClassifier<RtSeq> cl(rt_, &out.base_vertex_in_alpha);
-    ::ebcs::extract(rt_, in, in.padding, omitted, cl, out);
+    ::ebcs::extract(rt_, in, in.padding, omitted,
+                    [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
     out.extract_seconds = t.seconds();
     return out;
   }
@@ -472,8 +523,8 @@ class ReferenceImpl final : public PaddedTriangulator::Impl {
     Alpha alpha(rt, 0);
     out.alpha_seconds = t_alpha.seconds();
     Timer t;
-    ReferenceClassifier cl(alpha);
-    ::ebcs::extract(alpha, in, in.padding, omitted, cl, out);
+    ::ebcs::extract(alpha, in, in.padding, omitted, [&] { return ReferenceClassifier(alpha); },
+                    out);
     out.extract_seconds = t.seconds();
     return out;
   }

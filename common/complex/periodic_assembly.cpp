@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -15,17 +16,42 @@ constexpr int32_t kBucketGrain = 2048;
 
 // Counting sort of records into buckets. for_each(i, put) calls put(bucket, record) for every
 // record of item i; it is called twice per item (count, then place), so it must be pure.
+// Items are split into contiguous slices counted and placed in parallel; within a bucket,
+// records keep item order whatever the number of slices, so the result never depends on it.
 template <class Record, class ForEach>
 void bucket_records(size_t num_items, int32_t num_buckets, ForEach for_each,
                     std::vector<int64_t>& offset, std::vector<Record>& out) {
-  offset.assign(size_t(num_buckets) + 1, 0);
-  for (size_t i = 0; i < num_items; ++i)
-    for_each(i, [&](int32_t b, const Record&) { ++offset[size_t(b) + 1]; });
-  for (int32_t b = 0; b < num_buckets; ++b) offset[b + 1] += offset[b];
-  out.resize(size_t(offset.back()));
-  std::vector<int64_t> cursor(offset.begin(), offset.end() - 1);
-  for (size_t i = 0; i < num_items; ++i)
-    for_each(i, [&](int32_t b, const Record& r) { out[size_t(cursor[b]++)] = r; });
+  const size_t slices = std::clamp<size_t>(
+      size_t(tbb::this_task_arena::max_concurrency()), 1, std::max<size_t>(1, num_items / 4096));
+  const size_t nb = size_t(num_buckets);
+  std::vector<int64_t> cursor(slices * nb, 0);  // per slice: count, then next position
+  const auto slice_range = [&](size_t s) {
+    return std::make_pair(num_items * s / slices, num_items * (s + 1) / slices);
+  };
+  tbb::parallel_for(size_t(0), slices, [&](size_t s) {
+    int64_t* count = cursor.data() + s * nb;
+    const auto [first, last] = slice_range(s);
+    for (size_t i = first; i < last; ++i)
+      for_each(i, [&](int32_t b, const Record&) { ++count[b]; });
+  });
+  offset.assign(nb + 1, 0);
+  int64_t running = 0;
+  for (size_t b = 0; b < nb; ++b) {
+    offset[b] = running;
+    for (size_t s = 0; s < slices; ++s) {
+      const int64_t c = cursor[s * nb + b];
+      cursor[s * nb + b] = running;
+      running += c;
+    }
+  }
+  offset[nb] = running;
+  out.resize(size_t(running));
+  tbb::parallel_for(size_t(0), slices, [&](size_t s) {
+    int64_t* next = cursor.data() + s * nb;
+    const auto [first, last] = slice_range(s);
+    for (size_t i = first; i < last; ++i)
+      for_each(i, [&](int32_t b, const Record& r) { out[size_t(next[b]++)] = r; });
+  });
 }
 
 // body(b) for every bucket, in parallel; buckets are independent.

@@ -117,6 +117,7 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
     rep.timings["cgal_insert"] = att.raw.insert_seconds;  // all insertions so far
     rep.timings["cgal_alpha_shape"] += att.raw.alpha_seconds;
     rep.timings["cgal_extract"] += att.raw.extract_seconds;
+    rep.timings["cgal_extract_vertices"] += att.raw.vertex_seconds;
     rep.padding_attempts = attempt + 1;
     if (att.raw.degenerate) {
       throw std::runtime_error(
