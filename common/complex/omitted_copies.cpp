@@ -91,27 +91,22 @@ double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double rea
   return deepest;
 }
 
-double OmittedCopies::conflict_depth(const std::array<double, 3>& c, double r2,
-                                     double padding) const {
-  const double L = period_;
+double OmittedCopies::conflict_depth(const std::array<double, 3>& c, double r2, double a,
+                                     double b, double padding) const {
+  const double L = period_, lo = a - padding, hi = b + padding;
   // Every point that can conflict lies within this distance of the centre (any weight <= wmax).
   const double reach = std::sqrt(std::max(r2 + wmax_, 0.0)) * (1 + 1e-6) + 1e-9 * L;
   double deepest = 0;
-  // Copies k periods up, k >= 1: z + kL, left out when z + kL >= L + padding.
-  for (int k = 1; c[2] + reach >= k * L; ++k) {
-    const double zlo = std::max({0.0, L + padding - k * L, c[2] - reach - k * L});
-    const double zhi = std::min(L, c[2] + reach - k * L);
-    deepest = std::max(deepest, scan(c, r2, reach, zlo, zhi, k * L,
-                                     [&](double z) { return std::max(z - L, kTiny); }));
-  }
-  // Copies k periods down: z - kL, left out when z - kL < -padding.
-  for (int k = 1; c[2] - reach < L - k * L; ++k) {
-    const double zlo = std::max(0.0, c[2] - reach + k * L);
-    const double zhi = std::min({L, k * L - padding, c[2] + reach + k * L});
-    // zhi is inclusive, so a copy exactly at -padding (inside the band) is also tested:
-    // conservative.
-    deepest = std::max(deepest, scan(c, r2, reach, zlo, zhi, -k * L,
-                                     [&](double z) { return std::max(-z, kTiny); }));
+  // Copies k periods up (z + kL) that the sphere can reach, outside the window. The upper
+  // ends are inclusive, so a copy exactly at lo (inside the window) is also tested:
+  // conservative.
+  const int k0 = int(std::floor((c[2] - reach) / L)), k1 = int(std::floor((c[2] + reach) / L));
+  for (int k = k0; k <= k1; ++k) {
+    const double zl = std::max(0.0, c[2] - reach - k * L), zh = std::min(L, c[2] + reach - k * L);
+    deepest = std::max(deepest, scan(c, r2, reach, zl, std::min(zh, lo - k * L), k * L,
+                                     [&](double z) { return std::max(a - z, kTiny); }));
+    deepest = std::max(deepest, scan(c, r2, reach, std::max(zl, hi - k * L), zh, k * L,
+                                     [&](double z) { return std::max(z - b, kTiny); }));
   }
   return deepest;
 }

@@ -26,10 +26,16 @@ class OmittedCopies {
 
   double max_weight() const { return wmax_; }
 
-  // How far the sphere (centre, r2) reaches beyond the padding: 0 if no left-out copy has
-  // power within the margin of <= 0 with respect to it, else the largest padding such a
-  // copy lies beyond the base period by (so padding must exceed it).
-  double conflict_depth(const std::array<double, 3>& centre, double r2, double padding) const;
+  // A triangulation holding the copies with z in the window [a - padding, b + padding):
+  // 0 if no left-out copy has power within the margin of <= 0 with respect to the sphere
+  // (centre, r2), else the largest distance by which such a copy lies below a or above b
+  // (so the padding must exceed it).
+  double conflict_depth(const std::array<double, 3>& centre, double r2, double a, double b,
+                        double padding) const;
+  // The whole base period: the window [-padding, period + padding).
+  double conflict_depth(const std::array<double, 3>& centre, double r2, double padding) const {
+    return conflict_depth(centre, r2, 0, period_, padding);
+  }
 
  private:
   struct Point {

@@ -3,7 +3,8 @@
 // the regular triangulation of the base points plus their copies shifted by whole periods
 // into the padding [-padding, period + padding), and the weighted alpha shape at alpha = 0.
 // Reports the cells *owned* by the base period: those whose lowest-rank vertex is an
-// unshifted base point. Each periodic cell has exactly one owned representative.
+// unshifted base point. Each periodic cell has exactly one owned representative. The period
+// may be cut into slabs triangulated separately (see `slabs`).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -22,9 +23,14 @@ struct PaddedTriangulationInput {
   // Ranks >= num_samples are frame points. Cells made of frame points only lie beyond the
   // samples' hull and cannot touch a sample simplex, so the padding check skips them.
   int32_t num_samples = 0;
-  // CGAL's Parallel_tag insertion (TBB). Ignored for now: it measured slower than sequential
-  // insertion on 2 shared cores and needs libtbbmalloc (see padded_triangulation_cgal.cpp).
+  // CGAL's Parallel_tag insertion (TBB). Ignored: it measured no faster than sequential
+  // insertion on 2 cores, and needs libtbbmalloc; slabs parallelise instead.
   bool parallel = false;
+  // The base period is cut into this many slabs along z, each triangulated on its own (with
+  // its own padding) in parallel; a cell belongs to the slab holding its lowest-rank vertex.
+  // The owned cells, and so the complex, do not depend on it; only the work does (each slab
+  // adds two padding bands).
+  int slabs = 2;
   // Classify with CGAL::Fixed_alpha_shape_3 over the whole padded triangulation (the slow
   // reference) instead of the direct classification of the owned simplices only. Both use
   // the same exact predicates and give identical flags (tests/unit/test_alpha_classification).

@@ -301,8 +301,15 @@ struct ChunkResult {
 // with its own classifier, and concatenated in chunk order, so the result does not depend on
 // the thread count. make_classifier() gives a classifier; vertices are classified on one
 // thread (CGAL's incident_cells marks cells as it visits them).
+// The part of the base period a triangulation owns, [a, b), and its padding: it holds the
+// copies with z in [a - pad, b + pad).
+struct Window {
+  double a = 0, b = 0, pad = 0;
+  bool owns(double z) const { return z >= a && z < b; }
+};
+
 template <class Tr, class MakeClassifier>
-void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
+void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win,
              const OmittedCopies& omitted, MakeClassifier make_classifier,
              PaddedTriangulation& out) {
   using Cell_handle = typename Tr::Cell_handle;
@@ -326,7 +333,11 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
     std::array<std::pair<int64_t, int>, 4> order;
     for (int j = 0; j < 4; ++j) order[j] = {vkey(c->vertex(j)), j};
     const auto lowest = *std::min_element(order.begin(), order.end());
-    if (c->vertex(lowest.second)->info().shift != 0) return;  // not owned by the base period
+    // Owned: the lowest-rank vertex is unshifted and in this triangulation's part of the period.
+    const auto low = c->vertex(lowest.second);
+    if (tr.is_infinite(low) || low->info().shift != 0 ||
+        !win.owns(in.position[low->info().base][2]))
+      return;
     std::sort(order.begin(), order.end());
     RawCell rc;
     std::array<int, 4> local;  // position in rank order -> CGAL index
@@ -362,8 +373,8 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
         // is certainly fine. A 1e-6 relative margin covers the rounding of the centre.
         // Otherwise the left-out copies near the sphere decide (omitted_copies.h).
         const double reach = std::sqrt(std::max(r2 + wmax, 0.0)) * (1 + 1e-6) + 1e-9 * L;
-        if (centre[2] - reach < -pad || centre[2] + reach > L + pad) {
-          const double depth = omitted.conflict_depth(centre, r2, pad);
+        if (centre[2] - reach < win.a - win.pad || centre[2] + reach > win.b + win.pad) {
+          const double depth = omitted.conflict_depth(centre, r2, win.a, win.b, win.pad);
           o.padding_needed = std::max(o.padding_needed, depth);
           ok = depth == 0;
         }
@@ -421,7 +432,7 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, double pad,
   auto cl = make_classifier();
   for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
     const Copy& c = v->info();
-    if (c.shift != 0) continue;
+    if (c.shift != 0 || !win.owns(in.position[c.base][2])) continue;
     out.base_vertex_present[c.base] = 1;
     if (!out.base_vertex_in_alpha[c.base]) out.base_vertex_in_alpha[c.base] = cl.vertex(v);
   }
@@ -432,43 +443,75 @@ std::atomic<bool> g_reference_alpha_shape{false};
 
 using CopyPoint = std::pair<Wp, Copy>;
 
-// The shifted copies (k != 0) with z + kL in [-hi, -lo) or [L + lo, L + hi), plus the base
-// points themselves when lo == 0 (the first insertion).
-std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo, double hi) {
+// The copies (any shift, 0 included) with z in the window [lo1, hi1) but not in [lo0, hi0)
+// (empty when lo0 == hi0: the first insertion).
+std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, double hi0,
+                            double lo1, double hi1) {
   const double L = in.period;
-  const int32_t n = int32_t(in.position.size());
-  const int kmax = int(std::ceil(hi / L)) + 1;
   std::vector<CopyPoint> points;
-  if (lo == 0) points.reserve(size_t(n) + size_t(double(n) * 2 * hi / L * 1.05));
-  for (int k = -kmax; k <= kmax; ++k) {
-    if (k == 0 && lo > 0) continue;
-    for (int32_t i = 0; i < n; ++i) {
-      const auto& p = in.position[i];
+  if (lo0 == hi0) points.reserve(size_t(double(in.position.size()) * (hi1 - lo1) / L * 1.05));
+  for (int32_t i = 0; i < int32_t(in.position.size()); ++i) {
+    const auto& p = in.position[i];
+    for (int k = int(std::floor((lo1 - p[2]) / L)); k <= int(std::ceil((hi1 - p[2]) / L)); ++k) {
       const double z = k == 0 ? p[2] : p[2] + k * L;
-      const bool take = k == 0 || (k > 0 ? (z >= L + lo && z < L + hi) : (z >= -hi && z < -lo));
-      if (take) points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
+      if (z >= lo1 && z < hi1 && !(z >= lo0 && z < hi0))
+        points.emplace_back(Wp(P3(p[0], p[1], z), in.weight[i]), Copy{i, int8_t(k)});
     }
   }
   return points;
 }
 
+// One triangulation per slab: the direct classification, kept between attempts.
+class DirectSlab {
+ public:
+  void insert(const std::vector<CopyPoint>& points) { rt_.insert(points.begin(), points.end()); }
+  void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
+               PaddedTriangulation& out) {
+    // The classifier's cached flags belong to one attempt.
+    for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
+    ::ebcs::extract(rt_, in, win, omitted,
+                    [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
+  }
+
+ private:
+  RtSeq rt_;
+};
+
+// The reference rebuilds at every extraction (Fixed_alpha_shape_3 takes over its
+// triangulation; it is for tests only), inserting the same batches in the same order as
+// DirectSlab, so that ties (identical points: which copy stays) are decided alike.
+class ReferenceSlab {
+ public:
+  void insert(const std::vector<CopyPoint>& points) { batches_.push_back(points); }
+  void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
+               PaddedTriangulation& out) {
+    RtRef rt;
+    for (const auto& b : batches_) rt.insert(b.begin(), b.end());
+    Timer t_alpha;
+    Alpha alpha(rt, 0);
+    out.alpha_seconds = t_alpha.seconds();
+    ::ebcs::extract(alpha, in, win, omitted, [&] { return ReferenceClassifier(alpha); }, out);
+  }
+
+ private:
+  std::vector<std::vector<CopyPoint>> batches_;
+};
+
 }  // namespace
 
 struct PaddedTriangulator::Impl {
   virtual ~Impl() = default;
-  virtual void insert(const std::vector<CopyPoint>& points) = 0;
+  // Inserts, into every slab, the copies its window gains when the padding grows to `padding`.
+  virtual void grow(double padding) = 0;
   virtual PaddedTriangulation extract() = 0;
 
   explicit Impl(const PaddedTriangulationInput& input)
-      : in(input), omitted(input.position, input.weight, input.period) {}
-  // The result's bookkeeping, before extraction.
-  PaddedTriangulation blank() const {
-    PaddedTriangulation out;
-    out.points_inserted = points_inserted;
-    out.insert_seconds = insert_seconds;
-    out.base_vertex_present.assign(in.position.size(), 0);
-    out.base_vertex_in_alpha.assign(in.position.size(), 0);
-    return out;
+      : in(input), omitted(input.position, input.weight, input.period) {
+    in.padding = 0;  // nothing inserted yet
+    in.slabs = std::max(1, input.slabs);
+  }
+  Window window(int s, double pad) const {
+    return {in.period * s / in.slabs, in.period * (s + 1) / in.slabs, pad};
   }
 
   PaddedTriangulationInput in;  // in.padding: the current padding
@@ -479,76 +522,77 @@ struct PaddedTriangulator::Impl {
 
 namespace {
 
-class DirectImpl final : public PaddedTriangulator::Impl {
+// The base period cut into slabs along z, each triangulated with its own padding, all in
+// parallel; a cell belongs to the slab of its lowest-rank (unshifted) vertex.
+template <class Slab>
+class SlabbedImpl final : public PaddedTriangulator::Impl {
  public:
-  using Impl::Impl;
-  void insert(const std::vector<CopyPoint>& points) override {
+  explicit SlabbedImpl(const PaddedTriangulationInput& input) : Impl(input), slabs_(in.slabs) {}
+
+  void grow(double padding) override {
     Timer t;
-    rt_.insert(points.begin(), points.end());
+    std::vector<int64_t> count(slabs_.size(), 0);
+    tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
+      const Window w0 = window(s, in.padding), w1 = window(s, padding);
+      const bool first = points_inserted == 0;
+      const auto points = band(in, first ? 0 : w0.a - w0.pad, first ? 0 : w0.b + w0.pad,
+                               w1.a - w1.pad, w1.b + w1.pad);
+      slabs_[s].insert(points);
+      count[s] = int64_t(points.size());
+    });
+    for (int64_t c : count) points_inserted += c;
+    in.padding = padding;
     insert_seconds += t.seconds();
-    points_inserted += int64_t(points.size());
   }
+
   PaddedTriangulation extract() override {
-    PaddedTriangulation out = blank();
     Timer t;
-    // The classifier's cached flags belong to one attempt.
-    for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
-    ::ebcs::extract(rt_, in, in.padding, omitted,
-                    [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
-    out.extract_seconds = t.seconds();
+    std::vector<PaddedTriangulation> part(slabs_.size());
+    tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
+      part[s].base_vertex_present.assign(in.position.size(), 0);
+      part[s].base_vertex_in_alpha.assign(in.position.size(), 0);
+      slabs_[s].extract(in, window(s, in.padding), omitted, part[s]);
+    });
+    PaddedTriangulation out = std::move(part[0]);
+    for (size_t s = 1; s < part.size(); ++s) {
+      const PaddedTriangulation& p = part[s];
+      out.cells.insert(out.cells.end(), p.cells.begin(), p.cells.end());
+      for (size_t i = 0; i < p.base_vertex_present.size(); ++i) {
+        out.base_vertex_present[i] |= p.base_vertex_present[i];
+        out.base_vertex_in_alpha[i] |= p.base_vertex_in_alpha[i];
+      }
+      out.padding_sufficient = out.padding_sufficient && p.padding_sufficient;
+      out.cells_failing_padding += p.cells_failing_padding;
+      out.finite_cells_total += p.finite_cells_total;
+      out.degenerate = out.degenerate || p.degenerate;
+      out.padding_needed = std::max(out.padding_needed, p.padding_needed);
+      out.alpha_seconds = std::max(out.alpha_seconds, p.alpha_seconds);
+      out.vertex_seconds = std::max(out.vertex_seconds, p.vertex_seconds);
+    }
+    out.points_inserted = points_inserted;
+    out.insert_seconds = insert_seconds;
+    out.extract_seconds = t.seconds() - out.alpha_seconds;
     return out;
   }
 
  private:
-  RtSeq rt_;
-};
-
-class ReferenceImpl final : public PaddedTriangulator::Impl {
- public:
-  using Impl::Impl;
-  // The reference rebuilds at every extraction (Fixed_alpha_shape_3 takes over its
-  // triangulation; it is for tests only), inserting the same batches in the same order as
-  // DirectImpl, so that ties (identical points: which copy stays) are decided alike.
-  void insert(const std::vector<CopyPoint>& points) override {
-    batches_.push_back(points);
-    points_inserted += int64_t(points.size());
-  }
-  PaddedTriangulation extract() override {
-    Timer t_insert;
-    RtRef rt;
-    for (const auto& b : batches_) rt.insert(b.begin(), b.end());
-    insert_seconds = t_insert.seconds();
-    PaddedTriangulation out = blank();
-    Timer t_alpha;
-    Alpha alpha(rt, 0);
-    out.alpha_seconds = t_alpha.seconds();
-    Timer t;
-    ::ebcs::extract(alpha, in, in.padding, omitted, [&] { return ReferenceClassifier(alpha); },
-                    out);
-    out.extract_seconds = t.seconds();
-    return out;
-  }
-
- private:
-  std::vector<std::vector<CopyPoint>> batches_;
+  std::vector<Slab> slabs_;
 };
 
 }  // namespace
 
 PaddedTriangulator::PaddedTriangulator(const PaddedTriangulationInput& input) {
   if (input.reference_alpha_shape || g_reference_alpha_shape.load())
-    impl_ = std::make_unique<ReferenceImpl>(input);
+    impl_ = std::make_unique<SlabbedImpl<ReferenceSlab>>(input);
   else
-    impl_ = std::make_unique<DirectImpl>(input);
-  impl_->insert(band(impl_->in, 0, input.padding));
+    impl_ = std::make_unique<SlabbedImpl<DirectSlab>>(input);
+  impl_->grow(input.padding);
 }
 
 PaddedTriangulator::~PaddedTriangulator() = default;
 
 void PaddedTriangulator::extend_padding(double padding) {
-  if (!(padding > impl_->in.padding)) return;
-  impl_->insert(band(impl_->in, impl_->in.padding, padding));
-  impl_->in.padding = padding;
+  if (padding > impl_->in.padding) impl_->grow(padding);
 }
 
 PaddedTriangulation PaddedTriangulator::extract() { return impl_->extract(); }
@@ -560,7 +604,6 @@ PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input) {
 }
 
 bool set_reference_alpha_shape(bool on) { return g_reference_alpha_shape.exchange(on); }
-
 int64_t bare_regular_triangulation(const std::vector<std::array<double, 3>>& position,
                                    const std::vector<double>& weight) {
   std::vector<Wp> pts;

@@ -54,6 +54,7 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   in.period = L;
   in.num_samples = int32_t(n);
   in.parallel = options.parallel;
+  in.slabs = options.slabs;
   in.position.reserve(n + 4096);
   in.weight.reserve(n + 4096);
   for (size_t r = 0; r < n; ++r) {

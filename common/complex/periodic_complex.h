@@ -10,7 +10,10 @@
 // against the actual left-out copies near it, omitted_copies.h), so owned cells
 // are exactly the cells of the periodic regular triangulation, and (2) every triangle has
 // exactly two cofaces; otherwise the padding grows (up to two whole periods), only the copies
-// of the wider band are inserted into the same triangulation, and it retries.
+// of the wider band are inserted into the same triangulation, and it retries. For speed the
+// period is cut into slabs along z, each triangulated with its own padding band on its own
+// thread; a cell is owned by the slab of its lowest-rank vertex, and the same check applies
+// to each slab's left-out copies, so the owned cells are the same whatever the slab count.
 //
 // The outside: a frame of weight-0 points around the pose box (periodic like the samples).
 // Frame points are free poses and ordinary vertices of the complex (sample index -1, never in
@@ -39,6 +42,9 @@ struct PeriodicComplexOptions {
   double initial_padding_fraction = 0.12;
   double frame_margin_fraction = 0.05;      // of the pose box's larger side
   bool parallel = false;
+  // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
+  // not depend on it.
+  int slabs = 2;
 };
 
 struct PeriodicComplexReport {

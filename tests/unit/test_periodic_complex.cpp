@@ -208,6 +208,23 @@ TEST(PeriodicComplex, GrownPaddingEqualsAWidePaddingFromTheStart) {
   EXPECT_EQ(thin.euler_whole, 0);
 }
 
+// The period cut into 1, 2 or 3 slabs triangulated separately: the same complex.
+TEST(PeriodicComplex, SlabsDoNotChangeTheComplex) {
+  const Points p = random_balls(2500, 9);
+  std::vector<Complex> c;
+  for (int slabs : {1, 2, 3}) {
+    for (double pad : {0.02, 0.3}) {
+      PeriodicComplexOptions o;
+      o.slabs = slabs;
+      o.initial_padding_fraction = pad;
+      PeriodicComplexReport rep;
+      c.push_back(build_periodic_complex(p.x, p.y, p.theta, p.r, kScale, kBox, o, &rep));
+      EXPECT_EQ(rep.euler_whole, 0) << slabs << " slabs";
+    }
+  }
+  for (size_t i = 1; i < c.size(); ++i) expect_same(c[0], c[i], true);
+}
+
 // Random points of simplices in A lie in the union of their own vertices' balls (with the
 // periodic shifts applied): A is inside the union of balls.
 TEST(PeriodicComplex, AlphaSimplicesLieInTheirBalls) {
