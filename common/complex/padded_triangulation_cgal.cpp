@@ -444,13 +444,14 @@ std::atomic<bool> g_reference_alpha_shape{false};
 using CopyPoint = std::pair<Wp, Copy>;
 
 // The copies (any shift, 0 included) with z in the window [lo1, hi1) but not in [lo0, hi0)
-// (empty when lo0 == hi0: the first insertion).
+// (empty when lo0 == hi0), leaving out the base points marked in `skip` (if given).
 std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, double hi0,
-                            double lo1, double hi1) {
+                            double lo1, double hi1, const std::vector<uint8_t>* skip = nullptr) {
   const double L = in.period;
   std::vector<CopyPoint> points;
   if (lo0 == hi0) points.reserve(size_t(double(in.position.size()) * (hi1 - lo1) / L * 1.05));
   for (int32_t i = 0; i < int32_t(in.position.size()); ++i) {
+    if (skip && (*skip)[i]) continue;
     const auto& p = in.position[i];
     for (int k = int(std::floor((lo1 - p[2]) / L)); k <= int(std::ceil((hi1 - p[2]) / L)); ++k) {
       const double z = k == 0 ? p[2] : p[2] + k * L;
@@ -465,6 +466,11 @@ std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, doub
 class DirectSlab {
  public:
   void insert(const std::vector<CopyPoint>& points) { rt_.insert(points.begin(), points.end()); }
+  // Sets present[i] for every base point i that is a vertex now.
+  void mark_present(std::vector<uint8_t>& present) const {
+    for (auto v = rt_.finite_vertices_begin(); v != rt_.finite_vertices_end(); ++v)
+      if (v->info().shift == 0) present[v->info().base] = 1;
+  }
   void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
                PaddedTriangulation& out) {
     // The classifier's cached flags belong to one attempt.
@@ -483,6 +489,12 @@ class DirectSlab {
 class ReferenceSlab {
  public:
   void insert(const std::vector<CopyPoint>& points) { batches_.push_back(points); }
+  void mark_present(std::vector<uint8_t>& present) const {
+    RtRef rt;
+    for (const auto& b : batches_) rt.insert(b.begin(), b.end());
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
+      if (v->info().shift == 0) present[v->info().base] = 1;
+  }
   void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
                PaddedTriangulation& out) {
     RtRef rt;
@@ -529,16 +541,34 @@ class SlabbedImpl final : public PaddedTriangulator::Impl {
  public:
   explicit SlabbedImpl(const PaddedTriangulationInput& input) : Impl(input), slabs_(in.slabs) {}
 
+  // The first growth inserts each slab's own part of the base period, then (once it is known
+  // which of those points are hidden) the padding bands without the hidden points: a point
+  // hidden among some of the points is hidden among all (and so are its copies), and a
+  // hidden point never conflicts with a cell unless a vertex-to-be does as well (at the
+  // cell's orthocentre, some non-hidden point has no greater power), which is inserted or
+  // checked as a left-out copy (omitted_copies.h). So this changes no owned cell.
   void grow(double padding) override {
     Timer t;
     std::vector<int64_t> count(slabs_.size(), 0);
+    if (points_inserted == 0) {
+      tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
+        const Window w = window(s, 0);
+        const auto points = band(in, 0, 0, w.a, w.b);
+        slabs_[s].insert(points);
+        count[s] = int64_t(points.size());
+      });
+      std::vector<uint8_t> present(in.position.size(), 0);
+      for (const Slab& slab : slabs_) slab.mark_present(present);
+      hidden_.assign(in.position.size(), 0);
+      for (size_t i = 0; i < present.size(); ++i) hidden_[i] = !present[i];
+    }
+    const double from = points_inserted == 0 ? 0 : in.padding;
     tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
-      const Window w0 = window(s, in.padding), w1 = window(s, padding);
-      const bool first = points_inserted == 0;
-      const auto points = band(in, first ? 0 : w0.a - w0.pad, first ? 0 : w0.b + w0.pad,
-                               w1.a - w1.pad, w1.b + w1.pad);
+      const Window w0 = window(s, from), w1 = window(s, padding);
+      const auto points =
+          band(in, w0.a - w0.pad, w0.b + w0.pad, w1.a - w1.pad, w1.b + w1.pad, &hidden_);
       slabs_[s].insert(points);
-      count[s] = int64_t(points.size());
+      count[s] += int64_t(points.size());
     });
     for (int64_t c : count) points_inserted += c;
     in.padding = padding;
@@ -577,6 +607,7 @@ class SlabbedImpl final : public PaddedTriangulator::Impl {
 
  private:
   std::vector<Slab> slabs_;
+  std::vector<uint8_t> hidden_;  // base points hidden among their own slab's part
 };
 
 }  // namespace
