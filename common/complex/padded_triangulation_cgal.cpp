@@ -102,7 +102,7 @@ class DirectClassifier {
   bool cell(Cell_handle c) {
     const uint32_t b = load_bits(c->info());
     if (b & 1u) return (b & 2u) != 0;
-    const bool in = !tr_.is_infinite(c) &&
+    const bool in = !tr_.is_infinite(c) && !any_apart(c, -1) &&
                     radius_(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
                             c->vertex(3)->point(), 0) != CGAL::POSITIVE;
     or_bits(c->info(), 1u | (in ? 2u : 0u));
@@ -114,6 +114,10 @@ class DirectClassifier {
     const uint32_t done = 4u << (2 * i);
     const uint32_t b = load_bits(c->info());
     if (b & done) return (b & (done << 1)) != 0;
+    if (any_apart(c, i)) {  // nor can its cofaces be in A
+      or_bits(c->info(), done);
+      return false;
+    }
     if (cell(c)) {
       or_bits(c->info(), done | (done << 1));
       return true;
@@ -143,6 +147,10 @@ class DirectClassifier {
     const uint32_t bits = load_bits(c->info());
     if (bits & done) return (bits & (done << 1)) != 0;
     const Vertex_handle v1 = c->vertex(i), v2 = c->vertex(j);
+    if (apart(v1->point(), v2->point())) {  // nor can any coface be in A
+      or_bits(c->info(), done);
+      return false;
+    }
     // Shortcuts without going round the edge: c or one of its two facets through the edge
     // is in A.
     const int k = other(i, j, 0), l = other(i, j, 1);
@@ -219,6 +227,27 @@ class DirectClassifier {
   }
 
  private:
+  // Disjoint balls (with a relative margin far above rounding): a simplex of A has balls with
+  // a common point (a cell or facet of A contains its orthocentre in every ball, an edge of
+  // A its radical centre, and faces of A inherit it from their cofaces), so a simplex with
+  // two disjoint balls, and every coface of it, is not in A. This only saves predicates:
+  // the classification is unchanged.
+  static bool apart(const Wp& a, const Wp& b) {
+    const double dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+    const double reach = std::sqrt(std::max(a.weight(), 0.0)) + std::sqrt(std::max(b.weight(), 0.0));
+    return dx * dx + dy * dy + dz * dz > reach * reach * (1 + 1e-9) + 1e-300;
+  }
+  // Whether two of the finite vertices of c other than `skip` have disjoint balls.
+  bool any_apart(Cell_handle c, int skip) const {
+    for (int a = 0; a < 4; ++a) {
+      if (a == skip || tr_.is_infinite(c->vertex(a))) continue;
+      for (int b = a + 1; b < 4; ++b)
+        if (b != skip && !tr_.is_infinite(c->vertex(b)) &&
+            apart(c->vertex(a)->point(), c->vertex(b)->point()))
+          return true;
+      }
+    return false;
+  }
   struct RingCell {
     Cell_handle c;
     int a, b;  // the edge's vertices in c
@@ -473,14 +502,17 @@ class DirectSlab {
   }
   void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
                PaddedTriangulation& out) {
-    // The classifier's cached flags belong to one attempt.
-    for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
+    // The classifier's cached flags belong to one attempt (new cells start cleared).
+    if (extracted_)
+      for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
+    extracted_ = true;
     ::ebcs::extract(rt_, in, win, omitted,
                     [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
   }
 
  private:
   RtSeq rt_;
+  bool extracted_ = false;
 };
 
 // The reference rebuilds at every extraction (Fixed_alpha_shape_3 takes over its

@@ -1,6 +1,7 @@
 #include "stages/triangulate/triangulate_stage.h"
 
 #include <tbb/global_control.h>
+#include <tbb/task_group.h>
 
 #include <cstdio>
 
@@ -21,10 +22,14 @@ ComplexFile run_triangulate_stage(const SampleSet& s, const TriangulateStageOpti
   Timer t;
   ComplexFile out;
   PeriodicComplexReport report;
+  // The provenance hash of the samples runs beside the triangulation (whose CGAL insertion
+  // leaves a core idle).
+  tbb::task_group hashing;
+  hashing.run([&] { out.samples_content_sha256 = samples_content_sha256(s); });
   out.complex = build_periodic_complex(s.x, s.y, s.theta, s.radius, s.params.theta_scale, s.box,
                                        o.complex, &report);
+  hashing.wait();
   out.geometry = s.geometry;
-  out.samples_content_sha256 = samples_content_sha256(s);
   out.parameters = sampling_parameter_text(s);
   for (const auto& [k, v] : triangulation_parameter_text(o)) out.parameters["triangulation." + k] = v;
   out.euler_whole = report.euler_whole;

@@ -102,9 +102,10 @@ int main(int argc, char** argv) {
     const SampleSet s = run_sample_stage(so);
     const double t_sample = since(t0);
     const double rss_after_sampling = peak_rss_mb();
-    // Best of two (the first run also pays for the allocator's and TBB's warm-up).
+    // Best of three, for both (the first run also pays for the allocator's and TBB's warm-up,
+    // and this machine is shared).
     double t_stage = 1e300;
-    for (int rep = 0; rep < 2; ++rep) {
+    for (int rep = 0; rep < 3; ++rep) {
       obj1_complex = ComplexFile();
       t0 = Clock::now();
       obj1_complex = run_triangulate_stage(s, TriangulateStageOptions{});
@@ -120,18 +121,18 @@ int main(int argc, char** argv) {
       }
       double t_bare = 1e300;
       int64_t cells = 0;
-      for (int rep = 0; rep < 2; ++rep) {
+      for (int rep = 0; rep < 3; ++rep) {
         t0 = Clock::now();
         cells = bare_regular_triangulation(pos, w);
         t_bare = std::min(t_bare, since(t0));
       }
       const Complex& c = obj1_complex.complex;
       std::printf("\n(a) triangulation, obj1, s = %lld (sampling took %.2f s)\n", (long long)n, t_sample);
-      std::printf("    triangulation stage   %8.2f s   best of 2 (V %zu, E %zu, F %zu, T %zu; padding %.3g; hidden %lld)\n",
+      std::printf("    triangulation stage   %8.2f s   best of 3 (V %zu, E %zu, F %zu, T %zu; padding %.3g; hidden %lld)\n",
                   t_stage, c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(),
                   obj1_complex.padding, (long long)obj1_complex.hidden_samples);
       for (const auto& [k, v] : obj1_complex.timings) std::printf("        %-22s %8.3f s\n", k.c_str(), v);
-      std::printf("    bare CGAL regular     %8.2f s   best of 2 (%lld finite cells, no copies, no alpha shape)\n",
+      std::printf("    bare CGAL regular     %8.2f s   best of 3 (%lld finite cells, no copies, no alpha shape)\n",
                   t_bare, (long long)cells);
       std::printf("    ratio stage / bare    %8.2f x   (target <= 2x)\n", t_stage / t_bare);
       std::printf("    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
