@@ -1,6 +1,8 @@
 #include "common/io/atomic_output.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -46,6 +48,41 @@ void fsync_path(const std::string& path, int flags, const std::string& what) {
     throw std::runtime_error(path + ": cannot sync " + what + ": " + std::strerror(err));
 }
 
+// This machine's name as it appears in temporary names (no '/' or '.').
+std::string host_tag() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0 || !buf[0]) return "host";
+  std::string h(buf);
+  for (char& c : h)
+    if (c == '/' || c == '.') c = '_';
+  return h;
+}
+
+// Removes ".<name>.tmp.<host>.<pid>.<16 hex>" files of this host whose process is gone (a
+// writer killed before it could clean up). Files of other hosts (a shared folder on a
+// cluster) and of live processes are left alone.
+void remove_stale_temporaries(const std::string& dir, const std::string& name,
+                              const std::string& host) {
+  const std::string head = "." + name + ".tmp." + host + ".";
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string f = e->d_name;
+    if (f.size() <= head.size() || f.compare(0, head.size(), head) != 0) continue;
+    const std::string rest = f.substr(head.size());  // "<pid>.<16 hex>"
+    const size_t dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0 || rest.size() - dot - 1 != 16) continue;
+    const std::string pid_text = rest.substr(0, dot), hex = rest.substr(dot + 1);
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos ||
+        hex.find_first_not_of("0123456789abcdef") != std::string::npos || pid_text.size() > 9)
+      continue;
+    const pid_t pid = pid_t(std::stol(pid_text));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    ::unlink(((dir == "/" ? "" : dir) + "/" + f).c_str());
+  }
+  ::closedir(d);
+}
+
 }  // namespace
 
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
@@ -56,7 +93,9 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   struct stat st{};
   if (::stat(final_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw std::runtime_error(final_ + ": is a folder; cannot write an output there");
-  std::string prefix = (dir == "/" ? "/" : dir + "/") + "." + name + ".tmp." +
+  const std::string host = host_tag();
+  remove_stale_temporaries(dir, name, host);
+  std::string prefix = (dir == "/" ? "/" : dir + "/") + "." + name + ".tmp." + host + "." +
                        std::to_string(::getpid()) + ".";
   // Reserve a fresh name (O_EXCL), which also checks early that the folder is writable.
   for (int attempt = 0;; ++attempt) {

@@ -2,6 +2,8 @@
 // Outputs are written to a temporary file in the destination's folder, fsync'd and renamed
 // over the destination only on commit(): an interrupted stage never leaves a file that looks
 // complete, and an older file at the destination survives until the new one is whole.
+// Temporary names are ".<name>.tmp.<host>.<pid>.<random>"; a new output to the same path
+// removes those of this host whose writer process no longer exists (killed mid-write).
 #include <string>
 
 namespace ebcs {

@@ -37,8 +37,11 @@ TEST(AtomicOutput, TempIsHiddenInTheSameFolderAndUnique) {
   std::string final_path = dir.file("out.h5");
   AtomicOutput a(final_path), b(final_path);
   EXPECT_EQ(a.final_path(), final_path);
-  std::string prefix = dir.path() + "/.out.h5.tmp." + std::to_string(getpid()) + ".";
-  EXPECT_EQ(a.temp_path().rfind(prefix, 0), 0u) << a.temp_path();
+  const std::string head = dir.path() + "/.out.h5.tmp.";
+  const std::string tail = "." + std::to_string(getpid()) + ".";
+  EXPECT_EQ(a.temp_path().rfind(head, 0), 0u) << a.temp_path();
+  const std::string prefix = a.temp_path().substr(0, a.temp_path().find(tail) + tail.size());
+  EXPECT_NE(a.temp_path().find(tail), std::string::npos) << a.temp_path();  // <host>.<pid>.
   EXPECT_GT(a.temp_path().size(), prefix.size());
   EXPECT_NE(a.temp_path(), b.temp_path());
   EXPECT_TRUE(file_exists(a.temp_path()));  // reserved at construction
@@ -206,6 +209,36 @@ TEST(AtomicOutput, SigkillMidWriteKeepsTheOldFile) {
   std::vector<std::string> left = orphans(dir.path());
   ASSERT_EQ(left.size(), 1u);
   EXPECT_THROW(h5::File::open(left[0], "ebcs-test", 1), InputError);
+}
+
+// The next output to the same path removes what a killed writer of this host left, but not
+// temporaries of live processes, of other hosts, of other outputs, or other files.
+TEST(AtomicOutput, NextWriteRemovesTemporariesOfKilledWriters) {
+  TempDir dir;
+  const std::string path = dir.file("complex.h5");
+  kill_writer_mid_write(path);
+  ASSERT_EQ(orphans(dir.path()).size(), 1u);
+  const std::string killed = orphans(dir.path())[0];
+  std::string live;
+  {
+    AtomicOutput other(path);  // a live writer (this process) of the same output
+    live = other.temp_path();
+  }
+  // The killed writer's temporary is gone once a new output is opened.
+  EXPECT_FALSE(file_exists(killed));
+  // Lookalikes that must survive: another host, another output, a non-matching suffix.
+  const std::string host_part = killed.substr(killed.find(".tmp.") + 5);
+  const std::string pid_and_rand = host_part.substr(host_part.find('.') + 1);
+  const std::string other_host = dir.path() + "/.complex.h5.tmp.elsewhere." + pid_and_rand;
+  const std::string other_output = dir.path() + "/.samples.h5.tmp." + host_part;
+  const std::string odd = killed + "x";
+  for (const std::string& f : {other_host, other_output, odd}) write_file(f, "keep");
+  { AtomicOutput again(path); }
+  for (const std::string& f : {other_host, other_output, odd}) EXPECT_TRUE(file_exists(f)) << f;
+  // A temporary of a live process (this one, via a second writer) is never touched.
+  AtomicOutput held(path);
+  { AtomicOutput another(path); }
+  EXPECT_TRUE(file_exists(held.temp_path()));
 }
 
 }  // namespace
