@@ -245,7 +245,7 @@ class DirectClassifier {
         if (b != skip && !tr_.is_infinite(c->vertex(b)) &&
             apart(c->vertex(a)->point(), c->vertex(b)->point()))
           return true;
-      }
+    }
     return false;
   }
   struct RingCell {
@@ -325,11 +325,6 @@ struct ChunkResult {
   bool degenerate = false;
 };
 
-// Owned cells (with their in-A flags from the classifier), the padding check, and the base
-// vertices. Cells are processed in fixed chunks of CGAL's cell order on all threads, each
-// with its own classifier, and concatenated in chunk order, so the result does not depend on
-// the thread count. make_classifier() gives a classifier; vertices are classified on one
-// thread (CGAL's incident_cells marks cells as it visits them).
 // The part of the base period a triangulation owns, [a, b), and its padding: it holds the
 // copies with z in [a - pad, b + pad).
 struct Window {
@@ -337,6 +332,11 @@ struct Window {
   bool owns(double z) const { return z >= a && z < b; }
 };
 
+// Owned cells of the window (with their in-A flags from the classifier), the padding check,
+// and the window's base vertices. Cells are processed in fixed chunks of CGAL's cell order on
+// all threads, each with its own classifier, and concatenated in chunk order, so the result
+// does not depend on the thread count. make_classifier() gives a classifier; vertices are
+// classified on one thread (CGAL's incident_cells marks cells as it visits them).
 template <class Tr, class MakeClassifier>
 void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win,
              const OmittedCopies& omitted, MakeClassifier make_classifier,
