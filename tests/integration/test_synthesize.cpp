@@ -23,6 +23,7 @@
 #include "common/io/hdf5_file.h"
 #include "common/io/samples_file.h"
 #include "pipelines/synthesize/synthesize.h"
+#include "support/complex_compare.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -43,26 +44,7 @@ std::string jaw() { return gripper("parallel_jaw_fig5"); }
 // Comparisons.
 
 void expect_same_complex(const ComplexFile& fa, const ComplexFile& fb) {
-  const Complex& a = fa.complex;
-  const Complex& b = fb.complex;
-  EXPECT_EQ(a.theta_scale, b.theta_scale);
-  EXPECT_EQ(a.period, b.period);
-  EXPECT_TRUE(a.vertex_position == b.vertex_position) << "vertex_position";
-  EXPECT_TRUE(a.vertex_radius == b.vertex_radius) << "vertex_radius";
-  EXPECT_TRUE(a.vertex_sample == b.vertex_sample) << "vertex_sample";
-  EXPECT_TRUE(a.edges == b.edges) << "edges";
-  EXPECT_TRUE(a.edge_shift == b.edge_shift) << "edge_shift";
-  EXPECT_TRUE(a.triangles == b.triangles) << "triangles";
-  EXPECT_TRUE(a.triangle_shift == b.triangle_shift) << "triangle_shift";
-  EXPECT_TRUE(a.tetrahedra == b.tetrahedra) << "tetrahedra";
-  EXPECT_TRUE(a.tetrahedron_shift == b.tetrahedron_shift) << "tetrahedron_shift";
-  EXPECT_TRUE(a.triangle_edges == b.triangle_edges) << "triangle_edges";
-  EXPECT_TRUE(a.tetrahedron_triangles == b.tetrahedron_triangles) << "tetrahedron_triangles";
-  EXPECT_TRUE(a.triangle_cofaces == b.triangle_cofaces) << "triangle_cofaces";
-  EXPECT_TRUE(a.vertex_in_alpha == b.vertex_in_alpha) << "vertex_in_alpha";
-  EXPECT_TRUE(a.edge_in_alpha == b.edge_in_alpha) << "edge_in_alpha";
-  EXPECT_TRUE(a.triangle_in_alpha == b.triangle_in_alpha) << "triangle_in_alpha";
-  EXPECT_TRUE(a.tetrahedron_in_alpha == b.tetrahedron_in_alpha) << "tetrahedron_in_alpha";
+  test::expect_same_complex(fa.complex, fb.complex);
   EXPECT_EQ(fa.samples_content_sha256, fb.samples_content_sha256);
   EXPECT_EQ(complex_content_sha256(fa), complex_content_sha256(fb));
 }

@@ -10,6 +10,7 @@
 
 #include "common/complex/padded_triangulation.h"
 #include "common/complex/periodic_complex.h"
+#include "support/complex_compare.h"
 #include "common/lift/lift.h"
 
 namespace ebcs {
@@ -41,39 +42,13 @@ Complex build(const Points& p, bool reference, PeriodicComplexReport* rep = null
   return build_periodic_complex(p.x, p.y, p.theta, p.r, kScale, kBox, o, rep);
 }
 
-// Same triangulation, same flags; returns the number of simplices in A.
-size_t expect_identical(const Complex& a, const Complex& b) {
-  EXPECT_EQ(a.vertex_sample, b.vertex_sample);
-  EXPECT_EQ(a.edges, b.edges);
-  EXPECT_EQ(a.edge_shift, b.edge_shift);
-  EXPECT_EQ(a.triangles, b.triangles);
-  EXPECT_EQ(a.triangle_shift, b.triangle_shift);
-  EXPECT_EQ(a.tetrahedra, b.tetrahedra);
-  EXPECT_EQ(a.tetrahedron_shift, b.tetrahedron_shift);
-  EXPECT_EQ(a.triangle_cofaces, b.triangle_cofaces);
-  auto same = [](const std::vector<uint8_t>& u, const std::vector<uint8_t>& v, const char* what) {
-    EXPECT_EQ(u.size(), v.size()) << what;
-    size_t differ = 0, first = u.size();
-    for (size_t i = 0; i < std::min(u.size(), v.size()); ++i)
-      if (u[i] != v[i]) first = std::min(first, i), ++differ;
-    EXPECT_EQ(differ, 0u) << what << ": first difference at " << first;
-    size_t in = 0;
-    for (uint8_t f : u) in += f != 0;
-    return in;
-  };
-  return same(a.vertex_in_alpha, b.vertex_in_alpha, "vertices") +
-         same(a.edge_in_alpha, b.edge_in_alpha, "edges") +
-         same(a.triangle_in_alpha, b.triangle_in_alpha, "triangles") +
-         same(a.tetrahedron_in_alpha, b.tetrahedron_in_alpha, "tetrahedra");
-}
-
 void check_both_ways(const Points& p) {
   PeriodicComplexReport rd, rr;
   Complex direct = build(p, false, &rd);
   Complex reference = build(p, true, &rr);
   EXPECT_EQ(rd.timings["cgal_alpha_shape"], 0.0);  // the direct path really ran
   EXPECT_GT(rr.timings["cgal_alpha_shape"], 0.0);
-  size_t in = expect_identical(direct, reference);
+  size_t in = test::expect_same_complex(direct, reference);
   EXPECT_GT(in, 0u);
 }
 

@@ -9,6 +9,7 @@
 #include "common/complex/periodic_complex.h"
 #include "common/lift/lift.h"
 #include "support/betti.h"
+#include "support/complex_compare.h"
 
 namespace ebcs {
 namespace {
@@ -136,26 +137,9 @@ Points random_balls(int n, unsigned seed) {
   return p;
 }
 
+// Positions: a whole-turn shift of theta rounds z.
 void expect_same(const Complex& a, const Complex& b, bool same_sample_index) {
-  ASSERT_EQ(a.num_vertices(), b.num_vertices());
-  for (size_t i = 0; i < a.num_vertices(); ++i)
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.vertex_position[i][k], b.vertex_position[i][k], 1e-12);
-  if (same_sample_index) {
-    EXPECT_EQ(a.vertex_sample, b.vertex_sample);
-  }
-  EXPECT_EQ(a.edges, b.edges);
-  EXPECT_EQ(a.edge_shift, b.edge_shift);
-  EXPECT_EQ(a.triangles, b.triangles);
-  EXPECT_EQ(a.triangle_shift, b.triangle_shift);
-  EXPECT_EQ(a.tetrahedra, b.tetrahedra);
-  EXPECT_EQ(a.tetrahedron_shift, b.tetrahedron_shift);
-  EXPECT_EQ(a.triangle_cofaces, b.triangle_cofaces);
-  EXPECT_EQ(a.triangle_edges, b.triangle_edges);
-  EXPECT_EQ(a.tetrahedron_triangles, b.tetrahedron_triangles);
-  EXPECT_EQ(a.vertex_in_alpha, b.vertex_in_alpha);
-  EXPECT_EQ(a.edge_in_alpha, b.edge_in_alpha);
-  EXPECT_EQ(a.triangle_in_alpha, b.triangle_in_alpha);
-  EXPECT_EQ(a.tetrahedron_in_alpha, b.tetrahedron_in_alpha);
+  test::expect_same_complex(a, b, {same_sample_index, 1e-12});
 }
 
 TEST(PeriodicComplex, InvariantUnderPermutationShiftAndThreads) {
