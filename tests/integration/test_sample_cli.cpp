@@ -19,6 +19,7 @@
 #include "common/io/hdf5_file.h"
 #include "common/io/samples_file.h"
 #include "common/util/errors.h"
+#include "support/sample_compare.h"
 #include "support/test_support.h"
 
 extern char** environ;
@@ -37,12 +38,7 @@ std::string q(const std::string& s) { return "'" + s + "'"; }
 
 void expect_same_samples(const SampleSet& a, const SampleSet& b) {
   ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.theta, b.theta);
-  EXPECT_EQ(a.depth, b.depth);
-  EXPECT_EQ(a.radius, b.radius);
-  EXPECT_EQ(a.attempt, b.attempt);
+  test::expect_same_sample_arrays(a, b);
   EXPECT_EQ(a.attempts, b.attempts);
   EXPECT_EQ(a.params.seed, b.params.seed);
   EXPECT_EQ(a.params.samples, b.params.samples);

@@ -21,6 +21,7 @@
 #include "common/lift/lift.h"
 #include "common/util/random.h"
 #include "stages/sample/sample_stage.h"
+#include "support/sample_compare.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -391,11 +392,7 @@ TEST(SampleSoundnessProbe, SameOptionsSameSamplesWithinAProcess) {
     SCOPED_TRACE("after sampling " + all[other].name);
     (void)run_sample_stage(options_for(all[other], "support", 200, 1));
     const SampleSet again = run_sample_stage(o);
-    EXPECT_EQ(first.x, again.x);
-    EXPECT_EQ(first.theta, again.theta);
-    EXPECT_EQ(first.depth, again.depth);
-    EXPECT_EQ(first.radius, again.radius);
-    EXPECT_EQ(first.attempt, again.attempt);
+    test::expect_same_sample_arrays(first, again);
   }
 }
 
@@ -407,12 +404,7 @@ TEST(SampleSoundnessProbe, RunSampleStageMatchesKernel) {
   const SampleStageOptions o = options_for(c, "support", 1000, 3);
   const SampleSet a = sample_poses(p.part, p.gripper, o);
   const SampleSet b = run_sample_stage(o);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.theta, b.theta);
-  EXPECT_EQ(a.depth, b.depth);
-  EXPECT_EQ(a.radius, b.radius);
-  EXPECT_EQ(a.attempt, b.attempt);
+  test::expect_same_sample_arrays(a, b);
   EXPECT_EQ(a.attempts, b.attempts);
   EXPECT_EQ(b.geometry.part_file_sha256.size(), 64u);
   EXPECT_EQ(b.geometry.gripper_file_sha256.size(), 64u);

@@ -11,6 +11,7 @@
 #include "common/complex/padded_triangulation.h"
 #include "common/complex/periodic_complex.h"
 #include "support/complex_compare.h"
+#include "support/lifted_points.h"
 #include "common/lift/lift.h"
 
 namespace ebcs {
@@ -20,15 +21,9 @@ constexpr double kScale = 2.0;  // z = 2 theta: exact both ways
 const double kPeriod = kTwoPi * kScale;
 const BBox kBox{-2.5, -2.5, 2.5, 2.5};
 
-struct Points {
-  std::vector<double> x, y, theta, r;
-  void add(double px, double py, double z, double rr) {
-    x.push_back(px);
-    y.push_back(py);
-    theta.push_back(z / kScale);
-    r.push_back(rr);
-  }
-};
+// Points by lifted z, theta = z / kScale.
+using Points = test::LiftedPoints;
+static_assert(kScale == 2.0, "LiftedPoints lifts with scale 2 by default");
 
 struct ReferenceScope {
   explicit ReferenceScope(bool on) : previous(set_reference_alpha_shape(on)) {}

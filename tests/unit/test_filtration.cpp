@@ -10,27 +10,13 @@
 #include <vector>
 
 #include "common/persistence/filtration.h"
+#include "support/filtration_reference.h"
 #include "support/synthetic_complex.h"
 
 namespace ebcs {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The order by a plain comparison sort: the definition, independent of the implementation.
-std::vector<int64_t> reference_order(const Filtration& f) {
-  std::vector<int64_t> ids;
-  for (int d = 0; d < 4; ++d)
-    for (size_t i = 0; i < f.value[d].size(); ++i) ids.push_back(SimplexId::make(d, int64_t(i)));
-  std::sort(ids.begin(), ids.end(), [&](int64_t a, int64_t b) {
-    const double va = f.value[SimplexId::dim(a)][size_t(SimplexId::index(a))];
-    const double vb = f.value[SimplexId::dim(b)][size_t(SimplexId::index(b))];
-    if (va != vb) return va > vb;
-    if (SimplexId::dim(a) != SimplexId::dim(b)) return SimplexId::dim(a) < SimplexId::dim(b);
-    return SimplexId::index(a) < SimplexId::index(b);
-  });
-  return ids;
-}
 
 Complex random_complex(size_t n, uint64_t seed, bool quantize) {
   Complex c = test::complex_from_points(test::random_points(n, seed));
@@ -91,7 +77,7 @@ TEST(Filtration, OrderMatchesReferenceSort) {
       const Complex c = random_complex(200 + 50 * seed, seed, quantize);
       for (const double angle : {0.0, 90.0, 123.4, 250.0}) {
         const Filtration f = make_filtration(c, angle, 1.0);
-        ASSERT_EQ(f.order, reference_order(f)) << "seed " << seed << " angle " << angle;
+        ASSERT_EQ(f.order, test::reference_order(f)) << "seed " << seed << " angle " << angle;
         ++cases;
       }
     }
@@ -145,7 +131,7 @@ TEST(Filtration, IdenticalForAnyThreadCountAndRepeatable) {
     EXPECT_EQ(f->order, one.order);
     for (int d = 0; d < 4; ++d) EXPECT_EQ(f->value[d], one.value[d]);
   }
-  EXPECT_EQ(one.order, reference_order(one));
+  EXPECT_EQ(one.order, test::reference_order(one));
 }
 
 TEST(Filtration, ExactTiesAlongAnAxis) {
@@ -153,7 +139,7 @@ TEST(Filtration, ExactTiesAlongAnAxis) {
   Complex c = test::complex_from_points(test::grid_points(5, 0.5));
   const Filtration f = make_filtration(c, 90, 3.0);
   for (size_t v = 0; v < c.num_vertices(); ++v) ASSERT_EQ(f.value[0][v], 3.0 * c.vertex_position[v][1]);
-  EXPECT_EQ(f.order, reference_order(f));
+  EXPECT_EQ(f.order, test::reference_order(f));
   // The first simplex is the lowest-index vertex of the top row (y = 2): vertex (0, 4, 0).
   EXPECT_EQ(f.order.front(), SimplexId::make(0, 4 * 5));
 }

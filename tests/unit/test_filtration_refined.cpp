@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/persistence/filtration.h"
+#include "support/filtration_reference.h"
 #include "support/synthetic_complex.h"
 
 namespace ebcs {
@@ -26,21 +27,6 @@ using P3 = std::array<double, 3>;
 double potential(const std::array<double, 2>& g, const P3& p) { return g[0] * p[0] + g[1] * p[1]; }
 double dist(const P3& a, const P3& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-// The order by a plain comparison sort: the definition, independent of the implementation.
-std::vector<int64_t> reference_order(const Filtration& f) {
-  std::vector<int64_t> ids;
-  for (int d = 0; d < 4; ++d)
-    for (size_t i = 0; i < f.value[d].size(); ++i) ids.push_back(SimplexId::make(d, int64_t(i)));
-  std::sort(ids.begin(), ids.end(), [&](int64_t a, int64_t b) {
-    const double va = f.value[SimplexId::dim(a)][size_t(SimplexId::index(a))];
-    const double vb = f.value[SimplexId::dim(b)][size_t(SimplexId::index(b))];
-    if (va != vb) return va > vb;
-    if (SimplexId::dim(a) != SimplexId::dim(b)) return SimplexId::dim(a) < SimplexId::dim(b);
-    return SimplexId::index(a) < SimplexId::index(b);
-  });
-  return ids;
 }
 
 // A Delaunay complex of n points in [0,1) x [0,1) x [0, 3) stored the periodic way: period 1,
@@ -197,7 +183,7 @@ TEST(BallAwareFiltration, FacesNeverBelowCofacesAndOrderIsTheDefinition) {
         for (const int32_t e : c.triangle_edges[t]) ASSERT_GE(f.value[1][size_t(e)], f.value[2][t]);
       for (size_t t = 0; t < c.num_tetrahedra(); ++t)
         for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_GE(f.value[2][size_t(tr)], f.value[3][t]);
-      ASSERT_EQ(f.order, reference_order(f)) << "seed " << seed << " angle " << angle;
+      ASSERT_EQ(f.order, test::reference_order(f)) << "seed " << seed << " angle " << angle;
       const FiltrationPositions pos = filtration_positions(f);
       for (size_t t = 0; t < c.num_tetrahedra(); ++t)
         for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_LT(pos[2][size_t(tr)], pos[3][t]);
@@ -246,7 +232,7 @@ TEST(BallAwareFiltration, IdenticalForOneAndTwoThreads) {
     EXPECT_EQ(f->order, one.order);
     for (int d = 0; d < 4; ++d) EXPECT_EQ(f->value[d], one.value[d]);
   }
-  EXPECT_EQ(one.order, reference_order(one));
+  EXPECT_EQ(one.order, test::reference_order(one));
 }
 
 TEST(BallAwareFiltration, ZeroRadiiGiveTheMinVertexRuleExactly) {
@@ -282,7 +268,7 @@ TEST(BallAwareFiltration, SignedZeroTiesAndMassiveTies) {
   for (const double angle : {180.0, 90.0}) {
     for (const auto rule : {FiltrationValues::kBallAware, FiltrationValues::kMinVertex}) {
       const Filtration f = make_filtration(c, angle, 1.0, rule);
-      ASSERT_EQ(f.order, reference_order(f)) << angle;
+      ASSERT_EQ(f.order, test::reference_order(f)) << angle;
     }
   }
   size_t negative_zero = 0;

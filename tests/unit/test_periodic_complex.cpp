@@ -10,6 +10,7 @@
 #include "common/lift/lift.h"
 #include "support/betti.h"
 #include "support/complex_compare.h"
+#include "support/lifted_points.h"
 
 namespace ebcs {
 namespace {
@@ -19,16 +20,9 @@ namespace {
 constexpr double kScale = 2.0;
 const double kPeriod = kTwoPi * kScale;
 
-struct Points {
-  std::vector<double> x, y, theta, r;
-  // z: the lifted coordinate, theta = z / kScale.
-  void add(double px, double py, double z, double rr) {
-    x.push_back(px);
-    y.push_back(py);
-    theta.push_back(z / kScale);
-    r.push_back(rr);
-  }
-};
+// Points by lifted z, theta = z / kScale.
+using Points = test::LiftedPoints;
+static_assert(kScale == 2.0, "LiftedPoints lifts with scale 2 by default");
 
 // Sparse filler points with tiny balls, so the triangulation is well spread out; they are
 // isolated vertices of A and change no Betti number beyond b0.
