@@ -23,13 +23,11 @@ struct PaddedTriangulationInput {
   // Ranks >= num_samples are frame points. Cells made of frame points only lie beyond the
   // samples' hull and cannot touch a sample simplex, so the padding check skips them.
   int32_t num_samples = 0;
-  // CGAL's Parallel_tag insertion (TBB). Ignored: it measured no faster than sequential
-  // insertion on 2 cores, and needs libtbbmalloc; slabs parallelise instead.
-  bool parallel = false;
   // The base period is cut into this many slabs along z, each triangulated on its own (with
   // its own padding) in parallel; a cell belongs to the slab holding its lowest-rank vertex.
   // The owned cells, and so the complex, do not depend on it; only the work does (each slab
-  // adds two padding bands).
+  // adds two padding bands). Slabs are the parallelism: CGAL's Parallel_tag insertion measured
+  // no faster than sequential insertion here (2 cores) and needs libtbbmalloc.
   int slabs = 2;
   // Classify with CGAL::Fixed_alpha_shape_3 over the whole padded triangulation (the slow
   // reference) instead of the direct classification of the owned simplices only. Both use

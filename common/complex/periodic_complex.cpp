@@ -53,7 +53,6 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   PaddedTriangulationInput in;
   in.period = L;
   in.num_samples = int32_t(n);
-  in.parallel = options.parallel;
   in.slabs = options.slabs;
   in.position.reserve(n + 4096);
   in.weight.reserve(n + 4096);

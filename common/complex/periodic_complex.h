@@ -41,7 +41,6 @@ struct PeriodicComplexOptions {
   // samples (0.08 fails for some); a failure costs an extension and a second extraction.
   double initial_padding_fraction = 0.12;
   double frame_margin_fraction = 0.05;      // of the pose box's larger side
-  bool parallel = false;
   // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
   // not depend on it.
   int slabs = 2;
