@@ -1,5 +1,5 @@
 #pragma once
-// From voids to cages (DESIGN.md, "From voids to cages"; paper sec. IV-A).
+// From voids to cages (docs/design.md, "From voids to cages"; paper sec. IV-A).
 //
 // For each H2 pair with positive persistence, the void is the union-find component that died
 // at the pair's birth level. Candidate poses are its tetrahedra's centroids, from the lowest

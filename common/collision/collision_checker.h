@@ -44,14 +44,14 @@ class CollisionChecker {
   // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
   // overlapping convex pairs of their depth; 0 if not in collision.
   double penetration_depth(const Pose& q) const;
-  // The sound lifted ball radius before the shrink factor nu (DESIGN.md, "the ball radius"):
+  // The sound lifted ball radius before the shrink factor nu (docs/design.md, "Sampling and the ball radius"):
   // max over overlapping pairs (i, j) of max(d_ij - eps, 0) / sqrt(1 + lambda_i^2 / s^2),
   // where d_ij is the pair's depth and lambda_i bounds how fast part piece i's support
   // function changes under rotation about the part origin. A motion (dt, dtheta) changes the
   // pair's overlap along any direction by at most |dt| + lambda_i |dtheta|
   // <= sqrt(1 + lambda_i^2 / s^2) |(dt, s dtheta)|, so the pair, and the pose, stay in
   // collision inside the ball. lambda_i <= the piece's largest vertex distance <= rho, so
-  // this is never smaller than DESIGN.md's depth / sqrt(1 + rho^2 / s^2); with
+  // this is never smaller than docs/design.md's depth / sqrt(1 + rho^2 / s^2); with
   // per_piece_rotation = false every lambda_i is rho and the result is exactly that formula.
   struct DepthAndClearance {
     double depth = 0;      // max pair depth (penetration_depth)

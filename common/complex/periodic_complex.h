@@ -1,5 +1,5 @@
 #pragma once
-// Builds the periodic weighted alpha complex of a sample set (DESIGN.md, "theta is periodic").
+// Builds the periodic weighted alpha complex of a sample set (docs/design.md, "theta is periodic").
 //
 // How periodicity is handled: the lifted samples X = (x, y, s*theta), theta in [0, 2 pi), are
 // triangulated together with copies shifted by whole periods into a padding band of height

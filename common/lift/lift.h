@@ -27,7 +27,7 @@ inline double auto_theta_scale(double rho, double lambda_max) {
 constexpr double kDefaultNu = 0.95;
 constexpr double kDefaultEps = 1e-6;
 
-// Sound ball radius in the lifted space (DESIGN.md). A part point moves by at most
+// Sound ball radius in the lifted space (docs/design.md). A part point moves by at most
 // |dt| + rho |dtheta| <= sqrt(1 + rho^2 / s^2) * |(dt, s dtheta)| (Cauchy-Schwarz), and a
 // translation shorter than the penetration depth cannot separate the pieces, so every lifted
 // point within this radius of X is a pose in collision. nu and eps then add the paper's

@@ -1,4 +1,4 @@
-// ebcs-sample: draw colliding poses with sound ball radii (DESIGN.md, "Sampling").
+// ebcs-sample: draw colliding poses with sound ball radii (docs/design.md, "Sampling and the ball radius").
 #include <iostream>
 
 #include "common/util/cli.h"

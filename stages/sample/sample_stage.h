@@ -21,7 +21,7 @@ struct SampleStageOptions {
   double theta_scale = 0;  // > 0 overrides factor * rho
   std::string depth_backend = "exact";
   // "support": per-piece rotation bound (never smaller, see CollisionChecker::
-  // depth_and_clearance); "rho": DESIGN.md's r = nu max(depth - eps, 0) / sqrt(1 + rho^2/s^2).
+  // depth_and_clearance); "rho": docs/design.md's r = nu max(depth - eps, 0) / sqrt(1 + rho^2/s^2).
   std::string radius_bound = "support";
   int64_t max_attempts = 0;  // 0: no limit (a gripper the part never touches is an error)
   bool quiet = true;
