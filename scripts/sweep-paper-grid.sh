@@ -10,7 +10,7 @@ mode="${1:-gravity}"
 samples="${2:-20000}"
 bin=build/release/bin/ebcs-synthesize
 [ -x "$bin" ] || bash scripts/setup.sh release
-data=../shared/data
+data=data
 out="results/sweep-$mode-$samples"
 mkdir -p "$out"
 for g in parallel_jaw_fig5 barrett_fig5 zymark_fig5 four_finger_disc_fig5_row2; do

@@ -4,8 +4,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(EBCS_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "The project's shared/ folder")
-
 function(ebcs_add_tests kind)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/test_*.cpp)
   foreach(src ${test_sources})
@@ -20,7 +18,7 @@ function(ebcs_add_tests kind)
       endif()
     endforeach()
     target_compile_definitions(${name} PRIVATE
-      EBCS_SHARED_DIR="${EBCS_SHARED_DIR}" EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+      EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
       EBCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
   endforeach()
@@ -48,7 +46,7 @@ if(NOT EBCS_UNIT_TESTS_ONLY)
       endif()
     endforeach()
     target_compile_definitions(${name} PRIVATE
-      EBCS_SHARED_DIR="${EBCS_SHARED_DIR}" EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+      EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
       EBCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
     add_dependencies(bench ${name})

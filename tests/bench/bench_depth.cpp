@@ -42,14 +42,14 @@ int main(int argc, char** argv) {
   ebcs::relaunch_with_huge_pages(argv);  // as the executables do (common/util/cli.h)
   const double seconds = argc > 1 ? std::atof(argv[1]) : 0.5;
   const PreparedShape gripper =
-      prepare_shape(read_shape_file(test::shared_path("data/grippers/parallel_jaw_fig5.wkt")));
+      prepare_shape(read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt")));
   std::printf("gripper parallel_jaw_fig5: %zu pieces\n", gripper.pieces.size());
   std::printf("%-5s %6s %7s %14s %14s %8s %16s\n", "part", "pieces", "verts", "exact/s",
               "libccd/s", "ratio", "in_collision/s");
   for (int k = 1; k <= 7; ++k) {
     const std::string name = "obj" + std::to_string(k);
     const PartFrame pf = make_part_frame(
-        read_shape_file(test::shared_path("data/parts/" + name + ".wkt")), std::nullopt);
+        read_shape_file(test::data_path("parts/" + name + ".wkt")), std::nullopt);
     size_t verts = 0;
     for (const ConvexPiece& p : pf.shape.pieces) verts += p.vertices.size();
     const CollisionChecker exact(pf.shape.pieces, gripper.pieces, "exact");

@@ -43,8 +43,8 @@ double peak_rss_mb() {
   return u.ru_maxrss / 1024.0;  // Linux: kilobytes
 }
 
-std::string part_path(const std::string& n) { return ebcs::test::shared_path("data/parts/" + n + ".wkt"); }
-std::string jaw_path() { return ebcs::test::shared_path("data/grippers/parallel_jaw_fig5.wkt"); }
+std::string part_path(const std::string& n) { return ebcs::test::data_path("parts/" + n + ".wkt"); }
+std::string jaw_path() { return ebcs::test::data_path("grippers/parallel_jaw_fig5.wkt"); }
 
 struct TempDir {
   std::string path;

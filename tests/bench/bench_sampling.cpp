@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   const long samples = argc > 1 ? std::atol(argv[1]) : 200000;
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const std::string bound = argc > 3 ? argv[3] : "support";
-  const std::string gripper_file = test::shared_path("data/grippers/parallel_jaw_fig5.wkt");
+  const std::string gripper_file = test::data_path("grippers/parallel_jaw_fig5.wkt");
   const PreparedShape gripper = prepare_shape(read_shape_file(gripper_file));
   std::printf("sampling benchmark: N = %ld kept samples, gripper parallel_jaw_fig5, "
               "radius_bound %s, depth backend exact, best of %d, %u hardware threads\n",
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   double obj1_t2 = 0, obj1_eff = 0;
   for (int k = 1; k <= 7; ++k) {
     const std::string name = "obj" + std::to_string(k);
-    const std::string part_file = test::shared_path("data/parts/" + name + ".wkt");
+    const std::string part_file = test::data_path("parts/" + name + ".wkt");
     const PartFrame part = make_part_frame(read_shape_file(part_file), std::nullopt);
     SampleStageOptions o;
     o.part_file = part_file;

@@ -24,8 +24,8 @@ class ComplexOnRealShapes : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ComplexOnRealShapes, AlphaComplexIsInsideTheCollisionSpace) {
   SampleStageOptions o;
-  o.part_file = test::shared_path(GetParam().part);
-  o.gripper_file = test::shared_path(GetParam().gripper);
+  o.part_file = test::data_path(GetParam().part);
+  o.gripper_file = test::data_path(GetParam().gripper);
   o.samples = 6000;
   o.seed = 3;
   SampleSet s = run_sample_stage(o);
@@ -81,9 +81,9 @@ TEST_P(ComplexOnRealShapes, AlphaComplexIsInsideTheCollisionSpace) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shapes, ComplexOnRealShapes,
-    ::testing::Values(Case{"data/parts/obj1.wkt", "data/grippers/parallel_jaw_fig5.wkt"},
-                      Case{"data/parts/obj4.wkt", "data/grippers/barrett_fig5.wkt"},
-                      Case{"data/parts/obj7.wkt", "data/grippers/zymark_fig5.wkt"},
+    ::testing::Values(Case{"parts/obj1.wkt", "grippers/parallel_jaw_fig5.wkt"},
+                      Case{"parts/obj4.wkt", "grippers/barrett_fig5.wkt"},
+                      Case{"parts/obj7.wkt", "grippers/zymark_fig5.wkt"},
                       Case{"scenes/ring-spinning/part.wkt", "scenes/ring-spinning/gripper.wkt"}));
 
 }  // namespace

@@ -82,7 +82,7 @@ TEST(GripperCli, ExampleConfig) {
                              " parallel-jaw -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   Shape s = read_shape_file(out);
-  Shape fig = read_shape_file(test::shared_path("data/grippers/parallel_jaw_fig5.wkt"));
+  Shape fig = read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt"));
   ASSERT_EQ(s.polygons.size(), 2u);
   for (int i = 0; i < 2; ++i) {
     BBox a = bounding_box(s.polygons[i].outer), b = bounding_box(fig.polygons[i].outer);

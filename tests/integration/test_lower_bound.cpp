@@ -1,7 +1,7 @@
 // An independent check that no reported escape energy exceeds the true one, on real
 // non-convex parts and grippers at small sample counts.
 //
-// The tool's escape energies must be LOWER bounds of the true escape energy E(q) (DESIGN.md).
+// The tool's escape energies must be LOWER bounds of the true escape energy E(q) (docs/design.md).
 // This test computes a rigorous UPPER bound U(q) >= E(q) from a fine grid over (x, y, theta),
 // independently of the tool's sampling, triangulation and persistence, and asserts
 // reported <= U(q). A reported value above U(q) is above the truth: a bug in the tool, never
@@ -347,17 +347,17 @@ struct Case {
   std::string part, gripper;  // names in data/parts and data/grippers, or scene folders
   double angle;
   int64_t samples;
-  bool scene = false;  // part and gripper of shared/scenes/<part>
+  bool scene = false;  // part and gripper of data/scenes/<part>
 };
 
 int check_case(const Case& k) {
   SCOPED_TRACE(testing::Message() << k.part << " in " << k.gripper << " at " << k.angle << " deg");
   test::TempDir dir;
   SynthesizeOptions o;
-  o.part_file = k.scene ? test::shared_path("scenes/" + k.part + "/part.wkt")
-                        : test::shared_path("data/parts/" + k.part + ".wkt");
-  o.gripper_file = k.scene ? test::shared_path("scenes/" + k.part + "/gripper.wkt")
-                           : test::shared_path("data/grippers/" + k.gripper + ".wkt");
+  o.part_file = k.scene ? test::data_path("scenes/" + k.part + "/part.wkt")
+                        : test::data_path("parts/" + k.part + ".wkt");
+  o.gripper_file = k.scene ? test::data_path("scenes/" + k.part + "/gripper.wkt")
+                           : test::data_path("grippers/" + k.gripper + ".wkt");
   o.out_dir = dir.path();
   o.samples = k.samples;
   o.seed = 3;

@@ -31,9 +31,9 @@ namespace fs = std::filesystem;
 
 std::string exe() { return test::bin_path("ebcs-sample"); }
 std::string part(const std::string& name = "obj1") {
-  return test::shared_path("data/parts/" + name + ".wkt");
+  return test::data_path("parts/" + name + ".wkt");
 }
-std::string jaw() { return test::shared_path("data/grippers/parallel_jaw_fig5.wkt"); }
+std::string jaw() { return test::data_path("grippers/parallel_jaw_fig5.wkt"); }
 std::string q(const std::string& s) { return "'" + s + "'"; }
 
 void expect_same_samples(const SampleSet& a, const SampleSet& b) {

@@ -1,8 +1,8 @@
-// Acceptance test of the sampling stage's soundness (DESIGN.md, "Sampling and the ball
+// Acceptance test of the sampling stage's soundness (docs/design.md, "Sampling and the ball
 // radius"): for kept samples of several non-convex parts and grippers, every pose inside a
 // sample's lifted ball X = (x, y, s theta), |X' - X| <= radius, is in collision by the exact
 // test CollisionChecker::in_collision. Both radius bounds ("support" and "rho") are covered;
-// "rho" must equal DESIGN.md's formula exactly. Also: kept poses collide, depth > 0, theta in
+// "rho" must equal docs/design.md's formula exactly. Also: kept poses collide, depth > 0, theta in
 // [0, 2 pi), poses inside the recorded box (and nothing outside the box collides), and the
 // attempt counts and acceptance rate are consistent.
 #include <gtest/gtest.h>
@@ -38,12 +38,12 @@ std::vector<Case> cases() {
   for (const char* p : {"obj1", "obj4", "obj7"})
     for (const char* g : {"parallel_jaw_fig5", "barrett_fig5", "four_finger_disc_fig5_row2"})
       out.push_back({std::string(p) + "/" + g,
-                     test::shared_path(std::string("data/parts/") + p + ".wkt"),
-                     test::shared_path(std::string("data/grippers/") + g + ".wkt"),
+                     test::data_path(std::string("parts/") + p + ".wkt"),
+                     test::data_path(std::string("grippers/") + g + ".wkt"),
                      std::nullopt});
   // The scene's part frame has its rotation centre at the origin (scene.toml).
-  out.push_back({"ring-spinning", test::shared_path("scenes/ring-spinning/part.wkt"),
-                 test::shared_path("scenes/ring-spinning/gripper.wkt"), Vec2{0, 0}});
+  out.push_back({"ring-spinning", test::data_path("scenes/ring-spinning/part.wkt"),
+                 test::data_path("scenes/ring-spinning/gripper.wkt"), Vec2{0, 0}});
   return out;
 }
 
@@ -160,7 +160,7 @@ void check_basic_invariants(const Case& c, const Prepared& p, const CollisionChe
           s.y[i] <= s.box.ymax))
       ++bad_box;
     // Kept means a positive radius; the radius never exceeds nu (depth - eps) (every
-    // rotation factor is <= 1) and never falls below DESIGN.md's rho bound.
+    // rotation factor is <= 1) and never falls below docs/design.md's rho bound.
     const double rho_r = ball_radius(s.depth[i], s.geometry.rho, s.params.theta_scale,
                                      s.params.nu, s.params.eps);
     const double tol = 1e-12 * std::max(1.0, s.depth[i]);
@@ -237,7 +237,7 @@ TEST_P(SampleSoundness, BallsAreInCollision) {
     if (::testing::Test::HasFatalFailure()) return;
 
     if (bound == "rho") {
-      // DESIGN.md: r = nu max(depth - eps, 0) / sqrt(1 + rho^2 / s^2), exactly.
+      // docs/design.md: r = nu max(depth - eps, 0) / sqrt(1 + rho^2 / s^2), exactly.
       const double rho = s.geometry.rho, ts = s.params.theta_scale;
       size_t mismatches = 0;
       for (size_t i = 0; i < s.size(); ++i) {

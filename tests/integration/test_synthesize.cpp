@@ -33,9 +33,9 @@ namespace fs = std::filesystem;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string bin(const std::string& exe) { return test::bin_path(exe); }
-std::string part(const std::string& name) { return test::shared_path("data/parts/" + name + ".wkt"); }
+std::string part(const std::string& name) { return test::data_path("parts/" + name + ".wkt"); }
 std::string gripper(const std::string& name) {
-  return test::shared_path("data/grippers/" + name + ".wkt");
+  return test::data_path("grippers/" + name + ".wkt");
 }
 std::string obj1() { return part("obj1"); }
 std::string jaw() { return gripper("parallel_jaw_fig5"); }
@@ -139,12 +139,12 @@ std::string obj1_jaw_args(const std::string& out, int64_t n, int seed = 1) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The analytic scenes of shared/scenes (scene.toml holds each true escape energy).
+// The analytic scenes of data/scenes (scene.toml holds each true escape energy).
 
 DirectionCages run_scene(const std::string& scene, int64_t samples, const std::string& out) {
   SynthesizeOptions o;
-  o.part_file = test::shared_path("scenes/" + scene + "/part.wkt");
-  o.gripper_file = test::shared_path("scenes/" + scene + "/gripper.wkt");
+  o.part_file = test::data_path("scenes/" + scene + "/part.wkt");
+  o.gripper_file = test::data_path("scenes/" + scene + "/gripper.wkt");
   o.out_dir = out;
   o.samples = samples;
   o.direction = 90;

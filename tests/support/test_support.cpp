@@ -11,8 +11,8 @@
 
 namespace ebcs::test {
 
-std::string shared_path(const std::string& relative) {
-  return std::string(EBCS_SHARED_DIR) + "/" + relative;
+std::string data_path(const std::string& relative) {
+  return std::string(EBCS_SOURCE_DIR) + "/data/" + relative;
 }
 std::string bin_path(const std::string& exe) { return std::string(EBCS_BIN_DIR) + "/" + exe; }
 std::string source_path(const std::string& relative) {

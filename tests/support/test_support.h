@@ -1,11 +1,11 @@
 #pragma once
-// Helpers shared by the tests: paths to shared data and the built executables, temporary
-// folders, running a command.
+// Helpers shared by the tests: paths to the repository's data/ and the built executables,
+// temporary folders, running a command.
 #include <string>
 
 namespace ebcs::test {
 
-std::string shared_path(const std::string& relative);  // ../shared/<relative>
+std::string data_path(const std::string& relative);    // <repo>/data/<relative>
 std::string bin_path(const std::string& exe);            // <build>/bin/<exe>
 std::string source_path(const std::string& relative);    // <repo>/<relative>
 

@@ -102,11 +102,11 @@ struct RealScene {
 
 RealScene load_scene(const std::string& part_file) {
   RealScene s;
-  const PartFrame pf = make_part_frame(read_shape_file(test::shared_path(part_file)), std::nullopt);
+  const PartFrame pf = make_part_frame(read_shape_file(test::data_path(part_file)), std::nullopt);
   s.part = pf.shape.pieces;
   s.rho = pf.rho;
   const PreparedShape g =
-      prepare_shape(read_shape_file(test::shared_path("data/grippers/parallel_jaw_fig5.wkt")));
+      prepare_shape(read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt")));
   s.gripper = g.pieces;
   s.gripper_box = g.box;
   return s;
@@ -137,7 +137,7 @@ std::pair<bool, double> brute_force(const RealScene& s, const Pose& q) {
 }
 
 TEST(CollisionChecker, RealPartsMatchBruteForce) {
-  for (const char* part : {"data/parts/obj1.wkt", "data/parts/obj4.wkt", "data/parts/obj7.wkt"}) {
+  for (const char* part : {"parts/obj1.wkt", "parts/obj4.wkt", "parts/obj7.wkt"}) {
     SCOPED_TRACE(part);
     const RealScene s = load_scene(part);
     ASSERT_FALSE(s.part.empty());
@@ -158,7 +158,7 @@ TEST(CollisionChecker, RealPartsMatchBruteForce) {
 // Exact backend: depth(q) > 0 iff in_collision(q); libccd: same collision state, never above
 // exact, and positive wherever exact is clearly positive.
 TEST(CollisionChecker, DepthZeroIffFreeAndBackendsAgree) {
-  const RealScene s = load_scene("data/parts/obj1.wkt");
+  const RealScene s = load_scene("parts/obj1.wkt");
   const CollisionChecker exact(s.part, s.gripper, "exact");
   const CollisionChecker ccd(s.part, s.gripper, "libccd");
   int hits = 0, ccd_zero = 0;
@@ -182,7 +182,7 @@ TEST(CollisionChecker, DepthZeroIffFreeAndBackendsAgree) {
 }
 
 TEST(CollisionChecker, ThreadSafe) {
-  const RealScene s = load_scene("data/parts/obj1.wkt");
+  const RealScene s = load_scene("parts/obj1.wkt");
   for (const std::string& name : depth_backend_names()) {
     SCOPED_TRACE(name);
     const CollisionChecker cc(s.part, s.gripper, name);

@@ -14,13 +14,13 @@
 namespace ebcs {
 namespace {
 
-std::vector<std::string> shared_shape_files() {
+std::vector<std::string> data_shape_files() {
   std::vector<std::string> files;
   for (int k = 1; k <= 7; ++k)
-    files.push_back(test::shared_path("data/parts/obj" + std::to_string(k) + ".wkt"));
-  for (const auto& e : std::filesystem::directory_iterator(test::shared_path("data/grippers")))
+    files.push_back(test::data_path("parts/obj" + std::to_string(k) + ".wkt"));
+  for (const auto& e : std::filesystem::directory_iterator(test::data_path("grippers")))
     if (e.path().extension() == ".wkt") files.push_back(e.path().string());
-  for (const auto& e : std::filesystem::directory_iterator(test::shared_path("scenes")))
+  for (const auto& e : std::filesystem::directory_iterator(test::data_path("scenes")))
     for (const char* f : {"part.wkt", "gripper.wkt"})
       if (std::filesystem::exists(e.path() / f)) files.push_back((e.path() / f).string());
   std::sort(files.begin(), files.end());
@@ -134,8 +134,8 @@ void check_cover(const Shape& s, const std::vector<ConvexPiece>& pieces, int sam
   EXPECT_GT(outside, samples / 50);
 }
 
-TEST(ConvexDecomposition, AllSharedShapes) {
-  for (const std::string& f : shared_shape_files()) {
+TEST(ConvexDecomposition, AllDataShapes) {
+  for (const std::string& f : data_shape_files()) {
     SCOPED_TRACE(f);
     Shape s = read_shape_file(f);
     std::vector<ConvexPiece> pieces = convex_decomposition(s);
@@ -224,7 +224,7 @@ TEST(ConvexDecomposition, OverlappingGripperPolygonsKeepTheirOwnPieces) {
 }
 
 TEST(ConvexDecomposition, PrepareShapeFillsEverything) {
-  Shape s = read_shape_file(test::shared_path("data/grippers/parallel_jaw_fig5.wkt"));
+  Shape s = read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt"));
   PreparedShape p = prepare_shape(s);
   EXPECT_EQ(p.wkt, to_wkt(s));
   EXPECT_EQ(to_wkt(p.shape), to_wkt(s));

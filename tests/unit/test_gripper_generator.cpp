@@ -5,6 +5,7 @@
 
 #include "common/geometry/gripper_generator.h"
 #include "common/geometry/shape_io.h"
+#include "support/test_support.h"
 
 namespace ebcs {
 namespace {
@@ -32,8 +33,8 @@ TEST(GripperGenerator, ParallelJawGeometry) {
   EXPECT_EQ(convex_decomposition(s).size(), 2u);
 }
 
-TEST(GripperGenerator, ParallelJawMatchesSharedFigure) {
-  Shape fig = read_shape_file(std::string(EBCS_SHARED_DIR) + "/data/grippers/parallel_jaw_fig5.wkt");
+TEST(GripperGenerator, ParallelJawMatchesDataFigure) {
+  Shape fig = read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt"));
   Shape gen = parallel_jaw(10.9744 - 7.1834, 2 * 3.0614, 2 * 7.1834);
   ASSERT_EQ(fig.polygons.size(), 2u);
   BBox a = bounding_box(fig.polygons[1].outer), b = bounding_box(gen.polygons[1].outer);

@@ -86,9 +86,9 @@ TEST(PartFrame, GivenRotationCentreAndRhoIncludesHoles) {
   EXPECT_DOUBLE_EQ(m, f.rho);
 }
 
-TEST(PartFrame, SharedPartsHaveRhoAndCentroidAtOrigin) {
+TEST(PartFrame, DataPartsHaveRhoAndCentroidAtOrigin) {
   for (int k = 1; k <= 7; ++k) {
-    Shape s = read_shape_file(test::shared_path("data/parts/obj" + std::to_string(k) + ".wkt"));
+    Shape s = read_shape_file(test::data_path("parts/obj" + std::to_string(k) + ".wkt"));
     PartFrame f = make_part_frame(s, std::nullopt);
     Vec2 c = area_centroid(f.shape.shape);
     EXPECT_NEAR(c.x, 0, 1e-9);

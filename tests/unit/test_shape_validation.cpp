@@ -13,13 +13,13 @@
 namespace ebcs {
 namespace {
 
-std::vector<std::string> shared_shape_files() {
+std::vector<std::string> data_shape_files() {
   std::vector<std::string> files;
   for (int k = 1; k <= 7; ++k)
-    files.push_back(test::shared_path("data/parts/obj" + std::to_string(k) + ".wkt"));
-  for (const auto& e : std::filesystem::directory_iterator(test::shared_path("data/grippers")))
+    files.push_back(test::data_path("parts/obj" + std::to_string(k) + ".wkt"));
+  for (const auto& e : std::filesystem::directory_iterator(test::data_path("grippers")))
     if (e.path().extension() == ".wkt") files.push_back(e.path().string());
-  for (const auto& e : std::filesystem::directory_iterator(test::shared_path("scenes")))
+  for (const auto& e : std::filesystem::directory_iterator(test::data_path("scenes")))
     for (const char* f : {"part.wkt", "gripper.wkt"})
       if (std::filesystem::exists(e.path() / f)) files.push_back((e.path() / f).string());
   return files;
@@ -61,8 +61,8 @@ void expect_oriented(const Shape& s) {
   }
 }
 
-TEST(ShapeValidation, AllSharedPartsAndGrippersAreValid) {
-  auto files = shared_shape_files();
+TEST(ShapeValidation, AllDataPartsAndGrippersAreValid) {
+  auto files = data_shape_files();
   ASSERT_GE(files.size(), 7u + 7u + 8u);
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
