@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   jaw->add_option("--jaw-width", jaw_width, "Width of each jaw (x)")->required();
   jaw->add_option("--jaw-height", jaw_height, "Height of each jaw (y)")->required();
   jaw->add_option("--opening", opening, "Gap between the inner jaw faces")->required();
-  jaw->add_option("-o,--output", jaw_out, "Output WKT file")->required();
+  ebcs::path_option(app, jaw->add_option("-o,--output", jaw_out, "Output WKT file"))->required();
 
   double radius = 0, ring_radius = 0, phase = 0;
   int ring = 0, segments = ebcs::kDefaultDiscSegments;
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       discs->add_option("--phase", phase, "Angle of the first finger, degrees from +x (CCW)");
   discs->add_option("--segments", segments, "Polygon vertices per disc (>= 8)")
       ->capture_default_str();
-  discs->add_option("-o,--output", discs_out, "Output WKT file")->required();
+  ebcs::path_option(app, discs->add_option("-o,--output", discs_out, "Output WKT file"))->required();
   centres_opt->excludes(ring_opt);
   ring_opt->excludes(centres_opt);
   ring_opt->needs(ring_radius_opt);

@@ -10,9 +10,10 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::SynthesizeOptions o;
   std::vector<double> center;
-  app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh")->required();
-  app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon")->required();
-  app.add_option("--out,-o", o.out_dir, "Output folder (stage files, summary.json, cages.csv)")->required();
+  // Paths from a --config file are relative to its folder (ebcs::path_option).
+  ebcs::path_option(app, app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))->required();
+  ebcs::path_option(app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))->required();
+  ebcs::path_option(app, app.add_option("--out,-o", o.out_dir, "Output folder (stage files, summary.json, cages.csv)"))->required();
   app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed, "Random seed")->capture_default_str();

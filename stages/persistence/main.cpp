@@ -10,9 +10,12 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::PersistenceStageOptions o;
   std::string complex_in, filtration_in, out, mode = "gravity";
-  app.add_option("complex", complex_in, "Complex file from ebcs-triangulate")->required();
-  app.add_option("filtration", filtration_in, "Filtration file from ebcs-filtration")->required();
-  app.add_option("-o,--output", out, "Output cages file (.h5)")->required();
+  ebcs::path_option(app, app.add_option("complex", complex_in, "Complex file from ebcs-triangulate"))
+      ->required();
+  ebcs::path_option(app, app.add_option("filtration", filtration_in,
+                                         "Filtration file from ebcs-filtration"))
+      ->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output cages file (.h5)"))->required();
   app.add_option("--engine", o.engine, "H2 engine: union-find (fast) or phat (reference)")
       ->capture_default_str()->check(CLI::IsMember({"union-find", "phat"}));
   app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")

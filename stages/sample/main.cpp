@@ -12,9 +12,11 @@ int main(int argc, char** argv) {
   ebcs::SampleStageOptions o;
   std::string out;
   std::vector<double> center;
-  app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh")
+  ebcs::path_option(app, app.add_option("--part,-p", o.part_file,
+                                         "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))
       ->required();
-  app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon")->required();
+  ebcs::path_option(app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))
+      ->required();
   app.add_option("--samples,-n", o.samples, "Kept (colliding) samples to draw")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
@@ -33,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
       ->expected(2)->delimiter(',');
   app.add_option("--max-attempts", o.max_attempts, "Stop after this many attempts (0: no limit)");
-  app.add_option("-o,--output", out, "Output samples file (.h5)")->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output samples file (.h5)"))->required();
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     if (center.size() == 2) o.rotation_center = ebcs::Vec2{center[0], center[1]};

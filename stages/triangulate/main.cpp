@@ -11,8 +11,8 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::TriangulateStageOptions o;
   std::string in, out;
-  app.add_option("samples", in, "Samples file from ebcs-sample")->required();
-  app.add_option("-o,--output", out, "Output complex file (.h5)")->required();
+  ebcs::path_option(app, app.add_option("samples", in, "Samples file from ebcs-sample"))->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output complex file (.h5)"))->required();
   app.add_option("--initial-padding", o.complex.initial_padding_fraction,
                  "First padding band, as a fraction of the theta period (grows until sound)")
       ->capture_default_str()->check(CLI::Range(1e-3, 2.0));
