@@ -32,6 +32,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_path(PHAT_INCLUDE_DIR phat/compute_persistence_pairs.h REQUIRED)
 
+include(GNUInstallDirs)
 add_compile_definitions(EBCS_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(common)

@@ -22,3 +22,21 @@ foreach(tool synthesize gripper)
     set_target_properties(ebcs-${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   endif()
 endforeach()
+
+# ebcs-sweep: the sweep workflow's command (Python, on Debian's python3 and snakemake), put
+# beside the other executables. The build-tree copy knows the source folder of the workflow;
+# an installed copy finds it in <prefix>/share/ebcs/sweep.
+if(NOT EBCS_UNIT_TESTS_ONLY)
+  set(EBCS_SWEEP_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
+  configure_file(${EBCS_SWEEP_DIR}/ebcs-sweep.in ${PROJECT_BINARY_DIR}/bin/ebcs-sweep @ONLY
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                     WORLD_READ WORLD_EXECUTE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EBCS_SWEEP_DIR}/ebcs-sweep.in)
+  install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/ebcs-sweep DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${EBCS_SWEEP_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ebcs/sweep
+    PATTERN "ebcs-sweep.in" EXCLUDE PATTERN "__pycache__" EXCLUDE
+    PATTERN "*.sh" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                               WORLD_READ WORLD_EXECUTE
+    PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                               WORLD_READ WORLD_EXECUTE)
+endif()

@@ -137,6 +137,7 @@ CagesFile read_cages(const std::string& path) {
   cf.parameters.erase("filtration_content_sha256");
   cf.parameters.erase("cages_content_sha256");
   cf.threads = prov.threads;
+  cf.ebcs_version = prov.version;
   cf.timings = read_timings(f);
   return cf;
 }

@@ -17,6 +17,7 @@ struct CagesFile {
   std::string filtration_content_sha256;
   std::map<std::string, std::string> parameters;  // engine, min_energy, mode
   int64_t threads = 0;
+  std::string ebcs_version;  // the ebcs that wrote the file (provenance)
   std::map<std::string, double> timings;
 };
 

@@ -171,6 +171,7 @@ ComplexFile read_complex(const std::string& path) {
   c.parameters.erase("samples_content_sha256");
   c.parameters.erase("complex_content_sha256");
   c.threads = p.threads;
+  c.ebcs_version = p.version;
   c.timings = read_timings(f);
   if (!(cx.theta_scale > 0) || !(cx.period > 0)) throw InputError(path + ": non-positive theta scale or period");
   return c;

@@ -25,6 +25,7 @@ struct ComplexFile {
   int64_t frame_points = 0;
   double padding = 0;
   int64_t threads = 0;
+  std::string ebcs_version;  // the ebcs that wrote the file (provenance)
   std::map<std::string, double> timings;
 };
 

@@ -61,6 +61,7 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
   Provenance p = read_provenance(f);
   ff.complex_content_sha256 = p.parameters["complex_content_sha256"];
   ff.threads = p.threads;
+  ff.ebcs_version = p.version;
   ff.timings = read_timings(f);
   if (only >= n) throw InputError(path + ": has no direction " + std::to_string(only));
   for (int64_t k = 0; k < n; ++k) {

@@ -16,6 +16,7 @@ struct FiltrationFile {
   std::vector<Filtration> directions;
   std::string complex_content_sha256;  // the complex these orders index
   int64_t threads = 0;
+  std::string ebcs_version;  // the ebcs that wrote the file (provenance)
   std::map<std::string, double> timings;
 };
 

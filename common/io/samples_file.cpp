@@ -130,7 +130,11 @@ SampleSet read_samples(const std::string& path) {
   s.attempts = st.attr_int("attempts");
   s.acceptance_rate = st.attr_double("acceptance_rate");
   s.timings = read_timings(f);
-  s.threads = read_provenance(f).threads;
+  {
+    Provenance prov = read_provenance(f);
+    s.threads = prov.threads;
+    s.ebcs_version = prov.version;
+  }
   if (!(s.params.theta_scale > 0) || !(s.geometry.rho > 0))
     throw InputError(path + ": theta scale and rho must be positive");
   return s;

@@ -39,6 +39,7 @@ struct SampleSet {
   int64_t attempts = 0;
   double acceptance_rate = 0;
   int64_t threads = 0;
+  std::string ebcs_version;  // the ebcs that wrote the file (provenance), "" for new sets
   std::map<std::string, double> timings;  // phase -> seconds
 
   size_t size() const { return x.size(); }

@@ -67,6 +67,10 @@ const Cage* best_cage(const DirectionCages& d) {
   return d.cages.empty() || !d.cages[0].reachable ? nullptr : &d.cages[0];
 }
 
+// Files written by another ebcs version are never reused: a new version may compute other
+// values from the same inputs, and nobody should need --force after an upgrade.
+bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
+
 template <typename F>
 bool try_reuse(bool force, const std::string& path, F&& check) {
   if (force || !std::filesystem::exists(path)) return false;
@@ -122,7 +126,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
     samples = read_samples(samples_path);
     const auto& p = samples.params;
     const double ts = resolve_theta_scale(part, so);
-    return samples.geometry.part_sha256 == sha256_hex(part.shape.wkt) &&
+    return same_version(samples.ebcs_version) && samples.geometry.part_sha256 == sha256_hex(part.shape.wkt) &&
            samples.geometry.gripper_sha256 == sha256_hex(gripper.wkt) && p.samples == o.samples &&
            p.seed == o.seed && p.nu == o.nu && p.eps == o.eps && p.theta_scale == ts &&
            p.depth_backend == o.depth_backend && p.radius_bound == o.radius_bound && int64_t(samples.size()) == o.samples;
@@ -146,7 +150,8 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
     complex = read_complex(complex_path);
     auto want = sampling_parameter_text(samples);
     for (const auto& [k, v] : triangulation_parameter_text(to)) want["triangulation." + k] = v;
-    return complex.samples_content_sha256 == samples_hash && complex.parameters == want;
+    return same_version(complex.ebcs_version) && complex.samples_content_sha256 == samples_hash &&
+           complex.parameters == want;
   });
   if (!res.reused["complex"]) {
     Timer t;
@@ -178,9 +183,10 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
     expected.parameters = persistence_parameter_text(po);
     reused_c[k] = try_reuse(o.force, cpath, [&] {
       cages = read_cages(cpath);
-      return cages.filtration_content_sha256 == fhash && cages.parameters == expected.parameters &&
+      return same_version(cages.ebcs_version) && cages.filtration_content_sha256 == fhash && cages.parameters == expected.parameters &&
              cages.directions.size() == 1 && std::filesystem::exists(fpath) &&
-             read_filtration_header(fpath).complex_content_sha256 == complex_hash;
+             read_filtration_header(fpath).complex_content_sha256 == complex_hash &&
+             same_version(read_filtration_header(fpath).ebcs_version);
     });
     if (reused_c[k]) {
       per[k] = std::move(cages.directions[0]);
@@ -190,7 +196,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
     FiltrationFile ff;
     reused_f[k] = try_reuse(o.force, fpath, [&] {
       ff = read_filtration(fpath);
-      return ff.complex_content_sha256 == complex_hash && ff.directions.size() == 1 &&
+      return same_version(ff.ebcs_version) && ff.complex_content_sha256 == complex_hash && ff.directions.size() == 1 &&
              ff.directions[0].angle_deg == angles[k] && ff.directions[0].force == o.force_bound;
     });
     if (!reused_f[k]) {
@@ -252,7 +258,9 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   js << "  \"complex\": {\"vertices\": " << complex.complex.num_vertices()
      << ", \"edges\": " << complex.complex.num_edges() << ", \"triangles\": " << complex.complex.num_triangles()
      << ", \"tetrahedra\": " << complex.complex.num_tetrahedra()
-     << ", \"euler_characteristic\": " << complex.euler_whole << "},\n";
+     << ", \"euler_characteristic\": " << complex.euler_whole
+     << ", \"hidden_samples\": " << complex.hidden_samples << ", \"hidden_fraction\": "
+     << num(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0) << "},\n";
   js << "  \"directions\": [";
   for (size_t r = 0; r < m; ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];

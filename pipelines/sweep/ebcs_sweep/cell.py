@@ -1,0 +1,89 @@
+"""A cell's summary: ebcs-synthesize itself ranks the cell's directions.
+
+The stage files the workflow made (samples, complex, and per direction the filtration and
+cages) are linked into a scratch folder under the names ebcs-synthesize uses, and
+ebcs-synthesize runs there with the cell's options: it finds every stage file with matching
+provenance, reuses it, and writes summary.json and cages.csv with the very code a direct
+run uses. So a cell summary equals a direct run's summary by construction; the job fails
+loudly if any stage was not reused (that would be a bug in how the workflow names or
+parameterises a stage, never something to paper over by recomputing).
+
+The cell keeps a summary.json without run-dependent fields (timings, reuse flags and the
+absolute paths move to timings.json), so that two runs of one sweep give byte-identical
+result files.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+
+def write_atomically(path: str, text: str):
+    tmp = f"{path}.tmp.{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Write one sweep cell's summary")
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--cell-dir", required=True)
+    ap.add_argument("--samples-file", required=True)
+    ap.add_argument("--complex-file", required=True)
+    ap.add_argument("--filtration", action="append", default=[])
+    ap.add_argument("--cages", action="append", default=[])
+    ap.add_argument("--part-display", required=True)
+    ap.add_argument("--gripper-display", required=True)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("synthesize_args", nargs=argparse.REMAINDER)
+    a = ap.parse_args(argv)
+    args = a.synthesize_args[1:] if a.synthesize_args[:1] == ["--"] else a.synthesize_args
+
+    os.makedirs(a.cell_dir, exist_ok=True)
+    scratch = os.path.join(a.cell_dir, ".synthesize")
+    shutil.rmtree(scratch, ignore_errors=True)
+    os.makedirs(scratch)
+    links = [("samples.h5", a.samples_file), ("complex.h5", a.complex_file)]
+    links += [(f"filtration-{k}.h5", p) for k, p in enumerate(a.filtration)]
+    links += [(f"cages-{k}.h5", p) for k, p in enumerate(a.cages)]
+    for name, target in links:
+        os.symlink(os.path.abspath(target), os.path.join(scratch, name))
+    cmd = [os.path.join(a.bin, "ebcs-synthesize"), *args, "--out", scratch,
+           "--threads", str(a.threads), "--quiet"]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(r.stdout)
+        sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize failed (exit {r.returncode}): "
+                         f"{' '.join(cmd)}\n")
+        return r.returncode
+    with open(os.path.join(scratch, "summary.json")) as f:
+        summary = json.load(f)
+    not_reused = [k for k, v in summary.get("reused", {}).items() if not v]
+    if not_reused:
+        sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize recomputed {', '.join(not_reused)} "
+                         f"for {a.cell_dir}: the workflow's stage files do not match the cell's "
+                         "options (a bug in the sweep workflow)\n")
+        return 1
+    run = {"timings_s": summary.pop("timings_s", {}), "reused": summary.pop("reused", {}),
+           "part": summary["parameters"]["part"], "gripper": summary["parameters"]["gripper"]}
+    summary["parameters"]["part"] = a.part_display
+    summary["parameters"]["gripper"] = a.gripper_display
+    with open(os.path.join(scratch, "cages.csv")) as f:
+        cages_csv = f.read()
+    write_atomically(os.path.join(a.cell_dir, "cages.csv"), cages_csv)
+    write_atomically(os.path.join(a.cell_dir, "timings.json"), json.dumps(run, indent=2) + "\n")
+    # summary.json last: its presence means the cell is done.
+    write_atomically(os.path.join(a.cell_dir, "summary.json"), json.dumps(summary, indent=2) + "\n")
+    shutil.rmtree(scratch, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,416 @@
+"""The sweep config, checked and expanded into the grid of jobs.
+
+One owner for what a sweep config means: ebcs-sweep calls it to refuse a bad config before
+any job runs, and the Snakefile calls it to build the DAG, so both read the config the same
+way. Paths in the config are relative to the config file's folder.
+"""
+from __future__ import annotations
+
+import difflib
+import glob
+import itertools
+import math
+import os
+from dataclasses import dataclass, field
+
+
+class ConfigError(Exception):
+    """A sweep config that cannot run; the message names the file and the key."""
+
+
+# ebcs-synthesize options (long names) that a sweep may set under `options:`, and the stage
+# whose job receives them. The summary job receives all of them (it runs ebcs-synthesize).
+STAGE_OF_OPTION = {
+    "nu": "sample",
+    "eps": "sample",
+    "theta-scale-factor": "sample",
+    "theta-scale": "sample",
+    "depth-backend": "sample",
+    "radius-bound": "sample",
+    "rotation-center": "sample",
+    "force-bound": "filtration",
+    "engine": "persistence",
+    "min-energy": "persistence",
+    "top": "summary",
+}
+# Options that the sweep's own keys decide; naming them under `options:` is an error.
+SWEEP_OWNED = {
+    "part": "parts", "gripper": "grippers", "out": "the --out of ebcs-sweep",
+    "samples": "samples", "seed": "seeds", "threads": "threads", "mode": "direction_sets",
+    "direction": "direction_sets", "directions": "direction_sets",
+    "angle-limit": "direction_sets", "center": "direction_sets", "angles": "direction_sets",
+    "force": "(nothing: the workflow decides what to redo)", "quiet": "(nothing)",
+    "config": "(nothing)",
+}
+# ebcs-gripper's parameters per generator (its flags, with '_' for '-').
+GENERATOR_PARAMS = {
+    "parallel-jaw": {"jaw_width", "jaw_height", "opening"},
+    "discs": {"radius", "centers", "centres", "ring", "ring_radius", "phase", "segments"},
+}
+TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "samples", "seeds", "threads",
+            "options", "keep_intermediates", "cells_per_job", "mem_mb_per_sample",
+            "ebcs_bin", "config_dir"}
+DEFAULT_THREADS = 2
+# Peak resident memory of the heaviest stage job per kept sample, measured at 200k samples
+# (docs in README "Sweeps"); each job asks for a fixed base on top.
+DEFAULT_MEM_MB_PER_SAMPLE = 0.0025
+BASE_MEM_MB = 300
+
+
+def number_text(v: float) -> str:
+    """The shortest text that reads back as the same double ('90', '67.5', '-30')."""
+    t = repr(float(v))
+    return t[:-2] if t.endswith(".0") else t
+
+
+def push_angles(directions: int, angle_limit: float, center: float) -> list[float]:
+    # The same arithmetic, in the same order, as synthesis_angles() in
+    # pipelines/synthesize/synthesize.cpp, so that both name the very same doubles.
+    if directions == 1:
+        return [float(center)]
+    return [center - angle_limit + 2 * angle_limit * k / (directions - 1)
+            for k in range(directions)]
+
+
+@dataclass
+class Gripper:
+    name: str
+    path: str | None = None            # a file given in the config (absolute)
+    generator: str | None = None       # or ebcs-gripper's subcommand ...
+    args: list[str] = field(default_factory=list)  # ... and its flags
+    display: str = ""                  # as written in the config (for summaries)
+
+
+@dataclass
+class DirectionSet:
+    name: str
+    mode: str
+    angles: list[float]
+    synth_args: list[str]   # how ebcs-synthesize is told the same directions
+
+
+@dataclass
+class Plan:
+    name: str
+    config_file: str
+    config_dir: str
+    parts: dict           # name -> absolute path
+    part_display: dict    # name -> as written (relative to the config file)
+    grippers: dict        # name -> Gripper
+    sets: dict            # name -> DirectionSet (config order)
+    samples: list
+    seeds: list
+    threads: list
+    options: dict         # long name -> text
+    keep_intermediates: bool
+    cells_per_job: int
+    mem_mb_per_sample: float
+
+    # --- the grid -------------------------------------------------------------------------
+    def runs(self):
+        """(part, gripper, samples, seed, threads): one sample + triangulate each."""
+        return list(itertools.product(sorted(self.parts), sorted(self.grippers), self.samples,
+                                      self.seeds, self.threads))
+
+    def cells(self):
+        """(part, gripper, set, samples, seed, threads): one summary each."""
+        return [(p, g, s, n, seed, t) for (p, g, n, seed, t) in self.runs() for s in self.sets]
+
+    @staticmethod
+    def run_dir(part, gripper, samples, seed, threads) -> str:
+        return f"work/{part}/{gripper}/s{samples}-seed{seed}-t{threads}"
+
+    @staticmethod
+    def cell_dir(part, gripper, dset, samples, seed, threads) -> str:
+        return f"cells/{part}/{gripper}/{dset}/s{samples}-seed{seed}-t{threads}"
+
+    def angle_keys(self, dset: str) -> list[str]:
+        return ["a" + number_text(a) for a in self.sets[dset].angles]
+
+    def stage_options(self, stage: str) -> list[str]:
+        out = []
+        for k, v in sorted(self.options.items()):
+            if STAGE_OF_OPTION[k] == stage:
+                out += [f"--{k}", v]
+        return out
+
+    def synthesize_options(self) -> list[str]:
+        out = []
+        for k, v in sorted(self.options.items()):
+            out += [f"--{k}", v]
+        return out
+
+    def gripper_path(self, name: str) -> str:
+        g = self.grippers[name]
+        return g.path if g.path else f"grippers/{name}.wkt"
+
+    def mem_mb(self, samples: int) -> int:
+        return int(BASE_MEM_MB + math.ceil(self.mem_mb_per_sample * samples))
+
+
+def _near(word, choices):
+    m = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.5)
+    return f" (did you mean '{m[0]}'?)" if m else ""
+
+
+def _stem(path: str) -> str:
+    base = os.path.basename(path)
+    return base.rsplit(".", 1)[0] if "." in base else base
+
+
+def _expand_paths(where: str, entry: str, config_dir: str, kind: str) -> list[str]:
+    full = entry if os.path.isabs(entry) else os.path.join(config_dir, entry)
+    if any(ch in entry for ch in "*?["):
+        found = sorted(p for p in glob.glob(full) if os.path.isfile(p))
+        if not found:
+            raise ConfigError(f"{where}: the pattern '{entry}' matches no {kind} file")
+        return [os.path.abspath(p) for p in found]
+    if not os.path.exists(full):
+        raise ConfigError(f"{where}: {kind} file '{entry}' not found (looked for {full})")
+    if not os.path.isfile(full):
+        raise ConfigError(f"{where}: {kind} '{entry}' is not a regular file")
+    return [os.path.abspath(full)]
+
+
+def _num(where, v, what):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ConfigError(f"{where}: {what} must be a finite number, not {v!r}")
+    return float(v)
+
+
+def _option_text(where, key, v):
+    if isinstance(v, bool):
+        raise ConfigError(f"{where}: options.{key} takes a value, not true/false")
+    if isinstance(v, list):
+        if key != "rotation-center" or len(v) != 2:
+            raise ConfigError(f"{where}: options.{key} takes one value, not a list")
+        return ",".join(number_text(_num(where, x, f"options.{key}")) for x in v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ConfigError(f"{where}: options.{key} must be finite")
+        return number_text(v)
+    return str(v)
+
+
+def _as_list(v):
+    return v if isinstance(v, list) else [v]
+
+
+def build_plan(config: dict, config_file: str, config_dir: str | None = None) -> Plan:
+    """Checks `config` (already parsed YAML) and expands it. Raises ConfigError."""
+    where = config_file
+    if not isinstance(config, dict):
+        raise ConfigError(f"{where}: a sweep config is a mapping of keys (name, parts, ...)")
+    cdir = os.path.abspath(config_dir or config.get("config_dir") or os.path.dirname(config_file) or ".")
+    for k in config:
+        if k not in TOP_KEYS:
+            raise ConfigError(f"{where}: unknown key '{k}'{_near(k, TOP_KEYS)}")
+    for k in ("name", "parts", "grippers", "direction_sets", "samples"):
+        if k not in config:
+            raise ConfigError(f"{where}: missing key '{k}'")
+
+    # Parts.
+    parts, part_display = {}, {}
+    for i, entry in enumerate(_as_list(config["parts"])):
+        if not isinstance(entry, str) or not entry:
+            raise ConfigError(f"{where}: parts[{i}] must be a file name or a glob")
+        for p in _expand_paths(f"{where}: parts[{i}]", entry, cdir, "part"):
+            name = _stem(p)
+            if name in parts and parts[name] != p:
+                raise ConfigError(f"{where}: parts[{i}]: two parts are named '{name}' "
+                                  f"({parts[name]} and {p}); rename one")
+            parts[name] = p
+            part_display[name] = os.path.relpath(p, cdir) if not os.path.isabs(entry) else p
+    if not parts:
+        raise ConfigError(f"{where}: parts: the grid is empty (no part)")
+
+    # Grippers.
+    grippers = {}
+
+    def add_gripper(i, g):
+        if g.name in grippers:
+            raise ConfigError(f"{where}: grippers[{i}]: two grippers are named '{g.name}'; "
+                              "give one a `name:`")
+        grippers[g.name] = g
+
+    for i, entry in enumerate(_as_list(config["grippers"])):
+        if isinstance(entry, str):
+            for p in _expand_paths(f"{where}: grippers[{i}]", entry, cdir, "gripper"):
+                add_gripper(i, Gripper(name=_stem(p), path=p,
+                                       display=os.path.relpath(p, cdir) if not os.path.isabs(entry) else p))
+            continue
+        if not isinstance(entry, dict) or "generator" not in entry:
+            raise ConfigError(f"{where}: grippers[{i}] must be a file name or "
+                              "{generator: parallel-jaw|discs, ...}")
+        gen = entry["generator"]
+        if gen not in GENERATOR_PARAMS:
+            raise ConfigError(f"{where}: grippers[{i}].generator '{gen}' is not one of "
+                              f"{', '.join(sorted(GENERATOR_PARAMS))}{_near(str(gen), GENERATOR_PARAMS)}")
+        params = {k: v for k, v in entry.items() if k not in ("generator", "name")}
+        for k in params:
+            if k not in GENERATOR_PARAMS[gen]:
+                raise ConfigError(f"{where}: grippers[{i}]: '{k}' is not a parameter of the "
+                                  f"{gen} generator{_near(k, GENERATOR_PARAMS[gen])} "
+                                  f"(its parameters: {', '.join(sorted(GENERATOR_PARAMS[gen]))})")
+        keys = list(params)
+        values = []
+        for k in keys:
+            vs = _as_list(params[k])
+            if not vs:
+                raise ConfigError(f"{where}: grippers[{i}].{k}: an empty list")
+            for v in vs:
+                if k in ("centers", "centres"):
+                    if not isinstance(v, str):
+                        raise ConfigError(f"{where}: grippers[{i}].{k}: a text \"x1,y1;x2,y2\"")
+                else:
+                    _num(f"{where}: grippers[{i}]", v, k)
+            values.append(vs)
+        for combo in itertools.product(*values):
+            args, tags = [gen], []
+            for k, v in zip(keys, combo):
+                text = v if isinstance(v, str) else number_text(v)
+                args += ["--" + k.replace("_", "-"), text]
+                tags.append(f"{k}{text}".replace(";", "_").replace(",", "_"))
+            base = entry.get("name") or "-".join([gen] + tags)
+            name = base if len(list(itertools.product(*values))) == 1 or "name" not in entry \
+                else base + "-" + "-".join(tags)
+            add_gripper(i, Gripper(name=name, generator=gen, args=args,
+                                   display=f"grippers/{name}.wkt"))
+    if not grippers:
+        raise ConfigError(f"{where}: grippers: the grid is empty (no gripper)")
+
+    # Direction sets.
+    sets = {}
+    dsets = config["direction_sets"]
+    if not isinstance(dsets, list) or not dsets:
+        raise ConfigError(f"{where}: direction_sets: the grid is empty (no direction set)")
+    for i, ds in enumerate(dsets):
+        w = f"{where}: direction_sets[{i}]"
+        if not isinstance(ds, dict):
+            raise ConfigError(f"{w} must be a mapping {{name:, mode:, ...}}")
+        name, mode = ds.get("name"), ds.get("mode")
+        if not name:
+            raise ConfigError(f"{w}: missing key 'name'")
+        if name in sets:
+            raise ConfigError(f"{w}: two direction sets are named '{name}'")
+        w = f"{where}: direction_sets[{i}] ('{name}')"
+        if mode == "gravity":
+            for k in ds:
+                if k not in ("name", "mode", "direction"):
+                    raise ConfigError(f"{w}: '{k}' does not fit mode gravity (gravity has one "
+                                      "'direction'; use one set per gravity angle)")
+            a = _num(w, ds.get("direction", 90), "direction")
+            sets[name] = DirectionSet(name, mode, [a], ["--mode", "gravity", "--direction", number_text(a)])
+        elif mode == "push":
+            if "direction" in ds:
+                raise ConfigError(f"{w}: 'direction' does not fit mode push (use 'angles', or "
+                                  "'directions', 'angle_limit' and 'center')")
+            if "angles" in ds:
+                for k in ("directions", "angle_limit", "center"):
+                    if k in ds:
+                        raise ConfigError(f"{w}: 'angles' cannot be given together with '{k}'")
+                angles = ds["angles"]
+                if not isinstance(angles, list) or not angles:
+                    raise ConfigError(f"{w}: angles must be a non-empty list of numbers, "
+                                      "e.g. [60, 90, 120]")
+                angles = [_num(w, a, "each angle") for a in angles]
+                if len(set(angles)) != len(angles):
+                    raise ConfigError(f"{w}: angles lists a direction twice")
+                sets[name] = DirectionSet(name, mode, angles, [
+                    "--mode", "push", "--angles", ",".join(number_text(a) for a in angles)])
+            else:
+                m = ds.get("directions", 5)
+                if isinstance(m, bool) or not isinstance(m, int) or m < 1:
+                    raise ConfigError(f"{w}: directions must be a whole number >= 1, not {m!r}")
+                lim = _num(w, ds.get("angle_limit", 45), "angle_limit")
+                if not 0 <= lim < 180:
+                    raise ConfigError(f"{w}: angle_limit must be in [0, 180), not {number_text(lim)}")
+                if m > 1 and lim == 0:
+                    raise ConfigError(f"{w}: {m} directions over angle_limit 0 are all the same direction")
+                c = _num(w, ds.get("center", 90), "center")
+                sets[name] = DirectionSet(name, mode, push_angles(m, lim, c), [
+                    "--mode", "push", "--directions", str(m), "--angle-limit", number_text(lim),
+                    "--center", number_text(c)])
+        else:
+            raise ConfigError(f"{w}: mode must be gravity or push, not {mode!r}")
+
+    def int_list(key, default, minimum):
+        vs = _as_list(config.get(key, default))
+        if not vs:
+            raise ConfigError(f"{where}: {key}: the grid is empty")
+        for v in vs:
+            if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+                raise ConfigError(f"{where}: {key}: {v!r} is not a whole number >= {minimum}")
+        if len(set(vs)) != len(vs):
+            raise ConfigError(f"{where}: {key} lists a value twice")
+        return vs
+
+    samples = int_list("samples", None, 1)
+    seeds = int_list("seeds", [1], 0)
+    threads = int_list("threads", [DEFAULT_THREADS], 1)
+
+    options = {}
+    raw = config.get("options") or {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: options must be a mapping of ebcs-synthesize options")
+    for k, v in raw.items():
+        key = str(k).lstrip("-")
+        if key in SWEEP_OWNED:
+            raise ConfigError(f"{where}: options.{key} is set by the sweep itself "
+                              f"(use {SWEEP_OWNED[key]})")
+        if key not in STAGE_OF_OPTION:
+            raise ConfigError(f"{where}: options.{key} is not an ebcs-synthesize option a sweep "
+                              f"can set{_near(key, STAGE_OF_OPTION)}")
+        options[key] = _option_text(where, key, v)
+
+    keep = config.get("keep_intermediates", False)
+    if not isinstance(keep, bool):
+        raise ConfigError(f"{where}: keep_intermediates must be true or false")
+    cpj = config.get("cells_per_job", 1)
+    if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
+        raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
+    mps = config.get("mem_mb_per_sample", DEFAULT_MEM_MB_PER_SAMPLE)
+    mps = _num(where, mps, "mem_mb_per_sample")
+    if mps <= 0:
+        raise ConfigError(f"{where}: mem_mb_per_sample must be positive")
+
+    names = str(config["name"])
+    return Plan(name=names, config_file=os.path.abspath(config_file), config_dir=cdir,
+                parts=parts, part_display=part_display, grippers=grippers, sets=sets,
+                samples=samples, seeds=seeds, threads=threads, options=options,
+                keep_intermediates=keep, cells_per_job=cpj, mem_mb_per_sample=mps)
+
+
+def load_yaml(path: str):
+    import yaml
+    if not os.path.exists(path):
+        raise ConfigError(f"{path}: sweep config not found")
+    if not os.path.isfile(path):
+        raise ConfigError(f"{path}: not a regular file")
+    try:
+        with open(path, encoding="utf-8-sig") as f:
+            return yaml.safe_load(f)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        raise ConfigError(f"{path}: not valid YAML{at}: {getattr(e, 'problem', e)}") from None
+
+
+def schema_path() -> str:
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        "schema", "sweep.schema.yaml")
+
+
+def check_schema(config, config_file: str):
+    """The same schema Snakemake's `validate` applies, with a message naming the key."""
+    import jsonschema
+    import yaml
+    with open(schema_path()) as f:
+        schema = yaml.safe_load(f)
+    v = jsonschema.Draft7Validator(schema)
+    errors = sorted(v.iter_errors(config), key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        where = ".".join(str(p) if not isinstance(p, int) else f"[{p}]" for p in e.absolute_path)
+        where = where.replace(".[", "[")
+        raise ConfigError(f"{config_file}: {where or 'top level'}: {e.message}")

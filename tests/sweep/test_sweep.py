@@ -1,0 +1,256 @@
+"""The sweep workflow (issue: sweeps that scale out): results, resume after SIGKILL, cell
+summaries equal to ebcs-synthesize, what a change reruns, refused configs.
+
+Run by CTest (tests/sweep/CMakeLists.txt) with Debian's python3; EBCS_BIN_DIR and
+EBCS_SOURCE_DIR come from CTest."""
+import copy
+import csv
+import glob
+import os
+import signal
+import subprocess
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from sweep_support import (BIN, SAMPLES, SWEEP, TempDir, job_counts, load_json, read_bytes,  # noqa: E402
+                           result_files, run_sweep, small_config, write_config)
+
+CELLS = 8  # 2 parts x 2 grippers x 2 direction sets
+
+
+class Sweep(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = TempDir()
+        cls.root = cls.tmp.__enter__()
+        cls.config = write_config(cls.root, small_config())
+        cls.a = os.path.join(cls.root, "a")
+        r = run_sweep(cls.config, cls.a, "--jobs", "2")
+        if r.returncode != 0:
+            raise AssertionError("the uninterrupted sweep failed:\n" + r.stdout[-4000:])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.__exit__(None, None, None)
+
+    def rows(self, name):
+        with open(os.path.join(self.a, name)) as f:
+            return list(csv.DictReader(f))
+
+    def test_aggregate_has_a_row_per_cell_in_order_and_temp_files_are_gone(self):
+        rows = self.rows("aggregate.csv")
+        self.assertEqual(len(rows), CELLS)
+        for col in ("part", "gripper", "direction_set", "samples", "seed", "best_escape_energy",
+                    "best_angle_deg", "best_x", "best_y", "best_theta_deg", "cages",
+                    "reachable_cages", "hidden_fraction", "bytes_kept"):
+            self.assertIn(col, rows[0])
+        keys = [(r["part"], r["gripper"], r["direction_set"]) for r in rows]
+        self.assertEqual(keys, sorted(keys))
+        self.assertEqual({r["part"] for r in rows}, {"obj1", "obj3"})
+        self.assertIn("parallel-jaw-jaw_width3.8-jaw_height6.1-opening12", {r["gripper"] for r in rows})
+        self.assertTrue(any(int(r["cages"]) > 0 for r in rows), "no cell found a cage")
+        for r in rows:
+            self.assertLess(int(r["bytes_kept"]), 10 * 2**20)
+            self.assertGreater(float(r["hidden_fraction"]), 0)
+            summary = load_json(os.path.join(
+                self.a, "cells", r["part"], r["gripper"], r["direction_set"],
+                f"s{SAMPLES}-seed1-t1", "summary.json"))
+            best = summary["best"]
+            if best is None:
+                self.assertEqual(r["best_escape_energy"], "")
+            else:
+                self.assertAlmostEqual(float(r["best_escape_energy"]), float(best["escape_energy"]))
+                self.assertAlmostEqual(float(r["best_angle_deg"]), best["angle_deg"])
+        # Every cage of every cell, with its cell's keys.
+        cages = self.rows("cages.csv")
+        self.assertEqual(len(cages), sum(int(r["cages"]) for r in rows))
+        # Stage files were temporary: nothing big is left.
+        self.assertEqual(glob.glob(os.path.join(self.a, "work", "**", "*.h5"), recursive=True), [])
+        timings = self.rows("timings.csv")
+        stages = {t["stage"] for t in timings}
+        self.assertEqual(stages, {"sample", "triangulate", "filtration", "persistence", "summary"})
+        # One filtration per distinct direction: 60, 90, 120 per run (90 shared by both sets),
+        # one persistence per (direction, mode): 90 twice.
+        self.assertEqual(sum(t["stage"] == "filtration" for t in timings), 4 * 3)
+        self.assertEqual(sum(t["stage"] == "persistence" for t in timings), 4 * 4)
+
+    def test_a_finished_sweep_has_nothing_left_to_do(self):
+        r = run_sweep(self.config, self.a, "--dry-run", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertEqual(job_counts(r.stdout), {}, r.stdout)
+
+    def test_cell_summary_equals_ebcs_synthesize(self):
+        cfg = small_config()
+        for dset, flags in (("down", ["--mode", "gravity", "--direction", "90"]),
+                            ("push3", ["--mode", "push", "--directions", "3", "--angle-limit", "30",
+                                       "--center", "90"])):
+            with TempDir() as d:
+                cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", cfg["parts"][1],
+                       "--gripper", cfg["grippers"][0], "--samples", str(SAMPLES), "--seed", "1",
+                       *flags, "--min-energy", "0.5", "--out", d, "--quiet"]
+                r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                self.assertEqual(r.returncode, 0, r.stdout)
+                direct = load_json(os.path.join(d, "summary.json"))
+                cell_dir = os.path.join(self.a, "cells", "obj3", "parallel_jaw_fig5", dset,
+                                        f"s{SAMPLES}-seed1-t1")
+                cell = load_json(os.path.join(cell_dir, "summary.json"))
+                for s in (direct, cell):
+                    s.pop("timings_s", None)
+                    s.pop("reused", None)
+                    s["parameters"].pop("part")
+                    s["parameters"].pop("gripper")
+                self.assertEqual(cell, direct, dset)
+                self.assertTrue(direct["directions"], dset)
+                self.assertEqual(read_bytes(os.path.join(cell_dir, "cages.csv")),
+                                 read_bytes(os.path.join(d, "cages.csv")), dset)
+                timings = load_json(os.path.join(cell_dir, "timings.json"))
+                self.assertTrue(all(timings["reused"].values()))
+
+    def test_killed_sweep_resumes_to_identical_results(self):
+        b = os.path.join(self.root, "b")
+        p = subprocess.Popen([SWEEP, self.config, "--out", b, "--jobs", "2"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             start_new_session=True)
+        deadline = time.time() + 300
+        # Mid-run: some complex exists, the aggregate does not.
+        while time.time() < deadline and p.poll() is None:
+            if glob.glob(os.path.join(b, "work", "**", "complex.h5"), recursive=True) and \
+                    glob.glob(os.path.join(b, "work", "**", "filtration.h5"), recursive=True):
+                break
+            time.sleep(0.05)
+        self.assertIsNone(p.poll(), "the sweep ended before it could be killed")
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        self.assertFalse(os.path.exists(os.path.join(b, "aggregate.csv")))
+        r = run_sweep(self.config, b, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        files = result_files(self.a)
+        self.assertEqual(result_files(b), files)
+        self.assertGreater(len(files), CELLS)
+        for f in files:
+            self.assertEqual(read_bytes(os.path.join(b, f)), read_bytes(os.path.join(self.a, f)), f)
+
+    def test_a_change_reruns_only_what_depends_on_it(self):
+        c = os.path.join(self.root, "c")
+        keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
+        r = run_sweep(keep, c, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        # A new push set: one new direction (100) per run; 60 and 90 are kept.
+        cfg = small_config(keep_intermediates=True)
+        cfg["direction_sets"][1] = {"name": "push3", "mode": "push", "angles": [60, 90, 100]}
+        changed = write_config(self.root, cfg, "keep.yaml")
+        r = run_sweep(changed, c, "--dry-run", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertEqual(job_counts(r.stdout),
+                         {"filtration": 4, "persistence": 4, "summary": 4, "aggregate": 1, "all": 1},
+                         r.stdout)
+        # A persistence option: every persistence and summary job, no sampling or filtration.
+        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.25})
+        changed = write_config(self.root, cfg, "keep.yaml")
+        r = run_sweep(changed, c, "--dry-run", "--quiet")
+        self.assertEqual(job_counts(r.stdout),
+                         {"persistence": 16, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
+        # Back to the original: nothing to do.
+        keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
+        r = run_sweep(keep, c, "--dry-run", "--quiet")
+        self.assertEqual(job_counts(r.stdout), {}, r.stdout)
+
+
+class BadConfigs(unittest.TestCase):
+    def refused(self, cfg, expect, text=None):
+        with TempDir() as d:
+            if text is not None:
+                path = os.path.join(d, "sweep.yaml")
+                with open(path, "w") as f:
+                    f.write(text)
+            else:
+                path = write_config(d, cfg)
+            out = os.path.join(d, "out")
+            r = run_sweep(path, out)
+            self.assertEqual(r.returncode, 2, r.stdout)
+            self.assertIn(expect, r.stdout)
+            self.assertIn("sweep.yaml", r.stdout)
+            self.assertFalse(os.path.exists(out), "a refused config created the output folder")
+
+    def test_unknown_key(self):
+        self.refused(small_config(sample=[100]), "unknown key 'sample' (did you mean 'samples'?)")
+
+    def test_missing_file(self):
+        self.refused(small_config(parts=["no/such/part.wkt"]), "part file 'no/such/part.wkt' not found")
+
+    def test_glob_matching_nothing(self):
+        self.refused(small_config(parts=["nothing-*.wkt"]), "matches no part file")
+
+    def test_negative_samples(self):
+        self.refused(small_config(samples=[-5]), "samples: -5 is not a whole number >= 1")
+
+    def test_malformed_angle_list(self):
+        cfg = small_config()
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": "60,90"}
+        self.refused(cfg, "angles must be a non-empty list of numbers")
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60, "x"]}
+        self.refused(cfg, "each angle must be a finite number")
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60, 60]}
+        self.refused(cfg, "lists a direction twice")
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60], "directions": 3}
+        self.refused(cfg, "'angles' cannot be given together with 'directions'")
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angle_limit": 200}
+        self.refused(cfg, "angle_limit must be in [0, 180)")
+
+    def test_empty_grid(self):
+        self.refused(small_config(parts=[]), "the grid is empty")
+        self.refused(small_config(direction_sets=[]), "the grid is empty")
+        self.refused(small_config(seeds=[]), "the grid is empty")
+
+    def test_two_sets_with_one_name(self):
+        cfg = small_config()
+        cfg["direction_sets"][1]["name"] = "down"
+        self.refused(cfg, "two direction sets are named 'down'")
+
+    def test_options(self):
+        self.refused(small_config(options={"min-enrgy": 1}), "(did you mean 'min-energy'?)")
+        self.refused(small_config(options={"samples": 10}), "set by the sweep itself")
+
+    def test_generator_parameter(self):
+        cfg = small_config()
+        cfg["grippers"][1] = {"generator": "parallel-jaw", "jaw_widht": 3, "jaw_height": 6,
+                              "opening": 10}
+        self.refused(cfg, "'jaw_widht' is not a parameter of the parallel-jaw generator")
+
+    def test_mode_mismatch(self):
+        cfg = small_config()
+        cfg["direction_sets"][0] = {"name": "g", "mode": "gravity", "angles": [1, 2]}
+        self.refused(cfg, "'angles' does not fit mode gravity")
+
+    def test_not_yaml(self):
+        self.refused(None, "not valid YAML (line 3", text="name: x\nparts: [a, b\n")
+
+
+class Version(unittest.TestCase):
+    """ebcs-synthesize (and so every cell summary) refuses stage files of another version."""
+
+    def test_files_of_another_version_are_redone(self):
+        import h5py
+        with TempDir() as d:
+            cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part",
+                   small_config()["parts"][1], "--gripper", small_config()["grippers"][0],
+                   "--samples", "3000", "--out", d, "--quiet"]
+            self.assertEqual(subprocess.run(cmd, capture_output=True).returncode, 0)
+            subprocess.run(cmd, capture_output=True)
+            self.assertTrue(all(load_json(os.path.join(d, "summary.json"))["reused"].values()))
+            with h5py.File(os.path.join(d, "cages-0.h5"), "r+") as f:
+                f["provenance"].attrs["version"] = "0.0.0-other"
+            self.assertEqual(subprocess.run(cmd, capture_output=True).returncode, 0)
+            reused = load_json(os.path.join(d, "summary.json"))["reused"]
+            self.assertEqual(reused, {"samples": True, "complex": True, "filtration": True,
+                                      "persistence": False})
+            with h5py.File(os.path.join(d, "samples.h5"), "r+") as f:
+                f["provenance"].attrs["version"] = "0.0.0-other"
+            self.assertEqual(subprocess.run(cmd, capture_output=True).returncode, 0)
+            self.assertFalse(load_json(os.path.join(d, "summary.json"))["reused"]["samples"])
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
