@@ -27,6 +27,7 @@ endfunction()
 ebcs_add_tests(unit)
 if(NOT EBCS_UNIT_TESTS_ONLY)
   ebcs_add_tests(integration)
+  add_subdirectory(sweep)
 endif()
 
 # Benchmarks (not tests): plain executables that print measured figures and ratios. Build

@@ -1,0 +1,208 @@
+"""The sweep on a one-node Slurm cluster started here, through the Slurm profile; its result
+files must equal a local run's.
+
+The test installs Debian's slurm-wlm and munge if missing (as root; CI runs as root),
+writes a slurm.conf into a temporary folder (no accounting; proctrack/linuxproc and
+task/none, which work in containers without cgroups), starts munged (as the munge user,
+unless one already answers), slurmctld and slurmd, and at the end stops exactly the daemons
+it started, by the pids in their pid files."""
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from sweep_support import (TempDir, read_bytes, result_files, run_sweep, small_config,  # noqa: E402
+                           write_config)
+
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, shell=isinstance(cmd, str), stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, **kw)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def munge_works():
+    return sh("munge -n 2>/dev/null | unmunge >/dev/null 2>&1").returncode == 0
+
+
+def read_pid(path, timeout=20):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        try:
+            with open(path) as f:
+                pid = int(f.read().strip())
+            return pid
+        except (OSError, ValueError):
+            time.sleep(0.1)
+    return None
+
+
+def stop_pid(pid):
+    if pid is None:
+        return
+    try:
+        os.kill(pid, signal.SIGTERM)
+    except ProcessLookupError:
+        return
+    for _ in range(100):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.1)
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
+class Slurm(unittest.TestCase):
+    started = []  # pids of the daemons this test started
+
+    @classmethod
+    def setUpClass(cls):
+        if os.geteuid() != 0:
+            raise unittest.SkipTest("needs root (apt-get and the Slurm daemons); CI runs as root")
+        if not (shutil.which("slurmctld") and shutil.which("slurmd") and shutil.which("munged")):
+            env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+            sh("apt-get update -qq", env=env)
+            r = sh("apt-get install -y -qq slurm-wlm munge", env=env)
+            if r.returncode != 0:
+                raise AssertionError("cannot install slurm-wlm and munge:\n" + r.stdout[-3000:])
+        cls.tmp = TempDir()
+        cls.dir = cls.tmp.__enter__()
+        os.chmod(cls.dir, 0o755)
+        try:
+            cls.start_cluster()
+        except BaseException:
+            cls.stop_cluster()
+            raise
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.stop_cluster()
+
+    @classmethod
+    def stop_cluster(cls):
+        for pid in reversed(cls.started):
+            stop_pid(pid)
+        cls.started = []
+        if getattr(cls, "tmp", None):
+            cls.tmp.__exit__(None, None, None)
+
+    @classmethod
+    def start_cluster(cls):
+        d = cls.dir
+        if not munge_works():
+            if not os.path.exists("/etc/munge/munge.key"):
+                os.makedirs("/etc/munge", exist_ok=True)
+                with open("/etc/munge/munge.key", "wb") as f:
+                    f.write(os.urandom(1024))
+                shutil.chown("/etc/munge/munge.key", "munge", "munge")
+                os.chmod("/etc/munge/munge.key", 0o400)
+            os.makedirs("/run/munge", exist_ok=True)
+            shutil.chown("/run/munge", "munge", "munge")
+            mdir = os.path.join(d, "munge")
+            os.makedirs(mdir)
+            shutil.chown(mdir, "munge", "munge")
+            os.chmod(mdir, 0o700)
+            pid_file = os.path.join(mdir, "munged.pid")
+            r = sh(["su", "-s", "/bin/sh", "munge", "-c",
+                    f"/usr/sbin/munged --pid-file={pid_file} --log-file={mdir}/munged.log"])
+            if r.returncode != 0:
+                raise AssertionError("munged did not start:\n" + r.stdout)
+            cls.started.append(read_pid(pid_file))
+            for _ in range(50):
+                if munge_works():
+                    break
+                time.sleep(0.1)
+            if not munge_works():
+                raise AssertionError("munge -n | unmunge fails after starting munged")
+        for sub in ("state", "spool", "logs"):
+            os.makedirs(os.path.join(d, sub))
+        cpus = os.cpu_count() or 1
+        with open("/proc/meminfo") as f:
+            mem_kb = int(next(line for line in f if line.startswith("MemTotal:")).split()[1])
+        node = socket.gethostname().split(".")[0]
+        conf = os.path.join(d, "slurm.conf")
+        with open(conf, "w") as f:
+            f.write(f"""ClusterName=ebcstest
+SlurmctldHost={node}(127.0.0.1)
+SlurmUser=root
+SlurmdUser=root
+SlurmctldPort={free_port()}
+SlurmdPort={free_port()}
+AuthType=auth/munge
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+ReturnToService=2
+MpiDefault=none
+MinJobAge=600
+StateSaveLocation={d}/state
+SlurmdSpoolDir={d}/spool
+SlurmctldPidFile={d}/slurmctld.pid
+SlurmdPidFile={d}/slurmd.pid
+SlurmctldLogFile={d}/logs/slurmctld.log
+SlurmdLogFile={d}/logs/slurmd.log
+SchedulerParameters=defer_batch
+NodeName={node} NodeAddr=127.0.0.1 CPUs={cpus} RealMemory={int(mem_kb / 1024 * 0.9)} State=UNKNOWN
+PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
+""")
+        cls.env = dict(os.environ, SLURM_CONF=conf)
+        for daemon, pid_file in (("slurmctld", "slurmctld.pid"), ("slurmd", "slurmd.pid")):
+            r = sh([daemon, "-f", conf], env=cls.env)
+            if r.returncode != 0:
+                raise AssertionError(f"{daemon} did not start:\n{r.stdout}")
+            pid = read_pid(os.path.join(d, pid_file))
+            if pid is None:
+                log = open(os.path.join(d, "logs", daemon + ".log")).read()[-3000:]
+                raise AssertionError(f"{daemon} wrote no pid file; its log:\n{log}")
+            cls.started.append(pid)
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            st = sh(["sinfo", "-h", "-o", "%T"], env=cls.env).stdout.strip()
+            if st in ("idle", "mixed", "allocated"):
+                break
+            time.sleep(0.5)
+        else:
+            raise AssertionError(f"the node is not idle after 60 s (sinfo: {st!r})")
+
+    def test_sweep_through_the_slurm_profile_equals_a_local_run(self):
+        cfg = write_config(self.dir, small_config())
+        local = os.path.join(self.dir, "local")
+        r = run_sweep(cfg, local, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        slurm = os.path.join(self.dir, "slurm")
+        r = run_sweep(cfg, slurm, "--profile", "slurm", "--jobs", "4", env=self.env, timeout=900)
+        logs = os.path.join(slurm, "logs", "slurm")
+        if r.returncode != 0:
+            tails = ""
+            for f in sorted(os.listdir(logs))[:2] if os.path.isdir(logs) else []:
+                with open(os.path.join(logs, f)) as log:
+                    tails += f"\n--- {f}\n" + log.read()[-2000:]
+            self.fail(f"the Slurm sweep failed (exit {r.returncode}):\n{r.stdout[-4000:]}{tails}")
+        # The jobs really went through Slurm: one log per submitted job.
+        self.assertTrue(os.path.isdir(logs) and os.listdir(logs), "no Slurm job logs")
+        files = result_files(local)
+        self.assertEqual(result_files(slurm), files)
+        for f in files:
+            self.assertEqual(read_bytes(os.path.join(slurm, f)), read_bytes(os.path.join(local, f)), f)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
