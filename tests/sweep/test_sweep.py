@@ -14,7 +14,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sweep_support import (BIN, SAMPLES, SWEEP, TempDir, job_counts, load_json, read_bytes,  # noqa: E402
+from sweep_support import (BIN, SAMPLES, SRC, SWEEP, TempDir, job_counts, load_json, read_bytes,  # noqa: E402
                            result_files, run_sweep, small_config, write_config)
 
 CELLS = 8  # 2 parts x 2 grippers x 2 direction sets
@@ -250,6 +250,58 @@ class Version(unittest.TestCase):
                 f["provenance"].attrs["version"] = "0.0.0-other"
             self.assertEqual(subprocess.run(cmd, capture_output=True).returncode, 0)
             self.assertFalse(load_json(os.path.join(d, "summary.json"))["reused"]["samples"])
+
+
+class Scaling(unittest.TestCase):
+    """A small scaling study and the table behind the paper's Fig. 7."""
+
+    def test_scaling_table(self):
+        with TempDir() as d:
+            cfg = small_config(parts=[small_config()["parts"][1]],
+                               grippers=[small_config()["grippers"][0]],
+                               direction_sets=[{"name": "down", "mode": "gravity"}],
+                               samples=[3000, 6000], threads=[1, 2])
+            out = os.path.join(d, "out")
+            r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            script = os.path.join(SRC, "scripts", "sweep-scaling-table.py")
+            r = subprocess.run([sys.executable, script, out], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            with open(os.path.join(out, "scaling.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual([(r["samples"], r["threads"]) for r in rows],
+                             [("3000", "1"), ("3000", "2"), ("6000", "1"), ("6000", "2")])
+            for r in rows:
+                self.assertGreater(float(r["triangulate_s"]), 0)
+                self.assertGreater(float(r["total_s"]), float(r["triangulate_s"]))
+            # Same results on 1 and 2 threads (determinism), and the ratio at the largest s is 1.
+            with open(os.path.join(out, "aggregate.csv")) as f:
+                cells = list(csv.DictReader(f))
+            by = {(c["samples"], c["threads"]): c["best_escape_energy"] for c in cells}
+            self.assertEqual(by[("3000", "1")], by[("3000", "2")])
+            self.assertEqual(by[("6000", "1")], by[("6000", "2")])
+            self.assertNotEqual(by[("6000", "1")], "", "no cage at 6000 samples")
+            self.assertAlmostEqual(float(rows[2]["ratio_to_largest_mean"]), 1.0)
+
+    def test_bundled_sweep_configs_are_valid(self):
+        sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
+        from ebcs_sweep import plan as planmod
+        folder = os.path.join(SRC, "configs", "sweeps")
+        names = sorted(f for f in os.listdir(folder) if f.endswith(".yaml"))
+        self.assertIn("scaling.yaml", names)
+        for name in names:
+            path = os.path.join(folder, name)
+            cfg = planmod.load_yaml(path)
+            planmod.check_schema(cfg, path)
+            p = planmod.build_plan(cfg, path)
+            self.assertTrue(p.cells(), name)
+        p = planmod.build_plan(planmod.load_yaml(os.path.join(folder, "scaling.yaml")),
+                               os.path.join(folder, "scaling.yaml"))
+        self.assertEqual(p.samples, [12500, 25000, 50000, 100000, 200000, 400000])
+        self.assertEqual(p.threads, [1, 2])
+        self.assertEqual(len(p.parts), 7)
+        self.assertEqual(len(p.seeds), 3)
 
 
 if __name__ == "__main__":

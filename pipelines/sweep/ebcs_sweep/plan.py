@@ -51,8 +51,9 @@ TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "samples", "seeds", "
             "options", "keep_intermediates", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
-# Peak resident memory of the heaviest stage job per kept sample, measured at 200k samples
-# (docs in README "Sweeps"); each job asks for a fixed base on top.
+# Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
+# resident memory at 200k samples (obj1, parallel jaw): sample 53 MB, triangulate 347 MB,
+# filtration 237 MB, persistence 381 MB (1.9 KB per sample), summary 194 MB.
 DEFAULT_MEM_MB_PER_SAMPLE = 0.0025
 BASE_MEM_MB = 300
 

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Sweep benchmark: the paper's Fig. 5 grid (obj1..obj7 x the parallel jaw, Barrett and Zymark
+# grippers, push M = 5 over 90 +- 45; and obj1..obj3 in the four-finger disc gripper under
+# gravity) through the workflow (ebcs-sweep, local, all cores) against the sum of one
+# ebcs-synthesize run per cell (each on all cores), measured side by side in one run; and the
+# bytes each cell keeps. Targets: workflow / sum of synthesize at most 1.15x, at most 10 MB
+# kept per cell (200k samples). Prints, never asserts.
+# Usage: scripts/bench-sweep.sh [samples=200000] [parts=obj1,...,obj7] [grippers=parallel_jaw_fig5,barrett_fig5,zymark_fig5]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+samples="${1:-200000}"
+parts="${2:-obj1,obj2,obj3,obj4,obj5,obj6,obj7}"
+grippers="${3:-parallel_jaw_fig5,barrett_fig5,zymark_fig5}"
+jobs=$(nproc 2>/dev/null || echo 2)
+[ -x build/release/bin/ebcs-sweep ] || bash scripts/setup.sh release
+bin=$PWD/build/release/bin
+work=$(mktemp -d "${TMPDIR:-/tmp}/ebcs-bench-sweep-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+/usr/bin/python3 - "$work" "$PWD/data" "$samples" "$parts" "$grippers" <<'PY'
+import sys, yaml
+work, data, samples, parts, grippers = sys.argv[1:]
+parts = parts.split(",")
+push = {"name": "fig5-push", "parts": [f"{data}/parts/{p}.wkt" for p in parts],
+        "grippers": [f"{data}/grippers/{g}.wkt" for g in grippers.split(",")],
+        "direction_sets": [{"name": "push5", "mode": "push", "directions": 5,
+                            "angle_limit": 45, "center": 90}],
+        "samples": [int(samples)], "seeds": [1], "threads": [2], "options": {"min-energy": 0.5}}
+four = dict(push, name="fig5-four-finger",
+            parts=[f"{data}/parts/{p}.wkt" for p in parts[:3]],
+            grippers=[f"{data}/grippers/four_finger_disc_fig5_row1.wkt"],
+            direction_sets=[{"name": "down", "mode": "gravity", "direction": 90}])
+for name, cfg in (("push", push), ("four", four)):
+    yaml.safe_dump(cfg, open(f"{work}/{name}.yaml", "w"), sort_keys=False)
+PY
+
+now() { date +%s.%N; }
+echo "bench-sweep: $samples samples, parts $parts, grippers $grippers (+ four-finger gravity), $jobs cores"
+t0=$(now)
+for cfg in push four; do
+  "$bin/ebcs-sweep" "$work/$cfg.yaml" --out "$work/sweep-$cfg" --jobs "$jobs" --quiet >"$work/sweep-$cfg.log" 2>&1 ||
+    { echo "ebcs-sweep failed, log:"; tail -30 "$work/sweep-$cfg.log"; exit 1; }
+done
+t_sweep=$(echo "$(now) - $t0" | bc)
+
+t0=$(now)
+cells=0
+IFS=, read -ra P <<<"$parts"
+IFS=, read -ra G <<<"$grippers"
+for g in "${G[@]}"; do
+  for p in "${P[@]}"; do
+    "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/$g.wkt --samples "$samples" \
+      --mode push --directions 5 --angle-limit 45 --center 90 --min-energy 0.5 --quiet \
+      --out "$work/synth/$p-$g" >/dev/null 2>&1
+    cells=$((cells + 1))
+  done
+done
+for p in "${P[@]:0:3}"; do
+  "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/four_finger_disc_fig5_row1.wkt \
+    --samples "$samples" --mode gravity --direction 90 --min-energy 0.5 --quiet \
+    --out "$work/synth/$p-four" >/dev/null 2>&1
+  cells=$((cells + 1))
+done
+t_synth=$(echo "$(now) - $t0" | bc)
+
+/usr/bin/python3 - "$work" "$t_sweep" "$t_synth" "$cells" <<'PY'
+import csv, sys
+work, t_sweep, t_synth, cells = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
+rows = []
+for name in ("push", "four"):
+    rows += list(csv.DictReader(open(f"{work}/sweep-{name}/aggregate.csv")))
+kept = [int(r["bytes_kept"]) for r in rows]
+print(f"cells                     {cells} (workflow: {len(rows)})")
+print(f"workflow wall time        {t_sweep:8.1f} s")
+print(f"sum of ebcs-synthesize    {t_synth:8.1f} s")
+print(f"ratio workflow/synthesize {t_sweep / t_synth:8.3f}   (target <= 1.15)")
+print(f"bytes kept per cell       max {max(kept) / 2**20:.3f} MB, mean {sum(kept) / len(kept) / 2**20:.3f} MB   (target <= 10 MB)")
+PY
