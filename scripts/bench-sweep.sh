@@ -5,6 +5,9 @@
 # ebcs-synthesize run per cell (each on all cores), measured side by side in one run; and the
 # bytes each cell keeps. Targets: workflow / sum of synthesize at most 1.15x, at most 10 MB
 # kept per cell (200k samples). Prints, never asserts.
+# The workflow's jobs run on one thread each, as many at once as there are cores (the way a
+# throughput sweep is run: jobs, not threads, fill the cores); each ebcs-synthesize run uses
+# every core, as a user running the cells one after the other would.
 # Usage: scripts/bench-sweep.sh [samples=200000] [parts=obj1,...,obj7] [grippers=parallel_jaw_fig5,barrett_fig5,zymark_fig5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +28,7 @@ push = {"name": "fig5-push", "parts": [f"{data}/parts/{p}.wkt" for p in parts],
         "grippers": [f"{data}/grippers/{g}.wkt" for g in grippers.split(",")],
         "direction_sets": [{"name": "push5", "mode": "push", "directions": 5,
                             "angle_limit": 45, "center": 90}],
-        "samples": [int(samples)], "seeds": [1], "threads": [2], "options": {"min-energy": 0.5}}
+        "samples": [int(samples)], "seeds": [1], "threads": [1], "options": {"min-energy": 0.5}}
 four = dict(push, name="fig5-four-finger",
             parts=[f"{data}/parts/{p}.wkt" for p in parts[:3]],
             grippers=[f"{data}/grippers/four_finger_disc_fig5_row1.wkt"],

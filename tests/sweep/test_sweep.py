@@ -228,6 +228,24 @@ class BadConfigs(unittest.TestCase):
         self.refused(None, "not valid YAML (line 3", text="name: x\nparts: [a, b\n")
 
 
+class Failures(unittest.TestCase):
+    def test_a_failing_stage_fails_the_sweep_and_names_its_log(self):
+        with TempDir() as d:
+            bad = os.path.join(d, "bad.wkt")
+            with open(bad, "w") as f:
+                f.write("POLYGON((0 0, 1 0))\n")
+            cfg = small_config(parts=[bad], direction_sets=[{"name": "down", "mode": "gravity"}])
+            out = os.path.join(d, "out")
+            r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
+            self.assertEqual(r.returncode, 1, r.stdout[-3000:])
+            log = os.path.join(out, "logs", "work", "bad", "parallel_jaw_fig5",
+                               f"s{SAMPLES}-seed1-t1", "sample.log")
+            self.assertIn(os.path.relpath(log, out), r.stdout)
+            with open(log) as f:
+                self.assertIn("bad.wkt", f.read())
+            self.assertFalse(os.path.exists(os.path.join(out, "aggregate.csv")))
+
+
 class Version(unittest.TestCase):
     """ebcs-synthesize (and so every cell summary) refuses stage files of another version."""
 

@@ -183,7 +183,8 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
             raise AssertionError(f"the node is not idle after 60 s (sinfo: {st!r})")
 
     def test_sweep_through_the_slurm_profile_equals_a_local_run(self):
-        cfg = write_config(self.dir, small_config())
+        # Two (part, gripper) runs with all their stages per Slurm job.
+        cfg = write_config(self.dir, small_config(cells_per_job=2))
         local = os.path.join(self.dir, "local")
         r = run_sweep(cfg, local, "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stdout[-4000:])
@@ -196,8 +197,9 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
                 with open(os.path.join(logs, f)) as log:
                     tails += f"\n--- {f}\n" + log.read()[-2000:]
             self.fail(f"the Slurm sweep failed (exit {r.returncode}):\n{r.stdout[-4000:]}{tails}")
-        # The jobs really went through Slurm: one log per submitted job.
-        self.assertTrue(os.path.isdir(logs) and os.listdir(logs), "no Slurm job logs")
+        # The jobs really went through Slurm, grouped: 4 runs in 2 jobs, one log each.
+        self.assertTrue(os.path.isdir(logs), "no Slurm job logs")
+        self.assertEqual(len(os.listdir(logs)), 2, sorted(os.listdir(logs)))
         files = result_files(local)
         self.assertEqual(result_files(slurm), files)
         for f in files:
