@@ -1,20 +1,57 @@
 #include "common/util/progress.h"
 
+#include <errno.h>  // program_invocation_short_name (glibc)
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace ebcs {
 
+namespace {
+const char* program() { return program_invocation_short_name; }
+}  // namespace
+
+double ProgressBar::line_interval() {
+  const char* env = std::getenv("EBCS_PROGRESS_INTERVAL");
+  if (env) {
+    char* end = nullptr;
+    const double v = std::strtod(env, &end);
+    if (end != env && v >= 0) return v;
+  }
+  return 5.0;
+}
+
 ProgressBar::ProgressBar(std::string label, int64_t total, bool quiet)
     : label_(std::move(label)), total_(total > 0 ? total : 1),
-      enabled_(!quiet && isatty(STDERR_FILENO)) {}
+      style_(quiet ? Style::kNone : isatty(STDERR_FILENO) ? Style::kBar : Style::kLines),
+      start_(std::chrono::steady_clock::now()), last_line_(start_) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 
+void ProgressBar::print_line(int64_t done, bool last) {
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (last)
+    std::fprintf(stderr, "%s: %s done (%lld/%lld) in %.1f s\n", program(), label_.c_str(),
+                 (long long)done, (long long)total_, seconds);
+  else
+    std::fprintf(stderr, "%s: %s %d%% (%lld/%lld)\n", program(), label_.c_str(),
+                 int(100 * done / total_), (long long)done, (long long)total_);
+  std::fflush(stderr);
+}
+
 void ProgressBar::update(int64_t done) {
-  if (!enabled_ || finished_) return;
-  int permille = int(1000 * (done > total_ ? total_ : done) / total_);
+  if (style_ == Style::kNone || finished_) return;
+  done_ = done > total_ ? total_ : done;
+  if (style_ == Style::kLines) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done_ < total_ && std::chrono::duration<double>(now - last_line_).count() >= line_interval()) {
+      last_line_ = now;
+      print_line(done_, false);
+    }
+    return;
+  }
+  int permille = int(1000 * done_ / total_);
   if (permille == last_permille_) return;
   last_permille_ = permille;
   constexpr int kWidth = 40;
@@ -26,10 +63,23 @@ void ProgressBar::update(int64_t done) {
 }
 
 void ProgressBar::finish() {
-  if (!enabled_ || finished_) return;
+  if (style_ == Style::kNone || finished_) return;
+  if (style_ == Style::kLines) {
+    finished_ = true;
+    print_line(done_, true);
+    return;
+  }
   update(total_);
   std::fputc('\n', stderr);
   finished_ = true;
 }
+
+void note(bool quiet, const std::string& text) {
+  if (quiet) return;
+  std::fprintf(stderr, "%s: %s\n", program(), text.c_str());
+  std::fflush(stderr);
+}
+
+void warn(bool quiet, const std::string& text) { note(quiet, "warning: " + text); }
 
 }  // namespace ebcs

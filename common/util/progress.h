@@ -1,5 +1,8 @@
 #pragma once
-// A progress bar on stderr, drawn only when stderr is a terminal and not --quiet.
+// Progress of a long step on stderr, silent under --quiet. On a terminal it is a bar redrawn
+// in place; when stderr is a file or a pipe (batch logs) it is a plain line every few seconds,
+// "ebcs-synthesize: sampling 45% (90000/200000)", and one when the step ends.
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -12,12 +15,27 @@ class ProgressBar {
   void update(int64_t done);  // call from one thread
   void finish();
 
+  // Seconds between plain lines (default 5; the environment variable EBCS_PROGRESS_INTERVAL
+  // overrides it, e.g. for tests).
+  static double line_interval();
+
  private:
+  enum class Style { kNone, kBar, kLines };
+  void print_line(int64_t done, bool last);
+
   std::string label_;
   int64_t total_;
-  bool enabled_;
+  Style style_;
   int last_permille_ = -1;
+  int64_t done_ = 0;
   bool finished_ = false;
+  std::chrono::steady_clock::time_point start_, last_line_;
 };
+
+// A note or warning on stderr, prefixed with the program's name, unless `quiet`:
+// note(q, "results in x") -> "ebcs-synthesize: results in x";
+// warn(q, "...") -> "ebcs-synthesize: warning: ...".
+void note(bool quiet, const std::string& text);
+void warn(bool quiet, const std::string& text);
 
 }  // namespace ebcs
