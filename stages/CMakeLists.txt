@@ -1,15 +1,20 @@
-# Each stage: a library (everything but main.cpp) that the driver and tests call, and a thin
-# CLI11 executable ebcs-<stage> built from main.cpp.
+# Each stage: a library (everything but main.cpp) that the driver and tests call, exported as
+# ebcs::stage_<name>, and a thin CLI11 executable ebcs-<stage> built from main.cpp.
 function(ebcs_add_stage name)
   set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${name})
   file(GLOB lib_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   list(FILTER lib_sources EXCLUDE REGEX ".*/main\\.cpp$")
   add_library(ebcs_stage_${name} STATIC ${lib_sources})
-  target_link_libraries(ebcs_stage_${name} PUBLIC ebcs_common)
+  target_link_libraries(ebcs_stage_${name} PUBLIC ebcs_common PRIVATE TBB::tbb)
+  set_target_properties(ebcs_stage_${name} PROPERTIES EXPORT_NAME stage_${name}
+    POSITION_INDEPENDENT_CODE ON)
+  add_library(ebcs::stage_${name} ALIAS ebcs_stage_${name})
+  set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_stage_${name})
   if(NOT EBCS_UNIT_TESTS_ONLY AND EXISTS ${dir}/main.cpp)
     add_executable(ebcs-${name} ${dir}/main.cpp)
-    target_link_libraries(ebcs-${name} PRIVATE ebcs_stage_${name})
+    target_link_libraries(ebcs-${name} PRIVATE ebcs_stage_${name} ebcs_cli)
     set_target_properties(ebcs-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+    set_property(GLOBAL APPEND PROPERTY EBCS_INSTALLED_PROGRAMS ebcs-${name})
   endif()
 endfunction()
 

@@ -4,6 +4,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# What a test or bench uses beyond the library's interface: the third-party headers some tests
+# include directly, and the CLI helpers (ebcs_cli, CLI11; tests are executables, and reading
+# each source to link it only where included would reconfigure on every test edit).
+function(ebcs_test_link_extras name src)
+  target_link_libraries(${name} PRIVATE ebcs_cli CGAL::CGAL TBB::tbb ${HDF5_C_LIBRARIES})
+  target_include_directories(${name} SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${PHAT_INCLUDE_DIR})
+endfunction()
+
 function(ebcs_add_tests kind)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/test_*.cpp)
   foreach(src ${test_sources})
@@ -11,6 +19,7 @@ function(ebcs_add_tests kind)
     add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ebcs_common GTest::gtest GTest::gtest_main)
+    ebcs_test_link_extras(${name} ${src})
     foreach(lib ebcs_stage_sample ebcs_stage_triangulate ebcs_stage_filtration
                 ebcs_stage_persistence ebcs_pipeline_synthesize ebcs_pipeline_gripper)
       if(TARGET ${lib})
@@ -40,6 +49,7 @@ if(NOT EBCS_UNIT_TESTS_ONLY)
     add_executable(${name} EXCLUDE_FROM_ALL ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ebcs_common)
+    ebcs_test_link_extras(${name} ${src})
     foreach(lib ebcs_stage_sample ebcs_stage_triangulate ebcs_stage_filtration
                 ebcs_stage_persistence ebcs_pipeline_synthesize)
       if(TARGET ${lib})
