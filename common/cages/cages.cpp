@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include "common/lift/lift.h"
 
@@ -19,6 +20,7 @@ const char* pair_status_name(PairStatus s) {
     case PairStatus::kBelowMinEnergy: return "below-min-energy";
     case PairStatus::kUnreachable: return "unreachable";
     case PairStatus::kDuplicatePose: return "duplicate-pose";
+    case PairStatus::kSameEscape: return "same-escape";
   }
   return "?";
 }
@@ -50,6 +52,30 @@ double tetrahedron_volume(const Complex& c, int32_t t) {
          6.0;
 }
 
+void drop_zero_persistence_pairs(DirectionCages& d) {
+  if (d.status.size() != d.pairs.size())
+    throw std::invalid_argument("drop_zero_persistence_pairs: status and pairs differ in length");
+  std::vector<int32_t> renumber(d.pairs.size(), -1);
+  size_t kept = 0;
+  for (size_t i = 0; i < d.pairs.size(); ++i) {
+    if (!(d.pairs[i].birth > d.pairs[i].death)) {  // zero persistence (also +inf == +inf)
+      ++d.zero_persistence_pairs;
+      continue;
+    }
+    renumber[i] = int32_t(kept);
+    d.pairs[kept] = d.pairs[i];
+    d.status[kept] = d.status[i];
+    ++kept;
+  }
+  d.pairs.resize(kept);
+  d.status.resize(kept);
+  for (Cage& cg : d.cages) {
+    if (cg.pair < 0 || size_t(cg.pair) >= renumber.size() || renumber[size_t(cg.pair)] < 0)
+      throw std::invalid_argument("drop_zero_persistence_pairs: a cage of a zero-persistence pair");
+    cg.pair = renumber[size_t(cg.pair)];
+  }
+}
+
 DirectionCages extract_cages(const Complex& c, const Filtration& f, const PersistenceResult& pr,
                              const CollisionChecker& checker, const CageOptions& o) {
   DirectionCages out;
@@ -60,7 +86,8 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   out.status.assign(np, PairStatus::kZeroPersistence);
   const auto g = potential_gradient(f.angle_deg, f.force);
   const auto& voids = pr.voids;
-  if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra())
+  if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra() ||
+      voids.escape_triangle.size() != c.num_tetrahedra() || voids.caged_component.size() != c.num_tetrahedra())
     throw std::invalid_argument("extract_cages: the persistence engine gave no void structure "
                                 "(use the union-find engine)");
 
@@ -92,6 +119,8 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
         cg.pose = q;
         cg.potential = potential;
         cg.escape_level = voids.escape_level[t];
+        cg.escape_event = voids.escape_triangle[t] >= 0 ? int64_t(voids.escape_triangle[t])
+                                                        : -1 - int64_t(voids.caged_component[t]);
         cg.escape_energy = cg.escape_level - potential;
         cg.paper_energy = p.birth - potential;
         cg.void_tetrahedra = e - b;
@@ -122,18 +151,35 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
     if (a.paper_energy != b.paper_energy) return a.paper_energy > b.paper_energy;
     return a.pair < b.pair;
   });
-  // Nested voids (a shallow one that merged into a deeper one which died later) can pick the
-  // same candidate tetrahedron: the same pose and escape energy. Keep it once, under the
-  // best-ranked pair; the other pair is marked as a duplicate.
+  // One cage per escape event. Voids whose poses were in one component when it joined the
+  // outside (the same triangle; for complete cages, the same component of the free
+  // complement) are one way to cage the part: only the first in rank order is listed, i.e.
+  // a reachable one if any, then the largest escape energy (the lowest potential, as the
+  // level is the same), then the paper energy and the pair. Nested voids can even pick the
+  // same candidate tetrahedron (the same pose): kDuplicatePose; other members of a listed
+  // group: kSameEscape. Values are never changed, only rows left out of the ranking.
   std::vector<uint8_t> used(c.num_tetrahedra(), 0);
+  std::vector<int64_t> events;
+  events.reserve(ranked.size());
+  for (const Cage& cg : ranked) events.push_back(cg.escape_event);
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
+  std::vector<uint8_t> event_used(events.size(), 0);
   for (const Cage& cg : ranked) {
+    const size_t ev = size_t(std::lower_bound(events.begin(), events.end(), cg.escape_event) - events.begin());
     if (used[cg.tetrahedron]) {
       out.status[cg.pair] = PairStatus::kDuplicatePose;
       continue;
     }
     used[cg.tetrahedron] = 1;
+    if (event_used[ev]) {
+      out.status[cg.pair] = PairStatus::kSameEscape;
+      continue;
+    }
+    event_used[ev] = 1;
     out.cages.push_back(cg);
   }
+  drop_zero_persistence_pairs(out);
   return out;
 }
 

@@ -8,6 +8,11 @@
 // lower bound, because the complement of the alpha complex contains the free space and
 // every simplex's value is at most the potential of any pose in it. The paper's value (birth
 // level minus P(q)) is kept beside it.
+//
+// One cage per escape event: the voids whose candidate poses lie in one component when that
+// component joins the outside (the same triangle of the sweep; for complete cages, the same
+// component of the free complement) are one way to cage the part, so only the best of them
+// is ranked (the others get kSameEscape). Grouping only drops listed rows; no value changes.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,12 +32,19 @@ enum class PairStatus : uint8_t {
   kBelowMinEnergy = 3,   // escape energy below --min-energy
   kUnreachable = 4,      // pushing: the corridor from far ahead is blocked (kept, marked)
   kDuplicatePose = 5,    // a nested void whose cage pose is already another pair's cage
+  kSameEscape = 6,       // its pose escapes in the same event as a better-ranked cage's: the
+                         // same cage (the ranked one is the group's best)
 };
+constexpr uint8_t kMaxPairStatus = 6;
 const char* pair_status_name(PairStatus s);
 
 struct Cage {
   int32_t pair = -1;         // index into the direction's pairs
   int32_t tetrahedron = -1;  // whose centroid is the pose
+  // The escape event: the triangle at which the pose's component joins the outside (>= 0),
+  // or for a complete cage (escape_level +inf) -1 - the oldest tetrahedron of its component
+  // of the free complement (VoidStructure::caged_component). Equal events: the same cage.
+  int64_t escape_event = 0;
   Pose pose;                 // theta in [0, 2 pi)
   double potential = 0;      // P(q)
   double escape_level = 0;   // first level joining the outside (+inf: complete cage)
@@ -46,12 +58,20 @@ struct Cage {
 struct DirectionCages {
   double angle_deg = 90;
   double force = 1;
+  // The H2 pairs with positive persistence (birth > death), sorted by birth triangle; the
+  // zero-persistence pairs (no void) are only counted.
   std::vector<PersistencePair> pairs;
-  std::vector<PairStatus> status;  // per pair
+  std::vector<PairStatus> status;  // per pair (never kZeroPersistence)
+  int64_t zero_persistence_pairs = 0;
   // Cages ranked best first: reachable before unreachable, then escape energy (inf first),
-  // then paper energy, then pair index. Unreachable ones appear only for pushing.
+  // then paper energy, then pair index. Unreachable ones appear only for pushing. One per
+  // escape event: no two share an escape triangle or a caged component.
   std::vector<Cage> cages;
 };
+
+// Moves the zero-persistence pairs (birth == death, +inf == +inf included) out of `pairs` and
+// `status` into `zero_persistence_pairs`, renumbering Cage::pair. Idempotent.
+void drop_zero_persistence_pairs(DirectionCages& d);
 
 struct CageOptions {
   double min_energy = 0.5;        // u_t, the paper's pruning threshold

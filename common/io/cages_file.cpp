@@ -1,5 +1,7 @@
 #include "common/io/cages_file.h"
 
+#include <stdexcept>
+
 #include "common/io/atomic_output.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
@@ -21,7 +23,20 @@ void write_cages(const std::string& path, const CagesFile& cf) {
     f.set_format(kCagesFormat, kCagesFormatVersion);
     f.set_attr("num_directions", int64_t(cf.directions.size()));
     for (size_t k = 0; k < cf.directions.size(); ++k) {
-      const DirectionCages& d = cf.directions[k];
+      // The compact diagram: rows for the pairs with positive persistence, a count for the
+      // others (extract_cages gives it so already; a hand-made DirectionCages is compacted).
+      DirectionCages compacted;
+      const DirectionCages* dp = &cf.directions[k];
+      for (const PersistencePair& pp : dp->pairs)
+        if (!(pp.birth > pp.death)) {
+          compacted = *dp;
+          drop_zero_persistence_pairs(compacted);
+          dp = &compacted;
+          break;
+        }
+      const DirectionCages& d = *dp;
+      if (d.status.size() != d.pairs.size())
+        throw std::invalid_argument("write_cages: status and pairs differ in length");
       h5::Group g = f.create_group("directions/" + std::to_string(k));
       g.set_attr("angle_deg", d.angle_deg);
       g.set_attr("force", d.force);
@@ -41,11 +56,12 @@ void write_cages(const std::string& path, const CagesFile& cf) {
       p.write("birth", bv);
       p.write("death", dv);
       p.write("status", st);
-      p.set_attr("status_codes", "0 cage, 1 zero-persistence, 2 no-free-candidate, "
-                                 "3 below-min-energy, 4 unreachable, 5 duplicate-pose");
+      p.set_attr("zero_persistence_pairs", d.zero_persistence_pairs);
+      p.set_attr("status_codes", "0 cage, 2 no-free-candidate, 3 below-min-energy, "
+                                 "4 unreachable, 5 duplicate-pose, 6 same-escape");
       std::vector<double> pose, pot, esc_level, esc, paper, vol;
       std::vector<int32_t> pair, tet;
-      std::vector<int64_t> size;
+      std::vector<int64_t> size, event;
       std::vector<uint8_t> reach;
       for (const Cage& c : d.cages) {
         pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
@@ -57,6 +73,7 @@ void write_cages(const std::string& path, const CagesFile& cf) {
         pair.push_back(c.pair);
         tet.push_back(c.tetrahedron);
         size.push_back(c.void_tetrahedra);
+        event.push_back(c.escape_event);
         reach.push_back(c.reachable);
       }
       h5::Group c = g.create_group("cages");
@@ -69,6 +86,7 @@ void write_cages(const std::string& path, const CagesFile& cf) {
       c.write("pair", pair);
       c.write("tetrahedron", tet);
       c.write("void_tetrahedra", size);
+      c.write("escape_event", event);
       c.write("reachable", reach);
     }
     std::map<std::string, std::string> params = cf.parameters;
@@ -97,9 +115,13 @@ CagesFile read_cages(const std::string& path) {
     auto st = p.read_uint8("status");
     if (dt.size() != bt.size() || bv.size() != bt.size() || dv.size() != bt.size() || st.size() != bt.size())
       throw InputError(path + ": inconsistent diagram arrays");
+    d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
+    if (d.zero_persistence_pairs < 0) throw InputError(path + ": negative zero_persistence_pairs");
     for (size_t i = 0; i < bt.size(); ++i) {
       d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
-      if (st[i] > 5) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
+      if (st[i] > kMaxPairStatus) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
+      if (!(bv[i] > dv[i]) || PairStatus(st[i]) == PairStatus::kZeroPersistence)
+        throw InputError(path + ": a zero-persistence pair stored as a row (they are only counted)");
       d.status.push_back(PairStatus(st[i]));
     }
     h5::Group c = g.open_group("cages");
@@ -109,11 +131,12 @@ CagesFile read_cages(const std::string& path) {
     auto vol = c.read_double("void_volume");
     auto pair = c.read_int32("pair"), tet = c.read_int32("tetrahedron");
     auto size = c.read_int64("void_tetrahedra");
+    auto event = c.read_int64("escape_event");
     auto reach = c.read_uint8("reachable");
     const size_t m = pot.size();
     if (pose.size() != 3 * m || esc.size() != m || paper.size() != m || vol.size() != m ||
         pair.size() != m || tet.size() != m || size.size() != m || reach.size() != m ||
-        esc_level.size() != m)
+        esc_level.size() != m || event.size() != m)
       throw InputError(path + ": inconsistent cage arrays");
     for (size_t i = 0; i < m; ++i) {
       Cage cg;
@@ -126,7 +149,11 @@ CagesFile read_cages(const std::string& path) {
       cg.pair = pair[i];
       cg.tetrahedron = tet[i];
       cg.void_tetrahedra = size[i];
+      cg.escape_event = event[i];
       cg.reachable = reach[i];
+      if (cg.pair < 0 || size_t(cg.pair) >= d.pairs.size())
+        throw InputError(path + ": cage " + std::to_string(i) + " names pair " + std::to_string(cg.pair) +
+                         " of " + std::to_string(d.pairs.size()));
       d.cages.push_back(cg);
     }
     cf.directions.push_back(std::move(d));

@@ -10,7 +10,9 @@
 namespace ebcs {
 
 constexpr const char* kCagesFormat = "ebcs-cages";
-constexpr int64_t kCagesFormatVersion = 1;
+// 2: the diagram keeps zero-persistence pairs as a count (diagram attr zero_persistence_pairs),
+// status 6 same-escape, cages/escape_event.
+constexpr int64_t kCagesFormatVersion = 2;
 
 struct CagesFile {
   std::vector<DirectionCages> directions;

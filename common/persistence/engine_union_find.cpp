@@ -44,6 +44,7 @@ struct Death {
 struct Escape {
   Run run;
   double level;
+  int32_t triangle;  // whose entry joined the run's component to the outside's
 };
 
 // One node per 3-cell; the fields other than parent describe the component while the node is a
@@ -92,9 +93,29 @@ class UnionFindEngine final : public PersistenceEngine {
 
     std::vector<Death> deaths;
     std::vector<Escape> escapes;
+    // The components of the free complement (finite values), taken once, when the sweep
+    // reaches the +inf simplices (those in A) or ends: which never-escaping component each
+    // cell is in.
+    std::vector<int32_t> caged_component(nt, -1);
+    bool caged_taken = false;
+    auto take_caged_components = [&] {
+      caged_taken = true;
+      for (size_t t = 0; t < nt; ++t) {
+        if (nodes[t].size == 0) {
+          caged_component[t] = int32_t(t);  // not entered yet: a cell of A
+          continue;
+        }
+        const int32_t r = find_root(nodes, int32_t(t));
+        if (nodes[size_t(r)].oldest != outside) caged_component[t] = nodes[size_t(r)].oldest;
+      }
+    };
     for (size_t p = order.size(); p-- > 0;) {
       const int dim = SimplexId::dim(order[p]);
       const int64_t index = SimplexId::index(order[p]);
+      if (!caged_taken && dim >= 2 && index >= 0 &&
+          size_t(index) < filtration.value[size_t(dim)].size() &&
+          filtration.value[size_t(dim)][size_t(index)] == kInf)
+        take_caged_components();
       if (dim == 3) {
         if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
           throw std::invalid_argument("union-find engine: bad or repeated tetrahedron in the order");
@@ -125,7 +146,7 @@ class UnionFindEngine final : public PersistenceEngine {
         Node& b = nodes[size_t(rb)];
         const Run run{b.head, b.count};
         deaths.push_back({int32_t(index), b.oldest, run});
-        if (a.oldest == outside) escapes.push_back({run, filtration.value[2][size_t(index)]});
+        if (a.oldest == outside) escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
         // The union: b's list spliced after a's, a's age.
         Node u = a;
         if (u.head < 0) {
@@ -149,6 +170,7 @@ class UnionFindEngine final : public PersistenceEngine {
     }
     for (size_t t = 0; t < nt; ++t)
       if (nodes[t].size == 0) throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
+    if (!caged_taken) take_caged_components();
 
     // Flatten the final lists: every recorded run is contiguous in `flat`.
     std::vector<int32_t> flat;
@@ -167,10 +189,17 @@ class UnionFindEngine final : public PersistenceEngine {
     PersistenceResult result;
     VoidStructure& voids = result.voids;
     voids.escape_level.assign(nt, kInf);
+    voids.escape_triangle.assign(nt, -1);
     for (const Escape& e : escapes) {
       const int64_t b = run_begin(e.run);
-      for (int64_t k = 0; k < e.run.count; ++k) voids.escape_level[size_t(flat[size_t(b + k)])] = e.level;
+      const int32_t tri = e.level == kInf ? -1 : e.triangle;
+      for (int64_t k = 0; k < e.run.count; ++k) {
+        const size_t t = size_t(flat[size_t(b + k)]);
+        voids.escape_level[t] = e.level;
+        voids.escape_triangle[t] = tri;
+      }
     }
+    voids.caged_component = std::move(caged_component);
 
     // Pairs sorted by birth triangle (each triangle kills at most once).
     std::vector<int32_t> death_of_triangle(nf, -1);

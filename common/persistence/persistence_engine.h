@@ -34,6 +34,16 @@ struct VoidStructure {
   // For each tetrahedron: the value at which its complement component first joins the
   // outside (+inf if never: a complete cage).
   std::vector<double> escape_level;
+  // The escape event itself, exactly (for telling cages apart without comparing energies).
+  // escape_triangle[t]: the triangle whose entry joined t's component to the outside's, when
+  // that happens at a finite level; -1 when escape_level[t] is +inf. Two tetrahedra with the
+  // same escape triangle were in one component when it joined the outside.
+  std::vector<int32_t> escape_triangle;
+  // caged_component[t], for escape_level[t] = +inf: the oldest 3-cell (first to enter the
+  // increasing sweep) of t's component of the free complement, the cells and triangles of
+  // finite value, i.e. the component just before the +inf simplices (those in A) enter; for a
+  // cell of A itself, t. -1 when t escapes at a finite level.
+  std::vector<int32_t> caged_component;
 };
 
 struct PersistenceResult {
