@@ -57,7 +57,7 @@ ebcs_add_layer(complex DEPS geometry lift util PRIVATE_LIBS CGAL::CGAL TBB::tbb)
 ebcs_add_layer(persistence DEPS complex PRIVATE_LIBS TBB::tbb)
 target_include_directories(ebcs_persistence PRIVATE ${PHAT_INCLUDE_DIR})
 ebcs_add_layer(cages DEPS collision complex lift persistence PRIVATE_LIBS TBB::tbb)
-ebcs_add_layer(io DEPS cages complex geometry persistence util)
+ebcs_add_layer(io DEPS cages complex geometry persistence util PRIVATE_LIBS OpenSSL::Crypto)
 target_include_directories(ebcs_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(ebcs_io PRIVATE ${HDF5_C_LIBRARIES})
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <utility>
 
 #include "common/util/errors.h"
 #include "support/test_support.h"
@@ -58,6 +60,43 @@ TEST(Sha256, IncrementalInOddPiecesEqualsOneShot) {
     EXPECT_EQ(h.hex(), d);  // stable after finishing
     EXPECT_THROW(h.update("x"), std::logic_error);
   }
+}
+
+// A few MB of non-periodic bytes: many 64 KiB reads in sha256_file_hex and many blocks in one
+// EVP call; digest from Python's hashlib (bytes ((i * 131) ^ (i >> 9)) & 255).
+std::string large_pattern() {
+  std::string s(3 * 1024 * 1024 + 17, '\0');
+  for (size_t i = 0; i < s.size(); ++i) s[i] = static_cast<char>(((i * 131) ^ (i >> 9)) & 255);
+  return s;
+}
+const char* kLargePattern = "c6d9b61a69d756b151e98b3d04ce45ec7b3a03a8b8afe64caa866e04383e54a8";
+
+TEST(Sha256, LargeInputOneShotIncrementalAndFile) {
+  const std::string data = large_pattern();
+  EXPECT_EQ(sha256_hex(data), kLargePattern);
+  EXPECT_EQ(sha256_hex(data.data(), data.size()), kLargePattern);
+  for (size_t piece : {size_t(4096), size_t(65537), size_t(1 << 20) + 3}) {
+    Sha256 h;
+    for (size_t i = 0; i < data.size(); i += piece)
+      h.update(data.data() + i, std::min(piece, data.size() - i));
+    EXPECT_EQ(h.hex(), kLargePattern) << piece;
+  }
+  test::TempDir dir;
+  test::write_file(dir.file("large.bin"), data);
+  EXPECT_EQ(sha256_file_hex(dir.file("large.bin")), kLargePattern);
+}
+
+TEST(Sha256, EmptyUpdatesAndMove) {
+  Sha256 h;
+  h.update("", 0);
+  h.update("ab");
+  h.update(nullptr, 0);
+  Sha256 moved = std::move(h);
+  moved.update("c");
+  EXPECT_EQ(moved.hex(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  Sha256 other;
+  other = std::move(moved);
+  EXPECT_EQ(other.hex(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Sha256, FileDigestAndMissingFile) {
