@@ -46,3 +46,17 @@ if(NOT EBCS_UNIT_TESTS_ONLY)
     PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                WORLD_READ WORLD_EXECUTE)
 endif()
+
+# ebcs-render: pictures and HTML reports (Python, on Debian's python3 with h5py and numpy),
+# found like ebcs-sweep: the build-tree copy knows the source folder, an installed copy looks
+# in <prefix>/share/ebcs/render.
+if(NOT EBCS_UNIT_TESTS_ONLY)
+  set(EBCS_RENDER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/render)
+  configure_file(${EBCS_RENDER_DIR}/ebcs-render.in ${PROJECT_BINARY_DIR}/bin/ebcs-render @ONLY
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                     WORLD_READ WORLD_EXECUTE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EBCS_RENDER_DIR}/ebcs-render.in)
+  install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/ebcs-render DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${EBCS_RENDER_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ebcs/render
+    PATTERN "ebcs-render.in" EXCLUDE PATTERN "__pycache__" EXCLUDE)
+endif()

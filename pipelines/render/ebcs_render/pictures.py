@@ -1,0 +1,233 @@
+"""The pictures of a run: a cage, a persistence diagram, a theta slice of the configuration
+space. Each is one self-contained SVG string."""
+from __future__ import annotations
+
+import math
+
+from .geometry import bounds, place, union_bounds
+from .run import energy_text
+from .svg import Svg
+
+# Pair status codes of cages.h5 (docs/formats.md) and how the diagram draws them.
+STATUS = {
+    0: ("cage", "diag-cage", "kept cage"),
+    2: ("nofree", "diag-nofree", "no collision-free pose"),
+    3: ("below", "diag-below", "below u_t"),
+    4: ("blocked", "diag-blocked", "unreachable"),
+    5: ("dup", "diag-dup", "duplicate pose"),
+    6: ("same", "diag-same", "same escape as a listed cage"),
+}
+
+
+def pose_of(cage):
+    return (float(cage["x"]), float(cage["y"]), math.radians(float(cage["theta_deg"])))
+
+
+def _arrow(svg, start, direction_deg, length, label, kind):
+    a = math.radians(direction_deg)
+    end = (start[0] + length * math.cos(a), start[1] + length * math.sin(a))
+    svg.line(start, end, "force", ident="force-arrow", data_direction_deg=f"{direction_deg:.6g}",
+             data_kind=kind)
+    # Arrow head: a small triangle at the end, in world coordinates.
+    h = 0.22 * length
+    left = (end[0] - h * math.cos(a - 0.4), end[1] - h * math.sin(a - 0.4))
+    right = (end[0] - h * math.cos(a + 0.4), end[1] - h * math.sin(a + 0.4))
+    svg.polygons([[[end, left, right]]], "force-head")
+    sx, sy = svg.to_screen(start)
+    svg.text(sx, sy + 14 if math.sin(a) > 0 else sy - 6, label, "small")
+
+
+def cage_svg(run, direction, cage, index):
+    """The gripper, the part at the cage pose, the force (gravity) or push arrow, the escape
+    energy and reachability; for pushing, the corridor along which the part arrives."""
+    pose = pose_of(cage)
+    part = place(run.part, pose)
+    box = union_bounds(bounds(run.gripper), bounds(part))
+    push = run.mode == "push"
+    angle = direction.angle_deg
+    d = (math.cos(math.radians(angle)), math.sin(math.radians(angle)))
+    span = max(box[2] - box[0], box[3] - box[1])
+    if push:
+        # The corridor q + t d, t >= 0: the part comes from far along d to its pose.
+        far = 0.6 * span
+        box = union_bounds(box, bounds(place(run.part, (pose[0] + far * d[0], pose[1] + far * d[1], pose[2]))))
+    svg = Svg(box, title=f"cage {index} at {angle:g} deg")
+    if push:
+        steps = 6
+        for k in range(steps, 0, -1):
+            t = far * k / steps
+            svg.polygons(place(run.part, (pose[0] + t * d[0], pose[1] + t * d[1], pose[2])), "corridor")
+        svg.line((pose[0], pose[1]), (pose[0] + far * d[0], pose[1] + far * d[1]), "corridor",
+                 ident="corridor-axis")
+    svg.polygons(run.gripper, "gripper", ident="gripper")
+    svg.polygons(part, "part", ident="part", data_pose=f"{pose[0]:.9g} {pose[1]:.9g} {pose[2]:.9g}")
+    svg.marker((pose[0], pose[1]), "pose", ident="pose")
+    length = 0.14 * span
+    start = (svg.box[0] + 0.1 * (svg.box[2] - svg.box[0]), svg.box[3] - 0.2 * (svg.box[3] - svg.box[1]))
+    if push:
+        _arrow(svg, start, angle, length, f"push {angle:g}\u00b0", "push")
+    else:
+        _arrow(svg, start, angle + 180, length, "gravity", "gravity")
+    reach = "reachable" if cage.get("reachable", True) else "NOT reachable"
+    svg.text(6, 16, f"#{index}  {energy_text(cage['escape_energy'])}", "label")
+    svg.text(6, 30, f"direction {angle:g}\u00b0, {reach}" if push else f"direction {angle:g}\u00b0",
+             "small")
+    return svg.render()
+
+
+def diagram_svg(direction, u_t, max_points=1500):
+    """H2 diagram: each pair with birth != death as a dot (birth, death), by status; pairs of
+    zero persistence are only counted. Infinite values sit on the frame."""
+    import numpy as np
+    birth, death, status, zero = direction.diagram()
+    finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
+    lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    if hi <= lo:
+        hi = lo + 1
+    pad = 0.04 * (hi - lo)
+    lo_f, hi_f = lo - 2 * pad, hi + 2 * pad
+    svg = Svg((lo_f, lo_f, hi_f, hi_f), width=360, margin=0.08, header_px=110,
+              title=f"H2 persistence diagram, direction {direction.angle_deg:g}")
+    svg.line((lo_f, lo_f), (hi_f, hi_f), "axis", ident="diagonal")
+    svg.line((lo_f, lo_f), (hi_f, lo_f), "axis")
+    svg.line((lo_f, lo_f), (lo_f, hi_f), "axis")
+
+    def clamp(v):
+        return np.where(np.isposinf(v), hi + pad, np.where(np.isneginf(v), lo - pad, v))
+    b, dth = clamp(birth), clamp(death)
+    counts = {}
+    r = 2.2 / svg.scale
+    drawn = {}
+    for code, (name, cls, _) in STATUS.items():
+        idx = np.flatnonzero(status == code)
+        counts[code] = int(idx.size)
+        if idx.size > max_points and code != 0:
+            # The most persistent pairs of a crowded class; the rest are only counted.
+            pers = np.abs(b[idx] - dth[idx])
+            idx = np.sort(idx[np.argsort(-pers, kind="stable")[:max_points]])
+        drawn[code] = int(idx.size)
+        if idx.size:
+            svg.world.append(f'<g class="{cls}" data-status="{name}" data-count="{counts[code]}" '
+                             f'data-drawn="{idx.size}">' +
+                             "".join(f'<circle cx="{x:.5g}" cy="{y:.5g}" r="{r:.3g}"/>'
+                                     for x, y in zip(b[idx], dth[idx])) + "</g>")
+    svg.text(6, 14, f"direction {direction.angle_deg:g}\u00b0: birth (x) vs death (y)", "label")
+    y = 28
+    for code, (name, cls, label) in STATUS.items():
+        if counts.get(code):
+            more = f" ({drawn[code]} most persistent drawn)" if drawn[code] < counts[code] else ""
+            svg.text(10, y, f"\u25cf {label}: {counts[code]}{more}", "small")
+            y += 12
+    svg.text(10, y, f"zero-persistence pairs (not drawn): {zero}", "small")
+    svg.text(10, y + 12, f"u_t = {u_t:g}", "small")
+    return svg.render(), counts, zero
+
+
+def void_tetrahedra(run, direction, cage_row):
+    """The void of a cage as the tetrahedra of its pose's component of the complement just
+    before that component joins the outside (the escape event), by a walk from the pose's
+    tetrahedron across the triangles that are already in the complement then. Needs the
+    complex and the direction's filtration file; returns (tetrahedra, escape triangle)."""
+    event = cage_row.get("escape_event")
+    tet0 = cage_row.get("tetrahedron")
+    if event is None or tet0 is None or event < 0:
+        return None, None
+    pos = run.filtration_position(direction)
+    if pos is None:
+        return None, None
+    cx = run.complex_arrays()
+    tri_of_tet, cof = cx["tetrahedra/triangles"], cx["triangles/cofaces"]
+    limit = pos[2][event]
+    seen, stack = {int(tet0)}, [int(tet0)]
+    while stack and len(seen) < 200000:
+        t = stack.pop()
+        for tri in tri_of_tet[t]:
+            if pos[2][tri] <= limit:
+                continue  # not yet in the complement at the escape event
+            for u in cof[tri]:
+                u = int(u)
+                if u >= 0 and u not in seen and pos[3][u] > limit:
+                    seen.add(u)
+                    stack.append(u)
+    return sorted(seen), int(event)
+
+
+def _cross_sections(points, z0, period):
+    """Cuts of simplices (k x m x 3 lifted corners) with the planes z = z0 + j * period:
+    a list of polygons [(x, y), ...]."""
+    import itertools
+    out = []
+    for corners in points:
+        zs = corners[:, 2]
+        for j in range(int((zs.min() - z0) // period), int((zs.max() - z0) // period) + 1):
+            z = z0 + j * period
+            if not (zs.min() <= z <= zs.max()):
+                continue
+            pts = []
+            for a, b in itertools.combinations(range(len(corners)), 2):
+                za, zb = zs[a], zs[b]
+                if (za - z) * (zb - z) <= 0 and za != zb:
+                    t = (z - za) / (zb - za)
+                    pts.append(tuple(corners[a, :2] + t * (corners[b, :2] - corners[a, :2])))
+            if len(pts) >= 3:
+                cxm = sum(p[0] for p in pts) / len(pts)
+                cym = sum(p[1] for p in pts) / len(pts)
+                pts.sort(key=lambda p: math.atan2(p[1] - cym, p[0] - cxm))
+                out.append(pts)
+    return out
+
+
+def _corners(run, vertices, shifts):
+    import numpy as np
+    pos, _, period, _ = run.lifted_vertices()
+    c = pos[vertices].astype(float)
+    c[..., 2] += shifts * period
+    return c
+
+
+def slice_svg(run, direction, cage, index, max_discs=20000, cage_row=None):
+    """The configuration space cut at the cage's theta: the union of the sample balls (the
+    collision the complex certifies), the free space around the pose, and the pose."""
+    import numpy as np
+    pos, radius, period, s = run.lifted_vertices()
+    pose = pose_of(cage)
+    z0 = s * pose[2]
+    dz = np.abs(((pos[:, 2] - z0) + period / 2) % period - period / 2)
+    sel = (radius > dz)
+    rr = np.sqrt(np.maximum(radius[sel] ** 2 - dz[sel] ** 2, 0))
+    xs, ys = pos[sel, 0], pos[sel, 1]
+    box = union_bounds(bounds(run.gripper), bounds(place(run.part, pose)))
+    inside = (xs + rr > box[0]) & (xs - rr < box[2]) & (ys + rr > box[1]) & (ys - rr < box[3])
+    xs, ys, rr = xs[inside], ys[inside], rr[inside]
+    if len(rr) > max_discs:  # the largest discs carry the picture
+        keep = np.argsort(-rr, kind="stable")[:max_discs]
+        xs, ys, rr = xs[keep], ys[keep], rr[keep]
+    svg = Svg(box, title=f"theta slice through cage {index}", header_px=50)
+    svg.circles(zip(xs.tolist(), ys.tolist(), rr.tolist()), "balls")
+    note = ""
+    tets, event = void_tetrahedra(run, direction, cage_row or {})
+    if tets:
+        cx = run.complex_arrays()
+        cuts = _cross_sections(_corners(run, cx["tetrahedra/vertices"][tets],
+                                        cx["tetrahedra/shift"][tets]), z0, period)
+        svg.polygons([[c] for c in cuts], "void", ident="void", data_tetrahedra=len(tets))
+        tri = _corners(run, cx["triangles/vertices"][[event]], cx["triangles/shift"][[event]])[0]
+        cut = _cross_sections([tri], z0, period)
+        zs = tri[:, 2] / s
+        deg = sorted(math.degrees(z) % 360 for z in zs)
+        if cut:
+            svg.polygons([[c] for c in cut], "passage", ident="passage")
+            note = "orange: the escape passage, cut at this theta"
+        else:  # the passage is at another theta: its outline, projected
+            svg.polygons([[[tuple(p[:2]) for p in tri]]], "passage", ident="passage",
+                         fill_opacity=0.5)
+            note = f"orange: the escape passage (at theta {deg[0]:.1f}-{deg[-1]:.1f}\u00b0, projected)"
+    elif str(cage.get("escape_energy")) == "inf":
+        note = "complete cage: no escape passage"
+    svg.marker((pose[0], pose[1]), "pose", ident="pose")
+    svg.text(6, 16, f"#{index}: configuration space at theta = {math.degrees(pose[2]):.2f}\u00b0 "
+                    f"({energy_text(cage['escape_energy'])})", "label")
+    svg.text(6, 30, f"grey: certified collision (union of {len(rr)} ball cuts); green: the void",
+             "small")
+    svg.text(6, 42, note, "small")
+    return svg.render()
