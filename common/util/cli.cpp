@@ -300,44 +300,6 @@ std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& e, i
 
 }  // namespace
 
-bool NumberRange::contains(double v) const {
-  if (!std::isfinite(v)) return false;
-  if (integer_ && v != std::floor(v)) return false;
-  if (lo_closed_ ? v < lo_ : v <= lo_) return false;
-  if (hi_closed_ ? v > hi_ : v >= hi_) return false;
-  return true;
-}
-
-std::string NumberRange::describe() const {
-  const bool has_lo = std::isfinite(lo_), has_hi = std::isfinite(hi_);
-  std::string s;
-  if (has_lo && has_hi)
-    s = std::string("in ") + (lo_closed_ ? "[" : "(") + format_number(lo_) + ", " +
-        format_number(hi_) + (hi_closed_ ? "]" : ")");
-  else if (has_lo)
-    s = (lo_closed_ ? ">= " : "> ") + format_number(lo_);
-  else if (has_hi)
-    s = (hi_closed_ ? "<= " : "< ") + format_number(hi_);
-  if (integer_) return s.empty() ? "an integer" : "an integer " + s;
-  return s.empty() ? "a finite number" : s;
-}
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-std::string range_message(const std::string& option, const NumberRange& range,
-                          const std::string& value) {
-  const std::string t = trim(value);
-  char* end = nullptr;
-  const double v = t.empty() ? 0 : std::strtod(t.c_str(), &end);
-  const bool number = !t.empty() && end && *end == '\0';
-  return option + " must be " + range.describe() + ", got " +
-         (number ? format_number(v) : "'" + value + "'");
-}
-
 CLI::Option* number_option(CLI::Option* option, const NumberRange& range) {
   option->check(CLI::Validator(
       [range](std::string& value) -> std::string {
@@ -351,10 +313,6 @@ CLI::Option* number_option(CLI::Option* option, const NumberRange& range) {
       },
       range.describe(), ""));
   return option;
-}
-
-void check_number(const std::string& option, double value, const NumberRange& range) {
-  if (!range.contains(value)) throw UsageError(range_message(option, range, format_number(value)));
 }
 
 size_t edit_distance(const std::string& a, const std::string& b) {

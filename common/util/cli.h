@@ -5,6 +5,8 @@
 // 3 bad input, 1 other failure).
 #include <CLI/CLI.hpp>
 
+#include "common/util/errors.h"  // NumberRange, UsageError
+
 #include <functional>
 #include <limits>
 #include <memory>
@@ -35,49 +37,9 @@ CLI::Option* path_option(CLI::App& app, CLI::Option* option);
 // means) and normalised.
 std::string resolve_config_path(const std::string& value, const std::string& config_file);
 
-// The values a numeric option accepts, written as a person would: "in (0, 1]", ">= 0",
-// "an integer >= 1", "a finite number". NaN and infinities are never in a range.
-class NumberRange {
- public:
-  static NumberRange any() { return NumberRange(); }                 // any finite number
-  static NumberRange at_least(double lo) { return NumberRange(lo, kNone, true, false); }
-  static NumberRange above(double lo) { return NumberRange(lo, kNone, false, false); }
-  // [lo, hi] by default; lo_closed/hi_closed = false make that end open.
-  static NumberRange between(double lo, double hi, bool lo_closed = true, bool hi_closed = true) {
-    return NumberRange(lo, hi, lo_closed, hi_closed);
-  }
-  NumberRange integer() const {
-    NumberRange r = *this;
-    r.integer_ = true;
-    return r;
-  }
-  bool contains(double v) const;
-  std::string describe() const;
-
- private:
-  static constexpr double kNone = std::numeric_limits<double>::infinity();  // no bound
-  NumberRange() = default;
-  NumberRange(double lo, double hi, bool lo_closed, bool hi_closed)
-      : lo_(lo), hi_(hi), lo_closed_(lo_closed), hi_closed_(hi_closed) {}
-  double lo_ = -kNone, hi_ = kNone;
-  bool lo_closed_ = false, hi_closed_ = false, integer_ = false;
-};
-
-// A number as a message shows it: %g (so 1e308, never 309 digits).
-std::string format_number(double v);
-
-// "--nu must be in (0, 1], got 1.5" (`value` is the text as given; shown with %g if it is a
-// number, quoted if not).
-std::string range_message(const std::string& option, const NumberRange& range,
-                          const std::string& value);
-
 // Checks every value of `option` (each element of a list) against `range` while parsing, so
 // that a bad value is refused (exit 2, range_message) before any work starts. Returns `option`.
 CLI::Option* number_option(CLI::Option* option, const NumberRange& range);
-
-// Throws UsageError(range_message(...)) if `value` is not in `range`: for checks after
-// parsing (values from a library caller, defaults that depend on other options).
-void check_number(const std::string& option, double value, const NumberRange& range);
 
 // Edit distance (insertions, deletions, substitutions and swaps of adjacent characters).
 size_t edit_distance(const std::string& a, const std::string& b);

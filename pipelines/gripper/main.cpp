@@ -25,9 +25,13 @@ int main(int argc, char** argv) {
       "parallel-jaw", "Two axis-aligned rectangular jaws centred on y = 0 with their inner faces "
                       "at x = -opening/2 and x = +opening/2");
   jaw->configurable();
-  jaw->add_option("--jaw-width", jaw_width, "Width of each jaw (x)")->required();
-  jaw->add_option("--jaw-height", jaw_height, "Height of each jaw (y)")->required();
-  jaw->add_option("--opening", opening, "Gap between the inner jaw faces")->required();
+  using ebcs::NumberRange;
+  ebcs::number_option(jaw->add_option("--jaw-width", jaw_width, "Width of each jaw (x)")->required(),
+                      NumberRange::above(0));
+  ebcs::number_option(jaw->add_option("--jaw-height", jaw_height, "Height of each jaw (y)")->required(),
+                      NumberRange::above(0));
+  ebcs::number_option(jaw->add_option("--opening", opening, "Gap between the inner jaw faces")->required(),
+                      NumberRange::above(0));
   ebcs::path_option(app, jaw->add_option("-o,--output", jaw_out, "Output WKT file"))->required();
 
   double radius = 0, ring_radius = 0, phase = 0;
@@ -37,17 +41,22 @@ int main(int argc, char** argv) {
       "discs", "Disc fingers, each a regular polygon with its vertices on the circle (inscribed, "
                "so it never claims more collision than the true disc)");
   discs->configurable();
-  discs->add_option("--radius", radius, "Finger radius")->required();
+  ebcs::number_option(discs->add_option("--radius", radius, "Finger radius")->required(),
+                      NumberRange::above(0));
   CLI::Option* centres_opt =
       discs->add_option("--centers,--centres", centres_text, "Finger centres \"x1,y1;x2,y2;...\"");
-  CLI::Option* ring_opt =
-      discs->add_option("--ring", ring, "Number of fingers evenly spaced on a circle");
-  CLI::Option* ring_radius_opt =
-      discs->add_option("--ring-radius", ring_radius, "Radius of the circle of finger centres");
-  CLI::Option* phase_opt =
-      discs->add_option("--phase", phase, "Angle of the first finger, degrees from +x (CCW)");
-  discs->add_option("--segments", segments, "Polygon vertices per disc (>= 8)")
-      ->capture_default_str();
+  CLI::Option* ring_opt = ebcs::number_option(
+      discs->add_option("--ring", ring, "Number of fingers evenly spaced on a circle"),
+      NumberRange::at_least(1).integer());
+  CLI::Option* ring_radius_opt = ebcs::number_option(
+      discs->add_option("--ring-radius", ring_radius, "Radius of the circle of finger centres"),
+      NumberRange::at_least(0));
+  CLI::Option* phase_opt = ebcs::number_option(
+      discs->add_option("--phase", phase, "Angle of the first finger, degrees from +x (CCW)"),
+      NumberRange::any());
+  ebcs::number_option(discs->add_option("--segments", segments, "Polygon vertices per disc (>= 8)")
+                          ->capture_default_str(),
+                      NumberRange::at_least(8).integer());
   ebcs::path_option(app, discs->add_option("-o,--output", discs_out, "Output WKT file"))->required();
   centres_opt->excludes(ring_opt);
   ring_opt->excludes(centres_opt);

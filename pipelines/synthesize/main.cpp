@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "common/util/cli.h"
+#include "common/util/progress.h"
 #include "pipelines/synthesize/synthesize.h"
 
 int main(int argc, char** argv) {
@@ -9,45 +10,75 @@ int main(int argc, char** argv) {
   ebcs::CommonOptions common;
   ebcs::add_common_options(app, common);
   ebcs::SynthesizeOptions o;
-  std::vector<double> center;
+  std::vector<double> rotation_center;
   // Paths from a --config file are relative to its folder (ebcs::path_option).
   ebcs::path_option(app, app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))->required();
   ebcs::path_option(app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))->required();
   ebcs::path_option(app, app.add_option("--out,-o", o.out_dir, "Output folder (stage files, summary.json, cages.csv)"))->required();
-  app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+  using ebcs::NumberRange;
+  using ebcs::number_option;
+  number_option(app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
+                NumberRange::at_least(1).integer());
+  number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
+                NumberRange::at_least(0).integer());
   app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")
       ->capture_default_str()->check(CLI::IsMember({"gravity", "push"}));
-  app.add_option("--direction", o.direction, "Gravity: uphill direction, degrees from +x (90: down)")
-      ->capture_default_str();
-  app.add_option("--directions", o.directions, "Push: number M of directions")->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--angle-limit", o.angle_limit, "Push: directions span center +- limit (degrees)")
-      ->capture_default_str();
-  app.add_option("--center", o.center, "Push: centre direction (degrees)")->capture_default_str();
-  app.add_option("--angles", o.angles, "Push: explicit directions, e.g. 60,90,120")->delimiter(',');
-  app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")->capture_default_str();
-  app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")->capture_default_str();
+  CLI::Option* direction = number_option(
+      app.add_option("--direction", o.direction, "Gravity: uphill direction, degrees from +x (90: down)")
+          ->capture_default_str(),
+      NumberRange::any());
+  CLI::Option* directions = number_option(
+      app.add_option("--directions", o.directions, "Push: number M of directions")->capture_default_str(),
+      NumberRange::at_least(1).integer());
+  CLI::Option* angle_limit = number_option(
+      app.add_option("--angle-limit", o.angle_limit, "Push: directions span center +- limit (degrees, in [0, 180))")
+          ->capture_default_str(),
+      NumberRange::between(0, 180, true, false));
+  CLI::Option* center = number_option(
+      app.add_option("--center", o.center, "Push: centre direction (degrees)")->capture_default_str(),
+      NumberRange::any());
+  number_option(app.add_option("--angles", o.angles, "Push: explicit directions, e.g. 60,90,120 (instead of "
+                                                     "--directions/--angle-limit/--center)")
+                    ->delimiter(','),
+                NumberRange::any());
+  number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
+                    ->capture_default_str(),
+                NumberRange::above(0));
+  number_option(app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
+                    ->capture_default_str(),
+                NumberRange::at_least(0));
   app.add_option("--engine", o.engine, "H2 engine: union-find or phat")->capture_default_str()
       ->check(CLI::IsMember({"union-find", "phat"}));
-  app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str();
-  app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str();
-  app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")->capture_default_str();
-  app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)");
+  number_option(app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str(),
+                NumberRange::between(0, 1, false, true));
+  number_option(app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str(),
+                NumberRange::at_least(0));
+  number_option(app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")
+                    ->capture_default_str(),
+                NumberRange::at_least(0));
+  number_option(app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)"),
+                NumberRange::at_least(0));
   app.add_option("--depth-backend", o.depth_backend, "exact or libccd")->capture_default_str()
       ->check(CLI::IsMember({"exact", "libccd"}));
   app.add_option("--radius-bound", o.radius_bound, "support (tighter, default) or rho")
       ->capture_default_str()->check(CLI::IsMember({"support", "rho"}));
-  app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
-      ->expected(2)->delimiter(',');
-  app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str();
+  number_option(app.add_option("--rotation-center", rotation_center, "Part rotation centre x,y (default: area centroid)")
+                    ->expected(2)->delimiter(','),
+                NumberRange::any());
+  number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str(),
+                NumberRange::at_least(0).integer());
   app.add_flag("--force", o.force, "Redo every stage even if its file matches");
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
-    if (center.size() == 2) o.rotation_center = ebcs::Vec2{center[0], center[1]};
+    if (rotation_center.size() == 2) o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
+    // Given on the command line or in the config file: validate_options refuses the ones
+    // that do not fit the mode, before anything is read or written.
+    o.given.direction = direction->count() > 0;
+    o.given.directions = directions->count() > 0;
+    o.given.angle_limit = angle_limit->count() > 0;
+    o.given.center = center->count() > 0;
     ebcs::SynthesizeResult r = ebcs::run_synthesis(o);
-    if (!common.quiet) std::cout << ebcs::cage_table(r, o.top);
-    std::cerr << "ebcs-synthesize: results in " << o.out_dir << "/summary.json and cages.csv\n";
+    std::cout << ebcs::cage_table(r, o.top);  // the results: on stdout, --quiet or not
+    ebcs::note(common.quiet, "results in " + o.out_dir + "/summary.json and cages.csv");
   });
 }

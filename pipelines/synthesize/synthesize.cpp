@@ -3,17 +3,24 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <regex>
 #include <sstream>
 
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
 #include "common/io/sha256.h"
 #include "common/util/errors.h"
+#include "common/util/progress.h"
 #include "common/util/timer.h"
+#include "pipelines/synthesize/ranking.h"
 #include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
@@ -22,58 +29,56 @@
 namespace ebcs {
 namespace {
 
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? "\"inf\"" : "\"-inf\"";
-  if (std::isnan(v)) return "null";
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;  // keeps the keys in the order written
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+// Numbers as summary.json and cages.csv have always shown them: %.10g, and infinities as the
+// text "inf" / "-inf" (docs/formats.md); NaN as null.
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
-std::string str(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (uint8_t(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else out += c;
-  }
-  return out + "\"";
-}
-double deg(double rad) { return rad * 180.0 / M_PI; }
-
-std::string cage_json(const Cage& c, const std::string& indent) {
-  std::ostringstream s;
-  s << "{\"x\": " << num(c.pose.x) << ", \"y\": " << num(c.pose.y)
-    << ", \"theta_deg\": " << num(deg(c.pose.theta)) << ", \"escape_energy\": " << num(c.escape_energy)
-    << ", \"paper_energy\": " << num(c.paper_energy) << ", \"void_tetrahedra\": " << c.void_tetrahedra
-    << ", \"void_volume\": " << num(c.void_volume) << ", \"potential\": " << num(c.potential)
-    << ", \"reachable\": " << (c.reachable ? "true" : "false") << "}";
-  return s.str();
+Json json_number(double v) {
+  if (std::isinf(v)) return number_text(v);
+  if (std::isnan(v)) return nullptr;
+  const double r = std::strtod(number_text(v).c_str(), nullptr);  // printed in its %.10g digits
+  if (r == std::floor(r) && std::fabs(r) < 1e15) return int64_t(r);  // 1, not 1.0, as always
+  return r;
 }
 
-bool better(const Cage* a, const Cage* b) {  // a strictly better than b (null is worst)
-  if (!a) return false;
-  if (!b) return true;
-  if (a->reachable != b->reachable) return a->reachable;
-  return a->escape_energy > b->escape_energy;
+// ---------------------------------------------------------------------------------------
+// Step 1: options.
+
+bool same_direction(double a, double b) {
+  const double d = std::fmod(std::fabs(a - b), 360.0);
+  return std::min(d, 360.0 - d) < 1e-9;
 }
 
-// A direction's best cage is its best reachable one (cages are ranked reachable first);
-// unreachable cages stay listed and marked but never make a direction "best".
-const Cage* best_cage(const DirectionCages& d) {
-  return d.cages.empty() || !d.cages[0].reachable ? nullptr : &d.cages[0];
+// ---------------------------------------------------------------------------------------
+// Step 2: inputs and reuse. Each stage's file is reused when its recorded parameters equal
+// the ones this run would record, it was written by this ebcs version (a new version may
+// compute other values from the same inputs, and nobody should need --force after an
+// upgrade), and it is readable; anything else is redone.
+
+struct Inputs {
+  PartFrame part;
+  PreparedShape gripper;
+};
+
+Inputs read_inputs(const SynthesizeOptions& o) {
+  Shape part_shape = read_shape_file(o.part_file);
+  return {make_part_frame(part_shape, o.rotation_center), prepare_shape(read_shape_file(o.gripper_file))};
 }
 
-// Files written by another ebcs version are never reused: a new version may compute other
-// values from the same inputs, and nobody should need --force after an upgrade.
 bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
 
 template <typename F>
 bool try_reuse(bool force, const std::string& path, F&& check) {
-  if (force || !std::filesystem::exists(path)) return false;
+  if (force || !fs::exists(path)) return false;
   try {
     return check();
   } catch (const InputError&) {
@@ -81,28 +86,7 @@ bool try_reuse(bool force, const std::string& path, F&& check) {
   }
 }
 
-}  // namespace
-
-std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
-  if (o.mode == "gravity") return {o.direction};
-  if (o.mode != "push") throw std::invalid_argument("--mode must be gravity or push");
-  if (!o.angles.empty()) return o.angles;
-  if (o.directions < 1) throw std::invalid_argument("--directions must be at least 1");
-  if (o.directions == 1) return {o.center};
-  std::vector<double> a;
-  for (int k = 0; k < o.directions; ++k)
-    a.push_back(o.center - o.angle_limit + 2 * o.angle_limit * k / (o.directions - 1));
-  return a;
-}
-
-SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
-  Timer total;
-  SynthesizeResult res;
-  const std::vector<double> angles = synthesis_angles(o);
-  std::filesystem::create_directories(o.out_dir);
-  const std::string dir = o.out_dir;
-
-  // 1. Samples.
+SampleStageOptions sample_options(const SynthesizeOptions& o) {
   SampleStageOptions so;
   so.part_file = o.part_file;
   so.gripper_file = o.gripper_file;
@@ -116,198 +100,436 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   so.depth_backend = o.depth_backend;
   so.radius_bound = o.radius_bound;
   so.quiet = o.quiet;
-  // The embedded shapes' hashes identify the inputs (content and rotation centre).
-  Shape part_shape = read_shape_file(o.part_file);
-  PartFrame part = make_part_frame(part_shape, o.rotation_center);
-  PreparedShape gripper = prepare_shape(read_shape_file(o.gripper_file));
-  const std::string samples_path = dir + "/samples.h5";
-  SampleSet samples;
-  res.reused["samples"] = try_reuse(o.force, samples_path, [&] {
-    samples = read_samples(samples_path);
-    const auto& p = samples.params;
-    const double ts = resolve_theta_scale(part, so);
-    return same_version(samples.ebcs_version) && samples.geometry.part_sha256 == sha256_hex(part.shape.wkt) &&
-           samples.geometry.gripper_sha256 == sha256_hex(gripper.wkt) && p.samples == o.samples &&
-           p.seed == o.seed && p.nu == o.nu && p.eps == o.eps && p.theta_scale == ts &&
-           p.depth_backend == o.depth_backend && p.radius_bound == o.radius_bound && int64_t(samples.size()) == o.samples;
-  });
-  if (!res.reused["samples"]) {
-    Timer t;
-    samples = sample_poses(part, gripper, so);
-    samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
-    samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
-    write_samples(samples_path, samples);
-    res.timings["sampling"] = t.seconds();
-  }
-  const std::string samples_hash = samples_content_sha256(samples);
+  return so;
+}
 
-  // 2. Complex.
+// The sampling parameters this run records (sampling_parameter_text of what it would write).
+std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in, const SampleStageOptions& so) {
+  SampleSet s;
+  s.params.samples = so.samples;
+  s.params.seed = so.seed;
+  s.params.nu = so.nu;
+  s.params.eps = so.eps;
+  s.params.theta_scale_factor = so.theta_scale_factor;
+  s.params.theta_scale = resolve_theta_scale(in.part, so);
+  s.params.depth_backend = so.depth_backend;
+  s.params.radius_bound = so.radius_bound;
+  s.geometry.rho = in.part.rho;
+  s.geometry.part_sha256 = sha256_hex(in.part.shape.wkt);
+  s.geometry.gripper_sha256 = sha256_hex(in.gripper.wkt);
+  return sampling_parameter_text(s);
+}
+
+bool samples_reusable(const SampleSet& file, const std::map<std::string, std::string>& wanted, int64_t n) {
+  return same_version(file.ebcs_version) && sampling_parameter_text(file) == wanted &&
+         int64_t(file.size()) == n;
+}
+
+bool complex_reusable(const ComplexFile& file, const SampleSet& samples, const std::string& samples_hash,
+                      const TriangulateStageOptions& to) {
+  auto wanted = sampling_parameter_text(samples);
+  for (const auto& [k, v] : triangulation_parameter_text(to)) wanted["triangulation." + k] = v;
+  return same_version(file.ebcs_version) && file.samples_content_sha256 == samples_hash &&
+         file.parameters == wanted;
+}
+
+bool filtration_reusable(const FiltrationFile& file, const std::string& complex_hash, double angle, double force) {
+  return same_version(file.ebcs_version) && file.complex_content_sha256 == complex_hash &&
+         file.directions.size() == 1 && file.directions[0].angle_deg == angle &&
+         file.directions[0].force == force;
+}
+
+bool cages_reusable(const CagesFile& file, const std::string& filtration_hash,
+                    const std::map<std::string, std::string>& wanted, const std::string& fpath,
+                    const std::string& complex_hash) {
+  if (!(same_version(file.ebcs_version) && file.filtration_content_sha256 == filtration_hash &&
+        file.parameters == wanted && file.directions.size() == 1 && fs::exists(fpath)))
+    return false;
+  const FiltrationFile header = read_filtration_header(fpath);
+  return header.complex_content_sha256 == complex_hash && same_version(header.ebcs_version);
+}
+
+// ---------------------------------------------------------------------------------------
+// Steps 3 and 4: the stages.
+
+SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::string& path,
+                       SynthesizeResult& res) {
+  const SampleStageOptions so = sample_options(o);
+  const auto wanted = wanted_sampling_parameters(in, so);
+  SampleSet samples;
+  res.reused["samples"] = try_reuse(o.force, path, [&] {
+    samples = read_samples(path);
+    return samples_reusable(samples, wanted, o.samples);
+  });
+  if (res.reused["samples"]) {
+    note(o.quiet, "samples: reused " + path);
+    return samples;
+  }
+  Timer t;
+  samples = sample_poses(in.part, in.gripper, so);
+  samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
+  samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
+  write_samples(path, samples);
+  res.timings["sampling"] = t.seconds();
+  if (int64_t(samples.size()) < o.samples) {
+    res.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " + std::to_string(o.samples) +
+                           " samples asked for (the attempt limit was reached)");
+  }
+  return samples;
+}
+
+ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples, const std::string& path,
+                         SynthesizeResult& res) {
   TriangulateStageOptions to;
   to.quiet = o.quiet;
-  const std::string complex_path = dir + "/complex.h5";
+  const std::string samples_hash = samples_content_sha256(samples);
   ComplexFile complex;
-  res.reused["complex"] = try_reuse(o.force, complex_path, [&] {
-    complex = read_complex(complex_path);
-    auto want = sampling_parameter_text(samples);
-    for (const auto& [k, v] : triangulation_parameter_text(to)) want["triangulation." + k] = v;
-    return same_version(complex.ebcs_version) && complex.samples_content_sha256 == samples_hash &&
-           complex.parameters == want;
+  res.reused["complex"] = try_reuse(o.force, path, [&] {
+    complex = read_complex(path);
+    return complex_reusable(complex, samples, samples_hash, to);
   });
-  if (!res.reused["complex"]) {
-    Timer t;
-    complex = run_triangulate_stage(samples, to);
-    write_complex(complex_path, complex);
-    res.timings["triangulation"] = t.seconds();
+  if (res.reused["complex"]) {
+    note(o.quiet, "complex: reused " + path);
+    return complex;
   }
-  samples = SampleSet();  // the complex carries all later stages need
-  const std::string complex_hash = complex_content_sha256(complex);
-  auto checker = make_checker(complex.geometry);
+  note(o.quiet, "triangulating " + std::to_string(samples.size()) + " samples");
+  Timer t;
+  complex = run_triangulate_stage(samples, to);
+  write_complex(path, complex);
+  res.timings["triangulation"] = t.seconds();
+  note(o.quiet, "triangulation done in " + number_text(std::round(res.timings["triangulation"] * 10) / 10) + " s");
+  return complex;
+}
 
-  // 3 and 4. Per direction: filtration and persistence, directions in parallel. Each
-  // direction holds only its own order while it runs.
+// Filtration and persistence per direction, directions in parallel; each direction holds only
+// its own order while it runs. Fills res.cages.directions and res.runs in angle order.
+void directions_step(const SynthesizeOptions& o, const ComplexFile& complex, const std::vector<double>& angles,
+                     SynthesizeResult& res) {
   PersistenceStageOptions po;
   po.engine = o.engine;
   po.min_energy = o.min_energy;
   po.push = o.mode == "push";
+  const auto persistence_parameters = persistence_parameter_text(po);
+  const std::string complex_hash = complex_content_sha256(complex);
+  auto checker = make_checker(complex.geometry);
   const size_t m = angles.size();
   std::vector<DirectionCages> per(m);
-  std::vector<std::map<std::string, double>> times(m);
-  std::vector<uint8_t> reused_f(m, 0), reused_c(m, 0);
+  res.runs.assign(m, DirectionRun());
+  ProgressBar bar("directions", int64_t(m), o.quiet || m < 2);
+  std::atomic<int64_t> done{0};
+  std::mutex bar_mutex;
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
-    const std::string fpath = dir + "/filtration-" + std::to_string(k) + ".h5";
-    const std::string cpath = dir + "/cages-" + std::to_string(k) + ".h5";
+    DirectionRun& run = res.runs[k];
+    run.angle_deg = angles[k];
+    run.filtration_file = "filtration-" + std::to_string(k) + ".h5";
+    run.cages_file = "cages-" + std::to_string(k) + ".h5";
+    const std::string fpath = o.out_dir + "/" + run.filtration_file, cpath = o.out_dir + "/" + run.cages_file;
     const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound);
     CagesFile cages;
-    CagesFile expected;
-    expected.filtration_content_sha256 = fhash;
-    expected.parameters = persistence_parameter_text(po);
-    reused_c[k] = try_reuse(o.force, cpath, [&] {
+    run.persistence_reused = try_reuse(o.force, cpath, [&] {
       cages = read_cages(cpath);
-      return same_version(cages.ebcs_version) && cages.filtration_content_sha256 == fhash && cages.parameters == expected.parameters &&
-             cages.directions.size() == 1 && std::filesystem::exists(fpath) &&
-             read_filtration_header(fpath).complex_content_sha256 == complex_hash &&
-             same_version(read_filtration_header(fpath).ebcs_version);
+      return cages_reusable(cages, fhash, persistence_parameters, fpath, complex_hash);
     });
-    if (reused_c[k]) {
+    if (run.persistence_reused) {
       per[k] = std::move(cages.directions[0]);
-      reused_f[k] = 1;
-      return;
-    }
-    FiltrationFile ff;
-    reused_f[k] = try_reuse(o.force, fpath, [&] {
-      ff = read_filtration(fpath);
-      return same_version(ff.ebcs_version) && ff.complex_content_sha256 == complex_hash && ff.directions.size() == 1 &&
-             ff.directions[0].angle_deg == angles[k] && ff.directions[0].force == o.force_bound;
-    });
-    if (!reused_f[k]) {
+      run.filtration_reused = true;
+    } else {
+      FiltrationFile ff;
+      run.filtration_reused = try_reuse(o.force, fpath, [&] {
+        ff = read_filtration(fpath);
+        return filtration_reusable(ff, complex_hash, angles[k], o.force_bound);
+      });
+      if (!run.filtration_reused) {
+        Timer t;
+        FiltrationStageOptions fo;
+        fo.angles_deg = {angles[k]};
+        fo.force = o.force_bound;
+        ff = run_filtration_stage(complex, fo);
+        write_filtration(fpath, ff);
+        run.timings["filtration"] = t.seconds();
+      }
       Timer t;
-      FiltrationStageOptions fo;
-      fo.angles_deg = {angles[k]};
-      fo.force = o.force_bound;
-      ff = run_filtration_stage(complex, fo);
-      write_filtration(fpath, ff);
-      times[k]["filtration"] = t.seconds();
+      CagesFile out;
+      out.filtration_content_sha256 = fhash;
+      out.parameters = persistence_parameters;
+      out.threads = int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      out.directions.push_back(run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
+      ff = FiltrationFile();
+      write_cages(cpath, out);
+      run.timings["persistence"] = t.seconds();
+      per[k] = std::move(out.directions[0]);
     }
-    Timer t;
-    CagesFile out;
-    out.filtration_content_sha256 = fhash;
-    out.parameters = expected.parameters;
-    out.threads = int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-    out.directions.push_back(run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
-    ff = FiltrationFile();
-    write_cages(cpath, out);
-    times[k]["persistence"] = t.seconds();
-    per[k] = std::move(out.directions[0]);
+    const int64_t d = ++done;
+    std::lock_guard<std::mutex> lock(bar_mutex);
+    bar.update(d);
   });
-  for (size_t k = 0; k < m; ++k) {
-    for (const auto& [name, s] : times[k]) res.timings[name] += s;
-    res.cages.directions.push_back(std::move(per[k]));
+  bar.finish();
+  for (size_t k = 0; k < m; ++k) res.cages.directions.push_back(std::move(per[k]));
+  res.reused["filtration"] = std::all_of(res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.filtration_reused; });
+  res.reused["persistence"] = std::all_of(res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.persistence_reused; });
+  res.cages.parameters = persistence_parameters;
+}
+
+// A rerun with fewer directions leaves filtration-k.h5 / cages-k.h5 with k >= M from the
+// earlier run; they describe directions this run does not have, so they go.
+std::vector<std::string> remove_stale_direction_files(const std::string& dir, size_t m) {
+  static const std::regex name("(filtration|cages)-([0-9]+)\\.h5");
+  std::vector<std::string> removed;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    std::smatch match;
+    const std::string file = e.path().filename().string();
+    if (!std::regex_match(file, match, name)) continue;
+    if (match[2].str().size() > 9 || std::stoull(match[2].str()) < m) continue;
+    std::error_code ec;
+    if (fs::remove(e.path(), ec)) removed.push_back(file);
   }
-  res.reused["filtration"] = std::all_of(reused_f.begin(), reused_f.end(), [](uint8_t r) { return r; });
-  res.reused["persistence"] = std::all_of(reused_c.begin(), reused_c.end(), [](uint8_t r) { return r; });
-  res.cages.parameters = persistence_parameter_text(po);
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
 
-  // Ranking: directions by their best (reachable first) cage, then by angle order.
-  res.ranking.resize(m);
-  for (size_t k = 0; k < m; ++k) res.ranking[k] = k;
-  std::stable_sort(res.ranking.begin(), res.ranking.end(), [&](size_t a, size_t b) {
-    return better(best_cage(res.cages.directions[a]), best_cage(res.cages.directions[b]));
-  });
-  res.timings["total"] = total.seconds();
+// Stage times that add up to "total": the directions run in parallel, so when their summed
+// stage times exceed the wall time of the directions step, filtration and persistence share
+// that wall time in proportion; "other" is the rest (reading inputs and reused files, reuse
+// checks, hashing, cleanup).
+void finish_timings(SynthesizeResult& res, double directions_wall, double total) {
+  double f = 0, p = 0;
+  bool any_f = false, any_p = false;
+  for (const DirectionRun& r : res.runs) {
+    if (r.timings.count("filtration")) f += r.timings.at("filtration"), any_f = true;
+    if (r.timings.count("persistence")) p += r.timings.at("persistence"), any_p = true;
+  }
+  if (f + p > directions_wall && f + p > 0) {
+    const double scale = directions_wall / (f + p);
+    f *= scale;
+    p *= scale;
+  }
+  if (any_f) res.timings["filtration"] = f;
+  if (any_p) res.timings["persistence"] = p;
+  double staged = 0;
+  for (const auto& [k, v] : res.timings) staged += v;
+  res.timings["other"] = std::max(0.0, total - staged);
+  res.timings["total"] = std::max(total, staged);
+}
 
-  // summary.json and cages.csv.
-  std::ostringstream js;
+// ---------------------------------------------------------------------------------------
+// Step 5: output.
+
+Json cage_json(const Cage& c) {
+  Json j;
+  j["x"] = json_number(c.pose.x);
+  j["y"] = json_number(c.pose.y);
+  j["theta_deg"] = json_number(deg(c.pose.theta));
+  j["escape_energy"] = json_number(c.escape_energy);
+  j["paper_energy"] = json_number(c.paper_energy);
+  j["void_tetrahedra"] = c.void_tetrahedra;
+  j["void_volume"] = json_number(c.void_volume);
+  j["potential"] = json_number(c.potential);
+  j["reachable"] = c.reachable;
+  return j;
+}
+
+std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex, const SynthesizeResult& res) {
   const EmbeddedGeometry& g = complex.geometry;
-  js << "{\n  \"tool\": \"ebcs-synthesize\",\n  \"version\": " << str(EBCS_VERSION) << ",\n";
-  js << "  \"parameters\": {\n"
-     << "    \"part\": " << str(o.part_file) << ",\n    \"gripper\": " << str(o.gripper_file) << ",\n"
-     << "    \"part_file_sha256\": " << str(g.part_file_sha256) << ",\n"
-     << "    \"gripper_file_sha256\": " << str(g.gripper_file_sha256) << ",\n"
-     << "    \"part_sha256\": " << str(g.part_sha256) << ",\n"
-     << "    \"gripper_sha256\": " << str(g.gripper_sha256) << ",\n"
-     << "    \"rotation_center\": [" << num(g.rotation_center.x) << ", " << num(g.rotation_center.y) << "],\n"
-     << "    \"rho\": " << num(g.rho) << ",\n"
-     << "    \"samples\": " << o.samples << ",\n    \"seed\": " << o.seed << ",\n"
-     << "    \"theta_scale\": " << num(complex.complex.theta_scale) << ",\n"
-     << "    \"theta_scale_factor\": " << num(o.theta_scale_factor) << ",\n"
-     << "    \"nu\": " << num(o.nu) << ",\n    \"eps\": " << num(o.eps) << ",\n"
-     << "    \"u_t\": " << num(o.min_energy) << ",\n"
-     << "    \"mode\": " << str(o.mode) << ",\n    \"force_bound\": " << num(o.force_bound) << ",\n"
-     << "    \"engine\": " << str(o.engine) << ",\n    \"depth_backend\": " << str(o.depth_backend)
-     << ",\n    \"radius_bound\": " << str(o.radius_bound) << "\n  },\n";
-  js << "  \"complex\": {\"vertices\": " << complex.complex.num_vertices()
-     << ", \"edges\": " << complex.complex.num_edges() << ", \"triangles\": " << complex.complex.num_triangles()
-     << ", \"tetrahedra\": " << complex.complex.num_tetrahedra()
-     << ", \"euler_characteristic\": " << complex.euler_whole
-     << ", \"hidden_samples\": " << complex.hidden_samples << ", \"hidden_fraction\": "
-     << num(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0) << "},\n";
-  js << "  \"directions\": [";
-  for (size_t r = 0; r < m; ++r) {
-    const DirectionCages& d = res.cages.directions[res.ranking[r]];
-    js << (r ? "," : "") << "\n    {\"angle_deg\": " << num(d.angle_deg) << ", \"rank\": " << r + 1
-       << ", \"best\": " << (best_cage(d) ? cage_json(*best_cage(d), "") : "null") << ", \"cages\": [";
-    for (size_t i = 0; i < d.cages.size(); ++i)
-      js << (i ? "," : "") << "\n      " << cage_json(d.cages[i], "");
-    js << (d.cages.empty() ? "" : "\n    ") << "]}";
+  Json s;
+  s["tool"] = "ebcs-synthesize";
+  s["version"] = EBCS_VERSION;
+  Json& p = s["parameters"];
+  p["part"] = o.part_file;
+  p["gripper"] = o.gripper_file;
+  p["part_file_sha256"] = g.part_file_sha256;
+  p["gripper_file_sha256"] = g.gripper_file_sha256;
+  p["part_sha256"] = g.part_sha256;
+  p["gripper_sha256"] = g.gripper_sha256;
+  p["rotation_center"] = Json::array({json_number(g.rotation_center.x), json_number(g.rotation_center.y)});
+  p["rho"] = json_number(g.rho);
+  p["samples"] = o.samples;
+  p["seed"] = o.seed;
+  p["theta_scale"] = json_number(complex.complex.theta_scale);
+  p["theta_scale_factor"] = json_number(o.theta_scale_factor);
+  p["nu"] = json_number(o.nu);
+  p["eps"] = json_number(o.eps);
+  p["u_t"] = json_number(o.min_energy);
+  p["mode"] = o.mode;
+  p["force_bound"] = json_number(o.force_bound);
+  p["engine"] = o.engine;
+  p["depth_backend"] = o.depth_backend;
+  p["radius_bound"] = o.radius_bound;
+  Json& c = s["complex"];
+  c["vertices"] = complex.complex.num_vertices();
+  c["edges"] = complex.complex.num_edges();
+  c["triangles"] = complex.complex.num_triangles();
+  c["tetrahedra"] = complex.complex.num_tetrahedra();
+  c["euler_characteristic"] = complex.euler_whole;
+  c["hidden_samples"] = complex.hidden_samples;
+  c["hidden_fraction"] = json_number(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0);
+  s["directions"] = Json::array();
+  for (size_t r = 0; r < res.ranking.size(); ++r) {
+    const size_t k = res.ranking[r];
+    const DirectionCages& d = res.cages.directions[k];
+    Json dj;
+    dj["angle_deg"] = json_number(d.angle_deg);
+    dj["rank"] = r + 1;
+    dj["best"] = best_cage(d) ? cage_json(*best_cage(d)) : Json(nullptr);
+    dj["files"] = {{"filtration", res.runs[k].filtration_file}, {"cages", res.runs[k].cages_file}};
+    dj["cages"] = Json::array();
+    for (const Cage& cage : d.cages) dj["cages"].push_back(cage_json(cage));
+    s["directions"].push_back(std::move(dj));
   }
-  js << "\n  ],\n";
-  const DirectionCages& top = res.cages.directions[res.ranking[0]];
-  if (!best_cage(top)) {
-    js << "  \"best\": null,\n";
+  const DirectionCages* top = res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
+  if (top && best_cage(*top)) {
+    Json b;
+    b["angle_deg"] = json_number(top->angle_deg);
+    for (const auto& [k, v] : cage_json(*best_cage(*top)).items()) b[k] = v;
+    s["best"] = b;
   } else {
-    std::string c = cage_json(*best_cage(top), "");
-    js << "  \"best\": {\"angle_deg\": " << num(top.angle_deg) << ", " << c.substr(1) << ",\n";
+    s["best"] = nullptr;
   }
-  js << "  \"reused\": {";
-  bool first = true;
-  for (const auto& [k, v] : res.reused) js << (first ? "" : ", ") << str(k) << ": " << (v ? "true" : "false"), first = false;
-  js << "},\n  \"timings_s\": {";
-  first = true;
-  for (const auto& [k, v] : res.timings) js << (first ? "" : ", ") << str(k) << ": " << num(v), first = false;
-  js << "}\n}\n";
-  res.summary_json = js.str();
-  write_text_atomically(dir + "/summary.json", res.summary_json);
+  // "reused": per stage, true when its file was reused (for every direction). With several
+  // directions, "directions" says it per direction, in angle order.
+  Json& u = s["reused"];
+  for (const auto& [k, v] : res.reused) u[k] = v;
+  if (res.runs.size() > 1) {
+    u["directions"] = Json::array();
+    for (const DirectionRun& run : res.runs)
+      u["directions"].push_back({{"angle_deg", json_number(run.angle_deg)},
+                                 {"filtration", run.filtration_reused},
+                                 {"persistence", run.persistence_reused}});
+  }
+  Json& t = s["timings_s"];
+  for (const auto& [k, v] : res.timings) t[k] = json_number(v);
+  return s.dump(2) + "\n";
+}
 
+std::string cages_csv(const SynthesizeResult& res) {
   std::ostringstream csv;
   csv << "direction_rank,angle_deg,cage_rank,x,y,theta_deg,escape_energy,paper_energy,"
          "void_tetrahedra,void_volume,potential,reachable\n";
-  auto csvnum = [](double v) {
-    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return std::string(buf);
-  };
-  for (size_t r = 0; r < m; ++r) {
+  for (size_t r = 0; r < res.ranking.size(); ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     for (size_t i = 0; i < d.cages.size(); ++i) {
       const Cage& c = d.cages[i];
-      csv << r + 1 << "," << csvnum(d.angle_deg) << "," << i + 1 << "," << csvnum(c.pose.x) << ","
-          << csvnum(c.pose.y) << "," << csvnum(deg(c.pose.theta)) << "," << csvnum(c.escape_energy)
-          << "," << csvnum(c.paper_energy) << "," << c.void_tetrahedra << "," << csvnum(c.void_volume)
-          << "," << csvnum(c.potential) << "," << (c.reachable ? 1 : 0) << "\n";
+      csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << "," << number_text(c.pose.x) << ","
+          << number_text(c.pose.y) << "," << number_text(deg(c.pose.theta)) << "," << number_text(c.escape_energy)
+          << "," << number_text(c.paper_energy) << "," << c.void_tetrahedra << "," << number_text(c.void_volume)
+          << "," << number_text(c.potential) << "," << (c.reachable ? 1 : 0) << "\n";
     }
   }
-  write_text_atomically(dir + "/cages.csv", csv.str());
+  return csv.str();
+}
+
+// Warnings that help before the run: a part that cannot fit in the gripper at all.
+void check_sizes(const SynthesizeOptions& o, const Inputs& in, SynthesizeResult& res) {
+  const BBox& b = in.gripper.box;
+  const double w = b.xmax - b.xmin, h = b.ymax - b.ymin, diagonal = std::hypot(w, h);
+  const double diameter = 2 * in.part.rho;
+  // Much larger: a part somewhat larger than the gripper's box is often caged (obj1 in the
+  // parallel jaw is); three times its diagonal is more like mixed-up units.
+  if (diameter > 3 * diagonal)
+    res.warnings.push_back("the part (bounding circle diameter " + format_number(diameter) +
+                           " about its rotation centre) is much larger than the whole gripper (bounding box " +
+                           format_number(w) + " x " + format_number(h) +
+                           "): it can hardly be caged; check the files and their units");
+}
+
+}  // namespace
+
+void validate_options(const SynthesizeOptions& o) {
+  using R = NumberRange;
+  if (o.part_file.empty()) throw UsageError("--part is required");
+  if (o.gripper_file.empty()) throw UsageError("--gripper is required");
+  if (o.out_dir.empty()) throw UsageError("--out is required");
+  if (o.mode != "gravity" && o.mode != "push")
+    throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
+  const bool spaced = o.given.directions || o.given.angle_limit || o.given.center;
+  if (o.mode == "gravity") {
+    if (!o.angles.empty())
+      throw UsageError("--angles is for --mode push; gravity has one direction, --direction");
+    if (spaced)
+      throw UsageError("--directions, --angle-limit and --center are for --mode push; gravity has "
+                       "one direction, --direction");
+  } else {
+    if (o.given.direction)
+      throw UsageError("--direction is for --mode gravity; in push mode give --angles, or "
+                       "--directions with --angle-limit and --center");
+    if (!o.angles.empty() && spaced)
+      throw UsageError("--angles cannot be combined with --directions, --angle-limit or --center "
+                       "(--angles lists the directions itself)");
+  }
+  check_number("--direction", o.direction, R::any());
+  check_number("--directions", o.directions, R::at_least(1).integer());
+  check_number("--angle-limit", o.angle_limit, R::between(0, 180, true, false));
+  check_number("--center", o.center, R::any());
+  for (double a : o.angles) check_number("--angles", a, R::any());
+  for (size_t i = 0; i < o.angles.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (same_direction(o.angles[i], o.angles[j]))
+        throw UsageError("--angles names the same direction twice (" + format_number(o.angles[j]) + " and " +
+                         format_number(o.angles[i]) + ")");
+  if (o.mode == "push" && o.angles.empty() && o.directions > 1 && o.angle_limit == 0)
+    throw UsageError("--directions " + std::to_string(o.directions) +
+                     " with --angle-limit 0 names the same direction " + std::to_string(o.directions) +
+                     " times; give --directions 1 or a positive --angle-limit");
+  check_number("--samples", double(o.samples), R::at_least(1).integer());
+  check_number("--nu", o.nu, R::between(0, 1, false, true));
+  check_number("--eps", o.eps, R::at_least(0));
+  check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
+  check_number("--theta-scale", o.theta_scale, R::at_least(0));
+  check_number("--force-bound", o.force_bound, R::above(0));
+  check_number("--min-energy", o.min_energy, R::at_least(0));
+  check_number("--top", o.top, R::at_least(0).integer());
+  if (o.rotation_center) {
+    check_number("--rotation-center", o.rotation_center->x, R::any());
+    check_number("--rotation-center", o.rotation_center->y, R::any());
+  }
+}
+
+std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
+  if (o.mode == "gravity") return {o.direction};
+  if (o.mode != "push") throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
+  if (!o.angles.empty()) return o.angles;
+  if (o.directions < 1) throw UsageError("--directions must be an integer >= 1, got " + std::to_string(o.directions));
+  // The sweep (pipelines/sweep/ebcs_sweep/plan.py, push_angles) repeats this arithmetic, in
+  // this order, to name the very same doubles.
+  if (o.directions == 1) return {o.center};
+  std::vector<double> a;
+  for (int k = 0; k < o.directions; ++k)
+    a.push_back(o.center - o.angle_limit + 2 * o.angle_limit * k / (o.directions - 1));
+  return a;
+}
+
+SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
+  validate_options(o);  // before anything is read or written
+  Timer total;
+  SynthesizeResult res;
+  const std::vector<double> angles = synthesis_angles(o);
+  const Inputs in = read_inputs(o);  // bad inputs are refused before the folder is made
+  check_sizes(o, in, res);
+  for (const std::string& w : res.warnings) warn(o.quiet, w);
+  const size_t early_warnings = res.warnings.size();
+  fs::create_directories(o.out_dir);
+  const std::string dir = o.out_dir;
+
+  SampleSet samples = samples_step(o, in, dir + "/samples.h5", res);
+  const ComplexFile complex = complex_step(o, samples, dir + "/complex.h5", res);
+  samples = SampleSet();  // the complex carries all later stages need
+  Timer directions_time;
+  directions_step(o, complex, angles, res);
+  const double directions_wall = directions_time.seconds();
+  res.removed = remove_stale_direction_files(dir, angles.size());
+  for (const std::string& f : res.removed) note(o.quiet, "removed " + dir + "/" + f + " (a direction of an earlier run)");
+  res.ranking = rank_directions(res.cages.directions);
+
+  if (std::none_of(res.cages.directions.begin(), res.cages.directions.end(),
+                   [](const DirectionCages& d) { return !d.cages.empty(); }))
+    res.warnings.push_back("no cage found with escape energy >= " + format_number(o.min_energy) +
+                           " in any direction; more samples (--samples, now " + std::to_string(o.samples) +
+                           ") resolve narrower voids, and a lower --min-energy keeps weaker cages");
+  for (size_t i = early_warnings; i < res.warnings.size(); ++i) warn(o.quiet, res.warnings[i]);
+
+  finish_timings(res, directions_wall, total.seconds());
+  res.summary_json = summary_json(o, complex, res);
+  write_text_atomically(dir + "/summary.json", res.summary_json);
+  write_text_atomically(dir + "/cages.csv", cages_csv(res));
   return res;
 }
 

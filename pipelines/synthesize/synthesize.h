@@ -1,7 +1,8 @@
 #pragma once
-// ebcs-synthesize: every stage in one run, one complex for all directions (DESIGN.md). The
+// ebcs-synthesize: every stage in one run, one complex for all directions (docs/design.md). The
 // driver calls the same stage functions the executables do and leaves each stage's file in
 // the output folder; a stage whose file is there with matching provenance is not redone.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,16 +37,39 @@ struct SynthesizeOptions {
   bool force = false;  // redo every stage
   bool quiet = true;
   int top = 5;  // cages per direction in the printed table
+  // Which direction options the caller set (on the command line or in a config file); the
+  // defaults above fill the others. validate_options refuses the ones that do not fit the mode.
+  struct Given {
+    bool direction = false, directions = false, angle_limit = false, center = false;
+  } given;
 };
+
+// Refuses, with UsageError (exit code 2) naming the option and the allowed values, options
+// that do not fit the mode (--angles or --directions/--angle-limit/--center in gravity mode,
+// --direction in push mode, --angles with --directions/--angle-limit/--center), the same
+// direction twice, and numbers out of range. run_synthesis calls it before it reads or
+// writes anything.
+void validate_options(const SynthesizeOptions& o);
 
 // The directions a run will use, in order.
 std::vector<double> synthesis_angles(const SynthesizeOptions& o);
+
+// One direction of a run: its files (names inside the output folder) and what was reused.
+struct DirectionRun {
+  double angle_deg = 0;
+  std::string filtration_file, cages_file;
+  bool filtration_reused = false, persistence_reused = false;
+  std::map<std::string, double> timings;  // this direction's stage times (s)
+};
 
 struct SynthesizeResult {
   CagesFile cages;                 // all directions
   std::vector<size_t> ranking;     // direction indices, best first
   std::map<std::string, double> timings;
-  std::map<std::string, bool> reused;  // stage -> its file was reused
+  std::map<std::string, bool> reused;  // stage -> its file was reused (for every direction)
+  std::vector<DirectionRun> runs;      // per direction, in the order of cages.directions
+  std::vector<std::string> removed;    // stale per-direction files removed from the folder
+  std::vector<std::string> warnings;   // also printed on stderr unless quiet
   std::string summary_json;
 };
 

@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output cages file (.h5)"))->required();
   app.add_option("--engine", o.engine, "H2 engine: union-find (fast) or phat (reference)")
       ->capture_default_str()->check(CLI::IsMember({"union-find", "phat"}));
-  app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
-      ->capture_default_str();
+  ebcs::number_option(app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
+                          ->capture_default_str(),
+                      ebcs::NumberRange::at_least(0));
   app.add_option("--mode", mode, "gravity, or push (check reachability along the direction)")
       ->capture_default_str()->check(CLI::IsMember({"gravity", "push"}));
   return ebcs::run_cli(app, common, argc, argv, [&] {

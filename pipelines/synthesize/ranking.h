@@ -1,0 +1,23 @@
+#pragma once
+// The one ranking rule of ebcs-synthesize: a cage is better if it is reachable and the other is
+// not, then if its escape energy is higher; a direction is as good as its best reachable cage,
+// and ties keep the angle order. (It lives here rather than in common/cages because that
+// layer is another change's area; common/cages ranks the cages within one direction.)
+#include <cstddef>
+#include <vector>
+
+#include "common/cages/cages.h"
+
+namespace ebcs {
+
+// A strictly better than b; nullptr (no cage) is worst.
+bool better_cage(const Cage* a, const Cage* b);
+
+// A direction's best cage: its first (cages are ranked reachable first) if reachable, else
+// nullptr. Unreachable cages stay listed and marked but never make a direction "best".
+const Cage* best_cage(const DirectionCages& direction);
+
+// Direction indices, best first (stable: equal directions keep their order).
+std::vector<size_t> rank_directions(const std::vector<DirectionCages>& directions);
+
+}  // namespace ebcs
