@@ -37,6 +37,7 @@ ebcs_add_tests(unit)
 if(NOT EBCS_UNIT_TESTS_ONLY)
   ebcs_add_tests(integration)
   add_subdirectory(sweep)
+  add_subdirectory(render)
 endif()
 
 # Benchmarks (not tests): plain executables that print measured figures and ratios. Build

@@ -15,3 +15,4 @@ samples: [50000, 200000]
 seeds: [1, 2]
 options: {min-energy: 0.5}           # any ebcs-synthesize option, by its long name
 keep_intermediates: false
+render: true                         # best.svg and report.html per cell, report.html of the sweep

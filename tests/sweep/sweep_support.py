@@ -54,7 +54,7 @@ def result_files(out):
     files = [f for f in RESULT_FILES if os.path.exists(os.path.join(out, f))]
     for root, _, names in os.walk(os.path.join(out, "cells")):
         for n in names:
-            if n in ("summary.json", "cages.csv"):
+            if n in ("summary.json", "cages.csv", "best.svg", "report.html") or n.endswith(".svg"):
                 files.append(os.path.relpath(os.path.join(root, n), out))
     return sorted(files)
 

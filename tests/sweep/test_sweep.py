@@ -63,6 +63,14 @@ class Sweep(unittest.TestCase):
             else:
                 self.assertAlmostEqual(float(r["best_escape_energy"]), float(best["escape_energy"]))
                 self.assertAlmostEqual(float(r["best_angle_deg"]), best["angle_deg"])
+        # Pictures: the sweep's report, and per cell a report (and best.svg with a cage).
+        self.assertTrue(os.path.exists(os.path.join(self.a, "report.html")))
+        for r in rows:
+            cdir = os.path.join(self.a, "cells", r["part"], r["gripper"], r["direction_set"],
+                                f"s{SAMPLES}-seed1-t1")
+            self.assertTrue(os.path.exists(os.path.join(cdir, "report.html")))
+            self.assertEqual(os.path.exists(os.path.join(cdir, "best.svg")),
+                             r["best_escape_energy"] != "", cdir)
         # Every cage of every cell, with its cell's keys.
         cages = self.rows("cages.csv")
         self.assertEqual(len(cages), sum(int(r["cages"]) for r in rows))

@@ -51,7 +51,9 @@ def cell_row(plan: Plan, cell, summary: dict, out_dir: str) -> dict:
     cages = sum(len(d["cages"]) for d in summary["directions"])
     reachable = sum(1 for d in summary["directions"] for c in d["cages"] if c["reachable"])
     cell_dir = os.path.join(out_dir, Plan.cell_dir(*cell))
-    kept = sum(file_bytes(os.path.join(cell_dir, f)) for f in ("summary.json", "cages.csv"))
+    # What the cell keeps (results and pictures), its timing record aside: timings differ
+    # from run to run, and bytes_kept must not.
+    kept = file_bytes(cell_dir) - file_bytes(os.path.join(cell_dir, "timings.json"))
     # Stage files still on disk (keep_intermediates: true) count toward every cell using them.
     run_dir = os.path.join(out_dir, Plan.run_dir(part, gripper, samples, seed, threads))
     mode = plan.sets[dset].mode

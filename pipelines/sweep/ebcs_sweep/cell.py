@@ -42,6 +42,8 @@ def main(argv=None):
     ap.add_argument("--part-display", required=True)
     ap.add_argument("--gripper-display", required=True)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--render-dir", default=None,
+                    help="ebcs-render's package folder: draw the cell's best cage and report")
     ap.add_argument("synthesize_args", nargs=argparse.REMAINDER)
     a = ap.parse_args(argv)
     args = a.synthesize_args[1:] if a.synthesize_args[:1] == ["--"] else a.synthesize_args
@@ -79,6 +81,17 @@ def main(argv=None):
         cages_csv = f.read()
     write_atomically(os.path.join(a.cell_dir, "cages.csv"), cages_csv)
     write_atomically(os.path.join(a.cell_dir, "timings.json"), json.dumps(run, indent=2) + "\n")
+    if a.render_dir:
+        # Pictures while the stage files are at hand: best.svg for the sweep's report and a
+        # light report.html (no slices, no timings: deterministic like the summary).
+        sys.path.insert(0, a.render_dir)
+        from ebcs_render.report import render_cell
+        with open(os.path.join(scratch, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        render_cell(scratch, os.path.join(a.cell_dir, "best.svg"))
+        shutil.rmtree(os.path.join(a.cell_dir, "render"), ignore_errors=True)
+        os.replace(os.path.join(scratch, "render"), os.path.join(a.cell_dir, "render"))
+        os.replace(os.path.join(scratch, "report.html"), os.path.join(a.cell_dir, "report.html"))
     # summary.json last: its presence means the cell is done.
     write_atomically(os.path.join(a.cell_dir, "summary.json"), json.dumps(summary, indent=2) + "\n")
     shutil.rmtree(scratch, ignore_errors=True)

@@ -48,7 +48,7 @@ GENERATOR_PARAMS = {
     "discs": {"radius", "centers", "centres", "ring", "ring_radius", "phase", "segments"},
 }
 TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "samples", "seeds", "threads",
-            "options", "keep_intermediates", "cells_per_job", "mem_mb_per_sample",
+            "options", "keep_intermediates", "render", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
 # Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
@@ -104,6 +104,7 @@ class Plan:
     threads: list
     options: dict         # long name -> text
     keep_intermediates: bool
+    render: bool
     cells_per_job: int
     mem_mb_per_sample: float
 
@@ -367,6 +368,9 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     keep = config.get("keep_intermediates", False)
     if not isinstance(keep, bool):
         raise ConfigError(f"{where}: keep_intermediates must be true or false")
+    render = config.get("render", True)
+    if not isinstance(render, bool):
+        raise ConfigError(f"{where}: render must be true or false")
     cpj = config.get("cells_per_job", 1)
     if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
         raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
@@ -379,7 +383,8 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     return Plan(name=names, config_file=os.path.abspath(config_file), config_dir=cdir,
                 parts=parts, part_display=part_display, grippers=grippers, sets=sets,
                 samples=samples, seeds=seeds, threads=threads, options=options,
-                keep_intermediates=keep, cells_per_job=cpj, mem_mb_per_sample=mps)
+                keep_intermediates=keep, render=render, cells_per_job=cpj,
+                mem_mb_per_sample=mps)
 
 
 def load_yaml(path: str):

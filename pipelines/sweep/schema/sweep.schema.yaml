@@ -60,6 +60,7 @@ properties:
     additionalProperties:
       type: [number, string, boolean, array]
   keep_intermediates: {type: boolean}
+  render: {type: boolean}
   cells_per_job: {type: integer, minimum: 1}
   mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
   ebcs_bin: {type: string}

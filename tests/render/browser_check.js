@@ -1,0 +1,34 @@
+// Loads a report.html in headless Chromium (Debian's, through playwright-core), and reports
+// as JSON: console errors, page errors, every request that is not the page itself, whether a
+// click on a sortable table's header sorted its rows, and a screenshot.
+// Usage: node browser_check.js REPORT.html SCREENSHOT.png TABLE_ID COLUMN_INDEX
+const { chromium } = require('playwright-core');
+
+(async () => {
+  const [report, shot, tableId, column] = process.argv.slice(2);
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const page = await browser.newPage({ viewport: { width: 1300, height: 900 } });
+  const consoleErrors = [], pageErrors = [], requests = [];
+  page.on('console', m => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', e => pageErrors.push(String(e)));
+  const url = 'file://' + report;
+  page.on('request', r => { if (r.url() !== url) requests.push(r.url()); });
+  await page.goto(url, { waitUntil: 'load' });
+  const col = Number(column);
+  const values = () => page.$$eval(`#${tableId} tbody tr`, (rows, c) =>
+      rows.map(r => r.cells[c].textContent.trim()), col);
+  const before = await values();
+  await page.click(`#${tableId} thead th:nth-child(${col + 1})`);
+  const ascending = await values();
+  await page.click(`#${tableId} thead th:nth-child(${col + 1})`);
+  const descending = await values();
+  await page.screenshot({ path: shot, fullPage: false });
+  const svgs = await page.$$eval('svg', s => s.length);
+  await browser.close();
+  console.log(JSON.stringify({ consoleErrors, pageErrors, requests, before, ascending,
+                               descending, svgs }));
+})().catch(e => { console.error(e); process.exit(1); });

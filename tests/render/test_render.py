@@ -1,0 +1,190 @@
+"""ebcs-render: every SVG is well-formed XML and draws a known configuration where it must
+be (the part at a cage pose covers the points it must cover, the arrow points along the push
+direction), one picture per kept cage, and the report is self-contained.
+
+Run by CTest (tests/render/CMakeLists.txt) with Debian's python3; EBCS_BIN_DIR and
+EBCS_SOURCE_DIR come from CTest."""
+import glob
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import shutil
+import unittest
+import xml.etree.ElementTree as ET
+
+BIN = os.environ.get("EBCS_BIN_DIR", "")
+SRC = os.environ.get("EBCS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+DATA = os.path.join(SRC, "data")
+sys.path.insert(0, os.path.join(SRC, "pipelines", "render"))
+from ebcs_render.geometry import parse_wkt, point_in_polygons  # noqa: E402
+
+NS = {"s": "http://www.w3.org/2000/svg"}
+
+
+def synthesize(out, *flags, part="obj3", samples=6000):
+    cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", os.path.join(DATA, "parts", f"{part}.wkt"),
+           "--gripper", os.path.join(DATA, "grippers", "parallel_jaw_fig5.wkt"),
+           "--samples", str(samples), "--out", out, "--quiet", *flags]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        raise AssertionError(r.stdout)
+
+
+def render(folder, *flags):
+    return subprocess.run([os.path.join(BIN, "ebcs-render"), folder, *flags],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def path_polygons(d):
+    """The rings of an SVG path made of M ... L ... Z runs (as ebcs-render writes them)."""
+    rings = []
+    for run in re.findall(r"M([^MZ]*)Z", d):
+        nums = [float(v) for v in re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", run)]
+        rings.append(list(zip(nums[0::2], nums[1::2])))
+    return [[r] for r in rings]  # each ring on its own: even-odd over all rings
+
+
+def interior_points(polygons, n=25):
+    """Points strictly inside the part (in its own frame), found on a grid."""
+    xs = [p[0] for poly in polygons for ring in poly for p in ring]
+    ys = [p[1] for poly in polygons for ring in poly for p in ring]
+    pts = []
+    for i in range(1, n):
+        for j in range(1, n):
+            q = (min(xs) + (max(xs) - min(xs)) * i / n, min(ys) + (max(ys) - min(ys)) * j / n)
+            if point_in_polygons(q, polygons):
+                pts.append(q)
+    return pts
+
+
+class Render(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ebcs-render-test-")
+        cls.gravity = os.path.join(cls.tmp, "gravity")
+        synthesize(cls.gravity)
+        cls.push = os.path.join(cls.tmp, "push")
+        synthesize(cls.push, "--mode", "push", "--directions", "3", "--angle-limit", "30")
+        for f in (cls.gravity, cls.push):
+            r = render(f, "--top", "-1")
+            if r.returncode != 0:
+                raise AssertionError(r.stdout)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def svgs(self, folder):
+        return sorted(glob.glob(os.path.join(folder, "render", "*.svg")))
+
+    def test_every_svg_is_well_formed(self):
+        files = self.svgs(self.gravity) + self.svgs(self.push)
+        self.assertGreater(len(files), 3)
+        for f in files:
+            root = ET.parse(f).getroot()  # raises on malformed XML
+            self.assertEqual(root.tag, "{http://www.w3.org/2000/svg}svg", f)
+
+    def test_one_cage_picture_per_kept_cage(self):
+        for folder in (self.gravity, self.push):
+            s = json.load(open(os.path.join(folder, "summary.json")))
+            kept = sum(len(d["cages"]) for d in s["directions"])
+            self.assertGreater(kept, 0, folder)
+            cages = glob.glob(os.path.join(folder, "render", "cage-*.svg"))
+            self.assertEqual(len(cages), kept, folder)
+            slices = glob.glob(os.path.join(folder, "render", "slice-*.svg"))
+            self.assertEqual(len(slices), kept, folder)
+            self.assertEqual(len(glob.glob(os.path.join(folder, "render", "diagram-*.svg"))),
+                             len(s["directions"]))
+
+    def test_part_drawn_at_the_cage_pose(self):
+        import h5py
+        with h5py.File(os.path.join(self.gravity, "complex.h5"), "r") as h:
+            wkt = h["geometry/part_wkt"][()]
+        part = parse_wkt(wkt.decode() if isinstance(wkt, bytes) else wkt)
+        inside = interior_points(part)
+        self.assertGreater(len(inside), 10)
+        s = json.load(open(os.path.join(self.gravity, "summary.json")))
+        d = next(d for d in s["directions"] if d["rank"] == 1)
+        for i, cage in enumerate(d["cages"][:3], start=1):
+            root = ET.parse(os.path.join(self.gravity, "render", f"cage-r1-{i}.svg")).getroot()
+            drawn = path_polygons(root.find(".//s:path[@id='part']", NS).get("d"))
+            th = math.radians(cage["theta_deg"])
+            c, sn = math.cos(th), math.sin(th)
+            for (px, py) in inside:  # R(theta) p + (x, y), computed here independently
+                w = (c * px - sn * py + cage["x"], sn * px + c * py + cage["y"])
+                self.assertTrue(point_in_polygons(w, drawn), (i, w))
+            # A point of the part's frame far outside it is not covered.
+            far = (cage["x"] + 1e3, cage["y"])
+            self.assertFalse(point_in_polygons(far, drawn))
+            pose = root.find(".//s:circle[@id='pose']", NS)
+            self.assertAlmostEqual(float(pose.get("cx")), cage["x"], delta=1e-3 * abs(cage["x"]) + 1e-3)
+            self.assertAlmostEqual(float(pose.get("cy")), cage["y"], delta=1e-3 * abs(cage["y"]) + 1e-3)
+
+    def test_arrow_points_along_the_push_direction(self):
+        s = json.load(open(os.path.join(self.push, "summary.json")))
+        seen = 0
+        for d in s["directions"]:
+            for i in range(1, len(d["cages"]) + 1):
+                root = ET.parse(os.path.join(self.push, "render", f"cage-r{d['rank']}-{i}.svg")).getroot()
+                a = root.find(".//s:line[@id='force-arrow']", NS)
+                self.assertEqual(a.get("data-kind"), "push")
+                dx = float(a.get("x2")) - float(a.get("x1"))
+                dy = float(a.get("y2")) - float(a.get("y1"))
+                angle = math.degrees(math.atan2(dy, dx)) % 360
+                self.assertAlmostEqual(angle, d["angle_deg"] % 360, delta=0.05)
+                seen += 1
+        self.assertGreater(seen, 0)
+        # Gravity: the arrow shows the force, opposite to the uphill direction (down for 90).
+        root = ET.parse(os.path.join(self.gravity, "render", "cage-r1-1.svg")).getroot()
+        a = root.find(".//s:line[@id='force-arrow']", NS)
+        self.assertEqual(a.get("data-kind"), "gravity")
+        self.assertLess(float(a.get("y2")), float(a.get("y1")))
+        self.assertAlmostEqual(float(a.get("x2")), float(a.get("x1")), delta=1e-6)
+
+    def test_diagram_counts_every_pair(self):
+        import h5py
+        s = json.load(open(os.path.join(self.gravity, "summary.json")))
+        with h5py.File(os.path.join(self.gravity, "cages-0.h5"), "r") as h:
+            g = h["directions/0/diagram"]
+            rows, zero = len(g["status"]), int(g.attrs["zero_persistence_pairs"])
+            kept = int((g["status"][()] == 0).sum())
+        root = ET.parse(os.path.join(self.gravity, "render", "diagram-r1.svg")).getroot()
+        groups = root.findall(".//s:g[@data-status]", NS)
+        self.assertEqual(sum(int(g.get("data-count")) for g in groups), rows)
+        cage_group = [g for g in groups if g.get("data-status") == "cage"]
+        self.assertEqual(int(cage_group[0].get("data-count")), kept)
+        self.assertEqual(kept, len(s["directions"][0]["cages"]))
+        text = "".join(root.itertext())
+        self.assertIn(f"zero-persistence pairs (not drawn): {zero}", text)
+
+    def test_slice_shows_the_void_and_the_passage(self):
+        root = ET.parse(os.path.join(self.gravity, "render", "slice-r1-1.svg")).getroot()
+        void = root.find(".//s:path[@id='void']", NS)
+        self.assertIsNotNone(void)
+        self.assertGreater(int(void.get("data-tetrahedra")), 0)
+        self.assertIsNotNone(root.find(".//s:path[@id='passage']", NS))
+        # The pose is inside a cut of the void (it is a centroid of a void tetrahedron).
+        pose = root.find(".//s:circle[@id='pose']", NS)
+        self.assertTrue(point_in_polygons((float(pose.get("cx")), float(pose.get("cy"))),
+                                          path_polygons(void.get("d"))))
+
+    def test_report_is_self_contained(self):
+        html = open(os.path.join(self.push, "report.html")).read()
+        self.assertGreaterEqual(html.count("<svg"), len(self.svgs(self.push)))
+        urls = re.findall(r"""(?:src|href)\s*=\s*["']([^"'#][^"']*)""", html)
+        self.assertEqual(urls, [], urls)
+        self.assertNotRegex(html.replace('xmlns="http://www.w3.org/2000/svg"', ""), r"https?://")
+
+    def test_not_a_run_folder(self):
+        with tempfile.TemporaryDirectory() as d:
+            r = render(d)
+            self.assertEqual(r.returncode, 3)
+            self.assertIn("no summary.json", r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
