@@ -379,7 +379,8 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   if (top && best_cage(*top)) {
     Json b;
     b["angle_deg"] = json_number(top->angle_deg);
-    for (const auto& [k, v] : cage_json(*best_cage(*top)).items()) b[k] = v;
+    const Json best = cage_json(*best_cage(*top));  // named: items() must not outlive it
+    for (const auto& [k, v] : best.items()) b[k] = v;
     s["best"] = b;
   } else {
     s["best"] = nullptr;
