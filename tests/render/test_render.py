@@ -34,6 +34,11 @@ def synthesize(out, *flags, part="obj3", samples=6000):
         raise AssertionError(r.stdout)
 
 
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
 def render(folder, *flags):
     return subprocess.run([os.path.join(BIN, "ebcs-render"), folder, *flags],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -90,7 +95,7 @@ class Render(unittest.TestCase):
 
     def test_one_cage_picture_per_kept_cage(self):
         for folder in (self.gravity, self.push):
-            s = json.load(open(os.path.join(folder, "summary.json")))
+            s = load_json((os.path.join(folder, "summary.json")))
             kept = sum(len(d["cages"]) for d in s["directions"])
             self.assertGreater(kept, 0, folder)
             cages = glob.glob(os.path.join(folder, "render", "cage-*.svg"))
@@ -107,7 +112,7 @@ class Render(unittest.TestCase):
         part = parse_wkt(wkt.decode() if isinstance(wkt, bytes) else wkt)
         inside = interior_points(part)
         self.assertGreater(len(inside), 10)
-        s = json.load(open(os.path.join(self.gravity, "summary.json")))
+        s = load_json((os.path.join(self.gravity, "summary.json")))
         d = next(d for d in s["directions"] if d["rank"] == 1)
         for i, cage in enumerate(d["cages"][:3], start=1):
             root = ET.parse(os.path.join(self.gravity, "render", f"cage-r1-{i}.svg")).getroot()
@@ -125,7 +130,7 @@ class Render(unittest.TestCase):
             self.assertAlmostEqual(float(pose.get("cy")), cage["y"], delta=1e-3 * abs(cage["y"]) + 1e-3)
 
     def test_arrow_points_along_the_push_direction(self):
-        s = json.load(open(os.path.join(self.push, "summary.json")))
+        s = load_json((os.path.join(self.push, "summary.json")))
         seen = 0
         for d in s["directions"]:
             for i in range(1, len(d["cages"]) + 1):
@@ -147,7 +152,7 @@ class Render(unittest.TestCase):
 
     def test_diagram_counts_every_pair(self):
         import h5py
-        s = json.load(open(os.path.join(self.gravity, "summary.json")))
+        s = load_json((os.path.join(self.gravity, "summary.json")))
         with h5py.File(os.path.join(self.gravity, "cages-0.h5"), "r") as h:
             g = h["directions/0/diagram"]
             rows, zero = len(g["status"]), int(g.attrs["zero_persistence_pairs"])
@@ -173,7 +178,8 @@ class Render(unittest.TestCase):
                                           path_polygons(void.get("d"))))
 
     def test_report_is_self_contained(self):
-        html = open(os.path.join(self.push, "report.html")).read()
+        with open(os.path.join(self.push, "report.html")) as f:
+            html = f.read()
         self.assertGreaterEqual(html.count("<svg"), len(self.svgs(self.push)))
         urls = re.findall(r"""(?:src|href)\s*=\s*["']([^"'#][^"']*)""", html)
         self.assertEqual(urls, [], urls)

@@ -80,8 +80,10 @@ class Browser(unittest.TestCase):
         self.assertEqual(out["requests"], [], "the report asked the network for something")
         self.assertGreater(len(out["before"]), 1, "too few rows to see a sort")
         self.assertEqual(out["ascending"], sorted(out["before"], key=key))
+        keys = [key(v) for v in out["before"]]
         self.assertEqual([key(v) for v in out["descending"]],
-                         sorted((key(v) for v in out["before"]), reverse=True))
+                         sorted((k for k in keys if k[0] != 2), reverse=True) +
+                         [k for k in keys if k[0] == 2])  # empty cells stay last
         self.assertGreater(out["svgs"], 0)
         self.assertTrue(os.path.getsize(shot) > 1000, "no screenshot")
         return out
@@ -91,8 +93,8 @@ class Browser(unittest.TestCase):
         synthesize(run, "--mode", "push", "--directions", "3", "--angle-limit", "30")
         r = render(run)
         self.assertEqual(r.returncode, 0, r.stdout)
-        # The ranked cages of the best direction, by escape energy (column 1).
-        self.check(os.path.join(run, "report.html"), "cages-1", 1,
+        # The ranked directions by angle (column 1): ranked by energy, so the order changes.
+        self.check(os.path.join(run, "report.html"), "directions", 1,
                    os.path.join(ARTEFACTS, "run-report.png"))
 
     def test_sweep_report(self):

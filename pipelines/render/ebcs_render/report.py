@@ -23,7 +23,8 @@ input.filter{margin:4px 0 8px 0;padding:3px;width:320px}
 """
 
 # Sorting and filtering of every table with class "sortable": click a header to sort by that
-# column (numbers as numbers, empty cells last), type in the filter box to keep matching rows.
+# column (numbers as numbers, empty cells last either way), type in the filter box to keep
+# matching rows.
 PAGE_SCRIPT = """
 (function(){
 function key(td){var t=td.getAttribute('data-sort')||td.textContent.trim();
@@ -36,7 +37,8 @@ document.querySelectorAll('table.sortable').forEach(function(tb){
   tb.querySelectorAll('th').forEach(function(h){h.classList.remove('sorted-asc','sorted-desc');});
   th.classList.add(asc?'sorted-asc':'sorted-desc');
   var body=tb.tBodies[0];var rows=Array.prototype.slice.call(body.rows);
-  rows.sort(function(r1,r2){var c=cmp(key(r1.cells[i]),key(r2.cells[i]));return asc?c:-c;});
+  rows.sort(function(r1,r2){var a=key(r1.cells[i]),b=key(r2.cells[i]);
+   if((a[0]===2)!==(b[0]===2))return a[0]===2?1:-1;var c=cmp(a,b);return asc?c:-c;});
   rows.forEach(function(r){body.appendChild(r);});});});});
 document.querySelectorAll('input.filter').forEach(function(inp){
  var tb=document.getElementById(inp.getAttribute('data-table'));
