@@ -178,11 +178,18 @@ std::string explain_config_key(const CLI::App& app, const std::string& file,
                                const std::string& fullname, bool not_configurable) {
   const std::vector<ConfigKey> keys = read_config_keys(file);
   const ConfigKey* key = nullptr;
-  for (const ConfigKey& k : keys)
-    if (!k.name.empty() && k.fullname() == fullname) {
+  // CLI11 names a section it cannot place "<section>.++" (its opening marker).
+  const bool section = fullname.size() > 3 && (fullname.compare(fullname.size() - 3, 3, ".++") == 0 ||
+                                               fullname.compare(fullname.size() - 3, 3, ".--") == 0);
+  const std::string wanted = section ? fullname.substr(0, fullname.size() - 3) : fullname;
+  for (const ConfigKey& k : keys) {
+    std::string joined;
+    for (size_t i = 0; i < k.parents.size(); ++i) joined += (i ? "." : "") + k.parents[i];
+    if (section ? (k.name.empty() && joined == wanted) : (!k.name.empty() && k.fullname() == wanted)) {
       key = &k;
       break;
     }
+  }
   if (!key) return file + ": unknown key '" + fullname + "'";
   const std::string where = file + ":" + std::to_string(key->line) + ": ";
   if (not_configurable)
@@ -266,11 +273,15 @@ std::string explain_extras(const CLI::App& app, const CLI::ParseError& e) {
   for (const std::string& x : extras)
     if (x.size() > 1 && x[0] == '-') {
       const std::string flag = x.substr(0, x.find('='));
+      if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;  // known, misplaced
       parts.push_back("unknown option " + flag + did_you_mean(flag, flags, "", ""));
     }
   if (parts.empty())
     for (const std::string& x : extras)
-      parts.push_back("unexpected argument '" + x + "'" + did_you_mean(x, subs, "", ""));
+      if (x.empty() || x[0] != '-') {  // the first one: later ones are often its values
+        parts.push_back("unexpected argument '" + x + "'" + did_you_mean(x, subs, "", ""));
+        break;
+      }
   if (parts.empty()) return e.what();
   std::string s = parts[0];
   for (size_t i = 1; i < parts.size(); ++i) s += "; " + parts[i];
@@ -282,6 +293,9 @@ std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& e, i
                                 char** argv) {
   std::string what = e.what();
   if (dynamic_cast<const CLI::ExtrasError*>(&e)) return explain_extras(app, e);
+  // A misspelt subcommand reads as a missing one plus an unexpected argument.
+  if (dynamic_cast<const CLI::RequiredError*>(&e) && !app.remaining(true).empty())
+    return explain_extras(app, e);
   if (dynamic_cast<const CLI::ConfigError*>(&e)) {
     const std::string file = config_file_of(app);
     const std::string extras = "INI was not able to parse ";

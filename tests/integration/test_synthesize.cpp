@@ -3,6 +3,7 @@
 // (and its refusal after --force, a changed parameter, or SIGKILL at several points), push
 // mode, complete cages in a four-finger gripper, PHAT == union-find, and bad inputs.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -116,12 +117,14 @@ void expect_same_run(const std::string& a, const std::string& b, size_t m) {
   EXPECT_EQ(test::read_file(a + "/cages.csv"), test::read_file(b + "/cages.csv"));
 }
 
-// The "reused" object of summary.json as text, e.g. {"complex": true, ...}.
+// The stages of the "reused" object of summary.json as text, e.g. {"complex": true, ...}
+// (keys in order; the per-direction list, if any, left out).
 std::string reused_of(const std::string& dir) {
-  const std::string s = test::read_file(dir + "/summary.json");
-  const size_t p = s.find("\"reused\": {");
-  if (p == std::string::npos) return "";
-  return s.substr(p + 10, s.find('}', p) - p - 9);
+  const auto s = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
+  std::string out = "{";
+  for (const char* k : {"complex", "filtration", "persistence", "samples"})
+    out += std::string(out.size() > 1 ? ", " : "") + "\"" + k + "\": " + (s.at("reused").at(k).get<bool>() ? "true" : "false");
+  return out + "}";
 }
 std::string all_reused(bool v) {
   const char* t = v ? "true" : "false";
