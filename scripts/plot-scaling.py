@@ -21,11 +21,8 @@ def main():
         import matplotlib.pyplot as plt
     except ImportError:
         sys.exit("plot-scaling: needs Debian's python3-matplotlib (run with /usr/bin/python3)")
-    import importlib.util
-    spec = importlib.util.spec_from_file_location(
-        "scaling_table", os.path.join(os.path.dirname(os.path.abspath(__file__)), "sweep-scaling-table.py"))
-    table = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(table)
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pipelines", "sweep"))
+    from ebcs_sweep import scaling as table
     rows = table.build_table(out)
     threads = sorted({r["threads"] for r in rows})
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))

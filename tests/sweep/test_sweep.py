@@ -290,6 +290,11 @@ class Scaling(unittest.TestCase):
             out = os.path.join(d, "out")
             r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
             self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            # The sweep's report draws the paper's Fig. 7 from the same table.
+            with open(os.path.join(out, "report.html")) as f:
+                report = f.read()
+            for chart in ("fig7-time", "fig7-memory", "fig7-energy", "fig7-ratio"):
+                self.assertIn(f'id="{chart}"', report)
             script = os.path.join(SRC, "scripts", "sweep-scaling-table.py")
             r = subprocess.run([sys.executable, script, out], stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, text=True)

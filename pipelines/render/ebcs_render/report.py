@@ -198,10 +198,16 @@ def render_sweep(out_dir):
             '<input class="filter" data-table="cells" placeholder="filter rows">'
             f'<table class="sortable" id="cells"><thead><tr>{head}</tr></thead>'
             f"<tbody>{''.join(body_rows)}</tbody></table>")
-    scaling = os.path.join(out_dir, "scaling.svg")
-    if os.path.exists(scaling):
-        with open(scaling) as f:
-            body += "<h2>Scaling</h2>" + f.read()
+    if len({r["samples"] for r in rows}) > 1:
+        # A scaling study: the paper's Fig. 7 from the sweep's own table.
+        import sys
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+            os.path.abspath(__file__)))), "sweep"))
+        from ebcs_sweep.scaling import STAGES, build_table
+        from .charts import scaling_charts
+        charts = scaling_charts(build_table(out_dir), STAGES)
+        body += ('<h2>Scaling (the paper\'s Fig. 7)</h2><div class="pics">' +
+                 "".join(f'<div class="pic">{c}</div>' for c in charts if c) + "</div>")
     write(os.path.join(out_dir, "report.html"), page(f"ebcs sweep {name}", body))
 
 

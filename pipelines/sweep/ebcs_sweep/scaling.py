@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The table behind the paper's Fig. 7 from a scaling sweep (configs/sweeps/scaling.yaml).
 
 Reads OUT/aggregate.csv and OUT/timings.csv of a finished sweep and writes OUT/scaling.csv,
@@ -7,7 +6,8 @@ the peak memory of any stage job, and the escape energy of the best cage against
 and as a ratio to the value at the largest s of the same part, seed and thread count (mean
 and spread over the cells where both are finite). Prints the same as a Markdown table.
 
-Usage: /usr/bin/python3 scripts/sweep-scaling-table.py OUT
+Usage: /usr/bin/python3 scripts/sweep-scaling-table.py OUT (a thin front end of this module;
+ebcs-render draws the same table as Fig. 7's plots in the sweep's report).
 """
 import csv
 import math
