@@ -52,6 +52,13 @@ double tetrahedron_volume(const Complex& c, int32_t t) {
          6.0;
 }
 
+bool cage_ranks_before(const Cage& a, const Cage& b) {
+  if (a.reachable != b.reachable) return a.reachable;
+  if (a.escape_energy != b.escape_energy) return a.escape_energy > b.escape_energy;
+  if (a.paper_energy != b.paper_energy) return a.paper_energy > b.paper_energy;
+  return a.pair < b.pair;
+}
+
 void drop_zero_persistence_pairs(DirectionCages& d) {
   if (d.status.size() != d.pairs.size())
     throw std::invalid_argument("drop_zero_persistence_pairs: status and pairs differ in length");
@@ -145,12 +152,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   for (size_t i = 0; i < np; ++i)
     if (has[i] && (out.status[i] == PairStatus::kCage || out.status[i] == PairStatus::kUnreachable))
       ranked.push_back(found[i]);
-  std::sort(ranked.begin(), ranked.end(), [](const Cage& a, const Cage& b) {
-    if (a.reachable != b.reachable) return a.reachable;
-    if (a.escape_energy != b.escape_energy) return a.escape_energy > b.escape_energy;
-    if (a.paper_energy != b.paper_energy) return a.paper_energy > b.paper_energy;
-    return a.pair < b.pair;
-  });
+  std::sort(ranked.begin(), ranked.end(), cage_ranks_before);
   // One cage per escape event. Voids whose poses were in one component when it joined the
   // outside (the same triangle; for complete cages, the same component of the free
   // complement) are one way to cage the part: only the first in rank order is listed, i.e.

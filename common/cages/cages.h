@@ -69,6 +69,11 @@ struct DirectionCages {
   std::vector<Cage> cages;
 };
 
+// The rank order of cages within a direction (DirectionCages::cages): reachable before
+// unreachable, then the higher escape energy (inf first), then the higher paper energy, then
+// the lower pair index. Also the rule that picks each escape event's listed cage.
+bool cage_ranks_before(const Cage& a, const Cage& b);
+
 // Moves the zero-persistence pairs (birth == death, +inf == +inf included) out of `pairs` and
 // `status` into `zero_persistence_pairs`, renumbering Cage::pair. Idempotent.
 void drop_zero_persistence_pairs(DirectionCages& d);

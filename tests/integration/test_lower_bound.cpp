@@ -44,12 +44,16 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "common/collision/collision_checker.h"
+#include "common/io/cages_file.h"
 #include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
 #include "common/persistence/filtration.h"
+#include "common/persistence/persistence_engine.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "stages/persistence/persistence_stage.h"
 #include "support/test_support.h"
@@ -343,6 +347,14 @@ Bound upper_bound(const CollisionChecker& cc, const GridCheck& G, const Pose& q)
   return b;
 }
 
+// Listed cages are different ways to cage the part: no two share an escape event.
+void expect_one_cage_per_escape_event(const DirectionCages& d) {
+  std::set<int64_t> events;
+  for (const Cage& cg : d.cages)
+    EXPECT_TRUE(events.insert(cg.escape_event).second)
+        << "two listed cages share the escape event " << cg.escape_event;
+}
+
 struct Case {
   std::string part, gripper;  // names in data/parts and data/grippers, or scene folders
   double angle;
@@ -368,6 +380,7 @@ int check_case(const Case& k) {
   const DirectionCages& d = r.cages.directions[0];
   const ComplexFile cf = read_complex(dir.file("complex.h5"));
   const auto cc = make_checker(cf.geometry);
+  expect_one_cage_per_escape_event(d);
 
   const GridCheck G = build_grid(*cc, k.angle, 160, 160, 64);
   // My clearance code against the exact collision test on a sample of cells: a positive
@@ -428,6 +441,42 @@ TEST(LowerBound, Obj1FourFingerCompleteCage) {
       << "expected a complete cage at 30k samples";
 }
 TEST(LowerBound, Obj5BarrettAt120) { check_case({"obj5", "barrett_fig5", 120, 20000}); }
+
+// The cage grouping on a real part: the escape events in cages.h5 are those of a fresh
+// union-find sweep over the run's complex and filtration, no two listed cages share one, and
+// the compact diagram counts every pair.
+TEST(LowerBound, Obj3ParallelJawOneCagePerEscapeEvent) {
+  test::TempDir dir;
+  SynthesizeOptions o;
+  o.part_file = test::data_path("parts/obj3.wkt");
+  o.gripper_file = test::data_path("grippers/parallel_jaw_fig5.wkt");
+  o.out_dir = dir.path();
+  o.samples = 10000;
+  o.seed = 3;
+  const SynthesizeResult r = run_synthesis(o);
+  ASSERT_EQ(r.cages.directions.size(), 1u);
+  const DirectionCages d = read_cages(dir.file("cages-0.h5")).directions.at(0);
+  ASSERT_EQ(d.cages.size(), r.cages.directions[0].cages.size());
+  EXPECT_GT(d.cages.size(), 0u);
+  expect_one_cage_per_escape_event(d);
+  const ComplexFile cf = read_complex(dir.file("complex.h5"));
+  const FiltrationFile ff = read_filtration(dir.file("filtration-0.h5"));
+  const PersistenceResult pr = make_persistence_engine("union-find")->compute(cf.complex, ff.directions.at(0));
+  EXPECT_EQ(int64_t(d.pairs.size()) + d.zero_persistence_pairs, int64_t(pr.pairs.size()));
+  EXPECT_GT(d.zero_persistence_pairs, int64_t(d.pairs.size()));
+  size_t grouped = 0;
+  for (const PairStatus s : d.status) grouped += s == PairStatus::kSameEscape;
+  for (const Cage& cg : d.cages) {
+    const size_t t = size_t(cg.tetrahedron);
+    const int64_t event = pr.voids.escape_triangle[t] >= 0 ? int64_t(pr.voids.escape_triangle[t])
+                                                           : -1 - int64_t(pr.voids.caged_component[t]);
+    EXPECT_EQ(cg.escape_event, event);
+    EXPECT_EQ(cg.escape_level, pr.voids.escape_level[t]);
+  }
+  std::printf("  obj3/parallel_jaw_fig5 at 10k: %zu cages listed, %zu pairs same-escape, %zu pairs with "
+              "persistence, %lld zero-persistence pairs\n",
+              d.cages.size(), grouped, d.pairs.size(), (long long)d.zero_persistence_pairs);
+}
 
 }  // namespace
 }  // namespace ebcs

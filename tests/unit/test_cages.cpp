@@ -257,7 +257,9 @@ TEST(Cages, CompleteCagesAreGroupedByComponent) {
     // At 90 degrees the halves' floors tie, and both pairs may even pick the same lowest
     // tetrahedron (duplicate-pose); either way the divider pair is not listed.
     EXPECT_EQ(count_status(d, PairStatus::kSameEscape) + count_status(d, PairStatus::kDuplicatePose), 1u);
-    if (angle == 30.0) EXPECT_EQ(count_status(d, PairStatus::kSameEscape), 1u);
+    if (angle == 30.0) {
+      EXPECT_EQ(count_status(d, PairStatus::kSameEscape), 1u);
+    }
     // The grouped pair has a finite birth (the divider), the listed ones +inf (the shells).
     for (const Cage& cg : d.cages) EXPECT_EQ(d.pairs[size_t(cg.pair)].birth, kInf);
   }
