@@ -5,8 +5,10 @@
 //   (b) one direction end to end for obj1..obj7 in the parallel jaw, per-stage times
 //       (paper: ~170 s single-threaded at s = 200k; target <= 5 s on 2 cores);
 //   (c) persistence: union-find vs PHAT twist on the same filtration (target >= 10x);
-//   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x).
-// Usage: bench_pipeline [samples=200000] [parts=obj1,...,obj7] [sections=abcd]
+//   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x);
+//   (e) `ebcs-synthesize` as a cold process (the executable, one direction, every file
+//       written) vs bare CGAL regular triangulation of the same samples, obj1 (target <= 2.5x).
+// Usage: bench_pipeline [samples=200000] [parts=obj1,...,obj7] [sections=abcde]
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -87,12 +89,13 @@ int main(int argc, char** argv) {
     std::stringstream ss(argc > 2 ? argv[2] : "obj1,obj2,obj3,obj4,obj5,obj6,obj7");
     for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
   }
-  const std::string sections = argc > 3 ? argv[3] : "abcd";
+  const std::string sections = argc > 3 ? argv[3] : "abcde";
   const int threads =
       int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   std::printf("bench_pipeline: s = %lld samples, %d threads, parallel-jaw gripper\n", (long long)n, threads);
 
   ComplexFile obj1_complex;  // from (a), reused by (c)
+  double obj1_bare = 0;      // bare CGAL regular triangulation of obj1's samples, from (a) or (e)
   if (sections.find('a') != std::string::npos || sections.find('c') != std::string::npos) {
     SampleStageOptions so;
     so.part_file = part_path("obj1");
@@ -134,6 +137,7 @@ int main(int argc, char** argv) {
       for (const auto& [k, v] : obj1_complex.timings) std::printf("        %-22s %8.3f s\n", k.c_str(), v);
       std::printf("    bare CGAL regular     %8.2f s   best of 3 (%lld finite cells, no copies, no alpha shape)\n",
                   t_bare, (long long)cells);
+      obj1_bare = t_bare;
       std::printf("    ratio stage / bare    %8.2f x   (target <= 2x)\n", t_stage / t_bare);
       std::printf("    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
                   "(target <= 1024 MB)\n",
@@ -206,6 +210,54 @@ int main(int argc, char** argv) {
                   d.cages.empty() ? "none" : std::to_string(d.cages[0].escape_energy).c_str());
     }
     std::printf("\n");
+  }
+  if (sections.find('e') != std::string::npos) {
+    if (obj1_bare == 0) {
+      SampleStageOptions so;
+      so.part_file = part_path("obj1");
+      so.gripper_file = jaw_path();
+      so.samples = n;
+      const SampleSet s = run_sample_stage(so);
+      std::vector<std::array<double, 3>> pos(s.size());
+      std::vector<double> w(s.size());
+      for (size_t i = 0; i < s.size(); ++i) {
+        pos[i] = lift(Pose{s.x[i], s.y[i], s.theta[i]}, s.params.theta_scale);
+        w[i] = s.radius[i] * s.radius[i];
+      }
+      obj1_bare = 1e300;
+      for (int rep = 0; rep < 3; ++rep) {
+        const auto t0 = Clock::now();
+        bare_regular_triangulation(pos, w);
+        obj1_bare = std::min(obj1_bare, since(t0));
+      }
+    }
+    // Best of three cold processes, each into a fresh folder (nothing to reuse).
+    const std::string exe = std::string(EBCS_BIN_DIR) + "/ebcs-synthesize";
+    double t_cold = 1e300;
+    int rc = 0;
+    uintmax_t bytes = 0;
+    for (int rep = 0; rep < 3; ++rep) {
+      TempDir dir;
+      const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" + jaw_path() +
+                              "' --samples " + std::to_string(n) + " --out '" + dir.path + "/out' >/dev/null";
+      const auto t0 = Clock::now();
+      rc = std::system(cmd.c_str());
+      const double t = since(t0);
+      if (rc != 0) break;
+      t_cold = std::min(t_cold, t);
+      bytes = 0;
+      for (const auto& f : std::filesystem::recursive_directory_iterator(dir.path + "/out"))
+        if (f.is_regular_file()) bytes += f.file_size();
+    }
+    std::printf("\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
+                (long long)n);
+    if (rc != 0) {
+      std::printf("    ebcs-synthesize failed (status %d): %s\n", rc, exe.c_str());
+    } else {
+      std::printf("    ebcs-synthesize       %8.2f s   best of 3 (%.0f MB written)\n", t_cold, bytes / 1e6);
+      std::printf("    bare CGAL regular     %8.2f s   best of 3\n", obj1_bare);
+      std::printf("    ratio process / bare  %8.2f x   (target <= 2.5x)\n", t_cold / obj1_bare);
+    }
   }
   std::printf("\npeak RSS of the whole run: %.0f MB\n", peak_rss_mb());
   return 0;
