@@ -345,12 +345,9 @@ TEST(Synthesize, KilledRunsResumeToIdenticalResults) {
 
 // summary.json's directions in rank order: their angles.
 std::vector<double> ranked_angles(const std::string& dir) {
-  const std::string s = test::read_file(dir + "/summary.json");
-  std::vector<double> out;
-  // One line per direction, in rank order: `    {"angle_deg": A, "rank": R, ...`.
-  const std::string key = "\n    {\"angle_deg\": ";
-  for (size_t p = 0; (p = s.find(key, p)) != std::string::npos; ++p)
-    out.push_back(std::stod(s.substr(p + key.size())));
+  const auto s = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
+  std::vector<double> out;  // "directions" is in rank order
+  for (const auto& d : s.at("directions")) out.push_back(d.at("angle_deg").get<double>());
   return out;
 }
 
