@@ -75,10 +75,8 @@ void write_complex(const std::string& path, const ComplexFile& c) {
     k.write("shift", flatten(cx.tetrahedron_shift), 4);
     k.write("in_alpha", cx.tetrahedron_in_alpha);
     k.write("triangles", flatten(cx.tetrahedron_triangles), 4);
-    std::vector<uint8_t> touches(cx.num_tetrahedra(), 0);
-    for (const auto& cf : cx.triangle_cofaces)
-      if (cf[0] == kOutside && cf[1] != kOutside) touches[cf[1]] = 1;
-    k.write("touches_outside", touches);
+    // (Version 1 also wrote tetrahedra/touches_outside, which no reader used and any can
+    // derive from triangles/cofaces.)
 
     write_geometry(f, c.geometry);
     std::map<std::string, std::string> params = c.parameters;

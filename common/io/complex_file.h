@@ -11,7 +11,8 @@
 namespace ebcs {
 
 constexpr const char* kComplexFormat = "ebcs-complex";
-constexpr int64_t kComplexFormatVersion = 1;
+// 2: no tetrahedra/touches_outside (derivable from triangles/cofaces; no reader used it).
+constexpr int64_t kComplexFormatVersion = 2;
 
 struct ComplexFile {
   Complex complex;

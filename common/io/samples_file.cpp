@@ -12,13 +12,6 @@
 
 namespace ebcs {
 
-namespace {
-template <typename T>
-void append_bytes(std::string& out, const std::vector<T>& v) {
-  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-}  // namespace
-
 std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
   return {{"samples", std::to_string(s.params.samples)},
           {"seed", std::to_string(s.params.seed)},
@@ -33,15 +26,16 @@ std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
           {"gripper_sha256", s.geometry.gripper_sha256}};
 }
 
+// The arrays' bytes, then the parameter lines, hashed in place (the digest of their
+// concatenation, as before, without copying the arrays).
 std::string samples_content_sha256(const SampleSet& s) {
-  std::string bytes;
-  append_bytes(bytes, s.x);
-  append_bytes(bytes, s.y);
-  append_bytes(bytes, s.theta);
-  append_bytes(bytes, s.depth);
-  append_bytes(bytes, s.radius);
-  for (const auto& [k, v] : sampling_parameter_text(s)) bytes += k + "=" + v + "\n";
-  return sha256_hex(bytes);
+  Sha256 h;
+  for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.depth, &s.radius})
+    h.update(v->data(), v->size() * sizeof(double));
+  std::string text;
+  for (const auto& [k, v] : sampling_parameter_text(s)) text += k + "=" + v + "\n";
+  h.update(text);
+  return h.hex();
 }
 
 void write_samples(const std::string& path, const SampleSet& s) {
