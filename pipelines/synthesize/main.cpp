@@ -1,9 +1,45 @@
 // ebcs-synthesize: sample, triangulate once, and find ranked cages for one or more directions.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
+#include <vector>
 
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "pipelines/synthesize/synthesize.h"
+
+extern char** environ;
+
+namespace {
+
+// --render: ebcs-render (pipelines/render, Python) from the folder of this executable, on the
+// run folder just written. Spawned without a shell, so no argument is ever re-parsed.
+void render_run(const std::string& out_dir, int top, bool quiet) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string tool = (self.parent_path() / "ebcs-render").string();
+  if (ec || !std::filesystem::exists(tool))
+    throw std::runtime_error("--render: ebcs-render not found beside ebcs-synthesize (" + tool + ")");
+  std::vector<std::string> args = {tool, out_dir, "--top", std::to_string(top)};
+  if (quiet) args.push_back("--quiet");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("--render: cannot start " + tool);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("--render: ebcs-render failed on " + out_dir);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Synthesize energy-bounded caging grasps of a planar part", "ebcs-synthesize"};
@@ -68,8 +104,17 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str(),
                 NumberRange::at_least(0).integer());
   app.add_flag("--force", o.force, "Redo every stage even if its file matches");
+  bool render = false;
+  int render_top = 3;
+  app.add_flag("--render", render, "Draw the cages and write report.html (ebcs-render) afterwards");
+  CLI::Option* render_top_option = number_option(app.add_option("--render-top", render_top,
+                               "With --render: cages drawn per direction (-1: all)")
+                    ->capture_default_str(),
+                NumberRange::at_least(-1).integer());
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
+    if (render_top_option->count() > 0 && !render)
+      throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     if (rotation_center.size() == 2) o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
     // Given on the command line or in the config file: validate_options refuses the ones
     // that do not fit the mode, before anything is read or written.
@@ -80,5 +125,6 @@ int main(int argc, char** argv) {
     ebcs::SynthesizeResult r = ebcs::run_synthesis(o);
     std::cout << ebcs::cage_table(r, o.top);  // the results: on stdout, --quiet or not
     ebcs::note(common.quiet, "results in " + o.out_dir + "/summary.json and cages.csv");
+    if (render) render_run(o.out_dir, render_top, common.quiet);
   });
 }

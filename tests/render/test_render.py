@@ -185,6 +185,24 @@ class Render(unittest.TestCase):
         self.assertEqual(urls, [], urls)
         self.assertNotRegex(html.replace('xmlns="http://www.w3.org/2000/svg"', ""), r"https?://")
 
+    def test_synthesize_render_flag(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "run")
+            synthesize(out, "--render", "--render-top", "1")
+            self.assertTrue(os.path.exists(os.path.join(out, "report.html")))
+            s = load_json(os.path.join(out, "summary.json"))
+            want = sum(min(1, len(x["cages"])) for x in s["directions"])
+            self.assertEqual(len(glob.glob(os.path.join(out, "render", "cage-*.svg"))), want)
+            # --render-top alone is refused, and nothing is written.
+            r = subprocess.run([os.path.join(BIN, "ebcs-synthesize"), "--part",
+                                os.path.join(DATA, "parts", "obj3.wkt"), "--gripper",
+                                os.path.join(DATA, "grippers", "parallel_jaw_fig5.wkt"),
+                                "--render-top", "2", "--out", os.path.join(d, "x")],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            self.assertEqual(r.returncode, 2, r.stdout)
+            self.assertIn("--render-top needs --render", r.stdout)
+            self.assertFalse(os.path.exists(os.path.join(d, "x")))
+
     def test_not_a_run_folder(self):
         with tempfile.TemporaryDirectory() as d:
             r = render(d)
