@@ -20,7 +20,7 @@
 #include "common/util/errors.h"
 #include "common/util/progress.h"
 #include "common/util/timer.h"
-#include "pipelines/synthesize/ranking.h"
+#include "common/cages/ranking.h"
 #include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"

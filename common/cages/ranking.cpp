@@ -1,4 +1,4 @@
-#include "pipelines/synthesize/ranking.h"
+#include "common/cages/ranking.h"
 
 #include <algorithm>
 #include <numeric>

@@ -1,8 +1,9 @@
 #pragma once
-// The one ranking rule of ebcs-synthesize: a cage is better if it is reachable and the other is
-// not, then if its escape energy is higher; a direction is as good as its best reachable cage,
-// and ties keep the angle order. (It lives here rather than in common/cages because that
-// layer is another change's area; common/cages ranks the cages within one direction.)
+// Ranking across directions, the one rule every tool uses (ebcs-synthesize, the sweep's cell
+// summaries through it): a cage is better if it is reachable and the other is not, then if
+// its escape energy is higher; a direction is as good as its best reachable cage, and ties
+// keep the angle order. Within a direction, cages are ranked by cage_ranks_before
+// (cages.h), whose first two keys are these.
 #include <cstddef>
 #include <vector>
 
