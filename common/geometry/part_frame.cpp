@@ -60,4 +60,49 @@ PartFrame make_part_frame(const Shape& part, std::optional<Vec2> rotation_center
   return frame;
 }
 
+// The Lipschitz constant of phi -> h_P(n(phi)), P convex CCW, h its support function about
+// the origin: on the normal cone of vertex v, h = v . n(phi) and dh/dphi = v . n'(phi)
+// = |v| sin(alpha_v - phi). Its largest modulus on the cone is at an end of the cone, or |v|
+// where alpha_v - phi crosses +-pi/2 inside it. A relative margin covers rounding.
+double support_rotation_lipschitz(const std::vector<Vec2>& v) {
+  const size_t n = v.size();
+  if (n == 0) return 0;
+  double rmax = 0, best = 0;
+  for (const Vec2& p : v) rmax = std::max(rmax, std::hypot(p.x, p.y));
+  if (n < 3) return rmax;
+  auto normal_angle = [&](size_t a, size_t b) {  // outward normal of CCW edge a -> b
+    const Vec2 e = v[b] - v[a];
+    return std::atan2(-e.x, e.y);
+  };
+  for (size_t k = 0; k < n; ++k) {
+    const double r = std::hypot(v[k].x, v[k].y);
+    if (r == 0) continue;
+    double lo = normal_angle((k + n - 1) % n, k), hi = normal_angle(k, (k + 1) % n);
+    while (hi < lo) hi += 2 * M_PI;
+    const double alpha = std::atan2(v[k].y, v[k].x);
+    best = std::max({best, r * std::fabs(std::sin(alpha - lo)), r * std::fabs(std::sin(alpha - hi))});
+    for (double crit : {alpha - M_PI / 2, alpha + M_PI / 2}) {
+      double c = crit;
+      while (c < lo) c += 2 * M_PI;
+      while (c >= lo + 2 * M_PI) c -= 2 * M_PI;
+      if (c <= hi) best = std::max(best, r);
+    }
+  }
+  return std::min(rmax, best * (1 + 1e-9) + 1e-12 * rmax);
+}
+
+
+std::vector<double> rotation_lipschitz(const PreparedShape& part) {
+  std::vector<double> out;
+  out.reserve(part.pieces.size());
+  for (const ConvexPiece& p : part.pieces) out.push_back(support_rotation_lipschitz(p.vertices));
+  return out;
+}
+
+double max_rotation_lipschitz(const PreparedShape& part) {
+  double m = 0;
+  for (double l : rotation_lipschitz(part)) m = std::max(m, l);
+  return m;
+}
+
 }  // namespace ebcs

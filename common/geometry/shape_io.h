@@ -38,4 +38,12 @@ Vec2 area_centroid(const Shape& shape);
 // rotation_center: std::nullopt means the area centroid.
 PartFrame make_part_frame(const Shape& part, std::optional<Vec2> rotation_center);
 
+// The part's rotation constants. lambda of a convex piece (CCW, in the part's rotation frame):
+// the Lipschitz constant of its support function h(n(phi)) about the origin, a bound on how
+// fast the piece's overlap along any direction changes under rotation (<= its largest vertex
+// distance <= rho; CollisionChecker::depth_and_clearance, lift.h's auto_theta_scale).
+double support_rotation_lipschitz(const std::vector<Vec2>& convex_ccw);
+std::vector<double> rotation_lipschitz(const PreparedShape& part);  // one per piece
+double max_rotation_lipschitz(const PreparedShape& part);
+
 }  // namespace ebcs

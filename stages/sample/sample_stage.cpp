@@ -25,10 +25,7 @@ BBox colliding_pose_box(const BBox& g, double rho) {
 double resolve_theta_scale(const PartFrame& part, const SampleStageOptions& o) {
   if (o.theta_scale > 0) return o.theta_scale;
   if (o.theta_scale_factor > 0) return o.theta_scale_factor * part.rho;
-  CollisionChecker checker(part.shape.pieces, {}, "exact");
-  double lambda_max = 0;
-  for (double l : checker.rotation_lipschitz()) lambda_max = std::max(lambda_max, l);
-  return auto_theta_scale(part.rho, lambda_max);
+  return auto_theta_scale(part.rho, max_rotation_lipschitz(part.shape));
 }
 
 namespace {
