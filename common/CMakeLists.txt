@@ -9,6 +9,7 @@
 #   persistence filtration, union-find, PHAT             -> complex
 #   cages      cages from voids                          -> collision complex lift persistence
 #   io         stage files, HDF5, SHA-256, provenance    -> cages complex geometry persistence util
+#   verify     checked motions, escape-path planners     -> collision geometry util
 #
 # cli (common/util/cli.*, CLI11) is its own target, ebcs_cli, linked by the executables and the
 # tests that include it, never by a library. ebcs_common is an INTERFACE target linking every
@@ -48,7 +49,7 @@ function(ebcs_add_layer name)
   set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_${name})
 endfunction()
 
-set(EBCS_LAYERS util geometry lift collision complex persistence cages io)
+set(EBCS_LAYERS util geometry lift collision complex persistence cages io verify)
 ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads)
 ebcs_add_layer(geometry DEPS util PRIVATE_LIBS CGAL::CGAL)
 ebcs_add_layer(lift DEPS geometry)
@@ -60,6 +61,7 @@ ebcs_add_layer(cages DEPS collision complex lift persistence PRIVATE_LIBS TBB::t
 ebcs_add_layer(io DEPS cages complex geometry persistence util PRIVATE_LIBS OpenSSL::Crypto)
 target_include_directories(ebcs_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(ebcs_io PRIVATE ${HDF5_C_LIBRARIES})
+ebcs_add_layer(verify DEPS collision geometry util)
 
 # A folder added under common/ without a line above still builds (as a layer on top of all
 # the others), with a warning to place it in the order.

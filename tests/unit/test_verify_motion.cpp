@@ -1,0 +1,182 @@
+// Checked motions and the lattice planner (common/verify): the separation distance against a
+// brute-force one, free balls and accepted segments against the exact overlap test, segments
+// through the gripper rejected, and lattice escape paths on the analytic scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/geometry/shape_io.h"
+#include "common/verify/checked_motion.h"
+#include "common/verify/lattice_planner.h"
+#include "support/test_support.h"
+#include "unit/collision_test_util.h"
+
+namespace ebcs {
+namespace {
+
+struct Scene {
+  PartFrame part;
+  PreparedShape gripper;
+  std::unique_ptr<CollisionChecker> checker;
+  BBox box;  // pose box: gripper box grown by rho (what sampling writes)
+};
+
+Scene load_scene(const std::string& name) {
+  Scene s;
+  s.part = make_part_frame(read_shape_file(test::data_path("scenes/" + name + "/part.wkt")), std::nullopt);
+  s.gripper = prepare_shape(read_shape_file(test::data_path("scenes/" + name + "/gripper.wkt")));
+  s.checker = std::make_unique<CollisionChecker>(s.part.shape.pieces, s.gripper.pieces);
+  const BBox& g = s.gripper.box;
+  s.box = {g.xmin - s.part.rho, g.ymin - s.part.rho, g.xmax + s.part.rho, g.ymax + s.part.rho};
+  return s;
+}
+
+double brute_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  // Dense sampling of both boundaries: an upper bound that converges to the distance.
+  double best = INFINITY;
+  auto sample = [](const std::vector<Vec2>& p) {
+    std::vector<Vec2> out;
+    for (size_t i = 0; i < p.size(); ++i)
+      for (int k = 0; k < 400; ++k) out.push_back(p[i] + (k / 400.0) * (p[(i + 1) % p.size()] - p[i]));
+    return out;
+  };
+  const auto sa = sample(a), sb = sample(b);
+  for (const Vec2& p : sa)
+    for (const Vec2& q : sb) best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
+  return best;
+}
+
+TEST(VerifySeparation, ConvexDistanceMatchesBruteForce) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3, 3);
+  int disjoint = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ConvexPiece a = test::random_convex(rng, {0, 0}, 1.0);
+    ConvexPiece b = test::random_convex(rng, {u(rng), u(rng)}, 1.0);
+    const double d = convex_distance(a.vertices, b.vertices);
+    const bool overlap = convex_interiors_overlap(a, b);
+    if (overlap) {
+      EXPECT_EQ(d, 0);
+      continue;
+    }
+    ++disjoint;
+    const double ref = brute_distance(a.vertices, b.vertices);
+    EXPECT_LE(d, ref + 1e-12);
+    EXPECT_GE(d, ref - 2e-2);  // the boundary sampling's resolution
+  }
+  EXPECT_GT(disjoint, 10);
+  // Two unit squares 0.5 apart, and corner to corner.
+  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1.5, 0, 2.5, 1).vertices), 0.5, 1e-15);
+  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(2, 2, 3, 3).vertices), std::sqrt(2.0), 1e-15);
+  EXPECT_EQ(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1, 0, 2, 1).vertices), 0);  // touching
+}
+
+TEST(VerifySeparation, FreeBallsHoldOnlyFreePoses) {
+  for (const char* name : {"cup", "ring-spinning"}) {
+    Scene sc = load_scene(name);
+    const double s = sc.part.rho * 1.2;
+    SeparationQuery q(*sc.checker, s);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> ux(sc.box.xmin, sc.box.xmax), uy(sc.box.ymin, sc.box.ymax),
+        ut(0, 2 * M_PI);
+    std::normal_distribution<double> n(0, 1);
+    int balls = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const Pose c{ux(rng), uy(rng), ut(rng)};
+      const double r = q.free_radius(c, 1e9);
+      if (sc.checker->in_collision(c)) {
+        EXPECT_EQ(r, 0) << name;
+        continue;
+      }
+      if (r <= 0) continue;
+      ++balls;
+      // The ball factor is at least docs/design.md's: r * sqrt(1 + rho^2/s^2) <= the distance.
+      for (int k = 0; k < 20; ++k) {
+        double d[3] = {n(rng), n(rng), n(rng)};
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double t = r * (k == 0 ? 0.999999 : std::cbrt(std::uniform_real_distribution<double>(0, 1)(rng)));
+        const Pose p{c.x + t * d[0] / len, c.y + t * d[1] / len, c.theta + t * d[2] / len / s};
+        ASSERT_FALSE(sc.checker->in_collision(p)) << name << " ball at " << c.x << "," << c.y << "," << c.theta
+                                                  << " r " << r;
+      }
+    }
+    EXPECT_GT(balls, 200) << name;
+  }
+}
+
+TEST(VerifyMotion, AcceptedSegmentsAreFreeAndSegmentsThroughTheGripperAreRejected) {
+  Scene sc = load_scene("cup");
+  const double s = sc.part.rho;
+  MotionChecker mc(*sc.checker, s);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(sc.box.xmin, sc.box.xmax), uy(sc.box.ymin, sc.box.ymax),
+      ut(0, 2 * M_PI), u01(0, 1), step(-0.6, 0.6);
+  int accepted = 0, rejected_colliding = 0, colliding = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Pose a{ux(rng), uy(rng), ut(rng)};
+    const Pose b{a.x + step(rng), a.y + step(rng), wrap_angle(a.theta + 3 * step(rng))};
+    // Dense samples of the segment: is it really free?
+    bool hit = false;
+    for (int k = 0; k <= 400 && !hit; ++k) hit = sc.checker->in_collision(interpolate(a, b, k / 400.0));
+    const bool ok = mc.segment_free(a, b);
+    if (hit) {
+      ++colliding;
+      EXPECT_FALSE(ok) << "segment through the gripper accepted";
+      rejected_colliding += !ok;
+    }
+    if (ok) {
+      ++accepted;
+      for (int k = 0; k < 50; ++k) ASSERT_FALSE(sc.checker->in_collision(interpolate(a, b, u01(rng))));
+    }
+  }
+  EXPECT_GT(accepted, 300);
+  EXPECT_GT(colliding, 300);
+  EXPECT_EQ(rejected_colliding, colliding);
+  // Straight through the right wall at mid height, and a pure rotation in place at the floor's
+  // contact height (the 32-gon's corners dip into the floor): rejected.
+  EXPECT_FALSE(mc.segment_free({0, -1, 0}, {5, -1, 0}));
+  EXPECT_FALSE(mc.segment_free({0, -2.5 + std::cos(M_PI / 32), 0}, {0, -2.5 + std::cos(M_PI / 32), 0.5}));
+  EXPECT_TRUE(mc.segment_free({0, -1, 0}, {0, 0.5, 3}));
+  // theta the shorter way round: 6.2 -> 0.1 is a turn of 0.18 rad, not 6.1.
+  EXPECT_NEAR(lifted_distance({0, 0, 6.2}, {0, 0, 0.1}, 1), 2 * M_PI - 6.1, 1e-12);
+}
+
+TEST(VerifyLattice, CupEscapesOverTheWallAtTheTrueLevel) {
+  for (auto [name, level] : {std::pair<const char*, double>{"cup", 1.0}, {"cup-low-wall", 0.0}}) {
+    Scene sc = load_scene(name);
+    MotionChecker mc(*sc.checker, sc.part.rho);
+    EscapeProblem pb;
+    pb.start = {0.1, -1.2, 0.3};
+    pb.pose_box = sc.box;
+    LatticeOptions o;
+    o.time_limit = 20;
+    EscapePath path = plan_lattice(mc, pb, o);
+    ASSERT_TRUE(path.found) << name << ": " << path.detail;
+    const double truth = level + std::cos(M_PI / 32);  // the 32-gon resting flat on the wall top
+    EXPECT_GE(path.max_potential, truth - 1e-9) << name;
+    EXPECT_LE(path.max_potential - pb.potential(pb.start), 1.02 * (truth - pb.potential(pb.start)))
+        << name << ": " << path.detail;
+    EXPECT_TRUE(pb.outside(path.poses.back()));
+    EXPECT_TRUE(mc.path_free(path.poses));
+    for (size_t i = 0; i < path.poses.size(); ++i)
+      ASSERT_FALSE(sc.checker->in_collision(path.poses[i]));
+    std::printf("%s: L %.6f (truth %.6f) in %.2f s: %s\n", name, path.max_potential, truth, path.seconds,
+                path.detail.c_str());
+  }
+}
+
+TEST(VerifyLattice, SpinningRingHasNoEscapePath) {
+  Scene sc = load_scene("ring-spinning");
+  MotionChecker mc(*sc.checker, sc.part.rho);
+  EscapeProblem pb;
+  pb.start = {0, 0, 0};
+  pb.pose_box = sc.box;
+  LatticeOptions o;
+  o.time_limit = 10;
+  EscapePath path = plan_lattice(mc, pb, o);
+  EXPECT_FALSE(path.found) << path.detail;
+}
+
+}  // namespace
+}  // namespace ebcs
