@@ -9,6 +9,7 @@
 #   persistence filtration, union-find, PHAT             -> complex
 #   cages      cages from voids                          -> collision complex lift persistence
 #   io         stage files, HDF5, SHA-256, provenance    -> cages complex geometry persistence util
+#   sampling   the sampling kernel                       -> io collision lift geometry util
 #   verify     checked motions, escape-path planners     -> collision geometry util
 #
 # cli (common/util/cli.*, CLI11) is its own target, ebcs_cli, linked by the executables and the
@@ -62,6 +63,10 @@ ebcs_add_layer(io DEPS cages complex geometry persistence util PRIVATE_LIBS Open
 target_include_directories(ebcs_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(ebcs_io PRIVATE ${HDF5_C_LIBRARIES})
 ebcs_add_layer(verify DEPS collision geometry util)
+
+# The sampling kernel (colliding poses with sound radii) produces the samples file's SampleSet.
+ebcs_add_layer(sampling DEPS io collision lift geometry util PRIVATE_LIBS TBB::tbb)
+list(APPEND EBCS_LAYERS sampling)
 
 # A folder added under common/ without a line above still builds (as a layer on top of all
 # the others), with a warning to place it in the order.

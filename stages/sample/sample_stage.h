@@ -4,43 +4,15 @@
 #include <optional>
 #include <string>
 
-#include "common/geometry/shape_io.h"
-#include "common/lift/lift.h"
-#include "common/io/samples_file.h"
+#include "common/sampling/sampling.h"
 
 namespace ebcs {
 
-struct SampleStageOptions {
-  std::string part_file, gripper_file;
-  std::optional<Vec2> rotation_center;  // default: the part's area centroid
-  int64_t samples = 200000;
-  uint64_t seed = 1;
-  double nu = 0.95;
-  double eps = 1e-6;
-  double theta_scale_factor = kDefaultThetaScaleFactor;
-  double theta_scale = 0;  // > 0 overrides factor * rho
-  std::string depth_backend = "exact";
-  // "support": per-piece rotation bound (never smaller, see CollisionChecker::
-  // depth_and_clearance); "rho": docs/design.md's r = nu max(depth - eps, 0) / sqrt(1 + rho^2/s^2).
-  std::string radius_bound = "support";
-  int64_t max_attempts = 0;  // 0: no limit (a gripper the part never touches is an error)
-  bool quiet = true;
-};
-
-// The box of poses (x, y) that can collide: a colliding pose puts some part point (within rho
-// of (x, y)) inside the gripper, so (x, y) lies in the gripper's box grown by rho. Exactly
-// those poses matter; a pose outside is never in collision (closed box: touching is free).
-BBox colliding_pose_box(const BBox& gripper_box, double rho);
-
-// The theta scale s the options ask for: --theta-scale, else factor * rho, else (factor 0)
-// auto_theta_scale from the part's pieces (common/lift/lift.h).
-double resolve_theta_scale(const PartFrame& part, const SampleStageOptions& options);
+// The options of the sampling kernel (common/sampling/sampling.h), which also declares
+// colliding_pose_box, resolve_theta_scale and sample_poses.
+using SampleStageOptions = SamplingOptions;
 
 // Reads and validates both shapes (InputError naming the file), then samples.
 SampleSet run_sample_stage(const SampleStageOptions& options);
-
-// The sampling kernel on prepared inputs: deterministic for any thread count.
-SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
-                       const SampleStageOptions& options);
 
 }  // namespace ebcs
