@@ -1,6 +1,10 @@
 # The driver and small tools that are not stages. The libraries are exported as
 # ebcs::pipeline_<tool> (the synthesis driver: ebcs::pipeline_synthesize).
-foreach(tool synthesize gripper)
+# ebcs-verify's sampling-based planners (Debian's libompl-dev). Only libompl itself is linked:
+# Debian's omplConfig.cmake also lists Boost .so files that libompl-dev does not install.
+find_package(ompl REQUIRED)
+find_library(EBCS_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
+foreach(tool synthesize gripper verify)
   set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${tool})
   file(GLOB lib_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   list(FILTER lib_sources EXCLUDE REGEX ".*/main\\.cpp$")
@@ -16,6 +20,10 @@ foreach(tool synthesize gripper)
       POSITION_INDEPENDENT_CODE ON)
     add_library(ebcs::pipeline_${tool} ALIAS ebcs_pipeline_${tool})
     set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_pipeline_${tool})
+  endif()
+  if(tool STREQUAL "verify")
+    target_include_directories(ebcs_pipeline_verify SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+    target_link_libraries(ebcs_pipeline_verify PRIVATE ${EBCS_OMPL_LIBRARY})
   endif()
   if(NOT EBCS_UNIT_TESTS_ONLY AND EXISTS ${dir}/main.cpp)
     add_executable(ebcs-${tool} ${dir}/main.cpp)

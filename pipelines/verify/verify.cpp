@@ -1,0 +1,261 @@
+#include "pipelines/verify/verify.h"
+
+#include <tbb/parallel_for.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "common/collision/collision_checker.h"
+#include "common/geometry/shape_io.h"
+#include "common/io/atomic_output.h"
+#include "common/io/cages_file.h"
+#include "common/io/samples_file.h"
+#include "common/util/errors.h"
+#include "common/util/progress.h"
+#include "common/util/text.h"
+#include "common/util/timer.h"
+#include "common/verify/checked_motion.h"
+#include "common/verify/lattice_planner.h"
+#include "pipelines/verify/ompl_planner.h"
+
+namespace ebcs {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+Json json_number(double v) {
+  if (std::isinf(v)) return number_text(v);
+  if (std::isnan(v)) return nullptr;
+  const double r = std::strtod(number_text(v).c_str(), nullptr);
+  if (r == std::floor(r) && std::fabs(r) < 1e15) return int64_t(r);
+  return r;
+}
+
+struct RunDirection {
+  double angle_deg = 90;
+  std::string cages_file;
+  DirectionCages cages;
+};
+
+// summary.json's directions (ranked best first) with their cages files.
+std::vector<RunDirection> read_run(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  if (!fs::exists(path)) throw InputError(path + ": cannot open: No such file or directory (not an ebcs-synthesize run folder?)");
+  std::ifstream in(path);
+  Json s;
+  try {
+    s = Json::parse(in);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!s.contains("directions") || !s["directions"].is_array())
+    throw InputError(path + ": missing 'directions' (not an ebcs-synthesize summary)");
+  std::vector<RunDirection> out;
+  for (const Json& d : s["directions"]) {
+    RunDirection r;
+    if (!d.contains("files") || !d["files"].contains("cages") || !d["files"]["cages"].is_string())
+      throw InputError(path + ": a direction without files.cages");
+    r.cages_file = d["files"]["cages"].get<std::string>();
+    CagesFile cf = read_cages(dir + "/" + r.cages_file);
+    if (cf.directions.size() != 1)
+      throw InputError(dir + "/" + r.cages_file + ": expected one direction, found " +
+                       std::to_string(cf.directions.size()));
+    r.cages = std::move(cf.directions[0]);
+    r.angle_deg = r.cages.angle_deg;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> verify_planner_names() {
+  std::vector<std::string> v{"lattice"};
+  for (const std::string& p : ompl_planner_names()) v.push_back(p);
+  return v;
+}
+
+VerifyResult run_verify(const VerifyOptions& o) {
+  Timer total;
+  bool known = false;
+  std::string list;
+  for (const std::string& p : verify_planner_names()) {
+    known |= p == o.planner;
+    list += (list.empty() ? "" : ", ") + p;
+  }
+  if (!known) throw UsageError("--planner must be one of " + list + ", got '" + o.planner + "'");
+  check_number("--time-limit", o.time_limit, NumberRange::above(0));
+  check_number("--cages", double(o.cages), NumberRange::at_least(0).integer());
+  if (!fs::is_directory(o.run_dir)) throw InputError(o.run_dir + ": not a folder");
+
+  Timer t_read;
+  std::vector<RunDirection> run = read_run(o.run_dir);
+  SampleSet samples = read_samples(o.run_dir + "/samples.h5");
+  PreparedShape part = prepare_shape(parse_wkt(samples.geometry.part_wkt, "embedded part"));
+  PreparedShape gripper = prepare_shape(parse_wkt(samples.geometry.gripper_wkt, "embedded gripper"));
+  CollisionChecker checker(part.pieces, gripper.pieces);
+  const double s = samples.params.theta_scale;
+  const BBox box = samples.box;
+  MotionOptions mo;
+  mo.min_step = 1e-5 * std::max(box.xmax - box.xmin, box.ymax - box.ymin);
+  const double read_seconds = t_read.seconds();
+
+  VerifyResult res;
+  VerifyFile& vf = res.file;
+  vf.tolerance = kBoundTolerance;
+  vf.parameters = {{"planner", o.planner},
+                   {"time_limit", exact_text(o.time_limit)},
+                   {"cages", std::to_string(o.cages)},
+                   {"seed", std::to_string(o.seed)},
+                   {"fraction", exact_text(mo.fraction)},
+                   {"min_step", exact_text(mo.min_step)},
+                   {"margin", exact_text(SeparationQuery::kRelativeMargin)},
+                   {"run_dir", o.run_dir}};
+  struct Job {
+    size_t dir, cage;
+  };
+  std::vector<Job> jobs;
+  for (size_t k = 0; k < run.size(); ++k) {
+    VerifiedDirection vd;
+    vd.angle_deg = run[k].angle_deg;
+    vd.force = run[k].cages.force;
+    vd.cages_file = run[k].cages_file;
+    const size_t n = o.cages > 0 ? std::min<size_t>(size_t(o.cages), run[k].cages.cages.size())
+                                 : run[k].cages.cages.size();
+    vd.cages.resize(n);
+    for (size_t i = 0; i < n; ++i) jobs.push_back({k, i});
+    vf.directions.push_back(std::move(vd));
+  }
+  Timer t_plan;
+  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+    const Job job = jobs[j];
+    const Cage& cage = run[job.dir].cages.cages[job.cage];
+    VerifiedCage& vc = vf.directions[job.dir].cages[job.cage];
+    MotionChecker mc(checker, s, mo);  // per task: its statistics are not shared
+    EscapeProblem pb;
+    pb.start = cage.pose;
+    pb.pose_box = box;
+    pb.angle_deg = run[job.dir].angle_deg;
+    pb.force = run[job.dir].cages.force;
+    EscapePath path;
+    if (o.planner == "lattice") {
+      LatticeOptions lo;
+      lo.time_limit = o.time_limit;
+      path = plan_lattice(mc, pb, lo);
+    } else {
+      path = plan_ompl(mc, pb, o.planner, o.time_limit, o.seed + j);
+    }
+    vc.cage_index = int64_t(job.cage);
+    vc.pose = cage.pose;
+    vc.potential = pb.potential(cage.pose);
+    vc.escape_energy = cage.escape_energy;
+    vc.planner = o.planner;
+    vc.seconds = path.seconds;
+    vc.found = path.found;
+    if (!o.quiet)
+      note(false, "direction " + number_text(pb.angle_deg) + " cage " + std::to_string(job.cage + 1) + ": " + path.detail);
+    if (path.found) {
+      vc.path = path.poses;
+      vc.escape_level_upper = path_max_potential(pb, path.poses);
+      vc.escape_energy_upper = vc.escape_level_upper - vc.potential;
+      vc.path_length = path_length(path.poses, s);
+      const double tol = kBoundTolerance * (1 + std::fabs(vc.escape_energy) + std::fabs(vc.potential));
+      vc.broken = !(vc.escape_energy_upper >= vc.escape_energy - tol);  // inf u- with a path: broken
+    } else {
+      vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
+    }
+  });
+  for (size_t k = 0; k < vf.directions.size(); ++k)
+    for (const VerifiedCage& c : vf.directions[k].cages)
+      if (c.broken) {
+        std::ostringstream m;
+        m << "broken lower bound: direction " << number_text(vf.directions[k].angle_deg) << " deg (rank " << k + 1
+          << "), cage " << c.cage_index + 1 << " at x " << number_text(c.pose.x) << ", y " << number_text(c.pose.y)
+          << ", theta " << number_text(deg(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
+          << " but a checked escape path (" << c.path.size() << " poses, verify.h5 directions/" << k
+          << ") proves u+ = " << number_text(c.escape_energy_upper);
+        res.broken.push_back(m.str());
+      }
+  vf.timings = {{"read", read_seconds}, {"plan", t_plan.seconds()}};
+
+  // verify.json: the same numbers without HDF5, in summary.json's direction order.
+  Json j;
+  j["tool"] = "ebcs-verify";
+  j["version"] = EBCS_VERSION;
+  j["planner"] = o.planner;
+  j["time_limit_s"] = json_number(o.time_limit);
+  j["tolerance"] = json_number(kBoundTolerance);
+  j["directions"] = Json::array();
+  for (size_t k = 0; k < vf.directions.size(); ++k) {
+    const VerifiedDirection& d = vf.directions[k];
+    Json dj;
+    dj["angle_deg"] = json_number(d.angle_deg);
+    dj["rank"] = k + 1;
+    dj["cages_file"] = d.cages_file;
+    dj["cages"] = Json::array();
+    for (const VerifiedCage& c : d.cages) {
+      Json cj;
+      cj["cage_rank"] = c.cage_index + 1;
+      cj["x"] = json_number(c.pose.x);
+      cj["y"] = json_number(c.pose.y);
+      cj["theta_deg"] = json_number(deg(c.pose.theta));
+      cj["potential"] = json_number(c.potential);
+      cj["escape_energy"] = json_number(c.escape_energy);
+      cj["escape_energy_upper"] = c.found ? json_number(c.escape_energy_upper) : Json("none");
+      cj["planner"] = c.planner;
+      cj["seconds"] = json_number(c.seconds);
+      cj["path_poses"] = c.path.size();
+      cj["path_length"] = c.found ? json_number(c.path_length) : Json(nullptr);
+      cj["broken"] = c.broken;
+      dj["cages"].push_back(std::move(cj));
+    }
+    j["directions"].push_back(std::move(dj));
+  }
+  j["broken"] = res.broken;
+  vf.timings["total"] = total.seconds();
+  Json& t = j["timings_s"];
+  for (const auto& [k, v] : vf.timings) t[k] = json_number(v);
+  res.json = j.dump(2) + "\n";
+  write_verify(o.run_dir + "/verify.h5", vf);
+  write_text_atomically(o.run_dir + "/verify.json", res.json);
+  return res;
+}
+
+std::string verify_table(const VerifyResult& r) {
+  std::ostringstream out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%5s %9s %5s %12s %12s %8s %8s\n", "rank", "angle", "cage", "u-", "u+", "u+/u-",
+                "seconds");
+  out << buf;
+  for (size_t k = 0; k < r.file.directions.size(); ++k) {
+    const VerifiedDirection& d = r.file.directions[k];
+    for (const VerifiedCage& c : d.cages) {
+      const std::string upper = c.found ? number_text(c.escape_energy_upper) : "none";
+      std::string ratio = "-";
+      if (c.found && std::isfinite(c.escape_energy) && c.escape_energy > 0)
+        ratio = number_text(c.escape_energy_upper / c.escape_energy);
+      std::snprintf(buf, sizeof buf, "%5zu %9s %5lld %12s %12s %8.6s %8.2f%s\n", k + 1, number_text(d.angle_deg).c_str(),
+                    (long long)c.cage_index + 1, number_text(c.escape_energy).c_str(), upper.c_str(), ratio.c_str(),
+                    c.seconds, c.broken ? "  BROKEN" : "");
+      out << buf;
+    }
+  }
+  return out.str();
+}
+
+}  // namespace ebcs

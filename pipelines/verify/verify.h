@@ -1,0 +1,45 @@
+#pragma once
+// ebcs-verify: two-sided certificates. For each reported cage of a run folder (summary.json,
+// samples.h5, cages-<k>.h5 from ebcs-synthesize) find a checked escape path from the cage pose
+// to outside the pose box; its highest potential L proves u+ = L - P(q) >= the true escape
+// energy >= u- (the printed lower bound). Writes RUN_DIR/verify.h5 (format ebcs-verify) and
+// RUN_DIR/verify.json. A u+ below u- (beyond kBoundTolerance) is a broken lower bound:
+// the cage is named, the path written, and the executable exits with kExitBrokenBound.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/io/verify_file.h"
+
+namespace ebcs {
+
+// Exit code of ebcs-verify when some u+ < u- (docs/formats.md, "ebcs-verify").
+constexpr int kExitBrokenBound = 4;
+// u+ < u- counts as broken only when u- - u+ > kBoundTolerance * (1 + |u-| + |P(q)|): both
+// are differences of potentials computed in double precision from the same pose.
+constexpr double kBoundTolerance = 1e-6;
+
+struct VerifyOptions {
+  std::string run_dir;
+  std::string planner = "lattice";  // lattice, rrtstar, prmstar, rrtconnect, rrt
+  double time_limit = 10;           // seconds per cage
+  int64_t cages = 0;                // the first N cages of each direction (0: all)
+  uint64_t seed = 1;                // OMPL planners' random seed
+  bool quiet = true;
+};
+
+std::vector<std::string> verify_planner_names();
+
+struct VerifyResult {
+  VerifyFile file;
+  std::string json;                 // what verify.json holds
+  std::vector<std::string> broken;  // one message per broken bound
+};
+
+// Throws UsageError for bad options, InputError for a run folder that cannot be read.
+VerifyResult run_verify(const VerifyOptions& options);
+
+// The table of verified cages: direction, cage, u-, u+, u+/u-, seconds.
+std::string verify_table(const VerifyResult& result);
+
+}  // namespace ebcs
