@@ -268,18 +268,22 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
   }
   int level = 0;
   SearchResult best;
+  // Whole-lattice levels: until one finds a path (up to uniform_levels finer ones), and then
+  // finer ones below the bound found while they are cheap (a third of the time at most).
   for (;;) {
     const Grid g = grid_at_level(g0, level);
-    Search search(mc, pb, g, {pb.start}, nullptr, kInf, o.time_limit, clock, o.max_nodes);
+    const double target = best.found ? best.L - 1e-9 * (1 + std::fabs(best.L)) : kInf;
+    const double deadline = best.found ? o.time_limit / 3 : o.time_limit;
+    Search search(mc, pb, g, {pb.start}, nullptr, target, deadline, clock, o.max_nodes);
     SearchResult r = search.run();
-    detail << "level " << level << " (uniform, h " << g.h << ", " << g.nt << " theta steps): "
-           << (r.found ? "L " + std::to_string(r.L) : std::string(r.aborted ? "stopped" : "no path")) << ", "
-           << r.nodes << " nodes; ";
-    if (r.found && mc.path_free(r.path)) {
-      best = r;
-      break;
-    }
-    if (r.aborted || level >= o.uniform_levels || clock.seconds() > o.time_limit) break;
+    detail << "level " << level << " (whole lattice, h " << g.h << ", " << g.nt << " theta steps): "
+           << (r.found ? "L " + std::to_string(r.L)
+                       : std::string(r.aborted ? "stopped" : best.found ? "no lower path" : "no path"))
+           << ", " << r.nodes << " nodes; ";
+    if (r.found && (!best.found || r.L < best.L) && mc.path_free(r.path)) best = r;
+    if (r.aborted || level >= o.uniform_levels || clock.seconds() > deadline) break;
+    // A finer whole lattice has about 8 times the nodes: only while that stays cheap.
+    if (best.found && r.nodes * 8 > o.uniform_node_budget) break;
     ++level;
   }
   int stale = 0;
@@ -299,7 +303,7 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     if (r.found && r.L < best.L && mc.path_free(r.path)) {
       best = r;
       stale = 0;
-    } else if (r.aborted || ++stale >= 2) {
+    } else if (r.aborted || ++stale >= 3) {
       break;
     }
   }

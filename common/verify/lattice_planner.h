@@ -11,8 +11,8 @@
 // the current path is kept as a chain of already checked segments, so the finer search only
 // has to find a lower way through the passage. Nodes at or above the current bound are never
 // entered, so each level either lowers the bound or finds nothing. It stops at the time limit,
-// at max_level, or after two levels without improvement. A level without any path is retried
-// on the whole lattice at the next level (a narrow passage), up to uniform_levels times.
+// at max_level, or after three levels without improvement. The first levels cover the whole
+// lattice (see uniform_levels), which also finds a lower route the coarse level missed.
 #include <cstdint>
 
 #include "common/verify/checked_motion.h"
@@ -25,7 +25,10 @@ struct LatticeOptions {
   int base_cells = 64;      // level-0 spacing: the lattice box's longer side / base_cells
   int max_level = 7;        // refinement levels after level 0
   double window = 3;        // window half-size, in spacings of the previous level
-  int uniform_levels = 2;   // whole-lattice retries when a level finds no path
+  // Whole-lattice levels 1..uniform_levels: tried when level 0 finds no path (a narrow
+  // passage), or below the bound found while they take under a third of the time.
+  int uniform_levels = 2;
+  int64_t uniform_node_budget = 1000000;  // ... and the finer one would stay below this
   int64_t max_nodes = 4000000;  // per search (memory bound: about 100 bytes a node)
 };
 
