@@ -85,6 +85,23 @@ void remove_stale_temporaries(const std::string& dir, const std::string& name,
 
 }  // namespace
 
+bool is_atomic_output_temporary(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const std::string f = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t tmp = f.rfind(".tmp.");
+  if (f.size() < 2 || f[0] != '.' || tmp == std::string::npos || tmp < 2) return false;
+  // "<host>.<pid>.<16 hex>" after ".tmp."; the host tag has no dots (host_tag).
+  const std::string rest = f.substr(tmp + 5);
+  const size_t d1 = rest.find('.');
+  if (d1 == std::string::npos || d1 == 0) return false;
+  const std::string tail = rest.substr(d1 + 1);  // "<pid>.<16 hex>"
+  const size_t d2 = tail.find('.');
+  if (d2 == std::string::npos || d2 == 0 || tail.size() - d2 - 1 != 16) return false;
+  const std::string pid = tail.substr(0, d2), hex = tail.substr(d2 + 1);
+  return pid.find_first_not_of("0123456789") == std::string::npos &&
+         hex.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
   std::string dir, name;
   split_path(final_, dir, name);

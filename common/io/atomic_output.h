@@ -8,6 +8,11 @@
 
 namespace ebcs {
 
+// True when `path` names a temporary file of an AtomicOutput (".<name>.tmp.<host>.<pid>.<16
+// hex>"): what a writer that was killed before its rename leaves. Such a file may even be
+// complete, but it was never published, so readers refuse it (h5::File::open).
+bool is_atomic_output_temporary(const std::string& path);
+
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string final_path);

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <utility>
 
+#include "common/io/atomic_output.h"
 #include "common/util/errors.h"
 
 namespace ebcs::h5 {
@@ -810,6 +811,9 @@ File File::open(const std::string& path, const std::string& format, int64_t vers
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot open: " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a folder, not a file");
+  if (is_atomic_output_temporary(path))
+    throw InputError(path + ": a temporary file of an interrupted writer (never published; "
+                            "safe to delete)");
   if (st.st_size == 0) throw InputError(path + ": empty file (truncated or never written)");
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is < 0) throw InputError(path + ": cannot read the file: " + h5_detail());

@@ -133,6 +133,33 @@ TEST(AtomicOutput, Hdf5FileThroughAtomicOutput) {
   EXPECT_EQ(folder_entries(dir.path()), std::vector<std::string>{"samples.h5"});
 }
 
+TEST(AtomicOutput, ACompleteButUnpublishedTemporaryIsRefused) {
+  // What a writer killed between mark_complete and the rename leaves: a whole file under the
+  // temporary name. It was never published, so File::open refuses it by its name.
+  TempDir dir;
+  AtomicOutput out(dir.file("cages.h5"));
+  const std::string temp = out.temp_path();
+  {
+    h5::File f = h5::File::create(temp);
+    f.set_format("ebcs-test", 1);
+    f.mark_complete();
+    f.close();
+  }
+  EXPECT_TRUE(is_atomic_output_temporary(temp));
+  try {
+    h5::File::open(temp, "ebcs-test", 1);
+    FAIL() << "a temporary file was opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("temporary file of an interrupted writer"), std::string::npos)
+        << e.what();
+  }
+  for (const char* name : {"cages.h5", "/a/b/.cages.h5", ".cages.h5.tmp.host.12.0123456789abcde",
+                           ".cages.h5.tmp.host.x1.0123456789abcdef", "cages.h5.tmp.h.1.0123456789abcdef",
+                           ".cages.h5.tmp.host.12.0123456789ABCDEF"})
+    EXPECT_FALSE(is_atomic_output_temporary(name)) << name;
+  EXPECT_TRUE(is_atomic_output_temporary("/x/.samples.h5.tmp.vm.4242.00ff00ff00ff00ff"));
+}
+
 // A child writes a large HDF5 file through AtomicOutput and is killed with SIGKILL mid-write:
 // the final path keeps its old content (or stays absent), and the orphaned temporary file is
 // refused by File::open.
