@@ -36,6 +36,11 @@ foreach(tool synthesize gripper verify)
     set_property(GLOBAL APPEND PROPERTY EBCS_INSTALLED_PROGRAMS ebcs-${tool})
   endif()
 endforeach()
+# ebcs-synthesize --verify runs ebcs-verify's library after synthesis (the driver's library
+# itself stays free of OMPL).
+if(TARGET ebcs-synthesize)
+  target_link_libraries(ebcs-synthesize PRIVATE ebcs_pipeline_verify)
+endif()
 
 # ebcs-sweep: the sweep workflow's command (Python, on Debian's python3 and snakemake), put
 # beside the other executables. The build-tree copy knows the source folder of the workflow;

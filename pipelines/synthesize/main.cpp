@@ -11,6 +11,7 @@
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "pipelines/synthesize/synthesize.h"
+#include "pipelines/verify/verify.h"
 
 extern char** environ;
 
@@ -104,6 +105,21 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str(),
                 NumberRange::at_least(0).integer());
   app.add_flag("--force", o.force, "Redo every stage even if its file matches");
+  bool verify = false;
+  ebcs::VerifyOptions vo;
+  app.add_flag("--verify", verify,
+               "Prove an upper bound per cage by a checked escape path (ebcs-verify) afterwards; "
+               "exit 4 if one breaks a lower bound");
+  CLI::Option* verify_planner = app.add_option("--verify-planner", vo.planner, "With --verify: the planner")
+                                    ->capture_default_str()
+                                    ->check(CLI::IsMember(ebcs::verify_planner_names()));
+  CLI::Option* verify_time = number_option(
+      app.add_option("--verify-time-limit", vo.time_limit, "With --verify: seconds per cage")->capture_default_str(),
+      NumberRange::above(0));
+  CLI::Option* verify_cages = number_option(
+      app.add_option("--verify-cages", vo.cages, "With --verify: the first N cages of each direction (0: all)")
+          ->capture_default_str(),
+      NumberRange::at_least(0).integer());
   bool render = false;
   int render_top = 3;
   app.add_flag("--render", render, "Draw the cages and write report.html (ebcs-render) afterwards");
@@ -111,10 +127,14 @@ int main(int argc, char** argv) {
                                "With --render: cages drawn per direction (-1: all)")
                     ->capture_default_str(),
                 NumberRange::at_least(-1).integer());
-  return ebcs::run_cli(app, common, argc, argv, [&] {
+  bool broken = false;
+  const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     if (render_top_option->count() > 0 && !render)
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
+    for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})
+      if (opt->count() > 0 && !verify)
+        throw ebcs::UsageError(opt->get_name() + " needs --verify");
     if (rotation_center.size() == 2) o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
     // Given on the command line or in the config file: validate_options refuses the ones
     // that do not fit the mode, before anything is read or written.
@@ -125,6 +145,18 @@ int main(int argc, char** argv) {
     ebcs::SynthesizeResult r = ebcs::run_synthesis(o);
     std::cout << ebcs::cage_table(r, o.top);  // the results: on stdout, --quiet or not
     ebcs::note(common.quiet, "results in " + o.out_dir + "/summary.json and cages.csv");
+    if (verify) {
+      vo.run_dir = o.out_dir;
+      vo.quiet = common.quiet;
+      ebcs::VerifyResult v = ebcs::run_verify(vo);
+      ebcs::merge_verify_into_run(o.out_dir, v);
+      std::cout << ebcs::verify_table(v);
+      for (const std::string& m : v.broken) std::cerr << "ebcs-synthesize: " << m << "\n";
+      broken = !v.broken.empty();
+    }
     if (render) render_run(o.out_dir, render_top, common.quiet);
   });
+  // A checked escape path below a printed lower bound: exit 4 (docs/formats.md, ebcs-verify).
+  if (rc == 0 && broken) return ebcs::kExitBrokenBound;
+  return rc;
 }

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     ebcs::VerifyResult r = ebcs::run_verify(o);
+    ebcs::merge_verify_into_run(o.run_dir, r);
     std::cout << ebcs::verify_table(r);
     for (const std::string& m : r.broken) std::cerr << "ebcs-verify: " << m << "\n";
     broken = !r.broken.empty();

@@ -258,4 +258,96 @@ std::string verify_table(const VerifyResult& r) {
   return out.str();
 }
 
+void merge_verify_into_run(const std::string& run_dir, const VerifyResult& result) {
+  namespace fs = std::filesystem;
+  const std::string summary_path = (fs::path(run_dir) / "summary.json").string();
+  const std::string csv_path = (fs::path(run_dir) / "cages.csv").string();
+  auto slurp = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot read");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  Json summary = Json::parse(slurp(summary_path), nullptr, false);
+  if (summary.is_discarded() || !summary.contains("directions"))
+    throw InputError(summary_path + ": not a summary.json of ebcs-synthesize");
+  const Json verified = Json::parse(result.json);
+  // (direction rank, cage rank) -> the verified cage's record.
+  std::map<std::pair<int64_t, int64_t>, const Json*> by_rank;
+  for (const Json& d : verified["directions"])
+    for (const Json& c : d["cages"])
+      by_rank[{d["rank"].get<int64_t>(), c["cage_rank"].get<int64_t>()}] = &c;
+  // u+ as verify.json has it: a number, or "none" when no path was found.
+  auto upper = [](const Json& c) { return c.at("escape_energy_upper"); };
+  for (Json& d : summary["directions"]) {
+    const int64_t rank = d["rank"].get<int64_t>();
+    int64_t i = 0;
+    for (Json& c : d["cages"]) {
+      ++i;
+      for (const char* k : {"escape_energy_upper", "verify_planner", "verify_seconds"}) c.erase(k);
+      auto it = by_rank.find({rank, i});
+      if (it == by_rank.end()) continue;
+      const Json& v = *it->second;
+      c["escape_energy_upper"] = upper(v);
+      c["verify_planner"] = v.at("planner");
+      c["verify_seconds"] = v.at("seconds");
+    }
+    if (d["best"].is_object() && !d["cages"].empty() && d["cages"][0].contains("escape_energy_upper"))
+      d["best"]["escape_energy_upper"] = d["cages"][0]["escape_energy_upper"];
+  }
+  if (summary["best"].is_object()) {
+    summary["best"].erase("escape_energy_upper");
+    for (const Json& d : summary["directions"])
+      if (d["rank"].get<int64_t>() == 1 && d["best"].is_object() && d["best"].contains("escape_energy_upper"))
+        summary["best"]["escape_energy_upper"] = d["best"]["escape_energy_upper"];
+  }
+  Json& vj = summary["verify"];
+  vj = Json::object();
+  vj["planner"] = verified["planner"];
+  vj["time_limit_s"] = verified["time_limit_s"];
+  vj["broken"] = result.broken.size();
+  vj["file"] = "verify.h5";
+  write_text_atomically(summary_path, summary.dump(2) + "\n");
+
+  // cages.csv: one more column, matched by (direction_rank, cage_rank).
+  std::istringstream in(slurp(csv_path));
+  std::string line, out;
+  bool header = true;
+  const std::string column = "escape_energy_upper";
+  bool had_column = false;
+  while (std::getline(in, line)) {
+    if (header) {
+      had_column = line.size() >= column.size() &&
+                   line.compare(line.size() - column.size(), column.size(), column) == 0;
+      out += had_column ? line : line + "," + column;
+      out += "\n";
+      header = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    if (had_column) line = line.substr(0, line.rfind(','));
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    std::string value;
+    if (f.size() >= 3) {
+      auto it = by_rank.find({std::stoll(f[0]), std::stoll(f[2])});
+      if (it != by_rank.end()) {
+        const Json& v = *it->second;
+        const Json u = upper(v);
+        if (u.is_string()) {
+          value = u.get<std::string>();
+        } else {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.10g", u.get<double>());
+          value = buf;
+        }
+      }
+    }
+    out += line + "," + value + "\n";
+  }
+  write_text_atomically(csv_path, out);
+}
+
 }  // namespace ebcs

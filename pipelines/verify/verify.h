@@ -39,6 +39,13 @@ struct VerifyResult {
 // Throws UsageError for bad options, InputError for a run folder that cannot be read.
 VerifyResult run_verify(const VerifyOptions& options);
 
+// Adds the upper bounds to the run's summary.json (per verified cage `escape_energy_upper`,
+// a number or "none" when no path was found, `verify_planner`, `verify_seconds`; the same for
+// "best"; a top-level "verify" block) and an `escape_energy_upper` column to cages.csv
+// (empty for a cage that was not verified). Both are rewritten atomically; running it again
+// replaces the earlier values.
+void merge_verify_into_run(const std::string& run_dir, const VerifyResult& result);
+
 // The table of verified cages: direction, cage, u-, u+, u+/u-, seconds.
 std::string verify_table(const VerifyResult& result);
 

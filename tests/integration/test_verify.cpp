@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -138,6 +139,46 @@ TEST(Verify, UsageAndInputErrors) {
   EXPECT_EQ(verify(tmp.path(), "--time-limit 0").exit_code, 2);
   EXPECT_EQ(verify(tmp.file("missing"), "").exit_code, 3);
   EXPECT_EQ(verify(tmp.path(), "").exit_code, 3);  // no summary.json
+}
+
+// ebcs-synthesize --verify: the interval lands in summary.json (per cage and for the best)
+// and cages.csv, and is refreshed, not duplicated, by a second ebcs-verify.
+TEST(Verify, SynthesizeVerifyMergesTheIntervalIntoTheRun) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("run");
+  const std::string scene = test::data_path("scenes/cup/");
+  auto r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + scene + "part.wkt --gripper " +
+                             scene + "gripper.wkt --samples 15000 --quiet --verify --verify-time-limit 2 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto check = [&] {
+    std::FILE* f = std::fopen((out + "/summary.json").c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    Json s = Json::parse(f);
+    std::fclose(f);
+    ASSERT_TRUE(s["best"].is_object());
+    const double lower = number(s["best"]["escape_energy"]), upper = number(s["best"]["escape_energy_upper"]);
+    EXPECT_LE(lower, upper);
+    EXPECT_NEAR(upper, 3.5, 0.07);  // the cup's truth, within 2%
+    for (const Json& d : s["directions"])
+      for (const Json& c : d["cages"]) {
+        ASSERT_TRUE(c.contains("escape_energy_upper"));
+        EXPECT_EQ(c["verify_planner"], "lattice");
+      }
+    EXPECT_EQ(s["verify"]["broken"], 0);
+    const std::string csv = test::read_file(out + "/cages.csv");
+    const std::string header = csv.substr(0, csv.find('\n'));
+    EXPECT_EQ(header.substr(header.rfind(',') + 1), "escape_energy_upper");
+    EXPECT_EQ(std::count(header.begin(), header.end(), ','), 12) << header;
+  };
+  check();
+  ASSERT_EQ(verify(out, "--time-limit 2").exit_code, 0);
+  check();
+  // The verify options alone are refused (exit 2) and write nothing.
+  r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + scene + "part.wkt --gripper " + scene +
+                        "gripper.wkt --verify-time-limit 3 --out " + tmp.file("x"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--verify-time-limit needs --verify"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.file("x")));
 }
 
 // obj1..obj7 in the parallel jaw, Barrett and Zymark grippers under gravity (20k samples, a
