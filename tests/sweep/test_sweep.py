@@ -236,6 +236,38 @@ class BadConfigs(unittest.TestCase):
         self.refused(None, "not valid YAML (line 3", text="name: x\nparts: [a, b\n")
 
 
+class SweepVerify(unittest.TestCase):
+    """verify: in a sweep config runs ebcs-verify per cell; the aggregate gets the interval."""
+
+    def test_interval_of_each_cells_best_cage(self):
+        with TempDir() as d:
+            cfg = small_config(parts=[small_config()["parts"][1]],
+                               grippers=[small_config()["grippers"][0]],
+                               direction_sets=[{"name": "down", "mode": "gravity"}],
+                               verify={"planner": "lattice", "time_limit": 1, "cages": 1})
+            out = os.path.join(d, "out")
+            r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            with open(os.path.join(out, "aggregate.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(len(rows), 1)
+            lower, upper = rows[0]["best_escape_energy"], rows[0]["best_escape_energy_upper"]
+            self.assertNotEqual(lower, "", "no cage to verify")
+            self.assertNotIn(upper, ("", "none"))
+            self.assertLessEqual(float(lower), float(upper))
+            cell = os.path.join(out, "cells", "obj3", "parallel_jaw_fig5", "down", f"s{SAMPLES}-seed1-t1")
+            self.assertTrue(os.path.exists(os.path.join(cell, "verify.h5")))
+            s = load_json(os.path.join(cell, "summary.json"))
+            self.assertEqual(s["verify"]["planner"], "lattice")
+            self.assertNotIn("verify_seconds", s["directions"][0]["cages"][0])
+
+    def test_bad_verify_options(self):
+        BadConfigs.refused(self, small_config(verify={"planer": "lattice"}),
+                           "verify.planer is not a key of verify (did you mean 'planner'?)")
+        BadConfigs.refused(self, small_config(verify={"planner": "astar"}),
+                           "verify.planner 'astar' is not one of")
+
+
 class Failures(unittest.TestCase):
     def test_a_failing_stage_fails_the_sweep_and_names_its_log(self):
         with TempDir() as d:

@@ -17,7 +17,7 @@ AGGREGATE_COLUMNS = [
     "part", "gripper", "direction_set", "mode", "samples", "seed", "threads",
     "best_escape_energy", "best_angle_deg", "best_x", "best_y", "best_theta_deg",
     "best_reachable", "cages", "reachable_cages", "directions", "hidden_fraction",
-    "complex_vertices", "bytes_kept",
+    "complex_vertices", "bytes_kept", "best_escape_energy_upper",
 ]
 TIMING_COLUMNS = ["stage", "part", "gripper", "samples", "seed", "threads", "direction",
                   "mode", "direction_set", "seconds", "cpu_s", "max_rss_mb"]
@@ -77,6 +77,9 @@ def cell_row(plan: Plan, cell, summary: dict, out_dir: str) -> dict:
         "hidden_fraction": summary["complex"].get("hidden_fraction"),
         "complex_vertices": summary["complex"]["vertices"],
         "bytes_kept": kept,
+        # With verify: the proved upper bound of the best cage (a number, "none" when no
+        # escape path was found); empty when not verified.
+        "best_escape_energy_upper": None if best is None else best.get("escape_energy_upper"),
     }
 
 

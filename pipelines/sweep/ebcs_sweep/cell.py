@@ -42,6 +42,10 @@ def main(argv=None):
     ap.add_argument("--part-display", required=True)
     ap.add_argument("--gripper-display", required=True)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--verify-planner", default=None,
+                    help="run ebcs-verify on the cell with this planner (upper bounds)")
+    ap.add_argument("--verify-time-limit", default="5")
+    ap.add_argument("--verify-cages", default="1")
     ap.add_argument("--render-dir", default=None,
                     help="ebcs-render's package folder: draw the cell's best cage and report")
     ap.add_argument("synthesize_args", nargs=argparse.REMAINDER)
@@ -65,6 +69,17 @@ def main(argv=None):
         sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize failed (exit {r.returncode}): "
                          f"{' '.join(cmd)}\n")
         return r.returncode
+    if a.verify_planner:
+        vcmd = [os.path.join(a.bin, "ebcs-verify"), scratch, "--planner", a.verify_planner,
+                "--time-limit", a.verify_time_limit, "--cages", a.verify_cages,
+                "--threads", str(a.threads), "--quiet"]
+        v = subprocess.run(vcmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if v.returncode != 0:
+            sys.stderr.write(v.stdout)
+            sys.stderr.write(f"ebcs-sweep cell: ebcs-verify failed (exit {v.returncode}"
+                             f"{': a broken lower bound' if v.returncode == 4 else ''}): "
+                             f"{' '.join(vcmd)}\n")
+            return v.returncode
     with open(os.path.join(scratch, "summary.json")) as f:
         summary = json.load(f)
     not_reused = [k for k, v in summary.get("reused", {}).items() if not v]
@@ -75,6 +90,16 @@ def main(argv=None):
         return 1
     run = {"timings_s": summary.pop("timings_s", {}), "reused": summary.pop("reused", {}),
            "part": summary["parameters"]["part"], "gripper": summary["parameters"]["gripper"]}
+    # Verification seconds are run-dependent like the timings: kept in timings.json.
+    vsec = []
+    for d in summary["directions"]:
+        for c in d["cages"]:
+            if "verify_seconds" in c:
+                vsec.append(c.pop("verify_seconds"))
+        if isinstance(d.get("best"), dict):
+            d["best"].pop("verify_seconds", None)
+    if vsec:
+        run["verify_seconds"] = vsec
     summary["parameters"]["part"] = a.part_display
     summary["parameters"]["gripper"] = a.gripper_display
     with open(os.path.join(scratch, "cages.csv")) as f:
@@ -92,6 +117,8 @@ def main(argv=None):
         shutil.rmtree(os.path.join(a.cell_dir, "render"), ignore_errors=True)
         os.replace(os.path.join(scratch, "render"), os.path.join(a.cell_dir, "render"))
         os.replace(os.path.join(scratch, "report.html"), os.path.join(a.cell_dir, "report.html"))
+    if os.path.exists(os.path.join(scratch, "verify.h5")):  # the escape paths (ebcs-verify)
+        os.replace(os.path.join(scratch, "verify.h5"), os.path.join(a.cell_dir, "verify.h5"))
     # summary.json last: its presence means the cell is done.
     write_atomically(os.path.join(a.cell_dir, "summary.json"), json.dumps(summary, indent=2) + "\n")
     shutil.rmtree(scratch, ignore_errors=True)

@@ -48,7 +48,7 @@ GENERATOR_PARAMS = {
     "discs": {"radius", "centers", "centres", "ring", "ring_radius", "phase", "segments"},
 }
 TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "samples", "seeds", "threads",
-            "options", "keep_intermediates", "render", "cells_per_job", "mem_mb_per_sample",
+            "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
 # Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
@@ -105,6 +105,7 @@ class Plan:
     options: dict         # long name -> text
     keep_intermediates: bool
     render: bool
+    verify: dict | None   # {planner, time_limit, cages} or None: ebcs-verify per cell
     cells_per_job: int
     mem_mb_per_sample: float
 
@@ -371,6 +372,29 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     render = config.get("render", True)
     if not isinstance(render, bool):
         raise ConfigError(f"{where}: render must be true or false")
+    verify = config.get("verify", False)
+    if verify is True:
+        verify = {}
+    if verify is False or verify is None:
+        verify = None
+    elif not isinstance(verify, dict):
+        raise ConfigError(f"{where}: verify must be true, false or {{planner:, time_limit:, cages:}}")
+    else:
+        for k in verify:
+            if k not in ("planner", "time_limit", "cages"):
+                raise ConfigError(f"{where}: verify.{k} is not a key of verify"
+                                  f"{_near(str(k), ('planner', 'time_limit', 'cages'))}")
+        planner = verify.get("planner", "lattice")
+        if planner not in ("lattice", "rrtstar", "prmstar", "rrtconnect", "rrt"):
+            raise ConfigError(f"{where}: verify.planner '{planner}' is not one of lattice, "
+                              "rrtstar, prmstar, rrtconnect, rrt")
+        tl = _num(where, verify.get("time_limit", 5), "verify.time_limit")
+        if tl <= 0:
+            raise ConfigError(f"{where}: verify.time_limit must be positive")
+        cages = verify.get("cages", 1)
+        if isinstance(cages, bool) or not isinstance(cages, int) or cages < 0:
+            raise ConfigError(f"{where}: verify.cages must be a whole number >= 0 (0: all)")
+        verify = {"planner": planner, "time_limit": tl, "cages": cages}
     cpj = config.get("cells_per_job", 1)
     if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
         raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
@@ -383,7 +407,7 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     return Plan(name=names, config_file=os.path.abspath(config_file), config_dir=cdir,
                 parts=parts, part_display=part_display, grippers=grippers, sets=sets,
                 samples=samples, seeds=seeds, threads=threads, options=options,
-                keep_intermediates=keep, render=render, cells_per_job=cpj,
+                keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
                 mem_mb_per_sample=mps)
 
 

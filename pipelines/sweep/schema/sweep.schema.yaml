@@ -61,6 +61,15 @@ properties:
       type: [number, string, boolean, array]
   keep_intermediates: {type: boolean}
   render: {type: boolean}
+  verify:
+    oneOf:
+      - {type: boolean}
+      - type: object
+        additionalProperties: false
+        properties:
+          planner: {enum: [lattice, rrtstar, prmstar, rrtconnect, rrt]}
+          time_limit: {type: number, exclusiveMinimum: 0}
+          cages: {type: integer, minimum: 0}
   cells_per_job: {type: integer, minimum: 1}
   mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
   ebcs_bin: {type: string}
