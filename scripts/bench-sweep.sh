@@ -28,7 +28,8 @@ push = {"name": "fig5-push", "parts": [f"{data}/parts/{p}.wkt" for p in parts],
         "grippers": [f"{data}/grippers/{g}.wkt" for g in grippers.split(",")],
         "direction_sets": [{"name": "push5", "mode": "push", "directions": 5,
                             "angle_limit": 45, "center": 90}],
-        "samples": [int(samples)], "seeds": [1], "threads": [1], "options": {"min-energy": 0.5}}
+        "samples": [int(samples)], "seeds": [1], "threads": [1], "options": {"min-energy": 0.5},
+        "render": False}  # the same work as the ebcs-synthesize runs, which draw nothing
 four = dict(push, name="fig5-four-finger",
             parts=[f"{data}/parts/{p}.wkt" for p in parts[:3]],
             grippers=[f"{data}/grippers/four_finger_disc_fig5_row1.wkt"],
