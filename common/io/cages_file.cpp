@@ -2,10 +2,10 @@
 
 #include <stdexcept>
 
-#include "common/io/atomic_output.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
+#include "common/io/stage_file.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -17,10 +17,11 @@ std::string cages_content_sha256(const CagesFile& c) {
 }
 
 void write_cages(const std::string& path, const CagesFile& cf) {
-  AtomicOutput out(path);
-  {
-    h5::File f = h5::File::create(out.temp_path());
-    f.set_format(kCagesFormat, kCagesFormatVersion);
+  std::map<std::string, std::string> params = cf.parameters;
+  params["filtration_content_sha256"] = cf.filtration_content_sha256;
+  params["cages_content_sha256"] = cages_content_sha256(cf);
+  write_stage_file(path, kCagesFormat, kCagesFormatVersion, "ebcs-persistence", cf.threads, params,
+                   cf.timings, [&](h5::File& f) {
     f.set_attr("num_directions", int64_t(cf.directions.size()));
     for (size_t k = 0; k < cf.directions.size(); ++k) {
       // The compact diagram: rows for the pairs with positive persistence, a count for the
@@ -89,15 +90,7 @@ void write_cages(const std::string& path, const CagesFile& cf) {
       c.write("escape_event", event);
       c.write("reachable", reach);
     }
-    std::map<std::string, std::string> params = cf.parameters;
-    params["filtration_content_sha256"] = cf.filtration_content_sha256;
-    params["cages_content_sha256"] = cages_content_sha256(cf);
-    write_provenance(f, "ebcs-persistence", cf.threads, params);
-    write_timings(f, cf.timings);
-    f.mark_complete();
-    f.close();
-  }
-  out.commit();
+  });
 }
 
 CagesFile read_cages(const std::string& path) {
@@ -113,8 +106,9 @@ CagesFile read_cages(const std::string& path) {
     auto bt = p.read_int32("birth_triangle"), dt = p.read_int32("death_tetrahedron");
     auto bv = p.read_double("birth"), dv = p.read_double("death");
     auto st = p.read_uint8("status");
-    if (dt.size() != bt.size() || bv.size() != bt.size() || dv.size() != bt.size() || st.size() != bt.size())
-      throw InputError(path + ": inconsistent diagram arrays");
+    const std::string dir = "directions/" + std::to_string(k) + "/";
+    RowCheck(path, dir + "diagram/", bt.size())("death_tetrahedron", dt.size())("birth", bv.size())(
+        "death", dv.size())("status", st.size());
     d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
     if (d.zero_persistence_pairs < 0) throw InputError(path + ": negative zero_persistence_pairs");
     for (size_t i = 0; i < bt.size(); ++i) {
@@ -134,10 +128,10 @@ CagesFile read_cages(const std::string& path) {
     auto event = c.read_int64("escape_event");
     auto reach = c.read_uint8("reachable");
     const size_t m = pot.size();
-    if (pose.size() != 3 * m || esc.size() != m || paper.size() != m || vol.size() != m ||
-        pair.size() != m || tet.size() != m || size.size() != m || reach.size() != m ||
-        esc_level.size() != m || event.size() != m)
-      throw InputError(path + ": inconsistent cage arrays");
+    RowCheck(path, dir + "cages/", m)("pose", pose.size() / 3)("escape_level", esc_level.size())(
+        "escape_energy", esc.size())("paper_energy", paper.size())("void_volume", vol.size())(
+        "pair", pair.size())("tetrahedron", tet.size())("void_tetrahedra", size.size())(
+        "escape_event", event.size())("reachable", reach.size());
     for (size_t i = 0; i < m; ++i) {
       Cage cg;
       cg.pose = {pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]};

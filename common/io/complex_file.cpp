@@ -2,10 +2,10 @@
 
 #include <cstring>
 
-#include "common/io/atomic_output.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
+#include "common/io/stage_file.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -24,12 +24,6 @@ std::vector<std::array<T, K>> unflatten(const std::vector<T>& v) {
   return out;
 }
 
-void check_size(const std::string& path, const char* what, size_t got, size_t want) {
-  if (got != want)
-    throw InputError(path + ": " + what + " has " + std::to_string(got) + " rows, expected " +
-                     std::to_string(want));
-}
-
 }  // namespace
 
 std::string complex_content_sha256(const ComplexFile& c) {
@@ -40,10 +34,11 @@ std::string complex_content_sha256(const ComplexFile& c) {
 
 void write_complex(const std::string& path, const ComplexFile& c) {
   const Complex& cx = c.complex;
-  AtomicOutput out(path);
-  {
-    h5::File f = h5::File::create(out.temp_path());
-    f.set_format(kComplexFormat, kComplexFormatVersion);
+  std::map<std::string, std::string> params = c.parameters;
+  params["samples_content_sha256"] = c.samples_content_sha256;
+  params["complex_content_sha256"] = complex_content_sha256(c);
+  write_stage_file(path, kComplexFormat, kComplexFormatVersion, "ebcs-triangulate", c.threads,
+                   params, c.timings, [&](h5::File& f) {
     f.set_attr("theta_scale", cx.theta_scale);
     f.set_attr("period", cx.period);
     f.set_attr("euler_characteristic", c.euler_whole);
@@ -79,15 +74,7 @@ void write_complex(const std::string& path, const ComplexFile& c) {
     // derive from triangles/cofaces.)
 
     write_geometry(f, c.geometry);
-    std::map<std::string, std::string> params = c.parameters;
-    params["samples_content_sha256"] = c.samples_content_sha256;
-    params["complex_content_sha256"] = complex_content_sha256(c);
-    write_provenance(f, "ebcs-triangulate", c.threads, params);
-    write_timings(f, c.timings);
-    f.mark_complete();
-    f.close();
-  }
-  out.commit();
+  });
 }
 
 ComplexFile read_complex(const std::string& path) {
@@ -107,16 +94,16 @@ ComplexFile read_complex(const std::string& path) {
   cx.vertex_sample = v.read_int64("sample_index");
   cx.vertex_in_alpha = v.read_uint8("in_alpha");
   const size_t nv = cx.vertex_position.size();
-  check_size(path, "vertices/radius", cx.vertex_radius.size(), nv);
-  check_size(path, "vertices/sample_index", cx.vertex_sample.size(), nv);
-  check_size(path, "vertices/in_alpha", cx.vertex_in_alpha.size(), nv);
+  require_rows(path, "vertices/radius", cx.vertex_radius.size(), nv);
+  require_rows(path, "vertices/sample_index", cx.vertex_sample.size(), nv);
+  require_rows(path, "vertices/in_alpha", cx.vertex_in_alpha.size(), nv);
 
   h5::Group e = f.open_group("edges");
   cx.edges = unflatten<int32_t, 2>(e.read_int32("vertices", 2));
   cx.edge_shift = unflatten<int8_t, 2>(e.read_int8("shift", 2));
   cx.edge_in_alpha = e.read_uint8("in_alpha");
-  check_size(path, "edges/shift", cx.edge_shift.size(), cx.edges.size());
-  check_size(path, "edges/in_alpha", cx.edge_in_alpha.size(), cx.edges.size());
+  require_rows(path, "edges/shift", cx.edge_shift.size(), cx.edges.size());
+  require_rows(path, "edges/in_alpha", cx.edge_in_alpha.size(), cx.edges.size());
 
   h5::Group t = f.open_group("triangles");
   cx.triangles = unflatten<int32_t, 3>(t.read_int32("vertices", 3));
@@ -125,10 +112,10 @@ ComplexFile read_complex(const std::string& path) {
   cx.triangle_edges = unflatten<int32_t, 3>(t.read_int32("edges", 3));
   cx.triangle_cofaces = unflatten<int32_t, 2>(t.read_int32("cofaces", 2));
   const size_t nt = cx.triangles.size();
-  check_size(path, "triangles/shift", cx.triangle_shift.size(), nt);
-  check_size(path, "triangles/in_alpha", cx.triangle_in_alpha.size(), nt);
-  check_size(path, "triangles/edges", cx.triangle_edges.size(), nt);
-  check_size(path, "triangles/cofaces", cx.triangle_cofaces.size(), nt);
+  require_rows(path, "triangles/shift", cx.triangle_shift.size(), nt);
+  require_rows(path, "triangles/in_alpha", cx.triangle_in_alpha.size(), nt);
+  require_rows(path, "triangles/edges", cx.triangle_edges.size(), nt);
+  require_rows(path, "triangles/cofaces", cx.triangle_cofaces.size(), nt);
 
   h5::Group k = f.open_group("tetrahedra");
   cx.tetrahedra = unflatten<int32_t, 4>(k.read_int32("vertices", 4));
@@ -136,9 +123,9 @@ ComplexFile read_complex(const std::string& path) {
   cx.tetrahedron_in_alpha = k.read_uint8("in_alpha");
   cx.tetrahedron_triangles = unflatten<int32_t, 4>(k.read_int32("triangles", 4));
   const size_t nk = cx.tetrahedra.size();
-  check_size(path, "tetrahedra/shift", cx.tetrahedron_shift.size(), nk);
-  check_size(path, "tetrahedra/in_alpha", cx.tetrahedron_in_alpha.size(), nk);
-  check_size(path, "tetrahedra/triangles", cx.tetrahedron_triangles.size(), nk);
+  require_rows(path, "tetrahedra/shift", cx.tetrahedron_shift.size(), nk);
+  require_rows(path, "tetrahedra/in_alpha", cx.tetrahedron_in_alpha.size(), nk);
+  require_rows(path, "tetrahedra/triangles", cx.tetrahedron_triangles.size(), nk);
 
   // Index ranges: a corrupt file must not make later stages read out of bounds.
   auto in_range = [&](int64_t i, size_t n, bool allow_outside) {

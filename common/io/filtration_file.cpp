@@ -2,11 +2,11 @@
 
 #include <cstdio>
 
-#include "common/io/atomic_output.h"
 #include "common/util/text.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
+#include "common/io/stage_file.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -22,16 +22,22 @@ std::string filtration_content_sha256(const std::string& complex_hash,
 }
 
 void write_filtration(const std::string& path, const FiltrationFile& ff) {
-  AtomicOutput out(path);
-  {
-    h5::File f = h5::File::create(out.temp_path());
-    f.set_format(kFiltrationFormat, kFiltrationFormatVersion);
+  std::vector<double> angles;
+  for (const Filtration& d : ff.directions) angles.push_back(d.angle_deg);
+  const double force = ff.directions.empty() ? 1.0 : ff.directions[0].force;
+  const std::map<std::string, std::string> params = {
+      {"complex_content_sha256", ff.complex_content_sha256},
+      {"force", exact_text(force)},
+      // The value rule (common/persistence/filtration.h): ebcs-filtration always uses the
+      // ball-aware bound.
+      {"values", "ball-aware"},
+      {"filtration_content_sha256",
+       filtration_content_sha256(ff.complex_content_sha256, angles, force)}};
+  write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration",
+                   ff.threads, params, ff.timings, [&](h5::File& f) {
     f.set_attr("num_directions", int64_t(ff.directions.size()));
-    std::vector<double> angles;
-    double force = ff.directions.empty() ? 1.0 : ff.directions[0].force;
     for (size_t k = 0; k < ff.directions.size(); ++k) {
       const Filtration& d = ff.directions[k];
-      angles.push_back(d.angle_deg);
       h5::Group g = f.create_group("directions/" + std::to_string(k));
       g.set_attr("angle_deg", d.angle_deg);
       g.set_attr("force", d.force);
@@ -39,19 +45,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       g.write("order", d.order);
     }
     f.write("angles_deg", angles);
-    write_provenance(f, "ebcs-filtration", ff.threads,
-                     {{"complex_content_sha256", ff.complex_content_sha256},
-                      {"force", exact_text(force)},
-                      // The value rule (common/persistence/filtration.h): ebcs-filtration
-                      // always uses the ball-aware bound.
-                      {"values", "ball-aware"},
-                      {"filtration_content_sha256",
-                       filtration_content_sha256(ff.complex_content_sha256, angles, force)}});
-    write_timings(f, ff.timings);
-    f.mark_complete();
-    f.close();
-  }
-  out.commit();
+  });
 }
 
 static FiltrationFile read_impl(const std::string& path, int only, bool header_only) {
@@ -74,10 +68,8 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
       d.order = g.read_int64("order");
       size_t total = 0;
       for (int dim = 0; dim < 4; ++dim) total += d.value[dim].size();
-      if (d.order.size() != total)
-        throw InputError(path + ": direction " + std::to_string(k) + " order has " +
-                         std::to_string(d.order.size()) + " entries for " + std::to_string(total) +
-                         " simplices");
+      // One row per simplex of the four value datasets.
+      require_rows(path, "directions/" + std::to_string(k) + "/order", d.order.size(), total);
     }
     ff.directions.push_back(std::move(d));
   }

@@ -1,11 +1,11 @@
 #include "common/io/samples_file.h"
 
-#include "common/io/atomic_output.h"
 #include "common/util/text.h"
 #include "common/io/embedded_geometry.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
+#include "common/io/stage_file.h"
 
 #include <cstdio>
 #include "common/util/errors.h"
@@ -39,10 +39,10 @@ std::string samples_content_sha256(const SampleSet& s) {
 }
 
 void write_samples(const std::string& path, const SampleSet& s) {
-  AtomicOutput out(path);
-  {
-    h5::File f = h5::File::create(out.temp_path());
-    f.set_format(kSamplesFormat, kSamplesFormatVersion);
+  auto params = sampling_parameter_text(s);
+  params["content_sha256"] = samples_content_sha256(s);
+  write_stage_file(path, kSamplesFormat, kSamplesFormatVersion, "ebcs-sample", s.threads, params,
+                   s.timings, [&](h5::File& f) {
     std::vector<double> poses(3 * s.size());
     for (size_t i = 0; i < s.size(); ++i) {
       poses[3 * i] = s.x[i];
@@ -75,15 +75,7 @@ void write_samples(const std::string& path, const SampleSet& s) {
     st.set_attr("attempts", s.attempts);
     st.set_attr("acceptance_rate", s.acceptance_rate);
     st.set_attr("kept", int64_t(s.size()));
-
-    auto params = sampling_parameter_text(s);
-    params["content_sha256"] = samples_content_sha256(s);
-    write_provenance(f, "ebcs-sample", s.threads, params);
-    write_timings(f, s.timings);
-    f.mark_complete();
-    f.close();
-  }
-  out.commit();
+  });
 }
 
 SampleSet read_samples(const std::string& path) {
@@ -102,8 +94,8 @@ SampleSet read_samples(const std::string& path) {
   s.depth = f.read_double("depth");
   s.radius = f.read_double("radius");
   s.attempt = f.read_int64("attempt");
-  if (s.depth.size() != n || s.radius.size() != n || s.attempt.size() != n)
-    throw InputError(path + ": inconsistent array lengths (poses, depth, radius, attempt)");
+  RowCheck(path, "", n)("depth", s.depth.size())("radius", s.radius.size())(
+      "attempt", s.attempt.size());
 
   s.geometry = read_geometry(f);
 

@@ -3,18 +3,16 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "common/io/atomic_output.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
+#include "common/io/stage_file.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
 
 void write_verify(const std::string& path, const VerifyFile& v) {
-  AtomicOutput out(path);
-  {
-    h5::File f = h5::File::create(out.temp_path());
-    f.set_format(kVerifyFormat, kVerifyFormatVersion);
+  write_stage_file(path, kVerifyFormat, kVerifyFormatVersion, "ebcs-verify", v.threads,
+                   v.parameters, v.timings, [&](h5::File& f) {
     f.set_attr("num_directions", int64_t(v.directions.size()));
     f.set_attr("tolerance", v.tolerance);
     for (size_t k = 0; k < v.directions.size(); ++k) {
@@ -58,12 +56,7 @@ void write_verify(const std::string& path, const VerifyFile& v) {
       p.write("offset", offset);
       p.write("poses", path, 3);
     }
-    write_provenance(f, "ebcs-verify", v.threads, v.parameters);
-    write_timings(f, v.timings);
-    f.mark_complete();
-    f.close();
-  }
-  out.commit();
+  });
 }
 
 VerifyFile read_verify(const std::string& path) {
@@ -93,11 +86,15 @@ VerifyFile read_verify(const std::string& path) {
     const auto offset = p.read_int64("offset");
     const auto poses = p.read_double("poses", 3);
     const size_t m = index.size();
-    if (pose.size() != 3 * m || pot.size() != m || lower.size() != m || found.size() != m ||
-        level_upper.size() != m || upper.size() != m || broken.size() != m || secs.size() != m ||
-        len.size() != m || planner.size() != m || offset.size() != m + 1 || offset[0] != 0 ||
-        offset[m] * 3 != int64_t(poses.size()))
-      throw InputError(path + ": directions/" + std::to_string(k) + ": cage arrays differ in length");
+    const std::string dir = "directions/" + std::to_string(k) + "/";
+    RowCheck(path, dir + "cages/", m)("pose", pose.size() / 3)("potential", pot.size())(
+        "escape_energy", lower.size())("found", found.size())("escape_level_upper",
+                                                              level_upper.size())(
+        "escape_energy_upper", upper.size())("broken", broken.size())("seconds", secs.size())(
+        "path_length", len.size())("planner", planner.size());
+    require_rows(path, dir + "paths/offset", offset.size(), m + 1);
+    if (offset[0] != 0) throw InputError(path + ": " + dir + "paths/offset does not start at 0");
+    require_rows(path, dir + "paths/poses", poses.size() / 3, size_t(offset[m]));
     for (size_t i = 0; i < m; ++i) {
       if (offset[i + 1] < offset[i]) throw InputError(path + ": paths/offset decreases");
       VerifiedCage vc;
