@@ -42,34 +42,25 @@ if(TARGET ebcs-synthesize)
   target_link_libraries(ebcs-synthesize PRIVATE ebcs_pipeline_verify)
 endif()
 
-# ebcs-sweep: the sweep workflow's command (Python, on Debian's python3 and snakemake), put
-# beside the other executables. The build-tree copy knows the source folder of the workflow;
-# an installed copy finds it in <prefix>/share/ebcs/sweep.
-if(NOT EBCS_UNIT_TESTS_ONLY)
-  set(EBCS_SWEEP_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
-  configure_file(${EBCS_SWEEP_DIR}/ebcs-sweep.in ${PROJECT_BINARY_DIR}/bin/ebcs-sweep @ONLY
+# ebcs-sweep (the sweep workflow's command, on Debian's python3 and snakemake) and
+# ebcs-render (pictures and HTML reports, on Debian's python3 with h5py and numpy) are Python
+# front ends put beside the other executables. The build-tree copy knows its source folder;
+# an installed copy finds its package in <prefix>/share/ebcs/<folder>.
+function(ebcs_python_tool name folder)
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+  string(TOUPPER ${folder} upper)
+  set(EBCS_${upper}_DIR ${dir})
+  configure_file(${dir}/${name}.in ${PROJECT_BINARY_DIR}/bin/${name} @ONLY
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                      WORLD_READ WORLD_EXECUTE)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EBCS_SWEEP_DIR}/ebcs-sweep.in)
-  install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/ebcs-sweep DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY ${EBCS_SWEEP_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ebcs/sweep
-    PATTERN "ebcs-sweep.in" EXCLUDE PATTERN "__pycache__" EXCLUDE
-    PATTERN "*.sh" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
-                               WORLD_READ WORLD_EXECUTE
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dir}/${name}.in)
+  install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/${name} DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ebcs/${folder}
+    PATTERN "${name}.in" EXCLUDE PATTERN "__pycache__" EXCLUDE
     PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                WORLD_READ WORLD_EXECUTE)
-endif()
-
-# ebcs-render: pictures and HTML reports (Python, on Debian's python3 with h5py and numpy),
-# found like ebcs-sweep: the build-tree copy knows the source folder, an installed copy looks
-# in <prefix>/share/ebcs/render.
+endfunction()
 if(NOT EBCS_UNIT_TESTS_ONLY)
-  set(EBCS_RENDER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/render)
-  configure_file(${EBCS_RENDER_DIR}/ebcs-render.in ${PROJECT_BINARY_DIR}/bin/ebcs-render @ONLY
-    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
-                     WORLD_READ WORLD_EXECUTE)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EBCS_RENDER_DIR}/ebcs-render.in)
-  install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/ebcs-render DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY ${EBCS_RENDER_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ebcs/render
-    PATTERN "ebcs-render.in" EXCLUDE PATTERN "__pycache__" EXCLUDE)
+  ebcs_python_tool(ebcs-sweep sweep)
+  ebcs_python_tool(ebcs-render render)
 endif()
