@@ -56,8 +56,8 @@ struct Cage {
 };
 
 struct DirectionCages {
-  double angle_deg = 90;
-  double force = 1;
+  double angle_deg = kDefaultDirectionDeg;
+  double force = kDefaultForceBound;
   // The H2 pairs with positive persistence (birth > death), sorted by birth triangle; the
   // zero-persistence pairs (no void) are only counted.
   std::vector<PersistencePair> pairs;
@@ -78,8 +78,11 @@ bool cage_ranks_before(const Cage& a, const Cage& b);
 // `status` into `zero_persistence_pairs`, renumbering Cage::pair. Idempotent.
 void drop_zero_persistence_pairs(DirectionCages& d);
 
+// The default pruning threshold u_t: cages with a lower escape energy are not reported.
+constexpr double kDefaultMinEnergy = 0.5;
+
 struct CageOptions {
-  double min_energy = 0.5;        // u_t, the paper's pruning threshold
+  double min_energy = kDefaultMinEnergy;  // u_t, the paper's pruning threshold
   bool push_reachability = false; // check the straight corridor from far ahead (pushing)
 };
 

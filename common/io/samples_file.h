@@ -14,9 +14,16 @@ namespace ebcs {
 constexpr const char* kSamplesFormat = "ebcs-samples";
 constexpr int64_t kSamplesFormatVersion = 1;
 
+// Sampling defaults (with kDefaultNu, kDefaultEps, kDefaultThetaScaleFactor in common/lift/lift.h
+// and kDefaultDepthBackend in common/collision/collision_checker.h).
+constexpr int64_t kDefaultSamples = 200000;
+constexpr uint64_t kDefaultSeed = 1;
+// "support": per-piece rotation bound; "rho": the whole part's (common/sampling/sampling.h).
+constexpr const char* kDefaultRadiusBound = "support";
+
 struct SamplingParameters {
-  int64_t samples = 200000;  // kept samples to draw
-  uint64_t seed = 1;
+  int64_t samples = kDefaultSamples;  // kept samples to draw
+  uint64_t seed = kDefaultSeed;
   double nu = 0;                  // shrink factor
   double eps = 0;                 // depth tolerance
   double theta_scale_factor = 0;  // s = factor * rho unless theta_scale > 0

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/geometry/shape.h"
+#include "common/persistence/filtration.h"
 
 namespace ebcs {
 
@@ -30,7 +31,7 @@ struct VerifiedCage {
 };
 
 struct VerifiedDirection {
-  double angle_deg = 90, force = 1;
+  double angle_deg = kDefaultDirectionDeg, force = kDefaultForceBound;
   std::string cages_file;  // name inside the run folder
   std::vector<VerifiedCage> cages;
 };

@@ -50,9 +50,14 @@ struct SimplexId {
   static int64_t index(int64_t id) { return id & ((int64_t(1) << kShift) - 1); }
 };
 
+// The default direction (gravity: 90 degrees, d points up, so P grows upward) and force bound
+// F; every options struct and record with a direction starts from these.
+constexpr double kDefaultDirectionDeg = 90;
+constexpr double kDefaultForceBound = 1;
+
 struct Filtration {
-  double angle_deg = 90;  // direction d at angle alpha from +x, counter-clockwise
-  double force = 1;       // F
+  double angle_deg = kDefaultDirectionDeg;  // direction d at angle alpha from +x, counter-clockwise
+  double force = kDefaultForceBound;        // F
   // value[dim][index]
   std::vector<double> value[4];
   // All simplices of all dimensions in filtration order (decreasing value), as SimplexId.

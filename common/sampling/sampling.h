@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "common/collision/collision_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/samples_file.h"
 #include "common/lift/lift.h"
@@ -14,16 +15,16 @@ namespace ebcs {
 struct SamplingOptions {
   std::string part_file, gripper_file;
   std::optional<Vec2> rotation_center;  // default: the part's area centroid
-  int64_t samples = 200000;
-  uint64_t seed = 1;
-  double nu = 0.95;
-  double eps = 1e-6;
+  int64_t samples = kDefaultSamples;
+  uint64_t seed = kDefaultSeed;
+  double nu = kDefaultNu;
+  double eps = kDefaultEps;
   double theta_scale_factor = kDefaultThetaScaleFactor;
   double theta_scale = 0;  // > 0 overrides factor * rho
-  std::string depth_backend = "exact";
+  std::string depth_backend = kDefaultDepthBackend;
   // "support": per-piece rotation bound (never smaller, see CollisionChecker::
   // depth_and_clearance); "rho": docs/design.md's r = nu max(depth - eps, 0) / sqrt(1 + rho^2/s^2).
-  std::string radius_bound = "support";
+  std::string radius_bound = kDefaultRadiusBound;
   int64_t max_attempts = 0;  // 0: no limit (a gripper the part never touches is an error)
   bool quiet = true;
 };

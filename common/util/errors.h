@@ -11,8 +11,15 @@
 
 namespace ebcs {
 
-// Documented exit codes of every executable.
-enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitBadInput = 3 };
+// Documented exit codes of every executable (docs/formats.md). kExitBrokenBound: ebcs-verify
+// (and ebcs-synthesize --verify) found some u+ < u-, a broken lower bound.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,
+  kExitUsage = 2,
+  kExitBadInput = 3,
+  kExitBrokenBound = 4
+};
 
 // Bad user input (a file that cannot be read, parsed or validated). The message names the
 // file and the problem; executables map it to exit code 3.

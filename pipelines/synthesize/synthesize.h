@@ -9,31 +9,41 @@
 
 #include "common/geometry/shape.h"
 #include "common/io/cages_file.h"
+#include "common/cages/cages.h"
+#include "common/collision/collision_checker.h"
+#include "common/io/samples_file.h"
 #include "common/lift/lift.h"
+#include "common/persistence/filtration.h"
+#include "common/persistence/persistence_engine.h"
 
 namespace ebcs {
+
+// Push defaults: M directions evenly spaced over [center - limit, center + limit] (degrees).
+constexpr int kDefaultPushDirections = 5;
+constexpr double kDefaultPushAngleLimit = 45;
+constexpr double kDefaultPushCenter = kDefaultDirectionDeg;
 
 struct SynthesizeOptions {
   std::string part_file, gripper_file, out_dir;
   std::optional<Vec2> rotation_center;
   // Sampling.
-  int64_t samples = 200000;
-  uint64_t seed = 1;
+  int64_t samples = kDefaultSamples;
+  uint64_t seed = kDefaultSeed;
   double nu = kDefaultNu, eps = kDefaultEps, theta_scale_factor = kDefaultThetaScaleFactor,
          theta_scale = 0;
-  std::string depth_backend = "exact";
-  std::string radius_bound = "support";
+  std::string depth_backend = kDefaultDepthBackend;
+  std::string radius_bound = kDefaultRadiusBound;
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
   // evenly spaced over [center - limit, center + limit].
   std::string mode = "gravity";  // or "push"
-  double direction = 90;
-  int directions = 5;
-  double angle_limit = 45, center = 90;
+  double direction = kDefaultDirectionDeg;
+  int directions = kDefaultPushDirections;
+  double angle_limit = kDefaultPushAngleLimit, center = kDefaultPushCenter;
   std::vector<double> angles;
-  double force_bound = 1;
+  double force_bound = kDefaultForceBound;
   // Persistence and cages.
-  std::string engine = "union-find";
-  double min_energy = 0.5;
+  std::string engine = kDefaultPersistenceEngine;
+  double min_energy = kDefaultMinEnergy;
   bool force = false;  // redo every stage
   bool quiet = true;
   int top = 5;  // cages per direction in the printed table

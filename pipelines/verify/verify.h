@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "common/io/verify_file.h"
+#include "common/util/errors.h"
 
 namespace ebcs {
 
-// Exit code of ebcs-verify when some u+ < u- (docs/formats.md, "ebcs-verify").
-constexpr int kExitBrokenBound = 4;
+// Exit code when some u+ < u-: kExitBrokenBound (4), in the table of common/util/errors.h.
 // u+ < u- counts as broken only when u- - u+ > kBoundTolerance * (1 + |u-| + |P(q)|): both
 // are differences of potentials computed in double precision from the same pose.
 constexpr double kBoundTolerance = 1e-6;

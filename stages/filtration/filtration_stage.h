@@ -8,8 +8,8 @@
 namespace ebcs {
 
 struct FiltrationStageOptions {
-  std::vector<double> angles_deg = {90.0};
-  double force = 1.0;  // F, the force bound
+  std::vector<double> angles_deg = {kDefaultDirectionDeg};
+  double force = kDefaultForceBound;  // F, the force bound
 };
 
 FiltrationFile run_filtration_stage(const ComplexFile& complex, const FiltrationStageOptions& options);

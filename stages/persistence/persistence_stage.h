@@ -4,16 +4,18 @@
 #include <memory>
 #include <string>
 
+#include "common/cages/cages.h"
 #include "common/collision/collision_checker.h"
 #include "common/io/cages_file.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
+#include "common/persistence/persistence_engine.h"
 
 namespace ebcs {
 
 struct PersistenceStageOptions {
-  std::string engine = "union-find";
-  double min_energy = 0.5;  // u_t
+  std::string engine = kDefaultPersistenceEngine;
+  double min_energy = kDefaultMinEnergy;  // u_t
   bool push = false;        // pushing: check reachability along the push direction
 };
 
