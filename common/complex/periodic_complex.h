@@ -15,6 +15,13 @@
 // thread; a cell is owned by the slab of its lowest-rank vertex, and the same check applies
 // to each slab's left-out copies, so the owned cells are the same whatever the slab count.
 //
+// Why padded copies and not CGAL's Periodic_3_regular_triangulation_3 (docs/design.md, "Why not
+// CGAL's Periodic_3_regular_triangulation_3"): that class is periodic in all three axes over
+// one cube. It would glue the pose box's x and y edges (adding the 3-torus's spurious H2
+// classes and leaving no unbounded outside to escape to), tie the x-y extent to the theta
+// period 2 pi s, and cap every weight (below 1/64 of the squared side). Only theta is periodic
+// here, so one axis is padded and the result checked.
+//
 // The outside: a frame of weight-0 points around the pose box (periodic like the samples).
 // Frame points are free poses and ordinary vertices of the complex (sample index -1, never in
 // A): the free space between the box and the frame gets its real potential values, so a free
