@@ -1,5 +1,5 @@
 // The swept-corridor test for pushing reachability (CollisionChecker::corridor_free).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 #include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 namespace ebcs {
 
 namespace {
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using K = ebcs::cgal::Epick;
 }
 
 // A piece P swept along d for t in [0, T] covers exactly the convex hull of P and P + T d

@@ -12,14 +12,14 @@
 // put everything on its outer side; collinear vertices are harmless (their edges lie on the
 // same line); a polygon with fewer than three vertices or with all vertices collinear has an
 // empty interior and overlaps nothing.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 
 #include "common/collision/collision_checker.h"
 
 namespace ebcs {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using K = ebcs::cgal::Epick;
 using P2 = K::Point_2;
 
 inline bool left_turn(const Vec2& a, const Vec2& b, const Vec2& c) {

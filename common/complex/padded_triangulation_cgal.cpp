@@ -1,6 +1,6 @@
 #include "common/complex/padded_triangulation.h"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 #include <CGAL/Fixed_alpha_shape_3.h>
 #include <CGAL/Fixed_alpha_shape_cell_base_3.h>
 #include <CGAL/Fixed_alpha_shape_vertex_base_3.h>
@@ -24,7 +24,7 @@
 namespace ebcs {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using K = ebcs::cgal::Epick;
 using Wp = K::Weighted_point_3;
 using P3 = K::Point_3;
 

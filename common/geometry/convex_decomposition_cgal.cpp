@@ -3,7 +3,7 @@
 // removed when both of its endpoints stay convex in the union. The result has at most four
 // times the minimum number of convex pieces. Also prepare_shape.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -19,7 +19,7 @@
 namespace ebcs {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using K = ebcs::cgal::Epick;
 struct FaceInfo {
   int nesting = -1;
   int id = -1;

@@ -1,7 +1,6 @@
 // read_shape_file: WKT text, or a triangle mesh (.obj/.off/.stl) flattened to its silhouette in
 // the xy plane (the exact union of the projected faces, CGAL Boolean set operations on Epeck).
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_2_algorithms.h>
@@ -24,8 +23,8 @@
 namespace ebcs {
 namespace {
 
-using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using Epick = ebcs::cgal::Epick;
+using Epeck = ebcs::cgal::Epeck;
 using EPoint = Epeck::Point_2;
 using EPolygon = CGAL::Polygon_2<Epeck>;
 using EPolygonWithHoles = CGAL::Polygon_with_holes_2<Epeck>;

@@ -1,5 +1,5 @@
 // Validation and orientation of shapes with exact predicates (CGAL Epick).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "common/geometry/cgal_kernel.h"
 #include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
@@ -13,7 +13,7 @@
 namespace ebcs {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using K = ebcs::cgal::Epick;
 using P2 = K::Point_2;
 using S2 = K::Segment_2;
 
