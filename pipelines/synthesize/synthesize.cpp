@@ -3,7 +3,6 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -18,6 +17,7 @@
 #include "common/io/atomic_output.h"
 #include "common/io/sha256.h"
 #include "common/util/errors.h"
+#include "common/util/json_number.h"
 #include "common/util/progress.h"
 #include "common/util/timer.h"
 #include "common/cages/ranking.h"
@@ -30,25 +30,8 @@ namespace ebcs {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;  // keeps the keys in the order written
 
-double deg(double rad) { return rad * 180.0 / M_PI; }
 
-// Numbers as summary.json and cages.csv have always shown them: %.10g, and infinities as the
-// text "inf" / "-inf" (docs/formats.md); NaN as null.
-std::string number_text(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-Json json_number(double v) {
-  if (std::isinf(v)) return number_text(v);
-  if (std::isnan(v)) return nullptr;
-  const double r = std::strtod(number_text(v).c_str(), nullptr);  // printed in its %.10g digits
-  if (r == std::floor(r) && std::fabs(r) < 1e15) return int64_t(r);  // 1, not 1.0, as always
-  return r;
-}
 
 // ---------------------------------------------------------------------------------------
 // Step 1: options.
@@ -318,7 +301,7 @@ Json cage_json(const Cage& c) {
   Json j;
   j["x"] = json_number(c.pose.x);
   j["y"] = json_number(c.pose.y);
-  j["theta_deg"] = json_number(deg(c.pose.theta));
+  j["theta_deg"] = json_number(degrees(c.pose.theta));
   j["escape_energy"] = json_number(c.escape_energy);
   j["paper_energy"] = json_number(c.paper_energy);
   j["void_tetrahedra"] = c.void_tetrahedra;
@@ -410,7 +393,7 @@ std::string cages_csv(const SynthesizeResult& res) {
     for (size_t i = 0; i < d.cages.size(); ++i) {
       const Cage& c = d.cages[i];
       csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << "," << number_text(c.pose.x) << ","
-          << number_text(c.pose.y) << "," << number_text(deg(c.pose.theta)) << "," << number_text(c.escape_energy)
+          << number_text(c.pose.y) << "," << number_text(degrees(c.pose.theta)) << "," << number_text(c.escape_energy)
           << "," << number_text(c.paper_energy) << "," << c.void_tetrahedra << "," << number_text(c.void_volume)
           << "," << number_text(c.potential) << "," << (c.reachable ? 1 : 0) << "\n";
     }
@@ -550,7 +533,7 @@ std::string cage_table(const SynthesizeResult& res, int top) {
     for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
       const Cage& c = d.cages[i];
       std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5zu %10.4f %10.4f %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
-                    d.angle_deg, i + 1, c.pose.x, c.pose.y, deg(c.pose.theta), c.escape_energy,
+                    d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
                     c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
       s << buf;
     }

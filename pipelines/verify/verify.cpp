@@ -2,7 +2,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "common/io/cages_file.h"
 #include "common/io/samples_file.h"
 #include "common/util/errors.h"
+#include "common/util/json_number.h"
 #include "common/util/progress.h"
 #include "common/util/text.h"
 #include "common/util/timer.h"
@@ -28,23 +28,8 @@ namespace ebcs {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 
-double deg(double rad) { return rad * 180.0 / M_PI; }
 
-std::string number_text(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-Json json_number(double v) {
-  if (std::isinf(v)) return number_text(v);
-  if (std::isnan(v)) return nullptr;
-  const double r = std::strtod(number_text(v).c_str(), nullptr);
-  if (r == std::floor(r) && std::fabs(r) < 1e15) return int64_t(r);
-  return r;
-}
 
 struct RunDirection {
   double angle_deg = 90;
@@ -186,7 +171,7 @@ VerifyResult run_verify(const VerifyOptions& o) {
         std::ostringstream m;
         m << "broken lower bound: direction " << number_text(vf.directions[k].angle_deg) << " deg (rank " << k + 1
           << "), cage " << c.cage_index + 1 << " at x " << number_text(c.pose.x) << ", y " << number_text(c.pose.y)
-          << ", theta " << number_text(deg(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
+          << ", theta " << number_text(degrees(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
           << " but a checked escape path (" << c.path.size() << " poses, verify.h5 directions/" << k
           << ") proves u+ = " << number_text(c.escape_energy_upper);
         res.broken.push_back(m.str());
@@ -213,7 +198,7 @@ VerifyResult run_verify(const VerifyOptions& o) {
       cj["cage_rank"] = c.cage_index + 1;
       cj["x"] = json_number(c.pose.x);
       cj["y"] = json_number(c.pose.y);
-      cj["theta_deg"] = json_number(deg(c.pose.theta));
+      cj["theta_deg"] = json_number(degrees(c.pose.theta));
       cj["potential"] = json_number(c.potential);
       cj["escape_energy"] = json_number(c.escape_energy);
       cj["escape_energy_upper"] = c.found ? json_number(c.escape_energy_upper) : Json("none");
