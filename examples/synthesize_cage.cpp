@@ -16,7 +16,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s PART.wkt GRIPPER.wkt [samples=5000] [direction_deg=90]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PART.wkt GRIPPER.wkt [samples=5000] [direction_deg=90]\n",
+                 argv[0]);
     return 2;
   }
   try {
@@ -27,7 +28,8 @@ int main(int argc, char** argv) {
     const double direction = argc > 4 ? std::atof(argv[4]) : 90.0;
 
     const ebcs::SampleSet samples = ebcs::run_sample_stage(so);
-    const ebcs::ComplexFile complex = ebcs::run_triangulate_stage(samples, ebcs::TriangulateStageOptions{});
+    const ebcs::ComplexFile complex =
+        ebcs::run_triangulate_stage(samples, ebcs::TriangulateStageOptions{});
     ebcs::FiltrationStageOptions fo;
     fo.angles_deg = {direction};
     const ebcs::FiltrationFile filtration = ebcs::run_filtration_stage(complex, fo);

@@ -14,13 +14,20 @@ namespace ebcs {
 
 const char* pair_status_name(PairStatus s) {
   switch (s) {
-    case PairStatus::kCage: return "cage";
-    case PairStatus::kZeroPersistence: return "zero-persistence";
-    case PairStatus::kNoFreeCandidate: return "no-free-candidate";
-    case PairStatus::kBelowMinEnergy: return "below-min-energy";
-    case PairStatus::kUnreachable: return "unreachable";
-    case PairStatus::kDuplicatePose: return "duplicate-pose";
-    case PairStatus::kSameEscape: return "same-escape";
+    case PairStatus::kCage:
+      return "cage";
+    case PairStatus::kZeroPersistence:
+      return "zero-persistence";
+    case PairStatus::kNoFreeCandidate:
+      return "no-free-candidate";
+    case PairStatus::kBelowMinEnergy:
+      return "below-min-energy";
+    case PairStatus::kUnreachable:
+      return "unreachable";
+    case PairStatus::kDuplicatePose:
+      return "duplicate-pose";
+    case PairStatus::kSameEscape:
+      return "same-escape";
   }
   return "?";
 }
@@ -94,60 +101,65 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   const auto g = potential_gradient(f.angle_deg, f.force);
   const auto& voids = pr.voids;
   if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra() ||
-      voids.escape_triangle.size() != c.num_tetrahedra() || voids.caged_component.size() != c.num_tetrahedra())
-    throw std::invalid_argument("extract_cages: the persistence engine gave no void structure "
-                                "(use the union-find engine)");
+      voids.escape_triangle.size() != c.num_tetrahedra() ||
+      voids.caged_component.size() != c.num_tetrahedra())
+    throw std::invalid_argument(
+        "extract_cages: the persistence engine gave no void structure "
+        "(use the union-find engine)");
 
   std::vector<Cage> found(np);
   std::vector<uint8_t> has(np, 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, np, 16), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<std::pair<double, int32_t>> cand;
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      const PersistencePair& p = pr.pairs[i];
-      if (!(p.birth > p.death)) continue;  // zero persistence (also +inf == +inf)
-      const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
-      cand.clear();
-      double volume = 0;
-      for (int64_t k = b; k < e; ++k) {
-        int32_t t = voids.void_tetrahedra[k];
-        volume += tetrahedron_volume(c, t);
-        if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
-        Pose q = tetrahedron_centroid_pose(c, t);
-        cand.push_back({g[0] * q.x + g[1] * q.y, t});
-      }
-      std::sort(cand.begin(), cand.end());
-      out.status[i] = PairStatus::kNoFreeCandidate;
-      for (const auto& [potential, t] : cand) {
-        Pose q = tetrahedron_centroid_pose(c, t);
-        if (checker.in_collision(q)) continue;
-        Cage cg;
-        cg.pair = int32_t(i);
-        cg.tetrahedron = t;
-        cg.pose = q;
-        cg.potential = potential;
-        cg.escape_level = voids.escape_level[t];
-        cg.escape_event = voids.escape_triangle[t] >= 0 ? int64_t(voids.escape_triangle[t])
-                                                        : -1 - int64_t(voids.caged_component[t]);
-        cg.escape_energy = cg.escape_level - potential;
-        cg.paper_energy = p.birth - potential;
-        cg.void_tetrahedra = e - b;
-        cg.void_volume = volume;
-        if (o.push_reachability && cg.escape_energy >= o.min_energy) {  // pruned ones need no check
-          // The part must get there by a straight translation along the push direction from
-          // far ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
-          // collision-free (checked exactly on the swept polygon).
-          const double a = f.angle_deg * M_PI / 180.0;
-          cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, np, 16), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<std::pair<double, int32_t>> cand;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const PersistencePair& p = pr.pairs[i];
+          if (!(p.birth > p.death)) continue;  // zero persistence (also +inf == +inf)
+          const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
+          cand.clear();
+          double volume = 0;
+          for (int64_t k = b; k < e; ++k) {
+            int32_t t = voids.void_tetrahedra[k];
+            volume += tetrahedron_volume(c, t);
+            if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
+            Pose q = tetrahedron_centroid_pose(c, t);
+            cand.push_back({g[0] * q.x + g[1] * q.y, t});
+          }
+          std::sort(cand.begin(), cand.end());
+          out.status[i] = PairStatus::kNoFreeCandidate;
+          for (const auto& [potential, t] : cand) {
+            Pose q = tetrahedron_centroid_pose(c, t);
+            if (checker.in_collision(q)) continue;
+            Cage cg;
+            cg.pair = int32_t(i);
+            cg.tetrahedron = t;
+            cg.pose = q;
+            cg.potential = potential;
+            cg.escape_level = voids.escape_level[t];
+            cg.escape_event = voids.escape_triangle[t] >= 0
+                                  ? int64_t(voids.escape_triangle[t])
+                                  : -1 - int64_t(voids.caged_component[t]);
+            cg.escape_energy = cg.escape_level - potential;
+            cg.paper_energy = p.birth - potential;
+            cg.void_tetrahedra = e - b;
+            cg.void_volume = volume;
+            if (o.push_reachability &&
+                cg.escape_energy >= o.min_energy) {  // pruned ones need no check
+              // The part must get there by a straight translation along the push direction from
+              // far ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
+              // collision-free (checked exactly on the swept polygon).
+              const double a = f.angle_deg * M_PI / 180.0;
+              cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
+            }
+            found[i] = cg;
+            has[i] = 1;
+            out.status[i] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
+                            : cg.reachable                      ? PairStatus::kCage
+                                                                : PairStatus::kUnreachable;
+            break;
+          }
         }
-        found[i] = cg;
-        has[i] = 1;
-        out.status[i] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
-                        : cg.reachable                      ? PairStatus::kCage
-                                                            : PairStatus::kUnreachable;
-        break;
-      }
-    }
-  });
+      });
   std::vector<Cage> ranked;
   for (size_t i = 0; i < np; ++i)
     if (has[i] && (out.status[i] == PairStatus::kCage || out.status[i] == PairStatus::kUnreachable))
@@ -168,7 +180,8 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   events.erase(std::unique(events.begin(), events.end()), events.end());
   std::vector<uint8_t> event_used(events.size(), 0);
   for (const Cage& cg : ranked) {
-    const size_t ev = size_t(std::lower_bound(events.begin(), events.end(), cg.escape_event) - events.begin());
+    const size_t ev =
+        size_t(std::lower_bound(events.begin(), events.end(), cg.escape_event) - events.begin());
     if (used[cg.tetrahedron]) {
       out.status[cg.pair] = PairStatus::kDuplicatePose;
       continue;

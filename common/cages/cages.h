@@ -51,8 +51,8 @@ struct Cage {
   double escape_energy = 0;  // escape_level - P(q)
   double paper_energy = 0;   // birth - P(q)
   int64_t void_tetrahedra = 0;
-  double void_volume = 0;    // lifted volume of the void's tetrahedra (units^2 * theta scale)
-  bool reachable = true;     // pushing only; always true under gravity
+  double void_volume = 0;  // lifted volume of the void's tetrahedra (units^2 * theta scale)
+  bool reachable = true;   // pushing only; always true under gravity
 };
 
 struct DirectionCages {
@@ -83,7 +83,7 @@ constexpr double kDefaultMinEnergy = 0.5;
 
 struct CageOptions {
   double min_energy = kDefaultMinEnergy;  // u_t, the paper's pruning threshold
-  bool push_reachability = false; // check the straight corridor from far ahead (pushing)
+  bool push_reachability = false;         // check the straight corridor from far ahead (pushing)
 };
 
 // The pose at the centroid of a tetrahedron of the periodic complex.

@@ -78,8 +78,7 @@ std::unique_ptr<PairDepthBackend> make_depth_backend(const std::string& name) {
                               ")");
 }
 
-CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part,
-                                   std::vector<ConvexPiece> gripper,
+CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<ConvexPiece> gripper,
                                    const std::string& depth_backend)
     : part_(std::move(part)),
       gripper_(std::move(gripper)),
@@ -123,8 +122,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       if (!is_placed) {
         const std::vector<Vec2>& src = part_[i].vertices;
         placed.vertices.resize(src.size());
-        for (size_t k = 0; k < src.size(); ++k)
-          placed.vertices[k] = place_point(c, s, q, src[k]);
+        for (size_t k = 0; k < src.size(); ++k) placed.vertices[k] = place_point(c, s, q, src[k]);
         placed.box = bounding_box(placed.vertices);
         is_placed = true;
       }
@@ -137,7 +135,8 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
 }
 
 bool CollisionChecker::in_collision(const Pose& q) const {
-  return for_each_overlapping_pair(q, [](const ConvexPiece&, const ConvexPiece&, size_t) { return true; });
+  return for_each_overlapping_pair(
+      q, [](const ConvexPiece&, const ConvexPiece&, size_t) { return true; });
 }
 
 double CollisionChecker::penetration_depth(const Pose& q) const {
@@ -160,7 +159,8 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
     const double d = backend.depth(a, b);
     out.depth = std::max(out.depth, d);
     const double lam = rotation_lipschitz_[i];
-    const double factor = per_piece_rotation ? 1.0 / std::sqrt(1.0 + lam * lam * inv_s2) : rho_factor;
+    const double factor =
+        per_piece_rotation ? 1.0 / std::sqrt(1.0 + lam * lam * inv_s2) : rho_factor;
     if (d - eps > 0) out.clearance = std::max(out.clearance, (d - eps) * factor);
     return false;
   });

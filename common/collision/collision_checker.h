@@ -44,9 +44,9 @@ class CollisionChecker {
   // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
   // overlapping convex pairs of their depth; 0 if not in collision.
   double penetration_depth(const Pose& q) const;
-  // The sound lifted ball radius before the shrink factor nu (docs/design.md, "Sampling and the ball radius"):
-  // max over overlapping pairs (i, j) of max(d_ij - eps, 0) / sqrt(1 + lambda_i^2 / s^2),
-  // where d_ij is the pair's depth and lambda_i bounds how fast part piece i's support
+  // The sound lifted ball radius before the shrink factor nu (docs/design.md, "Sampling and the
+  // ball radius"): max over overlapping pairs (i, j) of max(d_ij - eps, 0) / sqrt(1 + lambda_i^2 /
+  // s^2), where d_ij is the pair's depth and lambda_i bounds how fast part piece i's support
   // function changes under rotation about the part origin. A motion (dt, dtheta) changes the
   // pair's overlap along any direction by at most |dt| + lambda_i |dtheta|
   // <= sqrt(1 + lambda_i^2 / s^2) |(dt, s dtheta)|, so the pair, and the pose, stay in

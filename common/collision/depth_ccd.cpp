@@ -6,9 +6,10 @@
 //  * The 3-D Minkowski difference of the prisms is (A - B) x [zlo, zhi] with zlo <= -1.6h and
 //    zhi >= 1.6h, whose depth is min(depth_xy, |zlo|, zhi). We take h = kHalfHeightFactor *
 //    (largest box side of either polygon) = 2 * size; the 2-D depth never exceeds the smaller
-//    polygon's width (<= size), so 1.6h >= 3.2 depth_xy and the top and bottom faces are never the nearest: the 3-D depth is the 2-D depth. A
-//    much taller prism (h = 100 or 1000 x the size) is worse, not safer: the polytope's faces
-//    become needle-thin and libccd's EPA stops converging (it loops without end on some pairs).
+//    polygon's width (<= size), so 1.6h >= 3.2 depth_xy and the top and bottom faces are never the
+//    nearest: the 3-D depth is the 2-D depth. A much taller prism (h = 100 or 1000 x the size) is
+//    worse, not safer: the polytope's faces become needle-thin and libccd's EPA stops converging
+//    (it loops without end on some pairs).
 //  * EPA's polytope has support points of the Minkowski difference as vertices and is a closed
 //    surface around the origin, so the ray from the origin along the true minimising direction
 //    meets one of its faces inside the difference: the distance to the nearest face, which is
@@ -113,8 +114,8 @@ class CcdDepthBackend final : public PairDepthBackend {
     const size_t na = a.vertices.size(), nb = b.vertices.size();
     if (na < 3 || nb < 3) return 0;
     const Span sa = span_of(a.vertices.data(), na), sb = span_of(b.vertices.data(), nb);
-    const double size = std::max(
-        {sa.hi_x - sa.lo_x, sa.hi_y - sa.lo_y, sb.hi_x - sb.lo_x, sb.hi_y - sb.lo_y});
+    const double size =
+        std::max({sa.hi_x - sa.lo_x, sa.hi_y - sa.lo_y, sb.hi_x - sb.lo_x, sb.hi_y - sb.lo_y});
     if (!(size > 0)) return 0;
     const double h = kHalfHeightFactor * size;
     const double scale = std::max({sa.max_abs, sb.max_abs, 2 * h});

@@ -9,7 +9,7 @@ namespace ebcs {
 namespace {
 constexpr double kPointsPerColumn = 32;
 constexpr double kTiny = 1e-300;  // a conflict's depth is never reported as 0 (no conflict)
-}
+}  // namespace
 
 OmittedCopies::OmittedCopies(const std::vector<std::array<double, 3>>& position,
                              const std::vector<double>& weight, double period)
@@ -78,8 +78,8 @@ double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double rea
       if (dx * dx + dy * dy - wc - r2 > 2e-6 * (std::abs(r2) + wc) + margin_abs) continue;
       const Point* first = points_.data() + column_offset_[col];
       const Point* last = points_.data() + column_offset_[col + 1];
-      const Point* p = std::lower_bound(first, last, zlo,
-                                        [](const Point& a, double z) { return a.z < z; });
+      const Point* p =
+          std::lower_bound(first, last, zlo, [](const Point& a, double z) { return a.z < z; });
       for (; p != last && p->z <= zhi; ++p) {
         const double ex = p->x - c[0], ey = p->y - c[1], ez = p->z + dz - c[2];
         const double power = ex * ex + ey * ey + ez * ez - p->w - r2;
@@ -91,8 +91,8 @@ double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double rea
   return deepest;
 }
 
-double OmittedCopies::conflict_depth(const std::array<double, 3>& c, double r2, double a,
-                                     double b, double padding) const {
+double OmittedCopies::conflict_depth(const std::array<double, 3>& c, double r2, double a, double b,
+                                     double padding) const {
   const double L = period_, lo = a - padding, hi = b + padding;
   // Every point that can conflict lies within this distance of the centre (any weight <= wmax).
   const double reach = std::sqrt(std::max(r2 + wmax_, 0.0)) * (1 + 1e-6) + 1e-9 * L;

@@ -44,14 +44,14 @@ struct RawCell {
 };
 
 struct PaddedTriangulation {
-  std::vector<RawCell> cells;  // owned cells, finite and infinite
+  std::vector<RawCell> cells;                // owned cells, finite and infinite
   std::vector<uint8_t> base_vertex_present;  // 0: hidden by other weighted points
   std::vector<uint8_t> base_vertex_in_alpha;
   // Every owned finite cell's orthosphere provably meets no point beyond the padding: the
   // owned cells are then exactly those of the periodic regular triangulation.
   bool padding_sufficient = true;
   int64_t cells_failing_padding = 0;
-  int64_t points_inserted = 0;   // base points plus copies
+  int64_t points_inserted = 0;  // base points plus copies
   int64_t finite_cells_total = 0;
   bool degenerate = false;  // an owned simplex uses two copies of one point (period too short)
   // When padding_sufficient is false: how far beyond the base period the conflicting copies

@@ -214,8 +214,8 @@ class DirectClassifier {
       }
     }
     if (radius_(v->point(), 0) != CGAL::POSITIVE) {
-      const Vertex_handle nearest =
-          tr_.nearest_power_vertex(tr_.geom_traits().construct_point_3_object()(v->point()), v->cell());
+      const Vertex_handle nearest = tr_.nearest_power_vertex(
+          tr_.geom_traits().construct_point_3_object()(v->point()), v->cell());
       if (side_(v->point(), nearest->point()) != CGAL::ON_BOUNDED_SIDE) return true;
     }
     for (const Cell_handle& r : star_) {
@@ -234,7 +234,8 @@ class DirectClassifier {
   // the classification is unchanged.
   static bool apart(const Wp& a, const Wp& b) {
     const double dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
-    const double reach = std::sqrt(std::max(a.weight(), 0.0)) + std::sqrt(std::max(b.weight(), 0.0));
+    const double reach =
+        std::sqrt(std::max(a.weight(), 0.0)) + std::sqrt(std::max(b.weight(), 0.0));
     return dx * dx + dy * dy + dz * dz > reach * reach * (1 + 1e-9) + 1e-300;
   }
   // Whether two of the finite vertices of c other than `skip` have disjoint balls.
@@ -474,8 +475,8 @@ using CopyPoint = std::pair<Wp, Copy>;
 
 // The copies (any shift, 0 included) with z in the window [lo1, hi1) but not in [lo0, hi0)
 // (empty when lo0 == hi0), leaving out the base points marked in `skip` (if given).
-std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, double hi0,
-                            double lo1, double hi1, const std::vector<uint8_t>* skip = nullptr) {
+std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, double hi0, double lo1,
+                            double hi1, const std::vector<uint8_t>* skip = nullptr) {
   const double L = in.period;
   std::vector<CopyPoint> points;
   if (lo0 == hi0) points.reserve(size_t(double(in.position.size()) * (hi1 - lo1) / L * 1.05));
@@ -506,8 +507,9 @@ class DirectSlab {
     if (extracted_)
       for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
     extracted_ = true;
-    ::ebcs::extract(rt_, in, win, omitted,
-                    [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
+    ::ebcs::extract(
+        rt_, in, win, omitted,
+        [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
   }
 
  private:
@@ -534,7 +536,8 @@ class ReferenceSlab {
     Timer t_alpha;
     Alpha alpha(rt, 0);
     out.alpha_seconds = t_alpha.seconds();
-    ::ebcs::extract(alpha, in, win, omitted, [&] { return ReferenceClassifier(alpha); }, out);
+    ::ebcs::extract(
+        alpha, in, win, omitted, [&] { return ReferenceClassifier(alpha); }, out);
   }
 
  private:

@@ -21,8 +21,8 @@ constexpr int32_t kBucketGrain = 2048;
 template <class Record, class ForEach>
 void bucket_records(size_t num_items, int32_t num_buckets, ForEach for_each,
                     std::vector<int64_t>& offset, std::vector<Record>& out) {
-  const size_t slices = std::clamp<size_t>(
-      size_t(tbb::this_task_arena::max_concurrency()), 1, std::max<size_t>(1, num_items / 4096));
+  const size_t slices = std::clamp<size_t>(size_t(tbb::this_task_arena::max_concurrency()), 1,
+                                           std::max<size_t>(1, num_items / 4096));
   const size_t nb = size_t(num_buckets);
   std::vector<int64_t> cursor(slices * nb, 0);  // per slice: count, then next position
   const auto slice_range = [&](size_t s) {
@@ -223,7 +223,8 @@ void assemble_periodic_complex(const std::vector<RawCell>& cells, const MatchedF
         for (int e = 0; e < 6; ++e) {
           const int a = kEdgeVerts[e][0], b = kEdgeVerts[e][1];
           if (c.rank[b] == kInfiniteRank) continue;
-          put(c.rank[a], edge_value(c.rank[b], c.shift[b] - c.shift[a], (c.edge_in_alpha >> e) & 1));
+          put(c.rank[a],
+              edge_value(c.rank[b], c.shift[b] - c.shift[a], (c.edge_in_alpha >> e) & 1));
         }
       },
       edge_offset, edge_rec);

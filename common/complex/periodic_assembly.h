@@ -18,10 +18,10 @@ namespace ebcs {
 
 // A finite triangle of an owned cell, filed under its lowest rank r0.
 struct FaceRecord {
-  int32_t r1, r2;      // the other two ranks, ascending
-  int32_t cell;        // index into the owned cells
-  int8_t s1, s2;       // shifts of r1 and r2 relative to r0
-  uint8_t local;       // the facet opposite this vertex of the cell (rank order)
+  int32_t r1, r2;  // the other two ranks, ascending
+  int32_t cell;    // index into the owned cells
+  int8_t s1, s2;   // shifts of r1 and r2 relative to r0
+  uint8_t local;   // the facet opposite this vertex of the cell (rank order)
   uint8_t in_alpha;
 };
 

@@ -25,9 +25,9 @@ struct Attempt {
 }  // namespace
 
 Complex build_periodic_complex(const std::vector<double>& x, const std::vector<double>& y,
-                               const std::vector<double>& theta,
-                               const std::vector<double>& radius, double theta_scale,
-                               const BBox& box, const PeriodicComplexOptions& options,
+                               const std::vector<double>& theta, const std::vector<double>& radius,
+                               double theta_scale, const BBox& box,
+                               const PeriodicComplexOptions& options,
                                PeriodicComplexReport* report) {
   Timer total;
   PeriodicComplexReport local_report;
@@ -36,7 +36,8 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   if (y.size() != n || theta.size() != n || radius.size() != n)
     throw std::invalid_argument("build_periodic_complex: array lengths differ");
   if (n < 4) throw std::invalid_argument("build_periodic_complex: need at least 4 samples");
-  if (n >= (size_t(1) << 30)) throw std::invalid_argument("build_periodic_complex: too many samples");
+  if (n >= (size_t(1) << 30))
+    throw std::invalid_argument("build_periodic_complex: too many samples");
   const double L = kTwoPi * theta_scale;
 
   // Canonical rank: lexicographic lifted position (then sample index), so the complex does
@@ -131,12 +132,13 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
       if (att.faces.consistent) break;
     }
     if (padding >= 2 * L)
-      throw std::runtime_error("could not build a consistent periodic triangulation even with "
-                               "two whole copies on each side (" +
-                               (att.raw.padding_sufficient ? att.faces.problem
-                                                           : std::to_string(att.raw.cells_failing_padding) +
-                                                                 " cells reach beyond the padding") +
-                               "); are the samples far too sparse?");
+      throw std::runtime_error(
+          "could not build a consistent periodic triangulation even with "
+          "two whole copies on each side (" +
+          (att.raw.padding_sufficient ? att.faces.problem
+                                      : std::to_string(att.raw.cells_failing_padding) +
+                                            " cells reach beyond the padding") +
+          "); are the samples far too sparse?");
     // Next padding: how deep the conflicting copies lay, with a margin (cells change when the
     // padding grows, so at least a 1.5x step), capped at two whole periods. Only the copies
     // of the wider band are inserted.

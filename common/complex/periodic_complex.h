@@ -47,14 +47,14 @@ struct PeriodicComplexOptions {
   // Of the period. 0.12 suffices in one go for obj1..obj7 in the parallel jaw at 5k-200k
   // samples (0.08 fails for some); a failure costs an extension and a second extraction.
   double initial_padding_fraction = 0.12;
-  double frame_margin_fraction = 0.05;      // of the pose box's larger side
+  double frame_margin_fraction = 0.05;  // of the pose box's larger side
   // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
   // not depend on it.
   int slabs = 2;
 };
 
 struct PeriodicComplexReport {
-  double padding = 0;           // the padding that succeeded
+  double padding = 0;  // the padding that succeeded
   int padding_attempts = 0;
   int64_t frame_points = 0;
   int64_t hidden_samples = 0;
@@ -67,9 +67,9 @@ struct PeriodicComplexReport {
 // Samples: lifted x, y, theta (radians, any value; wrapped to [0, 2 pi)), ball radius.
 // box: the pose box that contains every colliding pose.
 Complex build_periodic_complex(const std::vector<double>& x, const std::vector<double>& y,
-                               const std::vector<double>& theta,
-                               const std::vector<double>& radius, double theta_scale,
-                               const BBox& box, const PeriodicComplexOptions& options,
+                               const std::vector<double>& theta, const std::vector<double>& radius,
+                               double theta_scale, const BBox& box,
+                               const PeriodicComplexOptions& options,
                                PeriodicComplexReport* report = nullptr);
 
 }  // namespace ebcs

@@ -29,8 +29,8 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds,
-                                                       CGAL::No_constraint_intersection_tag>;
+using CDT =
+    CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 using Face_handle = CDT::Face_handle;
 
 // Flood fill from `start`, never crossing constraints; constrained edges met go to `border`.
@@ -108,8 +108,9 @@ void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
     insert_ring(poly.outer);
     for (const Ring& h : poly.holes) insert_ring(h);
   } catch (const CDT::Intersection_of_constraints_exception&) {
-    throw InputError("convex decomposition: the polygon's boundaries intersect (the shape was "
-                     "not validated)");
+    throw InputError(
+        "convex decomposition: the polygon's boundaries intersect (the shape was "
+        "not validated)");
   }
   if (cdt.dimension() < 2) return;
   mark_nesting(cdt);

@@ -54,8 +54,8 @@ Shape disc_fingers(double radius, const std::vector<Vec2>& centres, int segments
 }
 
 std::vector<Vec2> ring_centres(int n, double ring_radius, double phase_deg) {
-  if (n < 1) throw std::invalid_argument("ring needs at least 1 finger (got " +
-                                         std::to_string(n) + ")");
+  if (n < 1)
+    throw std::invalid_argument("ring needs at least 1 finger (got " + std::to_string(n) + ")");
   if (!std::isfinite(ring_radius) || ring_radius < 0)
     throw std::invalid_argument("ring radius must be finite and non-negative");
   if (!std::isfinite(phase_deg)) throw std::invalid_argument("phase must be finite");

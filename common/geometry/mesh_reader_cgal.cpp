@@ -128,7 +128,8 @@ Shape read_mesh(const std::string& path) {
     throw InputError(path + ": cannot read mesh: " + e.what());
   }
   if (!ok && faces.empty())
-    throw InputError(path + ": cannot read mesh: no triangles (no faces found; the file is "
+    throw InputError(path +
+                     ": cannot read mesh: no triangles (no faces found; the file is "
                      "empty, has only vertices, or is malformed)");
   if (!ok) throw InputError(path + ": cannot read mesh (malformed or unsupported file)");
 
@@ -173,7 +174,8 @@ Shape read_mesh(const std::string& path) {
   }
   if (triangles == 0) throw InputError(path + ": mesh has no triangles (no faces were read)");
   if (pieces.empty())
-    throw InputError(path + ": mesh has zero area seen from above: every triangle is degenerate "
+    throw InputError(path +
+                     ": mesh has zero area seen from above: every triangle is degenerate "
                      "after projection onto the xy plane");
 
   CGAL::Polygon_set_2<Epeck> silhouette;
@@ -188,8 +190,8 @@ Shape read_mesh(const std::string& path) {
     // the outline at a vertex (kept, so that validation names the problem).
     std::vector<Polygon> outlines;
     std::vector<Ring> holes;
-    for (auto& cycle : split_at_repeated_vertices(simplify_ring(
-             points_of(pwh.outer_boundary().vertices_begin(), pwh.outer_boundary().vertices_end())))) {
+    for (auto& cycle : split_at_repeated_vertices(simplify_ring(points_of(
+             pwh.outer_boundary().vertices_begin(), pwh.outer_boundary().vertices_end())))) {
       std::vector<EPoint> ring = simplify_ring(cycle);
       if (ring.size() < 3) continue;
       if (EPolygon(ring.begin(), ring.end()).orientation() == CGAL::COUNTERCLOCKWISE)

@@ -80,7 +80,8 @@ double support_rotation_lipschitz(const std::vector<Vec2>& v) {
     double lo = normal_angle((k + n - 1) % n, k), hi = normal_angle(k, (k + 1) % n);
     while (hi < lo) hi += 2 * M_PI;
     const double alpha = std::atan2(v[k].y, v[k].x);
-    best = std::max({best, r * std::fabs(std::sin(alpha - lo)), r * std::fabs(std::sin(alpha - hi))});
+    best =
+        std::max({best, r * std::fabs(std::sin(alpha - lo)), r * std::fabs(std::sin(alpha - hi))});
     for (double crit : {alpha - M_PI / 2, alpha + M_PI / 2}) {
       double c = crit;
       while (c < lo) c += 2 * M_PI;
@@ -90,7 +91,6 @@ double support_rotation_lipschitz(const std::vector<Vec2>& v) {
   }
   return std::min(rmax, best * (1 + 1e-9) + 1e-12 * rmax);
 }
-
 
 std::vector<double> rotation_lipschitz(const PreparedShape& part) {
   std::vector<double> out;

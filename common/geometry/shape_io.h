@@ -30,9 +30,9 @@ PreparedShape prepare_shape(Shape shape);
 
 // The part in its rotation frame: translated so its rotation centre is the origin.
 struct PartFrame {
-  PreparedShape shape;    // translated part
-  Vec2 rotation_center;   // in the part file's coordinates
-  double rho = 0;         // max distance from the rotation centre to a vertex
+  PreparedShape shape;   // translated part
+  Vec2 rotation_center;  // in the part file's coordinates
+  double rho = 0;        // max distance from the rotation centre to a vertex
 };
 Vec2 area_centroid(const Shape& shape);
 // rotation_center: std::nullopt means the area centroid.

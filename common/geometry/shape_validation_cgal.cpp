@@ -62,9 +62,9 @@ CGAL::Orientation ring_orientation(const Ring& r) {
 }
 
 struct Edge {
-  int ring;     // -1 outer, k hole k
-  size_t index; // edge from vertex index to index+1 (mod n)
-  size_t n;     // vertex count of its ring
+  int ring;      // -1 outer, k hole k
+  size_t index;  // edge from vertex index to index+1 (mod n)
+  size_t n;      // vertex count of its ring
   P2 a, b;
   double xmin, xmax, ymin, ymax;
 };
@@ -105,15 +105,15 @@ void check_intersections(const Polygon& poly, size_t pi, size_t npolys, const st
           if (fold)
             throw InputError(source + ": self-intersecting ring (" + ring_name(pi, e.ring, npolys) +
                              ": adjacent edges " + std::to_string(first.index + 1) + " and " +
-                             std::to_string(second.index + 1) + " overlap, the boundary "
+                             std::to_string(second.index + 1) +
+                             " overlap, the boundary "
                              "doubles back)");
           continue;
         }
         if (CGAL::do_intersect(S2(e.a, e.b), S2(f.a, f.b)))
           throw InputError(source + ": self-intersecting ring (" + ring_name(pi, e.ring, npolys) +
                            ": edges " + std::to_string(std::min(e.index, f.index) + 1) + " and " +
-                           std::to_string(std::max(e.index, f.index) + 1) +
-                           " cross or touch)");
+                           std::to_string(std::max(e.index, f.index) + 1) + " cross or touch)");
       } else if (CGAL::do_intersect(S2(e.a, e.b), S2(f.a, f.b))) {
         const Edge& lo = e.ring < f.ring ? e : f;
         const Edge& hi = e.ring < f.ring ? f : e;
@@ -156,7 +156,8 @@ void validate_and_orient(Shape& shape, const std::string& source) {
   for (size_t pi = 0; pi < np; ++pi) {
     Polygon& poly = shape.polygons[pi];
     check_ring(poly.outer, pi, -1, np, source);
-    for (size_t h = 0; h < poly.holes.size(); ++h) check_ring(poly.holes[h], pi, int(h), np, source);
+    for (size_t h = 0; h < poly.holes.size(); ++h)
+      check_ring(poly.holes[h], pi, int(h), np, source);
     check_intersections(poly, pi, np, source);
     // No boundaries meet, so one vertex decides containment of a whole ring.
     for (size_t h = 0; h < poly.holes.size(); ++h) {

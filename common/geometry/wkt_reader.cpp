@@ -79,11 +79,12 @@ class WktParser {
   }
   [[noreturn]] void fail_not_wkt(const std::string& what) { fail_not_wkt(what, pos_); }
   [[noreturn]] void fail_not_wkt(const std::string& what, size_t at) {
-    throw InputError(source_ + ": not WKT: " + what + " at " + where(at) + " (found " +
-                     found(at) + ")");
+    throw InputError(source_ + ": not WKT: " + what + " at " + where(at) + " (found " + found(at) +
+                     ")");
   }
   [[noreturn]] void fail_empty(const std::string& what) {
-    throw InputError(source_ + ": empty geometry (" + what + "): a part or gripper needs at "
+    throw InputError(source_ + ": empty geometry (" + what +
+                     "): a part or gripper needs at "
                      "least one polygon");
   }
   bool try_empty() {
@@ -153,8 +154,9 @@ class WktParser {
       p.y = number();
       skip_ws();
       if (pos_ < s_.size() && s_[pos_] != ',' && s_[pos_] != ')')
-        fail_not_wkt("expected ',' or ')' after a coordinate pair (only 2-D coordinates are "
-                     "supported)");
+        fail_not_wkt(
+            "expected ',' or ')' after a coordinate pair (only 2-D coordinates are "
+            "supported)");
       r.push_back(p);
     } while (accept(','));
     expect(')');

@@ -39,7 +39,8 @@ std::string random_suffix() {
 
 void fsync_path(const std::string& path, int flags, const std::string& what) {
   int fd = ::open(path.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(path + ": cannot open " + what + " to sync: " + errno_text());
+  if (fd < 0)
+    throw std::runtime_error(path + ": cannot open " + what + " to sync: " + errno_text());
   int rc = ::fsync(fd);
   int err = errno;
   ::close(fd);
@@ -107,7 +108,7 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   split_path(final_, dir, name);
   if (name.empty() || name == "." || name == "..")
     throw std::invalid_argument("output path '" + final_ + "' does not name a file");
-  struct stat st{};
+  struct stat st {};
   if (::stat(final_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw std::runtime_error(final_ + ": is a folder; cannot write an output there");
   const std::string host = host_tag();

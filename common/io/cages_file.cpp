@@ -20,77 +20,79 @@ void write_cages(const std::string& path, const CagesFile& cf) {
   std::map<std::string, std::string> params = cf.parameters;
   params["filtration_content_sha256"] = cf.filtration_content_sha256;
   params["cages_content_sha256"] = cages_content_sha256(cf);
-  write_stage_file(path, kCagesFormat, kCagesFormatVersion, "ebcs-persistence", cf.threads, params,
-                   cf.timings, [&](h5::File& f) {
-    f.set_attr("num_directions", int64_t(cf.directions.size()));
-    for (size_t k = 0; k < cf.directions.size(); ++k) {
-      // The compact diagram: rows for the pairs with positive persistence, a count for the
-      // others (extract_cages gives it so already; a hand-made DirectionCages is compacted).
-      DirectionCages compacted;
-      const DirectionCages* dp = &cf.directions[k];
-      for (const PersistencePair& pp : dp->pairs)
-        if (!(pp.birth > pp.death)) {
-          compacted = *dp;
-          drop_zero_persistence_pairs(compacted);
-          dp = &compacted;
-          break;
+  write_stage_file(
+      path, kCagesFormat, kCagesFormatVersion, "ebcs-persistence", cf.threads, params, cf.timings,
+      [&](h5::File& f) {
+        f.set_attr("num_directions", int64_t(cf.directions.size()));
+        for (size_t k = 0; k < cf.directions.size(); ++k) {
+          // The compact diagram: rows for the pairs with positive persistence, a count for the
+          // others (extract_cages gives it so already; a hand-made DirectionCages is compacted).
+          DirectionCages compacted;
+          const DirectionCages* dp = &cf.directions[k];
+          for (const PersistencePair& pp : dp->pairs)
+            if (!(pp.birth > pp.death)) {
+              compacted = *dp;
+              drop_zero_persistence_pairs(compacted);
+              dp = &compacted;
+              break;
+            }
+          const DirectionCages& d = *dp;
+          if (d.status.size() != d.pairs.size())
+            throw std::invalid_argument("write_cages: status and pairs differ in length");
+          h5::Group g = f.create_group("directions/" + std::to_string(k));
+          g.set_attr("angle_deg", d.angle_deg);
+          g.set_attr("force", d.force);
+          std::vector<int32_t> bt, dt;
+          std::vector<double> bv, dv;
+          std::vector<uint8_t> st;
+          for (size_t i = 0; i < d.pairs.size(); ++i) {
+            bt.push_back(d.pairs[i].birth_triangle);
+            dt.push_back(d.pairs[i].death_tetrahedron);
+            bv.push_back(d.pairs[i].birth);
+            dv.push_back(d.pairs[i].death);
+            st.push_back(uint8_t(d.status[i]));
+          }
+          h5::Group p = g.create_group("diagram");
+          p.write("birth_triangle", bt);
+          p.write("death_tetrahedron", dt);
+          p.write("birth", bv);
+          p.write("death", dv);
+          p.write("status", st);
+          p.set_attr("zero_persistence_pairs", d.zero_persistence_pairs);
+          p.set_attr("status_codes",
+                     "0 cage, 2 no-free-candidate, 3 below-min-energy, "
+                     "4 unreachable, 5 duplicate-pose, 6 same-escape");
+          std::vector<double> pose, pot, esc_level, esc, paper, vol;
+          std::vector<int32_t> pair, tet;
+          std::vector<int64_t> size, event;
+          std::vector<uint8_t> reach;
+          for (const Cage& c : d.cages) {
+            pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
+            pot.push_back(c.potential);
+            esc_level.push_back(c.escape_level);
+            esc.push_back(c.escape_energy);
+            paper.push_back(c.paper_energy);
+            vol.push_back(c.void_volume);
+            pair.push_back(c.pair);
+            tet.push_back(c.tetrahedron);
+            size.push_back(c.void_tetrahedra);
+            event.push_back(c.escape_event);
+            reach.push_back(c.reachable);
+          }
+          h5::Group c = g.create_group("cages");
+          c.write("pose", pose, 3);
+          c.write("potential", pot);
+          c.write("escape_level", esc_level);
+          c.write("escape_energy", esc);
+          c.write("paper_energy", paper);
+          c.write("void_volume", vol);
+          c.write("pair", pair);
+          c.write("tetrahedron", tet);
+          c.write("void_tetrahedra", size);
+          c.write("escape_event", event);
+          c.write("reachable", reach);
         }
-      const DirectionCages& d = *dp;
-      if (d.status.size() != d.pairs.size())
-        throw std::invalid_argument("write_cages: status and pairs differ in length");
-      h5::Group g = f.create_group("directions/" + std::to_string(k));
-      g.set_attr("angle_deg", d.angle_deg);
-      g.set_attr("force", d.force);
-      std::vector<int32_t> bt, dt;
-      std::vector<double> bv, dv;
-      std::vector<uint8_t> st;
-      for (size_t i = 0; i < d.pairs.size(); ++i) {
-        bt.push_back(d.pairs[i].birth_triangle);
-        dt.push_back(d.pairs[i].death_tetrahedron);
-        bv.push_back(d.pairs[i].birth);
-        dv.push_back(d.pairs[i].death);
-        st.push_back(uint8_t(d.status[i]));
-      }
-      h5::Group p = g.create_group("diagram");
-      p.write("birth_triangle", bt);
-      p.write("death_tetrahedron", dt);
-      p.write("birth", bv);
-      p.write("death", dv);
-      p.write("status", st);
-      p.set_attr("zero_persistence_pairs", d.zero_persistence_pairs);
-      p.set_attr("status_codes", "0 cage, 2 no-free-candidate, 3 below-min-energy, "
-                                 "4 unreachable, 5 duplicate-pose, 6 same-escape");
-      std::vector<double> pose, pot, esc_level, esc, paper, vol;
-      std::vector<int32_t> pair, tet;
-      std::vector<int64_t> size, event;
-      std::vector<uint8_t> reach;
-      for (const Cage& c : d.cages) {
-        pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
-        pot.push_back(c.potential);
-        esc_level.push_back(c.escape_level);
-        esc.push_back(c.escape_energy);
-        paper.push_back(c.paper_energy);
-        vol.push_back(c.void_volume);
-        pair.push_back(c.pair);
-        tet.push_back(c.tetrahedron);
-        size.push_back(c.void_tetrahedra);
-        event.push_back(c.escape_event);
-        reach.push_back(c.reachable);
-      }
-      h5::Group c = g.create_group("cages");
-      c.write("pose", pose, 3);
-      c.write("potential", pot);
-      c.write("escape_level", esc_level);
-      c.write("escape_energy", esc);
-      c.write("paper_energy", paper);
-      c.write("void_volume", vol);
-      c.write("pair", pair);
-      c.write("tetrahedron", tet);
-      c.write("void_tetrahedra", size);
-      c.write("escape_event", event);
-      c.write("reachable", reach);
-    }
-  });
+      });
 }
 
 CagesFile read_cages(const std::string& path) {
@@ -113,9 +115,11 @@ CagesFile read_cages(const std::string& path) {
     if (d.zero_persistence_pairs < 0) throw InputError(path + ": negative zero_persistence_pairs");
     for (size_t i = 0; i < bt.size(); ++i) {
       d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
-      if (st[i] > kMaxPairStatus) throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
+      if (st[i] > kMaxPairStatus)
+        throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
       if (!(bv[i] > dv[i]) || PairStatus(st[i]) == PairStatus::kZeroPersistence)
-        throw InputError(path + ": a zero-persistence pair stored as a row (they are only counted)");
+        throw InputError(path +
+                         ": a zero-persistence pair stored as a row (they are only counted)");
       d.status.push_back(PairStatus(st[i]));
     }
     h5::Group c = g.open_group("cages");
@@ -146,8 +150,8 @@ CagesFile read_cages(const std::string& path) {
       cg.escape_event = event[i];
       cg.reachable = reach[i];
       if (cg.pair < 0 || size_t(cg.pair) >= d.pairs.size())
-        throw InputError(path + ": cage " + std::to_string(i) + " names pair " + std::to_string(cg.pair) +
-                         " of " + std::to_string(d.pairs.size()));
+        throw InputError(path + ": cage " + std::to_string(i) + " names pair " +
+                         std::to_string(cg.pair) + " of " + std::to_string(d.pairs.size()));
       d.cages.push_back(cg);
     }
     cf.directions.push_back(std::move(d));

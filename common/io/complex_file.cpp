@@ -39,42 +39,42 @@ void write_complex(const std::string& path, const ComplexFile& c) {
   params["complex_content_sha256"] = complex_content_sha256(c);
   write_stage_file(path, kComplexFormat, kComplexFormatVersion, "ebcs-triangulate", c.threads,
                    params, c.timings, [&](h5::File& f) {
-    f.set_attr("theta_scale", cx.theta_scale);
-    f.set_attr("period", cx.period);
-    f.set_attr("euler_characteristic", c.euler_whole);
-    f.set_attr("num_vertices", int64_t(cx.num_vertices()));
-    f.set_attr("num_edges", int64_t(cx.num_edges()));
-    f.set_attr("num_triangles", int64_t(cx.num_triangles()));
-    f.set_attr("num_tetrahedra", int64_t(cx.num_tetrahedra()));
-    f.set_attr("hidden_samples", c.hidden_samples);
-    f.set_attr("frame_points", c.frame_points);
-    f.set_attr("padding", c.padding);
+                     f.set_attr("theta_scale", cx.theta_scale);
+                     f.set_attr("period", cx.period);
+                     f.set_attr("euler_characteristic", c.euler_whole);
+                     f.set_attr("num_vertices", int64_t(cx.num_vertices()));
+                     f.set_attr("num_edges", int64_t(cx.num_edges()));
+                     f.set_attr("num_triangles", int64_t(cx.num_triangles()));
+                     f.set_attr("num_tetrahedra", int64_t(cx.num_tetrahedra()));
+                     f.set_attr("hidden_samples", c.hidden_samples);
+                     f.set_attr("frame_points", c.frame_points);
+                     f.set_attr("padding", c.padding);
 
-    h5::Group v = f.create_group("vertices");
-    v.write("position", flatten(cx.vertex_position), 3);
-    v.write("radius", cx.vertex_radius);
-    v.write("sample_index", cx.vertex_sample);
-    v.write("in_alpha", cx.vertex_in_alpha);
-    h5::Group e = f.create_group("edges");
-    e.write("vertices", flatten(cx.edges), 2);
-    e.write("shift", flatten(cx.edge_shift), 2);
-    e.write("in_alpha", cx.edge_in_alpha);
-    h5::Group t = f.create_group("triangles");
-    t.write("vertices", flatten(cx.triangles), 3);
-    t.write("shift", flatten(cx.triangle_shift), 3);
-    t.write("in_alpha", cx.triangle_in_alpha);
-    t.write("edges", flatten(cx.triangle_edges), 3);
-    t.write("cofaces", flatten(cx.triangle_cofaces), 2);
-    h5::Group k = f.create_group("tetrahedra");
-    k.write("vertices", flatten(cx.tetrahedra), 4);
-    k.write("shift", flatten(cx.tetrahedron_shift), 4);
-    k.write("in_alpha", cx.tetrahedron_in_alpha);
-    k.write("triangles", flatten(cx.tetrahedron_triangles), 4);
-    // (Version 1 also wrote tetrahedra/touches_outside, which no reader used and any can
-    // derive from triangles/cofaces.)
+                     h5::Group v = f.create_group("vertices");
+                     v.write("position", flatten(cx.vertex_position), 3);
+                     v.write("radius", cx.vertex_radius);
+                     v.write("sample_index", cx.vertex_sample);
+                     v.write("in_alpha", cx.vertex_in_alpha);
+                     h5::Group e = f.create_group("edges");
+                     e.write("vertices", flatten(cx.edges), 2);
+                     e.write("shift", flatten(cx.edge_shift), 2);
+                     e.write("in_alpha", cx.edge_in_alpha);
+                     h5::Group t = f.create_group("triangles");
+                     t.write("vertices", flatten(cx.triangles), 3);
+                     t.write("shift", flatten(cx.triangle_shift), 3);
+                     t.write("in_alpha", cx.triangle_in_alpha);
+                     t.write("edges", flatten(cx.triangle_edges), 3);
+                     t.write("cofaces", flatten(cx.triangle_cofaces), 2);
+                     h5::Group k = f.create_group("tetrahedra");
+                     k.write("vertices", flatten(cx.tetrahedra), 4);
+                     k.write("shift", flatten(cx.tetrahedron_shift), 4);
+                     k.write("in_alpha", cx.tetrahedron_in_alpha);
+                     k.write("triangles", flatten(cx.tetrahedron_triangles), 4);
+                     // (Version 1 also wrote tetrahedra/touches_outside, which no reader used and
+                     // any can derive from triangles/cofaces.)
 
-    write_geometry(f, c.geometry);
-  });
+                     write_geometry(f, c.geometry);
+                   });
 }
 
 ComplexFile read_complex(const std::string& path) {
@@ -138,15 +138,18 @@ ComplexFile read_complex(const std::string& path) {
     for (int32_t j : cx.triangles[i])
       if (!in_range(j, nv, false)) throw InputError(path + ": triangle vertex index out of range");
     for (int32_t j : cx.triangle_edges[i])
-      if (!in_range(j, cx.edges.size(), false)) throw InputError(path + ": triangle edge index out of range");
+      if (!in_range(j, cx.edges.size(), false))
+        throw InputError(path + ": triangle edge index out of range");
     for (int32_t j : cx.triangle_cofaces[i])
       if (!in_range(j, nk, true)) throw InputError(path + ": triangle coface index out of range");
   }
   for (size_t i = 0; i < nk; ++i) {
     for (int32_t j : cx.tetrahedra[i])
-      if (!in_range(j, nv, false)) throw InputError(path + ": tetrahedron vertex index out of range");
+      if (!in_range(j, nv, false))
+        throw InputError(path + ": tetrahedron vertex index out of range");
     for (int32_t j : cx.tetrahedron_triangles[i])
-      if (!in_range(j, nt, false)) throw InputError(path + ": tetrahedron triangle index out of range");
+      if (!in_range(j, nt, false))
+        throw InputError(path + ": tetrahedron triangle index out of range");
   }
 
   c.geometry = read_geometry(f);
@@ -158,7 +161,8 @@ ComplexFile read_complex(const std::string& path) {
   c.threads = p.threads;
   c.ebcs_version = p.version;
   c.timings = read_timings(f);
-  if (!(cx.theta_scale > 0) || !(cx.period > 0)) throw InputError(path + ": non-positive theta scale or period");
+  if (!(cx.theta_scale > 0) || !(cx.period > 0))
+    throw InputError(path + ": non-positive theta scale or period");
   return c;
 }
 

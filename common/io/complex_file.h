@@ -21,7 +21,7 @@ struct ComplexFile {
   // parameter of sampling and triangulation, as text.
   std::string samples_content_sha256;
   std::map<std::string, std::string> parameters;
-  int64_t euler_whole = 0;   // whole periodic triangulation (samples + frame): 0
+  int64_t euler_whole = 0;  // whole periodic triangulation (samples + frame): 0
   int64_t hidden_samples = 0;
   int64_t frame_points = 0;
   double padding = 0;

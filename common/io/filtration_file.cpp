@@ -33,19 +33,19 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       {"values", "ball-aware"},
       {"filtration_content_sha256",
        filtration_content_sha256(ff.complex_content_sha256, angles, force)}};
-  write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration",
-                   ff.threads, params, ff.timings, [&](h5::File& f) {
-    f.set_attr("num_directions", int64_t(ff.directions.size()));
-    for (size_t k = 0; k < ff.directions.size(); ++k) {
-      const Filtration& d = ff.directions[k];
-      h5::Group g = f.create_group("directions/" + std::to_string(k));
-      g.set_attr("angle_deg", d.angle_deg);
-      g.set_attr("force", d.force);
-      for (int dim = 0; dim < 4; ++dim) g.write(kDimName[dim], d.value[dim]);
-      g.write("order", d.order);
-    }
-    f.write("angles_deg", angles);
-  });
+  write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration", ff.threads,
+                   params, ff.timings, [&](h5::File& f) {
+                     f.set_attr("num_directions", int64_t(ff.directions.size()));
+                     for (size_t k = 0; k < ff.directions.size(); ++k) {
+                       const Filtration& d = ff.directions[k];
+                       h5::Group g = f.create_group("directions/" + std::to_string(k));
+                       g.set_attr("angle_deg", d.angle_deg);
+                       g.set_attr("force", d.force);
+                       for (int dim = 0; dim < 4; ++dim) g.write(kDimName[dim], d.value[dim]);
+                       g.write("order", d.order);
+                     }
+                     f.write("angles_deg", angles);
+                   });
 }
 
 static FiltrationFile read_impl(const std::string& path, int only, bool header_only) {
@@ -76,7 +76,9 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
   return ff;
 }
 
-FiltrationFile read_filtration(const std::string& path, int only) { return read_impl(path, only, false); }
+FiltrationFile read_filtration(const std::string& path, int only) {
+  return read_impl(path, only, false);
+}
 FiltrationFile read_filtration_header(const std::string& path) { return read_impl(path, -1, true); }
 
 }  // namespace ebcs

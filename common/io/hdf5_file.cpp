@@ -27,7 +27,7 @@ namespace ebcs::h5 {
 namespace {
 
 constexpr size_t kCompactBytes = size_t(16) << 10;  // compact up to 16 KiB
-constexpr size_t kChunkBytes = size_t(1) << 20;      // target chunk size
+constexpr size_t kChunkBytes = size_t(1) << 20;     // target chunk size
 
 // HDF5's error stack printing is per thread in a thread-safe build: silence it on every
 // entry from a new thread.
@@ -75,14 +75,30 @@ class Id {
   void reset() {
     if (id_ < 0) return;
     switch (H5Iget_type(id_)) {
-      case H5I_FILE: H5Fclose(id_); break;
-      case H5I_GROUP: H5Gclose(id_); break;
-      case H5I_DATASET: H5Dclose(id_); break;
-      case H5I_DATATYPE: H5Tclose(id_); break;
-      case H5I_DATASPACE: H5Sclose(id_); break;
-      case H5I_ATTR: H5Aclose(id_); break;
-      case H5I_GENPROP_LST: H5Pclose(id_); break;
-      default: H5Idec_ref(id_); break;
+      case H5I_FILE:
+        H5Fclose(id_);
+        break;
+      case H5I_GROUP:
+        H5Gclose(id_);
+        break;
+      case H5I_DATASET:
+        H5Dclose(id_);
+        break;
+      case H5I_DATATYPE:
+        H5Tclose(id_);
+        break;
+      case H5I_DATASPACE:
+        H5Sclose(id_);
+        break;
+      case H5I_ATTR:
+        H5Aclose(id_);
+        break;
+      case H5I_GENPROP_LST:
+        H5Pclose(id_);
+        break;
+      default:
+        H5Idec_ref(id_);
+        break;
     }
     id_ = -1;
   }
@@ -112,17 +128,28 @@ std::string describe_type(hid_t t) {
     case H5T_INTEGER:
       return std::string(H5Tget_sign(t) == H5T_SGN_NONE ? "uint" : "int") +
              std::to_string(8 * H5Tget_size(t));
-    case H5T_FLOAT: return "float" + std::to_string(8 * H5Tget_size(t));
-    case H5T_STRING: return "string";
-    case H5T_COMPOUND: return "compound";
-    case H5T_ENUM: return "enum";
-    case H5T_ARRAY: return "array";
-    case H5T_VLEN: return "variable-length sequence";
-    case H5T_BITFIELD: return "bitfield";
-    case H5T_OPAQUE: return "opaque";
-    case H5T_REFERENCE: return "reference";
-    case H5T_TIME: return "time";
-    default: return "unknown type";
+    case H5T_FLOAT:
+      return "float" + std::to_string(8 * H5Tget_size(t));
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    case H5T_ARRAY:
+      return "array";
+    case H5T_VLEN:
+      return "variable-length sequence";
+    case H5T_BITFIELD:
+      return "bitfield";
+    case H5T_OPAQUE:
+      return "opaque";
+    case H5T_REFERENCE:
+      return "reference";
+    case H5T_TIME:
+      return "time";
+    default:
+      return "unknown type";
   }
 }
 
@@ -229,7 +256,7 @@ bool read_string_elements(hid_t ftype, hid_t space, size_t count, Reader reader,
 }
 
 off_t file_size_of(const std::string& path) {
-  struct stat st{};
+  struct stat st {};
   return ::stat(path.c_str(), &st) == 0 ? st.st_size : -1;
 }
 
@@ -324,8 +351,8 @@ Group Group::open_group(const std::string& name) const {
     throw InputError(path_ + ": '" + object_path(id_, name) + "' is not a group");
   hid_t g = H5Gopen2(id_, name.c_str(), H5P_DEFAULT);
   if (g < 0)
-    throw InputError(path_ + ": cannot open group '" + object_path(id_, name) + "': " +
-                     h5_detail());
+    throw InputError(path_ + ": cannot open group '" + object_path(id_, name) +
+                     "': " + h5_detail());
   return Group(g, path_);
 }
 
@@ -419,7 +446,8 @@ void check_storage(const std::string& file, OpenDataset& d, size_t n, size_t ele
     if (H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank)
       throw InputError(file + ": corrupt chunk layout of dataset '" + d.where + "'");
     hsize_t expected = 1;
-    for (int i = 0; i < rank; ++i) expected *= (d.dims[size_t(i)] + chunk[size_t(i)] - 1) / chunk[size_t(i)];
+    for (int i = 0; i < rank; ++i)
+      expected *= (d.dims[size_t(i)] + chunk[size_t(i)] - 1) / chunk[size_t(i)];
     hsize_t have = 0;
     if (H5Dget_num_chunks(d.dset.get(), d.space.get(), &have) < 0 || have != expected)
       throw InputError(file + ": dataset '" + d.where + "' has " + std::to_string(have) +
@@ -462,19 +490,17 @@ void write_array(const Group& g, hid_t gid, const std::string& name, const std::
   const std::string& file = g.path();
   std::string where = object_path(gid, name);
   if (cols == 0 || v.size() % cols != 0)
-    throw std::invalid_argument(file + ": dataset '" + where + "': " +
-                                std::to_string(v.size()) + " elements do not fill " +
-                                std::to_string(cols) + " columns");
+    throw std::invalid_argument(file + ": dataset '" + where + "': " + std::to_string(v.size()) +
+                                " elements do not fill " + std::to_string(cols) + " columns");
   if (g.has(name)) throw std::runtime_error(file + ": dataset '" + where + "' already exists");
   ElementSpec s = spec<T>();
   hsize_t rows = v.size() / cols;
-  std::vector<hsize_t> dims = cols == 1 ? std::vector<hsize_t>{rows}
-                                        : std::vector<hsize_t>{rows, hsize_t(cols)};
+  std::vector<hsize_t> dims =
+      cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, hsize_t(cols)};
   Id space(H5Screate_simple(int(dims.size()), dims.data(), nullptr));
   Id dcpl = dataset_plist(dims, sizeof(T));
   Id lcpl = intermediate_lcpl();
-  Id dset(H5Dcreate2(gid, name.c_str(), s.file, space.get(), lcpl.get(), dcpl.get(),
-                     H5P_DEFAULT));
+  Id dset(H5Dcreate2(gid, name.c_str(), s.file, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!dset.ok()) fail_write(file, "cannot create dataset '" + where + "'");
   if (!v.empty() && H5Dwrite(dset.get(), s.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail_write(file, "cannot write dataset '" + where + "'");
@@ -488,8 +514,8 @@ std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, si
   OpenDataset d = open_dataset(g, gid, name);
   ElementSpec s = spec<T>();
   if (!type_matches(d.type.get(), s))
-    throw InputError(file + ": dataset '" + d.where + "' has type " +
-                     describe_type(d.type.get()) + ", expected " + s.name);
+    throw InputError(file + ": dataset '" + d.where + "' has type " + describe_type(d.type.get()) +
+                     ", expected " + s.name);
   bool shape_ok = false;
   std::string expected;
   if (cols == 0) {
@@ -503,8 +529,8 @@ std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, si
     expected = "a 2-D array with " + std::to_string(cols) + " columns";
   }
   if (!shape_ok)
-    throw InputError(file + ": dataset '" + d.where + "' is " + shape_text(d.dims) +
-                     ", expected " + expected);
+    throw InputError(file + ": dataset '" + d.where + "' is " + shape_text(d.dims) + ", expected " +
+                     expected);
   hsize_t n = 1;
   for (hsize_t x : d.dims) {
     if (x != 0 && n > (hsize_t(1) << 62) / x / sizeof(T))
@@ -514,8 +540,8 @@ std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, si
   check_storage(file, d, size_t(n), sizeof(T));
   std::vector<T> out(static_cast<size_t>(n));
   if (n && H5Dread(d.dset.get(), s.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw InputError(file + ": cannot read dataset '" + d.where + "' (truncated or corrupt: " +
-                     h5_detail() + ")");
+    throw InputError(file + ": cannot read dataset '" + d.where +
+                     "' (truncated or corrupt: " + h5_detail() + ")");
   return out;
 }
 
@@ -582,11 +608,12 @@ void Group::write_strings(const std::string& name, const std::vector<std::string
   Id space(H5Screate_simple(1, dims, nullptr));
   Id dcpl = dataset_plist({dims[0]}, width);
   Id lcpl = intermediate_lcpl();
-  Id dset(H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
-                     H5P_DEFAULT));
+  Id dset(
+      H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!dset.ok()) fail_write(path_, "cannot create dataset '" + where + "'");
   std::vector<char> buf(v.size() * width, '\0');
-  for (size_t i = 0; i < v.size(); ++i) std::memcpy(buf.data() + i * width, v[i].data(), v[i].size());
+  for (size_t i = 0; i < v.size(); ++i)
+    std::memcpy(buf.data() + i * width, v[i].data(), v[i].size());
   if (!v.empty() && H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
     fail_write(path_, "cannot write dataset '" + where + "'");
 }
@@ -605,8 +632,8 @@ void Group::write_string(const std::string& name, const std::string& text) const
   Id space(small ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &one, nullptr));
   Id dcpl = small ? dataset_plist({}, text.size()) : dataset_plist({1}, text.size());
   Id lcpl = intermediate_lcpl();
-  Id dset(H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
-                     H5P_DEFAULT));
+  Id dset(
+      H5Dcreate2(id_, name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!dset.ok()) fail_write(path_, "cannot create dataset '" + where + "'");
   std::string buf = text;
   buf.resize(std::max<size_t>(text.size(), 1), '\0');
@@ -622,8 +649,8 @@ std::vector<std::string> read_string_dataset(const Group& g, hid_t gid, const st
   const std::string& file = g.path();
   OpenDataset d = open_dataset(g, gid, name);
   if (H5Tget_class(d.type.get()) != H5T_STRING)
-    throw InputError(file + ": dataset '" + d.where + "' has type " +
-                     describe_type(d.type.get()) + ", expected string");
+    throw InputError(file + ": dataset '" + d.where + "' has type " + describe_type(d.type.get()) +
+                     ", expected string");
   size_t count = 1;
   if (scalar) {
     if (!(d.dims.empty() || (d.dims.size() == 1 && d.dims[0] == 1)))
@@ -639,14 +666,15 @@ std::vector<std::string> read_string_dataset(const Group& g, hid_t gid, const st
     check_storage(file, d, count, H5Tget_size(d.type.get()));
   std::vector<std::string> out;
   hid_t dset = d.dset.get();
-  bool ok = read_string_elements(d.type.get(), d.space.get(), count,
-                                 [dset](hid_t mem, void* buf) {
-                                   return H5Dread(dset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-                                 },
-                                 out);
+  bool ok = read_string_elements(
+      d.type.get(), d.space.get(), count,
+      [dset](hid_t mem, void* buf) {
+        return H5Dread(dset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+      },
+      out);
   if (!ok)
-    throw InputError(file + ": cannot read dataset '" + d.where + "' (truncated or corrupt: " +
-                     h5_detail() + ")");
+    throw InputError(file + ": cannot read dataset '" + d.where +
+                     "' (truncated or corrupt: " + h5_detail() + ")");
   return out;
 }
 }  // namespace
@@ -763,8 +791,9 @@ std::string Group::attr_string(const std::string& name) const {
   if (H5Tget_class(a.type.get()) != H5T_STRING) attr_type_error(*this, a, "a string");
   std::vector<std::string> out;
   hid_t attr = a.attr.get();
-  if (!read_string_elements(a.type.get(), a.space.get(), 1,
-                            [attr](hid_t mem, void* buf) { return H5Aread(attr, mem, buf); }, out))
+  if (!read_string_elements(
+          a.type.get(), a.space.get(), 1,
+          [attr](hid_t mem, void* buf) { return H5Aread(attr, mem, buf); }, out))
     throw InputError(path_ + ": cannot read attribute '" + a.where + "': " + h5_detail());
   return out.at(0);
 }
@@ -807,13 +836,14 @@ File File::create(const std::string& path) {
 
 File File::open(const std::string& path, const std::string& format, int64_t version) {
   quiet();
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot open: " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a folder, not a file");
   if (is_atomic_output_temporary(path))
-    throw InputError(path + ": a temporary file of an interrupted writer (never published; "
-                            "safe to delete)");
+    throw InputError(path +
+                     ": a temporary file of an interrupted writer (never published; "
+                     "safe to delete)");
   if (st.st_size == 0) throw InputError(path + ": empty file (truncated or never written)");
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is < 0) throw InputError(path + ": cannot read the file: " + h5_detail());
@@ -822,14 +852,13 @@ File File::open(const std::string& path, const std::string& format, int64_t vers
                      "' file), or truncated before the HDF5 signature");
   Id fapl = file_access_plist();
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
-  if (id < 0)
-    throw InputError(path + ": truncated or corrupt HDF5 file (" + h5_detail() + ")");
+  if (id < 0) throw InputError(path + ": truncated or corrupt HDF5 file (" + h5_detail() + ")");
   File f;
   f.id_ = id;
   f.path_ = path;
   if (!f.has_attr("format"))
-    throw InputError(path + ": not an ebcs file (no root attribute 'format'; expected '" +
-                     format + "')");
+    throw InputError(path + ": not an ebcs file (no root attribute 'format'; expected '" + format +
+                     "')");
   std::string found;
   try {
     found = f.attr_string("format");
@@ -842,22 +871,20 @@ File File::open(const std::string& path, const std::string& format, int64_t vers
     throw InputError(path + ": not an ebcs file (no root attribute 'format_version')");
   int64_t v = f.attr_int("format_version");
   if (v < version)
-    throw InputError(path + ": format version " + std::to_string(v) +
-                     " is older than supported " + std::to_string(version) + " ('" + format +
+    throw InputError(path + ": format version " + std::to_string(v) + " is older than supported " +
+                     std::to_string(version) + " ('" + format +
                      "'); rerun the stage that wrote it");
   if (v > version)
-    throw InputError(path + ": format version " + std::to_string(v) +
-                     " is newer than supported " + std::to_string(version) + " ('" + format +
+    throw InputError(path + ": format version " + std::to_string(v) + " is newer than supported " +
+                     std::to_string(version) + " ('" + format +
                      "'); it was written by a newer ebcs");
   bool complete = false;
   if (f.has_attr("complete")) {
     try {
       complete = f.attr_int("complete") == 1;
-    } catch (const InputError&) {
-    }
+    } catch (const InputError&) {}
   }
-  if (!complete)
-    throw InputError(path + ": incomplete file (the writing stage was interrupted)");
+  if (!complete) throw InputError(path + ": incomplete file (the writing stage was interrupted)");
   return f;
 }
 

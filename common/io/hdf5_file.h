@@ -22,7 +22,7 @@ class Group {
 
   Group create_group(const std::string& name) const;
   Group open_group(const std::string& name) const;  // throws InputError if missing
-  bool has(const std::string& name) const;           // a child link (group or dataset)
+  bool has(const std::string& name) const;          // a child link (group or dataset)
   // Names may be paths ("a/b"); create_group and write create missing intermediate groups.
   // Writing a dataset whose name already exists throws std::runtime_error.
   std::vector<std::string> child_names() const;  // direct children, sorted by name
@@ -65,8 +65,8 @@ class Group {
   void set_attr(const std::string& name, const char* v) const { set_attr(name, std::string(v)); }
   // Any other integer type (int, size_t, bool, ...) is stored as int64 (an unambiguous
   // overload for set_attr("n", 3)); an unsigned value above INT64_MAX throws.
-  template <typename T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, int64_t>,
-                                         int> = 0>
+  template <typename T,
+            std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, int64_t>, int> = 0>
   void set_attr(const std::string& name, T v) const {
     if constexpr (std::is_unsigned_v<T> && sizeof(T) >= sizeof(int64_t)) {
       if (v > static_cast<T>(std::numeric_limits<int64_t>::max()))

@@ -10,10 +10,10 @@
 namespace ebcs {
 
 struct Provenance {
-  std::string tool;        // e.g. "ebcs-sample"
-  std::string version;     // EBCS_VERSION
-  int64_t threads = 0;     // worker threads used
-  std::string created_utc; // ISO 8601
+  std::string tool;         // e.g. "ebcs-sample"
+  std::string version;      // EBCS_VERSION
+  int64_t threads = 0;      // worker threads used
+  std::string created_utc;  // ISO 8601
   std::string hostname;
   std::map<std::string, std::string> parameters;
 };

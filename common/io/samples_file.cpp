@@ -43,39 +43,40 @@ void write_samples(const std::string& path, const SampleSet& s) {
   params["content_sha256"] = samples_content_sha256(s);
   write_stage_file(path, kSamplesFormat, kSamplesFormatVersion, "ebcs-sample", s.threads, params,
                    s.timings, [&](h5::File& f) {
-    std::vector<double> poses(3 * s.size());
-    for (size_t i = 0; i < s.size(); ++i) {
-      poses[3 * i] = s.x[i];
-      poses[3 * i + 1] = s.y[i];
-      poses[3 * i + 2] = s.theta[i];
-    }
-    f.write("poses", poses, 3);
-    f.write("depth", s.depth);
-    f.write("radius", s.radius);
-    f.write("attempt", s.attempt);
+                     std::vector<double> poses(3 * s.size());
+                     for (size_t i = 0; i < s.size(); ++i) {
+                       poses[3 * i] = s.x[i];
+                       poses[3 * i + 1] = s.y[i];
+                       poses[3 * i + 2] = s.theta[i];
+                     }
+                     f.write("poses", poses, 3);
+                     f.write("depth", s.depth);
+                     f.write("radius", s.radius);
+                     f.write("attempt", s.attempt);
 
-    write_geometry(f, s.geometry);
+                     write_geometry(f, s.geometry);
 
-    h5::Group p = f.create_group("parameters");
-    p.set_attr("samples", s.params.samples);
-    p.set_attr("seed", std::to_string(s.params.seed));  // full 64-bit range as text
-    p.set_attr("nu", s.params.nu);
-    p.set_attr("eps", s.params.eps);
-    p.set_attr("theta_scale_factor", s.params.theta_scale_factor);
-    p.set_attr("theta_scale", s.params.theta_scale);
-    p.set_attr("depth_backend", s.params.depth_backend);
-    p.set_attr("radius_bound", s.params.radius_bound);
-    p.set_attr("max_attempts", s.params.max_attempts);
+                     h5::Group p = f.create_group("parameters");
+                     p.set_attr("samples", s.params.samples);
+                     p.set_attr("seed",
+                                std::to_string(s.params.seed));  // full 64-bit range as text
+                     p.set_attr("nu", s.params.nu);
+                     p.set_attr("eps", s.params.eps);
+                     p.set_attr("theta_scale_factor", s.params.theta_scale_factor);
+                     p.set_attr("theta_scale", s.params.theta_scale);
+                     p.set_attr("depth_backend", s.params.depth_backend);
+                     p.set_attr("radius_bound", s.params.radius_bound);
+                     p.set_attr("max_attempts", s.params.max_attempts);
 
-    h5::Group st = f.create_group("sampling");
-    st.set_attr("box_xmin", s.box.xmin);
-    st.set_attr("box_ymin", s.box.ymin);
-    st.set_attr("box_xmax", s.box.xmax);
-    st.set_attr("box_ymax", s.box.ymax);
-    st.set_attr("attempts", s.attempts);
-    st.set_attr("acceptance_rate", s.acceptance_rate);
-    st.set_attr("kept", int64_t(s.size()));
-  });
+                     h5::Group st = f.create_group("sampling");
+                     st.set_attr("box_xmin", s.box.xmin);
+                     st.set_attr("box_ymin", s.box.ymin);
+                     st.set_attr("box_xmax", s.box.xmax);
+                     st.set_attr("box_ymax", s.box.ymax);
+                     st.set_attr("attempts", s.attempts);
+                     st.set_attr("acceptance_rate", s.acceptance_rate);
+                     st.set_attr("kept", int64_t(s.size()));
+                   });
 }
 
 SampleSet read_samples(const std::string& path) {
@@ -94,8 +95,8 @@ SampleSet read_samples(const std::string& path) {
   s.depth = f.read_double("depth");
   s.radius = f.read_double("radius");
   s.attempt = f.read_int64("attempt");
-  RowCheck(path, "", n)("depth", s.depth.size())("radius", s.radius.size())(
-      "attempt", s.attempt.size());
+  RowCheck(path, "", n)("depth", s.depth.size())("radius", s.radius.size())("attempt",
+                                                                            s.attempt.size());
 
   s.geometry = read_geometry(f);
 

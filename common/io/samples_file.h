@@ -42,7 +42,7 @@ struct SampleSet {
 
   SamplingParameters params;
   EmbeddedGeometry geometry;  // so later stages need no other input
-  BBox box;  // the pose box (x, y) that provably contains every colliding pose
+  BBox box;                   // the pose box (x, y) that provably contains every colliding pose
   int64_t attempts = 0;
   double acceptance_rate = 0;
   int64_t threads = 0;

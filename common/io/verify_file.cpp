@@ -13,50 +13,50 @@ namespace ebcs {
 void write_verify(const std::string& path, const VerifyFile& v) {
   write_stage_file(path, kVerifyFormat, kVerifyFormatVersion, "ebcs-verify", v.threads,
                    v.parameters, v.timings, [&](h5::File& f) {
-    f.set_attr("num_directions", int64_t(v.directions.size()));
-    f.set_attr("tolerance", v.tolerance);
-    for (size_t k = 0; k < v.directions.size(); ++k) {
-      const VerifiedDirection& d = v.directions[k];
-      h5::Group g = f.create_group("directions/" + std::to_string(k));
-      g.set_attr("angle_deg", d.angle_deg);
-      g.set_attr("force", d.force);
-      g.set_attr("cages_file", d.cages_file);
-      std::vector<int64_t> index, offset{0};
-      std::vector<double> pose, pot, lower, level_upper, upper, secs, len, path;
-      std::vector<uint8_t> found, broken;
-      std::vector<std::string> planner;
-      for (const VerifiedCage& c : d.cages) {
-        index.push_back(c.cage_index);
-        pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
-        pot.push_back(c.potential);
-        lower.push_back(c.escape_energy);
-        found.push_back(c.found);
-        level_upper.push_back(c.found ? c.escape_level_upper : INFINITY);
-        upper.push_back(c.found ? c.escape_energy_upper : INFINITY);
-        broken.push_back(c.broken);
-        secs.push_back(c.seconds);
-        len.push_back(c.path_length);
-        planner.push_back(c.planner);
-        for (const Pose& p : c.path) path.insert(path.end(), {p.x, p.y, p.theta});
-        offset.push_back(offset.back() + int64_t(c.path.size()));
-      }
-      h5::Group c = g.create_group("cages");
-      c.write("cage_index", index);
-      c.write("pose", pose, 3);
-      c.write("potential", pot);
-      c.write("escape_energy", lower);
-      c.write("found", found);
-      c.write("escape_level_upper", level_upper);
-      c.write("escape_energy_upper", upper);
-      c.write("broken", broken);
-      c.write("seconds", secs);
-      c.write("path_length", len);
-      c.write_strings("planner", planner);
-      h5::Group p = g.create_group("paths");
-      p.write("offset", offset);
-      p.write("poses", path, 3);
-    }
-  });
+                     f.set_attr("num_directions", int64_t(v.directions.size()));
+                     f.set_attr("tolerance", v.tolerance);
+                     for (size_t k = 0; k < v.directions.size(); ++k) {
+                       const VerifiedDirection& d = v.directions[k];
+                       h5::Group g = f.create_group("directions/" + std::to_string(k));
+                       g.set_attr("angle_deg", d.angle_deg);
+                       g.set_attr("force", d.force);
+                       g.set_attr("cages_file", d.cages_file);
+                       std::vector<int64_t> index, offset{0};
+                       std::vector<double> pose, pot, lower, level_upper, upper, secs, len, path;
+                       std::vector<uint8_t> found, broken;
+                       std::vector<std::string> planner;
+                       for (const VerifiedCage& c : d.cages) {
+                         index.push_back(c.cage_index);
+                         pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
+                         pot.push_back(c.potential);
+                         lower.push_back(c.escape_energy);
+                         found.push_back(c.found);
+                         level_upper.push_back(c.found ? c.escape_level_upper : INFINITY);
+                         upper.push_back(c.found ? c.escape_energy_upper : INFINITY);
+                         broken.push_back(c.broken);
+                         secs.push_back(c.seconds);
+                         len.push_back(c.path_length);
+                         planner.push_back(c.planner);
+                         for (const Pose& p : c.path) path.insert(path.end(), {p.x, p.y, p.theta});
+                         offset.push_back(offset.back() + int64_t(c.path.size()));
+                       }
+                       h5::Group c = g.create_group("cages");
+                       c.write("cage_index", index);
+                       c.write("pose", pose, 3);
+                       c.write("potential", pot);
+                       c.write("escape_energy", lower);
+                       c.write("found", found);
+                       c.write("escape_level_upper", level_upper);
+                       c.write("escape_energy_upper", upper);
+                       c.write("broken", broken);
+                       c.write("seconds", secs);
+                       c.write("path_length", len);
+                       c.write_strings("planner", planner);
+                       h5::Group p = g.create_group("paths");
+                       p.write("offset", offset);
+                       p.write("poses", path, 3);
+                     }
+                   });
 }
 
 VerifyFile read_verify(const std::string& path) {
@@ -88,10 +88,10 @@ VerifyFile read_verify(const std::string& path) {
     const size_t m = index.size();
     const std::string dir = "directions/" + std::to_string(k) + "/";
     RowCheck(path, dir + "cages/", m)("pose", pose.size() / 3)("potential", pot.size())(
-        "escape_energy", lower.size())("found", found.size())("escape_level_upper",
-                                                              level_upper.size())(
-        "escape_energy_upper", upper.size())("broken", broken.size())("seconds", secs.size())(
-        "path_length", len.size())("planner", planner.size());
+        "escape_energy", lower.size())("found", found.size())(
+        "escape_level_upper", level_upper.size())("escape_energy_upper", upper.size())(
+        "broken", broken.size())("seconds", secs.size())("path_length", len.size())("planner",
+                                                                                    planner.size());
     require_rows(path, dir + "paths/offset", offset.size(), m + 1);
     if (offset[0] != 0) throw InputError(path + ": " + dir + "paths/offset does not start at 0");
     require_rows(path, dir + "paths/poses", poses.size() / 3, size_t(offset[m]));

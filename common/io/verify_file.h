@@ -18,16 +18,16 @@ constexpr int64_t kVerifyFormatVersion = 1;
 struct VerifiedCage {
   int64_t cage_index = 0;  // row of the direction's cages in its cages file (rank - 1)
   Pose pose;
-  double potential = 0;       // P(q)
-  double escape_energy = 0;   // u- from the cages file (+inf: complete cage)
-  bool found = false;         // an escape path was found
+  double potential = 0;            // P(q)
+  double escape_energy = 0;        // u- from the cages file (+inf: complete cage)
+  bool found = false;              // an escape path was found
   double escape_level_upper = 0;   // L, the path's highest potential (+inf when not found)
   double escape_energy_upper = 0;  // u+ = L - P(q) (+inf when not found)
-  bool broken = false;        // u+ < u- beyond the tolerance: a broken lower bound
+  bool broken = false;             // u+ < u- beyond the tolerance: a broken lower bound
   double seconds = 0;
   std::string planner;
-  std::vector<Pose> path;     // start (the cage pose) first, the last outside the pose box
-  double path_length = 0;     // lifted length
+  std::vector<Pose> path;  // start (the cage pose) first, the last outside the pose box
+  double path_length = 0;  // lifted length
 };
 
 struct VerifiedDirection {
@@ -39,7 +39,7 @@ struct VerifiedDirection {
 struct VerifyFile {
   std::vector<VerifiedDirection> directions;
   std::map<std::string, std::string> parameters;  // planner, time_limit, ...
-  double tolerance = 0;  // the broken-bound tolerance used (relative)
+  double tolerance = 0;                           // the broken-bound tolerance used (relative)
   int64_t threads = 0;
   std::string ebcs_version;
   std::map<std::string, double> timings;

@@ -33,7 +33,8 @@ class PhatEngine final : public PersistenceEngine {
     for (int d = 0; d < 4; ++d)
       if (filtration.value[d].size() != counts[d])
         throw std::invalid_argument("phat engine: filtration does not match the complex");
-    if (complex.triangle_edges.size() != counts[2] || complex.tetrahedron_triangles.size() != counts[3] ||
+    if (complex.triangle_edges.size() != counts[2] ||
+        complex.tetrahedron_triangles.size() != counts[3] ||
         complex.triangle_cofaces.size() != counts[2])
       throw std::invalid_argument("phat engine: boundary relations have the wrong size");
     const FiltrationPositions pos = filtration_positions(filtration);
@@ -59,11 +60,14 @@ class PhatEngine final : public PersistenceEngine {
       } else if (dim == 2) {
         for (const int32_t e : complex.triangle_edges[i]) column.push_back(face_position(1, e));
       } else if (dim == 3) {
-        for (const int32_t f : complex.tetrahedron_triangles[i]) column.push_back(face_position(2, f));
+        for (const int32_t f : complex.tetrahedron_triangles[i])
+          column.push_back(face_position(2, f));
       }
       std::sort(column.begin(), column.end());
       for (const phat::index q : column)
-        if (q >= p) throw std::invalid_argument("phat engine: a face does not precede its coface in the order");
+        if (q >= p)
+          throw std::invalid_argument(
+              "phat engine: a face does not precede its coface in the order");
       matrix.set_dim(p, phat::dimension(dim));
       matrix.set_col(p, column);
     }
@@ -84,7 +88,9 @@ class PhatEngine final : public PersistenceEngine {
     for (phat::index k = 0; k < pairs.get_num_pairs(); ++k) {
       const std::pair<phat::index, phat::index> bd = pairs.get_pair(k);
       if (bd.second == outside_col)
-        throw std::logic_error("phat engine: the outside cell was paired (the complex is not a valid 3-ball or solid torus)");
+        throw std::logic_error(
+            "phat engine: the outside cell was paired (the complex is not a valid 3-ball or solid "
+            "torus)");
       const int64_t birth_id = order[size_t(bd.first)];
       const int64_t death_id = order[size_t(bd.second)];
       if (SimplexId::dim(birth_id) != 2 || SimplexId::dim(death_id) != 3) continue;
@@ -96,7 +102,9 @@ class PhatEngine final : public PersistenceEngine {
       result.pairs.push_back(pp);
     }
     std::sort(result.pairs.begin(), result.pairs.end(),
-              [](const PersistencePair& a, const PersistencePair& b) { return a.birth_triangle < b.birth_triangle; });
+              [](const PersistencePair& a, const PersistencePair& b) {
+                return a.birth_triangle < b.birth_triangle;
+              });
     return result;
   }
 };

@@ -55,7 +55,7 @@ struct Node {
   int32_t oldest;  // the component's oldest 3-cell (the outside node if it holds it)
   int32_t head;    // list of the component's tetrahedra (-1: empty)
   int32_t tail;
-  int32_t count;   // number of tetrahedra in the list
+  int32_t count;            // number of tetrahedra in the list
   int64_t oldest_position;  // filtration position of `oldest`: larger = older in the sweep
 };
 
@@ -118,7 +118,8 @@ class UnionFindEngine final : public PersistenceEngine {
         take_caged_components();
       if (dim == 3) {
         if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
-          throw std::invalid_argument("union-find engine: bad or repeated tetrahedron in the order");
+          throw std::invalid_argument(
+              "union-find engine: bad or repeated tetrahedron in the order");
         Node& n = nodes[size_t(index)];
         n.size = 1;
         n.head = n.tail = int32_t(index);
@@ -141,12 +142,14 @@ class UnionFindEngine final : public PersistenceEngine {
         int32_t ra = find_root(nodes, c[0]), rb = find_root(nodes, c[1]);
         if (ra == rb) continue;
         // rb: the younger component, which dies.
-        if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position) std::swap(ra, rb);
+        if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position)
+          std::swap(ra, rb);
         Node& a = nodes[size_t(ra)];
         Node& b = nodes[size_t(rb)];
         const Run run{b.head, b.count};
         deaths.push_back({int32_t(index), b.oldest, run});
-        if (a.oldest == outside) escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
+        if (a.oldest == outside)
+          escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
         // The union: b's list spliced after a's, a's age.
         Node u = a;
         if (u.head < 0) {
@@ -169,7 +172,8 @@ class UnionFindEngine final : public PersistenceEngine {
       }
     }
     for (size_t t = 0; t < nt; ++t)
-      if (nodes[t].size == 0) throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
+      if (nodes[t].size == 0)
+        throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
     if (!caged_taken) take_caged_components();
 
     // Flatten the final lists: every recorded run is contiguous in `flat`.
@@ -183,8 +187,11 @@ class UnionFindEngine final : public PersistenceEngine {
         flat.push_back(t);
       }
     }
-    if (flat.size() != nt) throw std::logic_error("union-find engine: lost tetrahedra in the lists");
-    auto run_begin = [&](const Run& run) { return run.head < 0 ? int64_t(0) : where[size_t(run.head)]; };
+    if (flat.size() != nt)
+      throw std::logic_error("union-find engine: lost tetrahedra in the lists");
+    auto run_begin = [&](const Run& run) {
+      return run.head < 0 ? int64_t(0) : where[size_t(run.head)];
+    };
 
     PersistenceResult result;
     VoidStructure& voids = result.voids;
@@ -203,7 +210,8 @@ class UnionFindEngine final : public PersistenceEngine {
 
     // Pairs sorted by birth triangle (each triangle kills at most once).
     std::vector<int32_t> death_of_triangle(nf, -1);
-    for (size_t i = 0; i < deaths.size(); ++i) death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
+    for (size_t i = 0; i < deaths.size(); ++i)
+      death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
     std::vector<int32_t> by_triangle;
     by_triangle.reserve(deaths.size());
     for (const int32_t i : death_of_triangle)
@@ -221,21 +229,24 @@ class UnionFindEngine final : public PersistenceEngine {
       voids.void_offsets[i + 1] = voids.void_offsets[i] + d.run.count;
     }
     voids.void_tetrahedra.resize(size_t(voids.void_offsets.back()));
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, deaths.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const Death& d = deaths[size_t(by_triangle[i])];
-        const int64_t b = run_begin(d.run);
-        std::copy(flat.begin() + b, flat.begin() + b + d.run.count,
-                  voids.void_tetrahedra.begin() + voids.void_offsets[i]);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, deaths.size(), 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t i = r.begin(); i != r.end(); ++i) {
+                          const Death& d = deaths[size_t(by_triangle[i])];
+                          const int64_t b = run_begin(d.run);
+                          std::copy(flat.begin() + b, flat.begin() + b + d.run.count,
+                                    voids.void_tetrahedra.begin() + voids.void_offsets[i]);
+                        }
+                      });
     return result;
   }
 };
 
 }  // namespace
 
-std::unique_ptr<PersistenceEngine> make_union_find_engine() { return std::make_unique<UnionFindEngine>(); }
+std::unique_ptr<PersistenceEngine> make_union_find_engine() {
+  return std::make_unique<UnionFindEngine>();
+}
 
 }  // namespace detail
 }  // namespace ebcs

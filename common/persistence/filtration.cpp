@@ -29,8 +29,8 @@ void check_alpha_size(const std::vector<uint8_t>& flags, size_t count, const cha
 
 void check_size(size_t got, size_t count, const char* what) {
   if (got != count)
-    throw std::invalid_argument(std::string("make_filtration: ") + what + " has " + std::to_string(got) +
-                                " entries for " + std::to_string(count));
+    throw std::invalid_argument(std::string("make_filtration: ") + what + " has " +
+                                std::to_string(got) + " entries for " + std::to_string(count));
 }
 
 // ---- Small vector algebra in the lifted space ---------------------------------------------
@@ -45,7 +45,8 @@ constexpr double kMaxDirectionError = 1e-6;
 }  // namespace
 
 double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const double* potential,
-                                const double* radius, int num_vertices, const std::array<double, 2>& g) {
+                                const double* radius, int num_vertices,
+                                const std::array<double, 2>& g) {
   if (num_vertices < 1 || num_vertices > 4)
     throw std::invalid_argument("ball_aware_simplex_bound: 1 to 4 vertices");
   int i0 = 0;
@@ -91,7 +92,8 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
   // Then the final product and sum (1e-12 relative) and the rounding of P(v0) itself at
   // coordinates of magnitude M (4 eps |g| M; the clamp below and `second` take the vertex
   // potentials as computed, exactly as kMinVertex does).
-  const double lifted_bound = p0 + r0 * m_low - 1e-12 * (std::fabs(p0) + r0 * gn) - 4 * kEps * gn * mag;
+  const double lifted_bound =
+      p0 + r0 * m_low - 1e-12 * (std::fabs(p0) + r0 * gn) - 4 * kEps * gn * mag;
   const double b = std::min(second, lifted_bound);
   return std::max(p0, b);
 }
@@ -102,73 +104,80 @@ namespace {
 // vertices; +inf in A. Vertex indices are checked.
 template <size_t K>
 void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t, K>>& simplices,
-                    const std::vector<std::array<int8_t, K>>* shifts, const std::vector<uint8_t>& in_alpha,
-                    const std::vector<double>& potential, const std::vector<double>* radius,
-                    const std::array<double, 2>& g, std::vector<double>& value) {
+                    const std::vector<std::array<int8_t, K>>* shifts,
+                    const std::vector<uint8_t>& in_alpha, const std::vector<double>& potential,
+                    const std::vector<double>* radius, const std::array<double, 2>& g,
+                    std::vector<double>& value) {
   const size_t n = simplices.size();
   const int64_t num_vertices = int64_t(potential.size());
   value.resize(n);
   std::atomic<bool> bad_vertex{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
-    std::array<double, 3> lifted[K];
-    double pot[K], rad[K];
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      bool ok = true;
-      for (size_t k = 0; k < K; ++k) {
-        const int32_t u = simplices[i][k];
-        if (u < 0 || u >= num_vertices) {
-          ok = false;
-          break;
-        }
-        pot[k] = potential[size_t(u)];
-      }
-      if (!ok) {
-        bad_vertex = true;
-        value[i] = kInf;
-        continue;
-      }
-      if (in_alpha[i]) {
-        value[i] = kInf;
-        continue;
-      }
-      double v = kInf;
-      for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
-      if (radius) {
-        for (size_t k = 0; k < K; ++k) {
-          const size_t u = size_t(simplices[i][k]);
-          lifted[k] = complex.vertex_position[u];
-          lifted[k][2] += double((*shifts)[i][k]) * complex.period;
-          rad[k] = (*radius)[u];
-        }
-        v = ball_aware_simplex_bound(lifted, pot, rad, int(K), g);
-      }
-      value[i] = v;
-    }
-  });
-  if (bad_vertex) throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      std::array<double, 3> lifted[K];
+                      double pot[K], rad[K];
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        bool ok = true;
+                        for (size_t k = 0; k < K; ++k) {
+                          const int32_t u = simplices[i][k];
+                          if (u < 0 || u >= num_vertices) {
+                            ok = false;
+                            break;
+                          }
+                          pot[k] = potential[size_t(u)];
+                        }
+                        if (!ok) {
+                          bad_vertex = true;
+                          value[i] = kInf;
+                          continue;
+                        }
+                        if (in_alpha[i]) {
+                          value[i] = kInf;
+                          continue;
+                        }
+                        double v = kInf;
+                        for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
+                        if (radius) {
+                          for (size_t k = 0; k < K; ++k) {
+                            const size_t u = size_t(simplices[i][k]);
+                            lifted[k] = complex.vertex_position[u];
+                            lifted[k][2] += double((*shifts)[i][k]) * complex.period;
+                            rad[k] = (*radius)[u];
+                          }
+                          v = ball_aware_simplex_bound(lifted, pot, rad, int(K), g);
+                        }
+                        value[i] = v;
+                      }
+                    });
+  if (bad_vertex)
+    throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
 }
 
 // value[i] = min(value[i], value of its faces), faces given by index into face_value.
 template <size_t K>
-void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces, const std::vector<double>& face_value,
-                    std::vector<double>& value, const char* what) {
+void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces,
+                    const std::vector<double>& face_value, std::vector<double>& value,
+                    const char* what) {
   std::atomic<bool> bad{false};
   const int64_t nf = int64_t(face_value.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, value.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      double v = value[i];
-      for (size_t k = 0; k < K; ++k) {
-        const int32_t f = faces[i][k];
-        if (f < 0 || f >= nf) {
-          bad = true;
-          continue;
-        }
-        v = std::min(v, face_value[size_t(f)]);
-      }
-      value[i] = v;
-    }
-  });
-  if (bad) throw std::invalid_argument(std::string("make_filtration: ") + what + " holds an index out of range");
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, value.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        double v = value[i];
+                        for (size_t k = 0; k < K; ++k) {
+                          const int32_t f = faces[i][k];
+                          if (f < 0 || f >= nf) {
+                            bad = true;
+                            continue;
+                          }
+                          v = std::min(v, face_value[size_t(f)]);
+                        }
+                        value[i] = v;
+                      }
+                    });
+  if (bad)
+    throw std::invalid_argument(std::string("make_filtration: ") + what +
+                                " holds an index out of range");
 }
 
 // Order-preserving map of a non-NaN double to uint64 (-0 and +0 both map like +0), inverted so
@@ -228,24 +237,27 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
         items[cursor[bucket(v)]++] = {decreasing_key(v), SimplexId::make(d, int64_t(i))};
       }
   }
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_buckets + 1, 16), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t k = r.begin(); k != r.end(); ++k) {
-      OrderItem* lo = items.get() + start[k];
-      OrderItem* hi = items.get() + start[k + 1];
-      if (hi - lo < 2) continue;
-      bool sorted = true;  // all-equal keys (ids ascending) are already sorted
-      for (OrderItem* it = lo + 1; it != hi && sorted; ++it) sorted = !(*it < *(it - 1));
-      if (sorted) continue;
-      if (hi - lo > (1 << 16))
-        tbb::parallel_sort(lo, hi);
-      else
-        std::sort(lo, hi);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_buckets + 1, 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t k = r.begin(); k != r.end(); ++k) {
+                        OrderItem* lo = items.get() + start[k];
+                        OrderItem* hi = items.get() + start[k + 1];
+                        if (hi - lo < 2) continue;
+                        bool sorted = true;  // all-equal keys (ids ascending) are already sorted
+                        for (OrderItem* it = lo + 1; it != hi && sorted; ++it)
+                          sorted = !(*it < *(it - 1));
+                        if (sorted) continue;
+                        if (hi - lo > (1 << 16))
+                          tbb::parallel_sort(lo, hi);
+                        else
+                          std::sort(lo, hi);
+                      }
+                    });
   std::vector<int64_t> order(total);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t p = r.begin(); p != r.end(); ++p) order[p] = items[p].id;
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 1 << 14),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t p = r.begin(); p != r.end(); ++p) order[p] = items[p].id;
+                    });
   return order;
 }
 
@@ -273,7 +285,8 @@ std::array<double, 2> potential_gradient(double angle_deg, double force) {
   return {force * c, force * s};
 }
 
-Filtration make_filtration(const Complex& complex, double angle_deg, double force, FiltrationValues values) {
+Filtration make_filtration(const Complex& complex, double angle_deg, double force,
+                           FiltrationValues values) {
   const std::array<double, 2> g = potential_gradient(angle_deg, force);
   const size_t nv = complex.num_vertices();
   check_alpha_size(complex.vertex_in_alpha, nv, "vertex_in_alpha");
@@ -296,7 +309,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   });
   for (size_t v = 0; v < nv; ++v)
     if (!std::isfinite(potential[v]))
-      throw std::invalid_argument("make_filtration: non-finite potential at vertex " + std::to_string(v));
+      throw std::invalid_argument("make_filtration: non-finite potential at vertex " +
+                                  std::to_string(v));
 
   // Effective radii (frame vertices are free: radius 0 whatever is stored).
   std::vector<double> radius;
@@ -307,25 +321,31 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     check_size(complex.triangle_shift.size(), complex.num_triangles(), "triangle_shift");
     check_size(complex.tetrahedron_shift.size(), complex.num_tetrahedra(), "tetrahedron_shift");
     check_size(complex.triangle_edges.size(), complex.num_triangles(), "triangle_edges");
-    check_size(complex.tetrahedron_triangles.size(), complex.num_tetrahedra(), "tetrahedron_triangles");
-    if (!std::isfinite(complex.period)) throw std::invalid_argument("make_filtration: non-finite period");
+    check_size(complex.tetrahedron_triangles.size(), complex.num_tetrahedra(),
+               "tetrahedron_triangles");
+    if (!std::isfinite(complex.period))
+      throw std::invalid_argument("make_filtration: non-finite period");
     radius.resize(nv);
     for (size_t v = 0; v < nv; ++v) {
       const double r = complex.vertex_radius[v];
       if (!(r >= 0) || !std::isfinite(r))
-        throw std::invalid_argument("make_filtration: bad ball radius at vertex " + std::to_string(v));
+        throw std::invalid_argument("make_filtration: bad ball radius at vertex " +
+                                    std::to_string(v));
       radius[v] = complex.vertex_sample[v] < 0 ? 0.0 : r;
     }
   }
   const std::vector<double>* rad = ball_aware ? &radius : nullptr;
 
   f.value[0].resize(nv);
-  tbb::parallel_for(size_t(0), nv, [&](size_t v) { f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v]; });
-  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, potential, rad, g, f.value[1]);
-  fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha, potential, rad, g,
-                 f.value[2]);
-  fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift, complex.tetrahedron_in_alpha, potential,
-                 rad, g, f.value[3]);
+  tbb::parallel_for(size_t(0), nv, [&](size_t v) {
+    f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v];
+  });
+  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, potential, rad,
+                 g, f.value[1]);
+  fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha,
+                 potential, rad, g, f.value[2]);
+  fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift,
+                 complex.tetrahedron_in_alpha, potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
     lower_to_faces(complex.edges, f.value[0], f.value[1], "edges");

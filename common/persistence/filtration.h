@@ -86,7 +86,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
 // lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),
 // radius[k] its ball radius (0 if free), g the gradient of P. Exposed for tests.
 double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const double* potential,
-                                const double* radius, int num_vertices, const std::array<double, 2>& g);
+                                const double* radius, int num_vertices,
+                                const std::array<double, 2>& g);
 
 // position[dim][index]: where simplex (dim, index) stands in filtration.order.
 using FiltrationPositions = std::array<std::vector<int64_t>, 4>;

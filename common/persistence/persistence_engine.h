@@ -29,7 +29,7 @@ struct PersistencePair {
 struct VoidStructure {
   // For each pair (same order as pairs): the tetrahedra of the void at its birth level,
   // i.e. of the component that died; CSR layout.
-  std::vector<int64_t> void_offsets;     // size pairs + 1
+  std::vector<int64_t> void_offsets;  // size pairs + 1
   std::vector<int32_t> void_tetrahedra;
   // For each tetrahedron: the value at which its complement component first joins the
   // outside (+inf if never: a complete cage).

@@ -45,7 +45,8 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   if (o.samples <= 0) throw std::invalid_argument("--samples must be positive");
   if (!(o.nu > 0 && o.nu <= 1)) throw std::invalid_argument("--nu must be in (0, 1]");
   if (!(o.eps >= 0)) throw std::invalid_argument("--eps must be >= 0");
-  if (!(part.rho > 0)) throw InputError(o.part_file + ": part has zero extent around its rotation centre");
+  if (!(part.rho > 0))
+    throw InputError(o.part_file + ": part has zero extent around its rotation centre");
 
   Timer total;
   SampleSet s;
@@ -69,7 +70,8 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.geometry.rotation_center = part.rotation_center;
   s.geometry.rho = part.rho;
   s.box = colliding_pose_box(gripper.box, part.rho);
-  s.threads = int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  s.threads =
+      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 
   const CounterRandom rng(o.seed);
   const BBox box = s.box;
@@ -96,7 +98,8 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   size_t block_size = 1 << 14;
   while (s.x.size() < n) {
     if (o.max_attempts > 0 && next_attempt >= uint64_t(o.max_attempts)) break;
-    if (o.max_attempts > 0) block_size = std::min<size_t>(block_size, o.max_attempts - next_attempt);
+    if (o.max_attempts > 0)
+      block_size = std::min<size_t>(block_size, o.max_attempts - next_attempt);
     if (block_size > block_capacity) {
       block.reset(new AttemptResult[block_size]);
       block_capacity = block_size;

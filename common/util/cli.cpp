@@ -65,7 +65,6 @@ class PathResolvingConfig : public CLI::ConfigTOML {
   std::set<const CLI::Option*> paths_;
 };
 
-
 // One `key = value` of a config file, where it is, and the section it is in (CLI11's TOML
 // rules: [a.b] sections and dotted keys name subcommands).
 struct ConfigKey {
@@ -179,13 +178,15 @@ std::string explain_config_key(const CLI::App& app, const std::string& file,
   const std::vector<ConfigKey> keys = read_config_keys(file);
   const ConfigKey* key = nullptr;
   // CLI11 names a section it cannot place "<section>.++" (its opening marker).
-  const bool section = fullname.size() > 3 && (fullname.compare(fullname.size() - 3, 3, ".++") == 0 ||
-                                               fullname.compare(fullname.size() - 3, 3, ".--") == 0);
+  const bool section =
+      fullname.size() > 3 && (fullname.compare(fullname.size() - 3, 3, ".++") == 0 ||
+                              fullname.compare(fullname.size() - 3, 3, ".--") == 0);
   const std::string wanted = section ? fullname.substr(0, fullname.size() - 3) : fullname;
   for (const ConfigKey& k : keys) {
     std::string joined;
     for (size_t i = 0; i < k.parents.size(); ++i) joined += (i ? "." : "") + k.parents[i];
-    if (section ? (k.name.empty() && joined == wanted) : (!k.name.empty() && k.fullname() == wanted)) {
+    if (section ? (k.name.empty() && joined == wanted)
+                : (!k.name.empty() && k.fullname() == wanted)) {
       key = &k;
       break;
     }

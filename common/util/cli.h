@@ -47,10 +47,11 @@ size_t edit_distance(const std::string& a, const std::string& b);
 std::string nearest(const std::string& word, const std::vector<std::string>& choices);
 
 // Relaunches the process once with huge pages for the heap where that helps
-// (common/util/huge_pages.h), then parses argv, sets up the TBB thread limit for the duration of `body`, runs it and maps
-// exceptions to exit codes: CLI11 errors and UsageError -> 2 (or 0 for --help/--version),
-// InputError -> 3 (message on stderr, prefixed with the tool's name), anything else -> 1.
-// Usage errors are explained: an unknown option or subcommand names the nearest valid one
+// (common/util/huge_pages.h), then parses argv, sets up the TBB thread limit for the duration of
+// `body`, runs it and maps exceptions to exit codes: CLI11 errors and UsageError -> 2 (or 0 for
+// --help/--version), InputError -> 3 (message on stderr, prefixed with the tool's name), anything
+// else -> 1. Usage errors are explained: an unknown option or subcommand names the nearest valid
+// one
 // ("unknown option --sampels (did you mean --samples?)"); a bad key or value in a --config
 // file names the file, the line and the key, and the nearest valid key.
 int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,

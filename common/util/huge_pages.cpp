@@ -18,8 +18,8 @@ std::string huge_page_tunables(const char* tunables, const char* opt_out,
   if (opt_out && std::strcmp(opt_out, "0") == 0) return "";
   if (tunables && std::strstr(tunables, kTunable)) return "";
   if (thp_modes.find("[madvise]") == std::string::npos) return "";
-  const std::string value = std::string(kTunable) +
-                            "=1:glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736";
+  const std::string value =
+      std::string(kTunable) + "=1:glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736";
   return tunables && *tunables ? std::string(tunables) + ":" + value : value;
 }
 

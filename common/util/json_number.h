@@ -24,7 +24,7 @@ inline std::string number_text(double v) {
 inline Json json_number(double v) {
   if (std::isinf(v)) return number_text(v);
   if (std::isnan(v)) return nullptr;
-  const double r = std::strtod(number_text(v).c_str(), nullptr);  // printed in its %.10g digits
+  const double r = std::strtod(number_text(v).c_str(), nullptr);     // printed in its %.10g digits
   if (r == std::floor(r) && std::fabs(r) < 1e15) return int64_t(r);  // 1, not 1.0, as always
   return r;
 }

@@ -23,14 +23,19 @@ double ProgressBar::line_interval() {
 }
 
 ProgressBar::ProgressBar(std::string label, int64_t total, bool quiet)
-    : label_(std::move(label)), total_(total > 0 ? total : 1),
-      style_(quiet ? Style::kNone : isatty(STDERR_FILENO) ? Style::kBar : Style::kLines),
-      start_(std::chrono::steady_clock::now()), last_line_(start_) {}
+    : label_(std::move(label)),
+      total_(total > 0 ? total : 1),
+      style_(quiet                   ? Style::kNone
+             : isatty(STDERR_FILENO) ? Style::kBar
+                                     : Style::kLines),
+      start_(std::chrono::steady_clock::now()),
+      last_line_(start_) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 
 void ProgressBar::print_line(int64_t done, bool last) {
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (last)
     std::fprintf(stderr, "%s: %s done (%lld/%lld) in %.1f s\n", program(), label_.c_str(),
                  (long long)done, (long long)total_, seconds);
@@ -45,7 +50,8 @@ void ProgressBar::update(int64_t done) {
   done_ = done > total_ ? total_ : done;
   if (style_ == Style::kLines) {
     const auto now = std::chrono::steady_clock::now();
-    if (done_ < total_ && std::chrono::duration<double>(now - last_line_).count() >= line_interval()) {
+    if (done_ < total_ &&
+        std::chrono::duration<double>(now - last_line_).count() >= line_interval()) {
       last_line_ = now;
       print_line(done_, false);
     }

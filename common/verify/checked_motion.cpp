@@ -33,7 +33,8 @@ double lifted_distance(const Pose& a, const Pose& b, double s) {
   return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + s * s * dth * dth);
 }
 
-MotionChecker::MotionChecker(const CollisionChecker& checker, double theta_scale, MotionOptions options)
+MotionChecker::MotionChecker(const CollisionChecker& checker, double theta_scale,
+                             MotionOptions options)
     : query_(checker, theta_scale), options_(options) {}
 
 bool MotionChecker::segment_free(const Pose& a, const Pose& b, double ra, double rb) const {
@@ -53,7 +54,7 @@ bool MotionChecker::segment_free(const Pose& a, const Pose& b, double ra, double
   }
   if (rb < options_.min_step) return false;
   const double end = L - f * std::min(rb, cap);  // [end, L] lies in b's ball
-  double t = f * ra;                              // [0, t] lies in a's ball
+  double t = f * ra;                             // [0, t] lies in a's ball
   int64_t evals = 0;
   while (t < end) {
     if (++evals > options_.max_evaluations) return false;

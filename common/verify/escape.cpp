@@ -21,7 +21,8 @@ double path_max_potential(const EscapeProblem& problem, const std::vector<Pose>&
 
 double path_length(const std::vector<Pose>& path, double theta_scale) {
   double len = 0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) len += lifted_distance(path[i], path[i + 1], theta_scale);
+  for (size_t i = 0; i + 1 < path.size(); ++i)
+    len += lifted_distance(path[i], path[i + 1], theta_scale);
   return len;
 }
 

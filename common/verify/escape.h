@@ -14,9 +14,9 @@ namespace ebcs {
 
 struct EscapeProblem {
   Pose start;
-  BBox pose_box;        // every colliding pose has (x, y) in it
-  double angle_deg = 90;  // uphill direction d
-  double force = 1;       // F
+  BBox pose_box;                          // every colliding pose has (x, y) in it
+  double angle_deg = 90;                  // uphill direction d
+  double force = 1;                       // F
   double potential(const Pose& q) const;  // F d.(x, y)
   // Strictly outside the pose box: always free, and free to fall to -infinity.
   bool outside(const Pose& q) const {
@@ -26,7 +26,7 @@ struct EscapeProblem {
 
 struct EscapePath {
   bool found = false;
-  std::vector<Pose> poses;  // start first, the last outside the pose box
+  std::vector<Pose> poses;   // start first, the last outside the pose box
   double max_potential = 0;  // L (valid when found)
   double seconds = 0;
   std::string planner;

@@ -66,10 +66,16 @@ struct SearchResult {
 
 class Search {
  public:
-  Search(const MotionChecker& mc, const EscapeProblem& pb, const Grid& g, const std::vector<Pose>& specials,
-         const std::unordered_set<int64_t>* allowed, double target, double deadline_s, const Timer& clock,
-         int64_t max_nodes)
-      : mc_(mc), pb_(pb), g_(g), allowed_(allowed), target_(target), deadline_(deadline_s), clock_(clock),
+  Search(const MotionChecker& mc, const EscapeProblem& pb, const Grid& g,
+         const std::vector<Pose>& specials, const std::unordered_set<int64_t>* allowed,
+         double target, double deadline_s, const Timer& clock, int64_t max_nodes)
+      : mc_(mc),
+        pb_(pb),
+        g_(g),
+        allowed_(allowed),
+        target_(target),
+        deadline_(deadline_s),
+        clock_(clock),
         max_nodes_(max_nodes) {
     const double s = mc.theta_scale();
     edge_ = std::sqrt(2 * g.h * g.h + s * s * g.dth * g.dth);
@@ -120,7 +126,8 @@ class Search {
       if (nodes_[u].settled || k != nodes_[u].key || l != nodes_[u].len) continue;
       nodes_[u].settled = true;
       ++res.popped;
-      if ((res.popped & 255) == 0 && (clock_.seconds() > deadline_ || int64_t(nodes_.size()) > max_nodes_)) {
+      if ((res.popped & 255) == 0 &&
+          (clock_.seconds() > deadline_ || int64_t(nodes_.size()) > max_nodes_)) {
         res.aborted = true;
         break;
       }
@@ -168,7 +175,8 @@ class Search {
 
   double radius(int32_t u) {
     Node& n = nodes_[u];
-    if (n.radius < 0) n.radius = float(mc_.free_radius(n.pose, cap_) * (1 - 1e-6));  // float rounds down
+    if (n.radius < 0)
+      n.radius = float(mc_.free_radius(n.pose, cap_) * (1 - 1e-6));  // float rounds down
     return n.radius;
   }
 
@@ -216,8 +224,9 @@ class Search {
 
 // The windows of a refinement level: around the start and every pose of `path` whose
 // potential is within `delta` of L.
-std::unordered_set<int64_t> windows(const Grid& g, const EscapeProblem& pb, const std::vector<Pose>& path, double L,
-                                    double delta, int64_t half, size_t max_size) {
+std::unordered_set<int64_t> windows(const Grid& g, const EscapeProblem& pb,
+                                    const std::vector<Pose>& path, double L, double delta,
+                                    int64_t half, size_t max_size) {
   std::unordered_set<int64_t> allowed;
   for (size_t i = 0; i < path.size(); ++i) {
     if (i != 0 && pb.potential(path[i]) < L - delta) continue;
@@ -228,7 +237,8 @@ std::unordered_set<int64_t> windows(const Grid& g, const EscapeProblem& pb, cons
     for (int64_t a = -half; a <= half + 1; ++a)
       for (int64_t b = -half; b <= half + 1; ++b) {
         if (!g.in_xy(ix0 + a, iy0 + b)) continue;
-        for (int64_t c = -half; c <= half + 1; ++c) allowed.insert(g.id(ix0 + a, iy0 + b, g.wrap_t(it0 + c)));
+        for (int64_t c = -half; c <= half + 1; ++c)
+          allowed.insert(g.id(ix0 + a, iy0 + b, g.wrap_t(it0 + c)));
       }
     if (allowed.size() > max_size) break;
   }
@@ -278,7 +288,9 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     SearchResult r = search.run();
     detail << "level " << level << " (whole lattice, h " << g.h << ", " << g.nt << " theta steps): "
            << (r.found ? "L " + std::to_string(r.L)
-                       : std::string(r.aborted ? "stopped" : best.found ? "no lower path" : "no path"))
+                       : std::string(r.aborted    ? "stopped"
+                                     : best.found ? "no lower path"
+                                                  : "no path"))
            << ", " << r.nodes << " nodes; ";
     if (r.found && (!best.found || r.L < best.L) && mc.path_free(r.path)) best = r;
     if (r.aborted || level >= o.uniform_levels || clock.seconds() > deadline) break;
@@ -299,7 +311,9 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     Search search(mc, pb, g, best.path, &allowed, target, o.time_limit, clock, o.max_nodes);
     SearchResult r = search.run();
     detail << "level " << level << " (windows " << allowed.size() << " nodes): "
-           << (r.found ? "L " + std::to_string(r.L) : std::string(r.aborted ? "stopped" : "no lower path")) << "; ";
+           << (r.found ? "L " + std::to_string(r.L)
+                       : std::string(r.aborted ? "stopped" : "no lower path"))
+           << "; ";
     if (r.found && r.L < best.L && mc.path_free(r.path)) {
       best = r;
       stale = 0;

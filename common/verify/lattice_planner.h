@@ -21,15 +21,15 @@
 namespace ebcs {
 
 struct LatticeOptions {
-  double time_limit = 10;   // seconds, the whole plan
-  int base_cells = 64;      // level-0 spacing: the lattice box's longer side / base_cells
-  int max_level = 7;        // refinement levels after level 0
-  double window = 3;        // window half-size, in spacings of the previous level
+  double time_limit = 10;  // seconds, the whole plan
+  int base_cells = 64;     // level-0 spacing: the lattice box's longer side / base_cells
+  int max_level = 7;       // refinement levels after level 0
+  double window = 3;       // window half-size, in spacings of the previous level
   // Whole-lattice levels 1..uniform_levels: tried when level 0 finds no path (a narrow
   // passage), or below the bound found while they take under a third of the time.
   int uniform_levels = 2;
   int64_t uniform_node_budget = 1000000;  // ... and the finer one would stay below this
-  int64_t max_nodes = 4000000;  // per search (memory bound: about 100 bytes a node)
+  int64_t max_nodes = 4000000;            // per search (memory bound: about 100 bytes a node)
 };
 
 EscapePath plan_lattice(const MotionChecker& motion, const EscapeProblem& problem,

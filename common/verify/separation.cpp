@@ -98,9 +98,12 @@ SeparationQuery::SeparationQuery(const CollisionChecker& checker, double theta_s
 double SeparationQuery::free_radius(const Pose& q, double cap) const {
   if (!(cap > 0)) return 0;
   if (gripper_.empty() || part_.empty()) return cap;
-  const double margin = kRelativeMargin * (1 + std::fabs(q.x) + std::fabs(q.y) + rho_ + gripper_extent_);
+  const double margin =
+      kRelativeMargin * (1 + std::fabs(q.x) + std::fabs(q.y) + rho_ + gripper_extent_);
   // The whole part is within rho of (x, y): far from the gripper's box, nothing to measure.
-  if ((disc_box_distance({q.x, q.y}, rho_ * (1 + 1e-12), gripper_box_) - margin) * inv_rho_factor_ >= cap)
+  if ((disc_box_distance({q.x, q.y}, rho_ * (1 + 1e-12), gripper_box_) - margin) *
+          inv_rho_factor_ >=
+      cap)
     return cap;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
   double best = cap;  // in radius units

@@ -11,9 +11,10 @@
 #include "common/util/cli.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes a parametric gripper (parallel jaw or disc fingers) as a WKT file in the "
-               "gripper frame.",
-               "ebcs-gripper"};
+  CLI::App app{
+      "Writes a parametric gripper (parallel jaw or disc fingers) as a WKT file in the "
+      "gripper frame.",
+      "ebcs-gripper"};
   ebcs::CommonOptions common;
   ebcs::add_common_options(app, common);
   app.require_subcommand(1);
@@ -22,24 +23,29 @@ int main(int argc, char** argv) {
   double jaw_width = 0, jaw_height = 0, opening = 0;
   std::string jaw_out;
   CLI::App* jaw = app.add_subcommand(
-      "parallel-jaw", "Two axis-aligned rectangular jaws centred on y = 0 with their inner faces "
-                      "at x = -opening/2 and x = +opening/2");
+      "parallel-jaw",
+      "Two axis-aligned rectangular jaws centred on y = 0 with their inner faces "
+      "at x = -opening/2 and x = +opening/2");
   jaw->configurable();
   using ebcs::NumberRange;
-  ebcs::number_option(jaw->add_option("--jaw-width", jaw_width, "Width of each jaw (x)")->required(),
-                      NumberRange::above(0));
-  ebcs::number_option(jaw->add_option("--jaw-height", jaw_height, "Height of each jaw (y)")->required(),
-                      NumberRange::above(0));
-  ebcs::number_option(jaw->add_option("--opening", opening, "Gap between the inner jaw faces")->required(),
-                      NumberRange::above(0));
+  ebcs::number_option(
+      jaw->add_option("--jaw-width", jaw_width, "Width of each jaw (x)")->required(),
+      NumberRange::above(0));
+  ebcs::number_option(
+      jaw->add_option("--jaw-height", jaw_height, "Height of each jaw (y)")->required(),
+      NumberRange::above(0));
+  ebcs::number_option(
+      jaw->add_option("--opening", opening, "Gap between the inner jaw faces")->required(),
+      NumberRange::above(0));
   ebcs::path_option(app, jaw->add_option("-o,--output", jaw_out, "Output WKT file"))->required();
 
   double radius = 0, ring_radius = 0, phase = 0;
   int ring = 0, segments = ebcs::kDefaultDiscSegments;
   std::string centres_text, discs_out;
   CLI::App* discs = app.add_subcommand(
-      "discs", "Disc fingers, each a regular polygon with its vertices on the circle (inscribed, "
-               "so it never claims more collision than the true disc)");
+      "discs",
+      "Disc fingers, each a regular polygon with its vertices on the circle (inscribed, "
+      "so it never claims more collision than the true disc)");
   discs->configurable();
   ebcs::number_option(discs->add_option("--radius", radius, "Finger radius")->required(),
                       NumberRange::above(0));
@@ -57,7 +63,8 @@ int main(int argc, char** argv) {
   ebcs::number_option(discs->add_option("--segments", segments, "Polygon vertices per disc (>= 8)")
                           ->capture_default_str(),
                       NumberRange::at_least(8).integer());
-  ebcs::path_option(app, discs->add_option("-o,--output", discs_out, "Output WKT file"))->required();
+  ebcs::path_option(app, discs->add_option("-o,--output", discs_out, "Output WKT file"))
+      ->required();
   centres_opt->excludes(ring_opt);
   ring_opt->excludes(centres_opt);
   ring_opt->needs(ring_radius_opt);
@@ -86,7 +93,7 @@ int main(int argc, char** argv) {
     ebcs::validate_and_orient(shape, "generated gripper");
     ebcs::write_text_atomically(out, ebcs::to_wkt(shape) + "\n");
     if (!common.quiet)
-      std::cerr << "ebcs-gripper: wrote " << out << " (" << shape.polygons.size()
-                << " polygon" << (shape.polygons.size() == 1 ? "" : "s") << ")\n";
+      std::cerr << "ebcs-gripper: wrote " << out << " (" << shape.polygons.size() << " polygon"
+                << (shape.polygons.size() == 1 ? "" : "s") << ")\n";
   });
 }

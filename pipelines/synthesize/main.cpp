@@ -24,7 +24,8 @@ void render_run(const std::string& out_dir, int top, bool quiet) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string tool = (self.parent_path() / "ebcs-render").string();
   if (ec || !std::filesystem::exists(tool))
-    throw std::runtime_error("--render: ebcs-render not found beside ebcs-synthesize (" + tool + ")");
+    throw std::runtime_error("--render: ebcs-render not found beside ebcs-synthesize (" + tool +
+                             ")");
   std::vector<std::string> args = {tool, out_dir, "--top", std::to_string(top)};
   if (quiet) args.push_back("--quiet");
   std::vector<char*> argv;
@@ -34,8 +35,7 @@ void render_run(const std::string& out_dir, int top, bool quiet) {
   if (posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
     throw std::runtime_error("--render: cannot start " + tool);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
+  while (waitpid(pid, &status, 0) < 0) {}
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("--render: ebcs-render failed on " + out_dir);
 }
@@ -49,60 +49,83 @@ int main(int argc, char** argv) {
   ebcs::SynthesizeOptions o;
   std::vector<double> rotation_center;
   // Paths from a --config file are relative to its folder (ebcs::path_option).
-  ebcs::path_option(app, app.add_option("--part,-p", o.part_file, "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))->required();
-  ebcs::path_option(app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))->required();
-  ebcs::path_option(app, app.add_option("--out,-o", o.out_dir, "Output folder (stage files, summary.json, cages.csv)"))->required();
-  using ebcs::NumberRange;
+  ebcs::path_option(app, app.add_option("--part,-p", o.part_file,
+                                        "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))
+      ->required();
+  ebcs::path_option(
+      app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))
+      ->required();
+  ebcs::path_option(app, app.add_option("--out,-o", o.out_dir,
+                                        "Output folder (stage files, summary.json, cages.csv)"))
+      ->required();
   using ebcs::number_option;
-  number_option(app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
-                NumberRange::at_least(1).integer());
+  using ebcs::NumberRange;
+  number_option(
+      app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
+      NumberRange::at_least(1).integer());
   number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
                 NumberRange::at_least(0).integer());
   app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")
-      ->capture_default_str()->check(CLI::IsMember({"gravity", "push"}));
-  CLI::Option* direction = number_option(
-      app.add_option("--direction", o.direction, "Gravity: uphill direction, degrees from +x (90: down)")
-          ->capture_default_str(),
-      NumberRange::any());
-  CLI::Option* directions = number_option(
-      app.add_option("--directions", o.directions, "Push: number M of directions")->capture_default_str(),
-      NumberRange::at_least(1).integer());
-  CLI::Option* angle_limit = number_option(
-      app.add_option("--angle-limit", o.angle_limit, "Push: directions span center +- limit (degrees, in [0, 180))")
-          ->capture_default_str(),
-      NumberRange::between(0, 180, true, false));
-  CLI::Option* center = number_option(
-      app.add_option("--center", o.center, "Push: centre direction (degrees)")->capture_default_str(),
-      NumberRange::any());
-  number_option(app.add_option("--angles", o.angles, "Push: explicit directions, e.g. 60,90,120 (instead of "
-                                                     "--directions/--angle-limit/--center)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"gravity", "push"}));
+  CLI::Option* direction =
+      number_option(app.add_option("--direction", o.direction,
+                                   "Gravity: uphill direction, degrees from +x (90: down)")
+                        ->capture_default_str(),
+                    NumberRange::any());
+  CLI::Option* directions =
+      number_option(app.add_option("--directions", o.directions, "Push: number M of directions")
+                        ->capture_default_str(),
+                    NumberRange::at_least(1).integer());
+  CLI::Option* angle_limit =
+      number_option(app.add_option("--angle-limit", o.angle_limit,
+                                   "Push: directions span center +- limit (degrees, in [0, 180))")
+                        ->capture_default_str(),
+                    NumberRange::between(0, 180, true, false));
+  CLI::Option* center =
+      number_option(app.add_option("--center", o.center, "Push: centre direction (degrees)")
+                        ->capture_default_str(),
+                    NumberRange::any());
+  number_option(app.add_option("--angles", o.angles,
+                               "Push: explicit directions, e.g. 60,90,120 (instead of "
+                               "--directions/--angle-limit/--center)")
                     ->delimiter(','),
                 NumberRange::any());
   number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
                     ->capture_default_str(),
                 NumberRange::above(0));
-  number_option(app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
-                    ->capture_default_str(),
-                NumberRange::at_least(0));
-  app.add_option("--engine", o.engine, "H2 engine: union-find or phat")->capture_default_str()
+  number_option(
+      app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
+          ->capture_default_str(),
+      NumberRange::at_least(0));
+  app.add_option("--engine", o.engine, "H2 engine: union-find or phat")
+      ->capture_default_str()
       ->check(CLI::IsMember({"union-find", "phat"}));
   number_option(app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str(),
                 NumberRange::between(0, 1, false, true));
-  number_option(app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str(),
+  number_option(
+      app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str(),
+      NumberRange::at_least(0));
+  number_option(
+      app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")
+          ->capture_default_str(),
+      NumberRange::at_least(0));
+  number_option(app.add_option("--theta-scale", o.theta_scale,
+                               "Absolute theta scale s (overrides the factor)"),
                 NumberRange::at_least(0));
-  number_option(app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")
-                    ->capture_default_str(),
-                NumberRange::at_least(0));
-  number_option(app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)"),
-                NumberRange::at_least(0));
-  app.add_option("--depth-backend", o.depth_backend, "exact or libccd")->capture_default_str()
+  app.add_option("--depth-backend", o.depth_backend, "exact or libccd")
+      ->capture_default_str()
       ->check(CLI::IsMember({"exact", "libccd"}));
   app.add_option("--radius-bound", o.radius_bound, "support (tighter, default) or rho")
-      ->capture_default_str()->check(CLI::IsMember({"support", "rho"}));
-  number_option(app.add_option("--rotation-center", rotation_center, "Part rotation centre x,y (default: area centroid)")
-                    ->expected(2)->delimiter(','),
+      ->capture_default_str()
+      ->check(CLI::IsMember({"support", "rho"}));
+  number_option(app.add_option("--rotation-center", rotation_center,
+                               "Part rotation centre x,y (default: area centroid)")
+                    ->expected(2)
+                    ->delimiter(','),
                 NumberRange::any());
-  number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")->capture_default_str(),
+  number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")
+                    ->capture_default_str(),
                 NumberRange::at_least(0).integer());
   app.add_flag("--force", o.force, "Redo every stage even if its file matches");
   bool verify = false;
@@ -110,32 +133,36 @@ int main(int argc, char** argv) {
   app.add_flag("--verify", verify,
                "Prove an upper bound per cage by a checked escape path (ebcs-verify) afterwards; "
                "exit 4 if one breaks a lower bound");
-  CLI::Option* verify_planner = app.add_option("--verify-planner", vo.planner, "With --verify: the planner")
-                                    ->capture_default_str()
-                                    ->check(CLI::IsMember(ebcs::verify_planner_names()));
+  CLI::Option* verify_planner =
+      app.add_option("--verify-planner", vo.planner, "With --verify: the planner")
+          ->capture_default_str()
+          ->check(CLI::IsMember(ebcs::verify_planner_names()));
   CLI::Option* verify_time = number_option(
-      app.add_option("--verify-time-limit", vo.time_limit, "With --verify: seconds per cage")->capture_default_str(),
-      NumberRange::above(0));
-  CLI::Option* verify_cages = number_option(
-      app.add_option("--verify-cages", vo.cages, "With --verify: the first N cages of each direction (0: all)")
+      app.add_option("--verify-time-limit", vo.time_limit, "With --verify: seconds per cage")
           ->capture_default_str(),
-      NumberRange::at_least(0).integer());
+      NumberRange::above(0));
+  CLI::Option* verify_cages =
+      number_option(app.add_option("--verify-cages", vo.cages,
+                                   "With --verify: the first N cages of each direction (0: all)")
+                        ->capture_default_str(),
+                    NumberRange::at_least(0).integer());
   bool render = false;
   int render_top = 3;
   app.add_flag("--render", render, "Draw the cages and write report.html (ebcs-render) afterwards");
-  CLI::Option* render_top_option = number_option(app.add_option("--render-top", render_top,
-                               "With --render: cages drawn per direction (-1: all)")
-                    ->capture_default_str(),
-                NumberRange::at_least(-1).integer());
+  CLI::Option* render_top_option =
+      number_option(app.add_option("--render-top", render_top,
+                                   "With --render: cages drawn per direction (-1: all)")
+                        ->capture_default_str(),
+                    NumberRange::at_least(-1).integer());
   bool broken = false;
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     if (render_top_option->count() > 0 && !render)
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})
-      if (opt->count() > 0 && !verify)
-        throw ebcs::UsageError(opt->get_name() + " needs --verify");
-    if (rotation_center.size() == 2) o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
+      if (opt->count() > 0 && !verify) throw ebcs::UsageError(opt->get_name() + " needs --verify");
+    if (rotation_center.size() == 2)
+      o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
     // Given on the command line or in the config file: validate_options refuses the ones
     // that do not fit the mode, before anything is read or written.
     o.given.direction = direction->count() > 0;

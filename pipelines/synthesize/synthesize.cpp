@@ -3,7 +3,6 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -31,8 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-
 // ---------------------------------------------------------------------------------------
 // Step 1: options.
 
@@ -54,7 +51,8 @@ struct Inputs {
 
 Inputs read_inputs(const SynthesizeOptions& o) {
   Shape part_shape = read_shape_file(o.part_file);
-  return {make_part_frame(part_shape, o.rotation_center), prepare_shape(read_shape_file(o.gripper_file))};
+  return {make_part_frame(part_shape, o.rotation_center),
+          prepare_shape(read_shape_file(o.gripper_file))};
 }
 
 bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
@@ -87,7 +85,8 @@ SampleStageOptions sample_options(const SynthesizeOptions& o) {
 }
 
 // The sampling parameters this run records (sampling_parameter_text of what it would write).
-std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in, const SampleStageOptions& so) {
+std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in,
+                                                              const SampleStageOptions& so) {
   SampleSet s;
   s.params.samples = so.samples;
   s.params.seed = so.seed;
@@ -103,20 +102,22 @@ std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in, 
   return sampling_parameter_text(s);
 }
 
-bool samples_reusable(const SampleSet& file, const std::map<std::string, std::string>& wanted, int64_t n) {
+bool samples_reusable(const SampleSet& file, const std::map<std::string, std::string>& wanted,
+                      int64_t n) {
   return same_version(file.ebcs_version) && sampling_parameter_text(file) == wanted &&
          int64_t(file.size()) == n;
 }
 
-bool complex_reusable(const ComplexFile& file, const SampleSet& samples, const std::string& samples_hash,
-                      const TriangulateStageOptions& to) {
+bool complex_reusable(const ComplexFile& file, const SampleSet& samples,
+                      const std::string& samples_hash, const TriangulateStageOptions& to) {
   auto wanted = sampling_parameter_text(samples);
   for (const auto& [k, v] : triangulation_parameter_text(to)) wanted["triangulation." + k] = v;
   return same_version(file.ebcs_version) && file.samples_content_sha256 == samples_hash &&
          file.parameters == wanted;
 }
 
-bool filtration_reusable(const FiltrationFile& file, const std::string& complex_hash, double angle, double force) {
+bool filtration_reusable(const FiltrationFile& file, const std::string& complex_hash, double angle,
+                         double force) {
   return same_version(file.ebcs_version) && file.complex_content_sha256 == complex_hash &&
          file.directions.size() == 1 && file.directions[0].angle_deg == angle &&
          file.directions[0].force == force;
@@ -155,14 +156,15 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   write_samples(path, samples);
   res.timings["sampling"] = t.seconds();
   if (int64_t(samples.size()) < o.samples) {
-    res.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " + std::to_string(o.samples) +
+    res.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " +
+                           std::to_string(o.samples) +
                            " samples asked for (the attempt limit was reached)");
   }
   return samples;
 }
 
-ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples, const std::string& path,
-                         SynthesizeResult& res) {
+ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
+                         const std::string& path, SynthesizeResult& res) {
   TriangulateStageOptions to;
   to.quiet = o.quiet;
   const std::string samples_hash = samples_content_sha256(samples);
@@ -180,14 +182,15 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples, c
   complex = run_triangulate_stage(samples, to);
   write_complex(path, complex);
   res.timings["triangulation"] = t.seconds();
-  note(o.quiet, "triangulation done in " + number_text(std::round(res.timings["triangulation"] * 10) / 10) + " s");
+  note(o.quiet, "triangulation done in " +
+                    number_text(std::round(res.timings["triangulation"] * 10) / 10) + " s");
   return complex;
 }
 
 // Filtration and persistence per direction, directions in parallel; each direction holds only
 // its own order while it runs. Fills res.cages.directions and res.runs in angle order.
-void directions_step(const SynthesizeOptions& o, const ComplexFile& complex, const std::vector<double>& angles,
-                     SynthesizeResult& res) {
+void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
+                     const std::vector<double>& angles, SynthesizeResult& res) {
   PersistenceStageOptions po;
   po.engine = o.engine;
   po.min_energy = o.min_energy;
@@ -206,7 +209,8 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex, con
     run.angle_deg = angles[k];
     run.filtration_file = "filtration-" + std::to_string(k) + ".h5";
     run.cages_file = "cages-" + std::to_string(k) + ".h5";
-    const std::string fpath = o.out_dir + "/" + run.filtration_file, cpath = o.out_dir + "/" + run.cages_file;
+    const std::string fpath = o.out_dir + "/" + run.filtration_file,
+                      cpath = o.out_dir + "/" + run.cages_file;
     const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound);
     CagesFile cages;
     run.persistence_reused = try_reuse(o.force, cpath, [&] {
@@ -235,8 +239,10 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex, con
       CagesFile out;
       out.filtration_content_sha256 = fhash;
       out.parameters = persistence_parameters;
-      out.threads = int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-      out.directions.push_back(run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
+      out.threads =
+          int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      out.directions.push_back(
+          run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
       ff = FiltrationFile();
       write_cages(cpath, out);
       run.timings["persistence"] = t.seconds();
@@ -248,8 +254,10 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex, con
   });
   bar.finish();
   for (size_t k = 0; k < m; ++k) res.cages.directions.push_back(std::move(per[k]));
-  res.reused["filtration"] = std::all_of(res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.filtration_reused; });
-  res.reused["persistence"] = std::all_of(res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.persistence_reused; });
+  res.reused["filtration"] = std::all_of(res.runs.begin(), res.runs.end(),
+                                         [](const DirectionRun& r) { return r.filtration_reused; });
+  res.reused["persistence"] = std::all_of(
+      res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.persistence_reused; });
   res.cages.parameters = persistence_parameters;
 }
 
@@ -311,7 +319,8 @@ Json cage_json(const Cage& c) {
   return j;
 }
 
-std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex, const SynthesizeResult& res) {
+std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
+                         const SynthesizeResult& res) {
   const EmbeddedGeometry& g = complex.geometry;
   Json s;
   s["tool"] = "ebcs-synthesize";
@@ -323,7 +332,8 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["gripper_file_sha256"] = g.gripper_file_sha256;
   p["part_sha256"] = g.part_sha256;
   p["gripper_sha256"] = g.gripper_sha256;
-  p["rotation_center"] = Json::array({json_number(g.rotation_center.x), json_number(g.rotation_center.y)});
+  p["rotation_center"] =
+      Json::array({json_number(g.rotation_center.x), json_number(g.rotation_center.y)});
   p["rho"] = json_number(g.rho);
   p["samples"] = o.samples;
   p["seed"] = o.seed;
@@ -344,7 +354,8 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   c["tetrahedra"] = complex.complex.num_tetrahedra();
   c["euler_characteristic"] = complex.euler_whole;
   c["hidden_samples"] = complex.hidden_samples;
-  c["hidden_fraction"] = json_number(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0);
+  c["hidden_fraction"] =
+      json_number(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0);
   s["directions"] = Json::array();
   for (size_t r = 0; r < res.ranking.size(); ++r) {
     const size_t k = res.ranking[r];
@@ -392,10 +403,12 @@ std::string cages_csv(const SynthesizeResult& res) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     for (size_t i = 0; i < d.cages.size(); ++i) {
       const Cage& c = d.cages[i];
-      csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << "," << number_text(c.pose.x) << ","
-          << number_text(c.pose.y) << "," << number_text(degrees(c.pose.theta)) << "," << number_text(c.escape_energy)
-          << "," << number_text(c.paper_energy) << "," << c.void_tetrahedra << "," << number_text(c.void_volume)
-          << "," << number_text(c.potential) << "," << (c.reachable ? 1 : 0) << "\n";
+      csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << ","
+          << number_text(c.pose.x) << "," << number_text(c.pose.y) << ","
+          << number_text(degrees(c.pose.theta)) << "," << number_text(c.escape_energy) << ","
+          << number_text(c.paper_energy) << "," << c.void_tetrahedra << ","
+          << number_text(c.void_volume) << "," << number_text(c.potential) << ","
+          << (c.reachable ? 1 : 0) << "\n";
     }
   }
   return csv.str();
@@ -409,10 +422,11 @@ void check_sizes(const SynthesizeOptions& o, const Inputs& in, SynthesizeResult&
   // Much larger: a part somewhat larger than the gripper's box is often caged (obj1 in the
   // parallel jaw is); three times its diagonal is more like mixed-up units.
   if (diameter > 3 * diagonal)
-    res.warnings.push_back("the part (bounding circle diameter " + format_number(diameter) +
-                           " about its rotation centre) is much larger than the whole gripper (bounding box " +
-                           format_number(w) + " x " + format_number(h) +
-                           "): it can hardly be caged; check the files and their units");
+    res.warnings.push_back(
+        "the part (bounding circle diameter " + format_number(diameter) +
+        " about its rotation centre) is much larger than the whole gripper (bounding box " +
+        format_number(w) + " x " + format_number(h) +
+        "): it can hardly be caged; check the files and their units");
 }
 
 }  // namespace
@@ -429,15 +443,18 @@ void validate_options(const SynthesizeOptions& o) {
     if (!o.angles.empty())
       throw UsageError("--angles is for --mode push; gravity has one direction, --direction");
     if (spaced)
-      throw UsageError("--directions, --angle-limit and --center are for --mode push; gravity has "
-                       "one direction, --direction");
+      throw UsageError(
+          "--directions, --angle-limit and --center are for --mode push; gravity has "
+          "one direction, --direction");
   } else {
     if (o.given.direction)
-      throw UsageError("--direction is for --mode gravity; in push mode give --angles, or "
-                       "--directions with --angle-limit and --center");
+      throw UsageError(
+          "--direction is for --mode gravity; in push mode give --angles, or "
+          "--directions with --angle-limit and --center");
     if (!o.angles.empty() && spaced)
-      throw UsageError("--angles cannot be combined with --directions, --angle-limit or --center "
-                       "(--angles lists the directions itself)");
+      throw UsageError(
+          "--angles cannot be combined with --directions, --angle-limit or --center "
+          "(--angles lists the directions itself)");
   }
   check_number("--direction", o.direction, R::any());
   check_number("--directions", o.directions, R::at_least(1).integer());
@@ -447,11 +464,12 @@ void validate_options(const SynthesizeOptions& o) {
   for (size_t i = 0; i < o.angles.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (same_direction(o.angles[i], o.angles[j]))
-        throw UsageError("--angles names the same direction twice (" + format_number(o.angles[j]) + " and " +
-                         format_number(o.angles[i]) + ")");
+        throw UsageError("--angles names the same direction twice (" + format_number(o.angles[j]) +
+                         " and " + format_number(o.angles[i]) + ")");
   if (o.mode == "push" && o.angles.empty() && o.directions > 1 && o.angle_limit == 0)
     throw UsageError("--directions " + std::to_string(o.directions) +
-                     " with --angle-limit 0 names the same direction " + std::to_string(o.directions) +
+                     " with --angle-limit 0 names the same direction " +
+                     std::to_string(o.directions) +
                      " times; give --directions 1 or a positive --angle-limit");
   check_number("--samples", double(o.samples), R::at_least(1).integer());
   check_number("--nu", o.nu, R::between(0, 1, false, true));
@@ -471,7 +489,8 @@ std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
   if (o.mode == "gravity") return {o.direction};
   if (o.mode != "push") throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
   if (!o.angles.empty()) return o.angles;
-  if (o.directions < 1) throw UsageError("--directions must be an integer >= 1, got " + std::to_string(o.directions));
+  if (o.directions < 1)
+    throw UsageError("--directions must be an integer >= 1, got " + std::to_string(o.directions));
   // The sweep (pipelines/sweep/ebcs_sweep/plan.py, push_angles) repeats this arithmetic, in
   // this order, to name the very same doubles.
   if (o.directions == 1) return {o.center};
@@ -500,13 +519,15 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   directions_step(o, complex, angles, res);
   const double directions_wall = directions_time.seconds();
   res.removed = remove_stale_direction_files(dir, angles.size());
-  for (const std::string& f : res.removed) note(o.quiet, "removed " + dir + "/" + f + " (a direction of an earlier run)");
+  for (const std::string& f : res.removed)
+    note(o.quiet, "removed " + dir + "/" + f + " (a direction of an earlier run)");
   res.ranking = rank_directions(res.cages.directions);
 
   if (std::none_of(res.cages.directions.begin(), res.cages.directions.end(),
                    [](const DirectionCages& d) { return !d.cages.empty(); }))
     res.warnings.push_back("no cage found with escape energy >= " + format_number(o.min_energy) +
-                           " in any direction; more samples (--samples, now " + std::to_string(o.samples) +
+                           " in any direction; more samples (--samples, now " +
+                           std::to_string(o.samples) +
                            ") resolve narrower voids, and a lower --min-energy keeps weaker cages");
   for (size_t i = early_warnings; i < res.warnings.size(); ++i) warn(o.quiet, res.warnings[i]);
 
@@ -520,19 +541,22 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
 std::string cage_table(const SynthesizeResult& res, int top) {
   std::ostringstream s;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle", "cage",
-                "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets", "reachable");
+  std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle",
+                "cage", "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets",
+                "reachable");
   s << buf;
   for (size_t r = 0; r < res.ranking.size(); ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     if (d.cages.empty()) {
-      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5s  (no cage above u_t)\n", r + 1, d.angle_deg, "-");
+      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5s  (no cage above u_t)\n", r + 1, d.angle_deg,
+                    "-");
       s << buf;
       continue;
     }
     for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
       const Cage& c = d.cages[i];
-      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5zu %10.4f %10.4f %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
+      std::snprintf(buf, sizeof buf,
+                    "%-5zu %9.3f %5zu %10.4f %10.4f %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
                     d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
                     c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
       s << buf;

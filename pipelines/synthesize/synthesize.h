@@ -73,8 +73,8 @@ struct DirectionRun {
 };
 
 struct SynthesizeResult {
-  CagesFile cages;                 // all directions
-  std::vector<size_t> ranking;     // direction indices, best first
+  CagesFile cages;              // all directions
+  std::vector<size_t> ranking;  // direction indices, best first
   std::map<std::string, double> timings;
   std::map<std::string, bool> reused;  // stage -> its file was reused (for every direction)
   std::vector<DirectionRun> runs;      // per direction, in the order of cages.directions

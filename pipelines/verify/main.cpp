@@ -6,28 +6,34 @@
 #include "pipelines/verify/verify.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Prove upper bounds on the escape energies of a run's cages by checked escape paths "
-               "(exit code 4: a path broke a lower bound)",
-               "ebcs-verify"};
+  CLI::App app{
+      "Prove upper bounds on the escape energies of a run's cages by checked escape paths "
+      "(exit code 4: a path broke a lower bound)",
+      "ebcs-verify"};
   ebcs::CommonOptions common;
   ebcs::add_common_options(app, common);
   ebcs::VerifyOptions o;
-  ebcs::path_option(app, app.add_option("run_dir", o.run_dir, "An ebcs-synthesize output folder (summary.json, "
-                                                              "samples.h5, cages-<k>.h5)"))
+  ebcs::path_option(app, app.add_option("run_dir", o.run_dir,
+                                        "An ebcs-synthesize output folder (summary.json, "
+                                        "samples.h5, cages-<k>.h5)"))
       ->required();
   std::string planners;
-  for (const std::string& p : ebcs::verify_planner_names()) planners += (planners.empty() ? "" : ", ") + p;
+  for (const std::string& p : ebcs::verify_planner_names())
+    planners += (planners.empty() ? "" : ", ") + p;
   app.add_option("--planner", o.planner, "Escape-path planner: " + planners)
       ->capture_default_str()
       ->check(CLI::IsMember(ebcs::verify_planner_names()));
   using ebcs::NumberRange;
-  ebcs::number_option(app.add_option("--time-limit", o.time_limit, "Seconds per cage")->capture_default_str(),
-                      NumberRange::above(0));
-  ebcs::number_option(app.add_option("--cages", o.cages, "Verify the first N cages of each direction (0: all)")
-                          ->capture_default_str(),
-                      NumberRange::at_least(0).integer());
-  ebcs::number_option(app.add_option("--seed", o.seed, "Random seed of the OMPL planners")->capture_default_str(),
-                      NumberRange::at_least(0).integer());
+  ebcs::number_option(
+      app.add_option("--time-limit", o.time_limit, "Seconds per cage")->capture_default_str(),
+      NumberRange::above(0));
+  ebcs::number_option(
+      app.add_option("--cages", o.cages, "Verify the first N cages of each direction (0: all)")
+          ->capture_default_str(),
+      NumberRange::at_least(0).integer());
+  ebcs::number_option(
+      app.add_option("--seed", o.seed, "Random seed of the OMPL planners")->capture_default_str(),
+      NumberRange::at_least(0).integer());
   bool broken = false;
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;

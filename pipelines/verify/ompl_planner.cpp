@@ -47,11 +47,15 @@ class CheckedMotionValidator : public ob::MotionValidator {
       : ob::MotionValidator(si), mc_(mc) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = mc_.segment_free(to_pose(s1), to_pose(s2));
-    if (ok) ++valid_; else ++invalid_;
+    if (ok)
+      ++valid_;
+    else
+      ++invalid_;
     return ok;
   }
   // Only the whole segment is ever proved; on failure the last valid point is its start.
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last) const override {
     if (checkMotion(s1, s2)) return true;
     if (last.first) si_->copyState(last.first, s1);
     last.second = 0;
@@ -71,14 +75,24 @@ class HighestPotentialObjective : public ob::OptimizationObjective {
     description_ = "highest potential along the path";
     setCostThreshold(identityCost());  // never satisfied early: use the whole time
   }
-  ob::Cost stateCost(const ob::State* s) const override { return ob::Cost(pb_.potential(to_pose(s))); }
+  ob::Cost stateCost(const ob::State* s) const override {
+    return ob::Cost(pb_.potential(to_pose(s)));
+  }
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
     return ob::Cost(std::max(pb_.potential(to_pose(s1)), pb_.potential(to_pose(s2))));
   }
-  ob::Cost combineCosts(ob::Cost c1, ob::Cost c2) const override { return ob::Cost(std::max(c1.value(), c2.value())); }
-  ob::Cost identityCost() const override { return ob::Cost(-std::numeric_limits<double>::infinity()); }
-  ob::Cost infiniteCost() const override { return ob::Cost(std::numeric_limits<double>::infinity()); }
-  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override { return motionCost(s1, s2); }
+  ob::Cost combineCosts(ob::Cost c1, ob::Cost c2) const override {
+    return ob::Cost(std::max(c1.value(), c2.value()));
+  }
+  ob::Cost identityCost() const override {
+    return ob::Cost(-std::numeric_limits<double>::infinity());
+  }
+  ob::Cost infiniteCost() const override {
+    return ob::Cost(std::numeric_limits<double>::infinity());
+  }
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return motionCost(s1, s2);
+  }
 
  private:
   const EscapeProblem& pb_;
@@ -99,8 +113,8 @@ class OutsideBoxGoal : public ob::GoalSampleableRegion {
   }
   void sampleGoal(ob::State* s) const override {
     for (;;) {
-      const Pose p{rng_.uniformReal(outer_.xmin, outer_.xmax), rng_.uniformReal(outer_.ymin, outer_.ymax),
-                   rng_.uniformReal(0, 2 * M_PI)};
+      const Pose p{rng_.uniformReal(outer_.xmin, outer_.xmax),
+                   rng_.uniformReal(outer_.ymin, outer_.ymax), rng_.uniformReal(0, 2 * M_PI)};
       if (!pb_.outside(p)) continue;
       set_pose(s, p);
       return;
@@ -125,13 +139,16 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
 
 }  // namespace
 
-std::vector<std::string> ompl_planner_names() { return {"rrtstar", "prmstar", "rrtconnect", "rrt"}; }
+std::vector<std::string> ompl_planner_names() {
+  return {"rrtstar", "prmstar", "rrtconnect", "rrt"};
+}
 
-EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb, const std::string& planner_name,
-                     double time_limit, uint64_t seed) {
+EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb,
+                     const std::string& planner_name, double time_limit, uint64_t seed) {
   static std::once_flag once;
   std::call_once(once, [seed] {
-    ompl::msg::setLogLevel(std::getenv("EBCS_OMPL_DEBUG") ? ompl::msg::LOG_DEBUG : ompl::msg::LOG_ERROR);
+    ompl::msg::setLogLevel(std::getenv("EBCS_OMPL_DEBUG") ? ompl::msg::LOG_DEBUG
+                                                          : ompl::msg::LOG_ERROR);
     ompl::RNG::setSeed(std::max<uint64_t>(seed, 1));
   });
   Timer clock;
@@ -155,8 +172,9 @@ EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb, const std
   space->setBounds(bounds);
   space->setSubspaceWeight(1, mc.theta_scale());  // about the lifted metric
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(
-      [&mc](const ob::State* s) { return mc.free_radius(to_pose(s), 1.0) >= mc.options().min_step; });
+  si->setStateValidityChecker([&mc](const ob::State* s) {
+    return mc.free_radius(to_pose(s), 1.0) >= mc.options().min_step;
+  });
   si->setMotionValidator(std::make_shared<CheckedMotionValidator>(si, mc));
   si->setup();
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);

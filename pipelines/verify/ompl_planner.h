@@ -15,7 +15,7 @@ namespace ebcs {
 
 std::vector<std::string> ompl_planner_names();  // rrtstar, prmstar, rrtconnect, rrt
 
-EscapePath plan_ompl(const MotionChecker& motion, const EscapeProblem& problem, const std::string& planner,
-                     double time_limit, uint64_t seed);
+EscapePath plan_ompl(const MotionChecker& motion, const EscapeProblem& problem,
+                     const std::string& planner, double time_limit, uint64_t seed);
 
 }  // namespace ebcs

@@ -2,7 +2,6 @@
 
 #include <tbb/parallel_for.h>
 
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,8 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-
 struct RunDirection {
   double angle_deg = 90;
   std::string cages_file;
@@ -40,7 +37,9 @@ struct RunDirection {
 // summary.json's directions (ranked best first) with their cages files.
 std::vector<RunDirection> read_run(const std::string& dir) {
   const std::string path = dir + "/summary.json";
-  if (!fs::exists(path)) throw InputError(path + ": cannot open: No such file or directory (not an ebcs-synthesize run folder?)");
+  if (!fs::exists(path))
+    throw InputError(
+        path + ": cannot open: No such file or directory (not an ebcs-synthesize run folder?)");
   std::ifstream in(path);
   Json s;
   try {
@@ -92,7 +91,8 @@ VerifyResult run_verify(const VerifyOptions& o) {
   std::vector<RunDirection> run = read_run(o.run_dir);
   SampleSet samples = read_samples(o.run_dir + "/samples.h5");
   PreparedShape part = prepare_shape(parse_wkt(samples.geometry.part_wkt, "embedded part"));
-  PreparedShape gripper = prepare_shape(parse_wkt(samples.geometry.gripper_wkt, "embedded gripper"));
+  PreparedShape gripper =
+      prepare_shape(parse_wkt(samples.geometry.gripper_wkt, "embedded gripper"));
   CollisionChecker checker(part.pieces, gripper.pieces);
   const double s = samples.params.theta_scale;
   const BBox box = samples.box;
@@ -153,14 +153,17 @@ VerifyResult run_verify(const VerifyOptions& o) {
     vc.seconds = path.seconds;
     vc.found = path.found;
     if (!o.quiet)
-      note(false, "direction " + number_text(pb.angle_deg) + " cage " + std::to_string(job.cage + 1) + ": " + path.detail);
+      note(false, "direction " + number_text(pb.angle_deg) + " cage " +
+                      std::to_string(job.cage + 1) + ": " + path.detail);
     if (path.found) {
       vc.path = path.poses;
       vc.escape_level_upper = path_max_potential(pb, path.poses);
       vc.escape_energy_upper = vc.escape_level_upper - vc.potential;
       vc.path_length = path_length(path.poses, s);
-      const double tol = kBoundTolerance * (1 + std::fabs(vc.escape_energy) + std::fabs(vc.potential));
-      vc.broken = !(vc.escape_energy_upper >= vc.escape_energy - tol);  // inf u- with a path: broken
+      const double tol =
+          kBoundTolerance * (1 + std::fabs(vc.escape_energy) + std::fabs(vc.potential));
+      vc.broken =
+          !(vc.escape_energy_upper >= vc.escape_energy - tol);  // inf u- with a path: broken
     } else {
       vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
     }
@@ -169,9 +172,10 @@ VerifyResult run_verify(const VerifyOptions& o) {
     for (const VerifiedCage& c : vf.directions[k].cages)
       if (c.broken) {
         std::ostringstream m;
-        m << "broken lower bound: direction " << number_text(vf.directions[k].angle_deg) << " deg (rank " << k + 1
-          << "), cage " << c.cage_index + 1 << " at x " << number_text(c.pose.x) << ", y " << number_text(c.pose.y)
-          << ", theta " << number_text(degrees(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
+        m << "broken lower bound: direction " << number_text(vf.directions[k].angle_deg)
+          << " deg (rank " << k + 1 << "), cage " << c.cage_index + 1 << " at x "
+          << number_text(c.pose.x) << ", y " << number_text(c.pose.y) << ", theta "
+          << number_text(degrees(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
           << " but a checked escape path (" << c.path.size() << " poses, verify.h5 directions/" << k
           << ") proves u+ = " << number_text(c.escape_energy_upper);
         res.broken.push_back(m.str());
@@ -224,8 +228,8 @@ VerifyResult run_verify(const VerifyOptions& o) {
 std::string verify_table(const VerifyResult& r) {
   std::ostringstream out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%5s %9s %5s %12s %12s %8s %8s\n", "rank", "angle", "cage", "u-", "u+", "u+/u-",
-                "seconds");
+  std::snprintf(buf, sizeof buf, "%5s %9s %5s %12s %12s %8s %8s\n", "rank", "angle", "cage", "u-",
+                "u+", "u+/u-", "seconds");
   out << buf;
   for (size_t k = 0; k < r.file.directions.size(); ++k) {
     const VerifiedDirection& d = r.file.directions[k];
@@ -234,9 +238,10 @@ std::string verify_table(const VerifyResult& r) {
       std::string ratio = "-";
       if (c.found && std::isfinite(c.escape_energy) && c.escape_energy > 0)
         ratio = number_text(c.escape_energy_upper / c.escape_energy);
-      std::snprintf(buf, sizeof buf, "%5zu %9s %5lld %12s %12s %8.6s %8.2f%s\n", k + 1, number_text(d.angle_deg).c_str(),
-                    (long long)c.cage_index + 1, number_text(c.escape_energy).c_str(), upper.c_str(), ratio.c_str(),
-                    c.seconds, c.broken ? "  BROKEN" : "");
+      std::snprintf(buf, sizeof buf, "%5zu %9s %5lld %12s %12s %8.6s %8.2f%s\n", k + 1,
+                    number_text(d.angle_deg).c_str(), (long long)c.cage_index + 1,
+                    number_text(c.escape_energy).c_str(), upper.c_str(), ratio.c_str(), c.seconds,
+                    c.broken ? "  BROKEN" : "");
       out << buf;
     }
   }
@@ -278,13 +283,15 @@ void merge_verify_into_run(const std::string& run_dir, const VerifyResult& resul
       c["verify_planner"] = v.at("planner");
       c["verify_seconds"] = v.at("seconds");
     }
-    if (d["best"].is_object() && !d["cages"].empty() && d["cages"][0].contains("escape_energy_upper"))
+    if (d["best"].is_object() && !d["cages"].empty() &&
+        d["cages"][0].contains("escape_energy_upper"))
       d["best"]["escape_energy_upper"] = d["cages"][0]["escape_energy_upper"];
   }
   if (summary["best"].is_object()) {
     summary["best"].erase("escape_energy_upper");
     for (const Json& d : summary["directions"])
-      if (d["rank"].get<int64_t>() == 1 && d["best"].is_object() && d["best"].contains("escape_energy_upper"))
+      if (d["rank"].get<int64_t>() == 1 && d["best"].is_object() &&
+          d["best"].contains("escape_energy_upper"))
         summary["best"]["escape_energy_upper"] = d["best"]["escape_energy_upper"];
   }
   Json& vj = summary["verify"];

@@ -12,6 +12,7 @@ struct FiltrationStageOptions {
   double force = kDefaultForceBound;  // F, the force bound
 };
 
-FiltrationFile run_filtration_stage(const ComplexFile& complex, const FiltrationStageOptions& options);
+FiltrationFile run_filtration_stage(const ComplexFile& complex,
+                                    const FiltrationStageOptions& options);
 
 }  // namespace ebcs

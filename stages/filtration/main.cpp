@@ -10,15 +10,20 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::FiltrationStageOptions o;
   std::string in, out;
-  ebcs::path_option(app, app.add_option("complex", in, "Complex file from ebcs-triangulate"))->required();
-  ebcs::number_option(app.add_option("--direction,-d", o.angles_deg,
-                                     "Uphill direction(s) of the potential, degrees from +x (90: gravity down); "
-                                     "repeat or comma-separate for several")
-                          ->delimiter(',')->capture_default_str(),
-                      ebcs::NumberRange::any());
-  ebcs::number_option(app.add_option("--force-bound,-F", o.force, "Force bound F of P = F d.(x, y)")->capture_default_str(),
+  ebcs::path_option(app, app.add_option("complex", in, "Complex file from ebcs-triangulate"))
+      ->required();
+  ebcs::number_option(
+      app.add_option("--direction,-d", o.angles_deg,
+                     "Uphill direction(s) of the potential, degrees from +x (90: gravity down); "
+                     "repeat or comma-separate for several")
+          ->delimiter(',')
+          ->capture_default_str(),
+      ebcs::NumberRange::any());
+  ebcs::number_option(app.add_option("--force-bound,-F", o.force, "Force bound F of P = F d.(x, y)")
+                          ->capture_default_str(),
                       ebcs::NumberRange::above(0));
-  ebcs::path_option(app, app.add_option("-o,--output", out, "Output filtration file (.h5)"))->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output filtration file (.h5)"))
+      ->required();
   return ebcs::run_cli(app, common, argc, argv, [&] {
     ebcs::ComplexFile c = ebcs::read_complex(in);
     ebcs::FiltrationFile f = ebcs::run_filtration_stage(c, o);

@@ -10,19 +10,23 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::PersistenceStageOptions o;
   std::string complex_in, filtration_in, out, mode = "gravity";
-  ebcs::path_option(app, app.add_option("complex", complex_in, "Complex file from ebcs-triangulate"))
+  ebcs::path_option(app,
+                    app.add_option("complex", complex_in, "Complex file from ebcs-triangulate"))
       ->required();
-  ebcs::path_option(app, app.add_option("filtration", filtration_in,
-                                         "Filtration file from ebcs-filtration"))
+  ebcs::path_option(
+      app, app.add_option("filtration", filtration_in, "Filtration file from ebcs-filtration"))
       ->required();
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output cages file (.h5)"))->required();
   app.add_option("--engine", o.engine, "H2 engine: union-find (fast) or phat (reference)")
-      ->capture_default_str()->check(CLI::IsMember({"union-find", "phat"}));
-  ebcs::number_option(app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
-                          ->capture_default_str(),
-                      ebcs::NumberRange::at_least(0));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"union-find", "phat"}));
+  ebcs::number_option(
+      app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
+          ->capture_default_str(),
+      ebcs::NumberRange::at_least(0));
   app.add_option("--mode", mode, "gravity, or push (check reachability along the direction)")
-      ->capture_default_str()->check(CLI::IsMember({"gravity", "push"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"gravity", "push"}));
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.push = mode == "push";
     ebcs::ComplexFile c = ebcs::read_complex(complex_in);

@@ -14,7 +14,9 @@
 namespace ebcs {
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o) {
-  return {{"engine", o.engine}, {"min_energy", exact_text(o.min_energy)}, {"mode", o.push ? "push" : "gravity"}};
+  return {{"engine", o.engine},
+          {"min_energy", exact_text(o.min_energy)},
+          {"mode", o.push ? "push" : "gravity"}};
 }
 
 std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& g) {
@@ -64,8 +66,9 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
   CagesFile out;
   std::vector<double> angles;
   for (const auto& d : header.directions) angles.push_back(d.angle_deg);
-  out.filtration_content_sha256 = filtration_content_sha256(
-      header.complex_content_sha256, angles, header.directions.empty() ? 1.0 : header.directions[0].force);
+  out.filtration_content_sha256 =
+      filtration_content_sha256(header.complex_content_sha256, angles,
+                                header.directions.empty() ? 1.0 : header.directions[0].force);
   out.parameters = persistence_parameter_text(o);
   out.threads =
       int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
@@ -73,8 +76,10 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
     FiltrationFile one = read_filtration(filtration_path, int(k));
     const Filtration& f = one.directions[k];
     for (int dim = 0; dim < 4; ++dim) {
-      size_t want = dim == 0 ? c.complex.num_vertices() : dim == 1 ? c.complex.num_edges()
-                    : dim == 2 ? c.complex.num_triangles() : c.complex.num_tetrahedra();
+      size_t want = dim == 0   ? c.complex.num_vertices()
+                    : dim == 1 ? c.complex.num_edges()
+                    : dim == 2 ? c.complex.num_triangles()
+                               : c.complex.num_tetrahedra();
       if (f.value[dim].size() != want)
         throw InputError(filtration_path + ": simplex counts do not match the complex");
     }

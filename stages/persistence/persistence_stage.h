@@ -16,7 +16,7 @@ namespace ebcs {
 struct PersistenceStageOptions {
   std::string engine = kDefaultPersistenceEngine;
   double min_energy = kDefaultMinEnergy;  // u_t
-  bool push = false;        // pushing: check reachability along the push direction
+  bool push = false;                      // pushing: check reachability along the push direction
 };
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o);

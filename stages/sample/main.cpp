@@ -1,4 +1,5 @@
-// ebcs-sample: draw colliding poses with sound ball radii (docs/design.md, "Sampling and the ball radius").
+// ebcs-sample: draw colliding poses with sound ball radii (docs/design.md, "Sampling and the ball
+// radius").
 #include <iostream>
 
 #include "common/util/cli.h"
@@ -14,9 +15,10 @@ int main(int argc, char** argv) {
   std::string out;
   std::vector<double> center;
   ebcs::path_option(app, app.add_option("--part,-p", o.part_file,
-                                         "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))
+                                        "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))
       ->required();
-  ebcs::path_option(app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))
+  ebcs::path_option(
+      app, app.add_option("--gripper,-g", o.gripper_file, "Gripper: WKT polygon/multipolygon"))
       ->required();
   using ebcs::NumberRange;
   ebcs::number_option(app.add_option("--samples,-n", o.samples, "Kept (colliding) samples to draw")
@@ -24,29 +26,39 @@ int main(int argc, char** argv) {
                       NumberRange::at_least(1).integer());
   ebcs::number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
                       NumberRange::at_least(0).integer());
-  ebcs::number_option(app.add_option("--nu", o.nu, "Shrink factor nu of the ball radius")->capture_default_str(),
-                      NumberRange::between(0, 1, false, true));
-  ebcs::number_option(app.add_option("--eps", o.eps, "Depth tolerance eps subtracted before shrinking")
-                          ->capture_default_str(),
-                      NumberRange::at_least(0));
-  ebcs::number_option(app.add_option("--theta-scale-factor", o.theta_scale_factor,
-                                     "Lifted z = s*theta with s = factor*rho (0: auto, see common/lift/lift.h)")
-                          ->capture_default_str(),
-                      NumberRange::at_least(0));
-  ebcs::number_option(app.add_option("--theta-scale", o.theta_scale, "Absolute theta scale s (overrides the factor)"),
+  ebcs::number_option(
+      app.add_option("--nu", o.nu, "Shrink factor nu of the ball radius")->capture_default_str(),
+      NumberRange::between(0, 1, false, true));
+  ebcs::number_option(
+      app.add_option("--eps", o.eps, "Depth tolerance eps subtracted before shrinking")
+          ->capture_default_str(),
+      NumberRange::at_least(0));
+  ebcs::number_option(
+      app.add_option("--theta-scale-factor", o.theta_scale_factor,
+                     "Lifted z = s*theta with s = factor*rho (0: auto, see common/lift/lift.h)")
+          ->capture_default_str(),
+      NumberRange::at_least(0));
+  ebcs::number_option(app.add_option("--theta-scale", o.theta_scale,
+                                     "Absolute theta scale s (overrides the factor)"),
                       NumberRange::at_least(0));
   app.add_option("--depth-backend", o.depth_backend, "Penetration depth: exact or libccd")
-      ->capture_default_str()->check(CLI::IsMember({"exact", "libccd"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"exact", "libccd"}));
   app.add_option("--radius-bound", o.radius_bound,
                  "Ball radius bound: support (per-piece rotation bound, tighter) or rho "
                  "(depth / sqrt(1 + rho^2/s^2))")
-      ->capture_default_str()->check(CLI::IsMember({"support", "rho"}));
-  ebcs::number_option(app.add_option("--rotation-center", center, "Part rotation centre x,y (default: area centroid)")
-                          ->expected(2)->delimiter(','),
+      ->capture_default_str()
+      ->check(CLI::IsMember({"support", "rho"}));
+  ebcs::number_option(app.add_option("--rotation-center", center,
+                                     "Part rotation centre x,y (default: area centroid)")
+                          ->expected(2)
+                          ->delimiter(','),
                       NumberRange::any());
-  ebcs::number_option(app.add_option("--max-attempts", o.max_attempts, "Stop after this many attempts (0: no limit)"),
+  ebcs::number_option(app.add_option("--max-attempts", o.max_attempts,
+                                     "Stop after this many attempts (0: no limit)"),
                       NumberRange::at_least(0).integer());
-  ebcs::path_option(app, app.add_option("-o,--output", out, "Output samples file (.h5)"))->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output samples file (.h5)"))
+      ->required();
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     if (center.size() == 2) o.rotation_center = ebcs::Vec2{center[0], center[1]};
@@ -54,7 +66,8 @@ int main(int argc, char** argv) {
     ebcs::write_samples(out, s);
     if (int64_t(s.size()) < o.samples)
       ebcs::warn(common.quiet, "kept " + std::to_string(s.size()) + " of the " +
-                                   std::to_string(o.samples) + " samples asked for: the attempt limit (--max-attempts " +
+                                   std::to_string(o.samples) +
+                                   " samples asked for: the attempt limit (--max-attempts " +
                                    std::to_string(o.max_attempts) + ") was reached");
     if (!common.quiet)
       std::cerr << "ebcs-sample: " << s.size() << " samples from " << s.attempts

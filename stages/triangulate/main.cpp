@@ -11,16 +11,20 @@ int main(int argc, char** argv) {
   ebcs::add_common_options(app, common);
   ebcs::TriangulateStageOptions o;
   std::string in, out;
-  ebcs::path_option(app, app.add_option("samples", in, "Samples file from ebcs-sample"))->required();
-  ebcs::path_option(app, app.add_option("-o,--output", out, "Output complex file (.h5)"))->required();
-  ebcs::number_option(app.add_option("--initial-padding", o.complex.initial_padding_fraction,
-                                     "First padding band, as a fraction of the theta period (grows until sound)")
-                          ->capture_default_str(),
-                      ebcs::NumberRange::between(1e-3, 2.0));
-  ebcs::number_option(app.add_option("--frame-margin", o.complex.frame_margin_fraction,
-                                     "Frame distance outside the pose box, as a fraction of its larger side")
-                          ->capture_default_str(),
-                      ebcs::NumberRange::between(1e-3, 10.0));
+  ebcs::path_option(app, app.add_option("samples", in, "Samples file from ebcs-sample"))
+      ->required();
+  ebcs::path_option(app, app.add_option("-o,--output", out, "Output complex file (.h5)"))
+      ->required();
+  ebcs::number_option(
+      app.add_option("--initial-padding", o.complex.initial_padding_fraction,
+                     "First padding band, as a fraction of the theta period (grows until sound)")
+          ->capture_default_str(),
+      ebcs::NumberRange::between(1e-3, 2.0));
+  ebcs::number_option(
+      app.add_option("--frame-margin", o.complex.frame_margin_fraction,
+                     "Frame distance outside the pose box, as a fraction of its larger side")
+          ->capture_default_str(),
+      ebcs::NumberRange::between(1e-3, 10.0));
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     ebcs::SampleSet s = ebcs::read_samples(in);

@@ -31,7 +31,8 @@ ComplexFile run_triangulate_stage(const SampleSet& s, const TriangulateStageOpti
   hashing.wait();
   out.geometry = s.geometry;
   out.parameters = sampling_parameter_text(s);
-  for (const auto& [k, v] : triangulation_parameter_text(o)) out.parameters["triangulation." + k] = v;
+  for (const auto& [k, v] : triangulation_parameter_text(o))
+    out.parameters["triangulation." + k] = v;
   out.euler_whole = report.euler_whole;
   out.hidden_samples = report.hidden_samples;
   out.frame_points = report.frame_points;

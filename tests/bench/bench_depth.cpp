@@ -44,12 +44,12 @@ int main(int argc, char** argv) {
   const PreparedShape gripper =
       prepare_shape(read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt")));
   std::printf("gripper parallel_jaw_fig5: %zu pieces\n", gripper.pieces.size());
-  std::printf("%-5s %6s %7s %14s %14s %8s %16s\n", "part", "pieces", "verts", "exact/s",
-              "libccd/s", "ratio", "in_collision/s");
+  std::printf("%-5s %6s %7s %14s %14s %8s %16s\n", "part", "pieces", "verts", "exact/s", "libccd/s",
+              "ratio", "in_collision/s");
   for (int k = 1; k <= 7; ++k) {
     const std::string name = "obj" + std::to_string(k);
-    const PartFrame pf = make_part_frame(
-        read_shape_file(test::data_path("parts/" + name + ".wkt")), std::nullopt);
+    const PartFrame pf =
+        make_part_frame(read_shape_file(test::data_path("parts/" + name + ".wkt")), std::nullopt);
     size_t verts = 0;
     for (const ConvexPiece& p : pf.shape.pieces) verts += p.vertices.size();
     const CollisionChecker exact(pf.shape.pieces, gripper.pieces, "exact");
@@ -68,19 +68,17 @@ int main(int argc, char** argv) {
       if (uniform.size() < 200000) uniform.push_back(q);
       if (exact.in_collision(q)) colliding.push_back(q);
     }
-    const double re = rate(colliding, seconds, [&](const Pose& q) {
-      return exact.penetration_depth(q);
-    });
-    const double rc = rate(colliding, seconds, [&](const Pose& q) {
-      return ccd.penetration_depth(q);
-    });
-    const double ri = rate(uniform, seconds, [&](const Pose& q) {
-      return exact.in_collision(q) ? 1.0 : 0.0;
-    });
+    const double re =
+        rate(colliding, seconds, [&](const Pose& q) { return exact.penetration_depth(q); });
+    const double rc =
+        rate(colliding, seconds, [&](const Pose& q) { return ccd.penetration_depth(q); });
+    const double ri =
+        rate(uniform, seconds, [&](const Pose& q) { return exact.in_collision(q) ? 1.0 : 0.0; });
     std::printf("%-5s %6zu %7zu %14.0f %14.0f %7.1fx %16.0f\n", name.c_str(),
                 pf.shape.pieces.size(), verts, re, rc, re / rc, ri);
   }
-  std::printf("(colliding poses: penetration_depth per second, one thread; ratio = exact/libccd;"
-              " in_collision on uniform poses in the sampling box)\n");
+  std::printf(
+      "(colliding poses: penetration_depth per second, one thread; ratio = exact/libccd;"
+      " in_collision on uniform poses in the sampling box)\n");
   return 0;
 }

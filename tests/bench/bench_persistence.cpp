@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
   for (auto& m : marked) m = rng() % 100 < 30;
   test::set_alpha_full_subcomplex(c, marked);
   const size_t total = c.num_vertices() + c.num_edges() + c.num_triangles() + c.num_tetrahedra();
-  std::printf("complex: %zu points, %zu simplices (V %zu, E %zu, F %zu, T %zu), built in %.2f s\n", n, total,
-              c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(), seconds_since(t0));
+  std::printf("complex: %zu points, %zu simplices (V %zu, E %zu, F %zu, T %zu), built in %.2f s\n",
+              n, total, c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(),
+              seconds_since(t0));
 
   Filtration f;
   const double t_filt = best_of(repeats, [&] { f = make_filtration(c, 90, 1.0); });
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
   std::printf("union-find: %.4f s, %zu pairs (%zu with persistence > 0), %zu void entries\n", t_uf,
               uf.pairs.size(), persistent, uf.voids.void_tetrahedra.size());
   std::printf("phat twist: %.4f s, %zu pairs\n", t_ph, ph.pairs.size());
-  std::printf("ratio phat / union-find: %.1fx; pairs identical: %s\n", t_ph / t_uf, same ? "yes" : "NO");
+  std::printf("ratio phat / union-find: %.1fx; pairs identical: %s\n", t_ph / t_uf,
+              same ? "yes" : "NO");
   return same ? 0 : 1;
 }

@@ -37,7 +37,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double peak_rss_mb() {
   rusage u{};
@@ -92,7 +94,8 @@ int main(int argc, char** argv) {
   const std::string sections = argc > 3 ? argv[3] : "abcde";
   const int threads =
       int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  std::printf("bench_pipeline: s = %lld samples, %d threads, parallel-jaw gripper\n", (long long)n, threads);
+  std::printf("bench_pipeline: s = %lld samples, %d threads, parallel-jaw gripper\n", (long long)n,
+              threads);
 
   ComplexFile obj1_complex;  // from (a), reused by (c)
   double obj1_bare = 0;      // bare CGAL regular triangulation of obj1's samples, from (a) or (e)
@@ -130,18 +133,25 @@ int main(int argc, char** argv) {
         t_bare = std::min(t_bare, since(t0));
       }
       const Complex& c = obj1_complex.complex;
-      std::printf("\n(a) triangulation, obj1, s = %lld (sampling took %.2f s)\n", (long long)n, t_sample);
-      std::printf("    triangulation stage   %8.2f s   best of 3 (V %zu, E %zu, F %zu, T %zu; padding %.3g; hidden %lld)\n",
-                  t_stage, c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(),
-                  obj1_complex.padding, (long long)obj1_complex.hidden_samples);
-      for (const auto& [k, v] : obj1_complex.timings) std::printf("        %-22s %8.3f s\n", k.c_str(), v);
-      std::printf("    bare CGAL regular     %8.2f s   best of 3 (%lld finite cells, no copies, no alpha shape)\n",
-                  t_bare, (long long)cells);
+      std::printf("\n(a) triangulation, obj1, s = %lld (sampling took %.2f s)\n", (long long)n,
+                  t_sample);
+      std::printf(
+          "    triangulation stage   %8.2f s   best of 3 (V %zu, E %zu, F %zu, T %zu; padding "
+          "%.3g; hidden %lld)\n",
+          t_stage, c.num_vertices(), c.num_edges(), c.num_triangles(), c.num_tetrahedra(),
+          obj1_complex.padding, (long long)obj1_complex.hidden_samples);
+      for (const auto& [k, v] : obj1_complex.timings)
+        std::printf("        %-22s %8.3f s\n", k.c_str(), v);
+      std::printf(
+          "    bare CGAL regular     %8.2f s   best of 3 (%lld finite cells, no copies, no alpha "
+          "shape)\n",
+          t_bare, (long long)cells);
       obj1_bare = t_bare;
       std::printf("    ratio stage / bare    %8.2f x   (target <= 2x)\n", t_stage / t_bare);
-      std::printf("    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
-                  "(target <= 1024 MB)\n",
-                  peak_rss_mb(), rss_after_sampling, rss_after_stage);
+      std::printf(
+          "    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
+          "(target <= 1024 MB)\n",
+          peak_rss_mb(), rss_after_sampling, rss_after_stage);
     }
   }
 
@@ -156,9 +166,11 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const PersistenceResult ph = make_persistence_engine("phat")->compute(c, f);
     const double t_ph = since(t0);
-    std::printf("\n(c) persistence, obj1, s = %lld, direction 90 (%zu simplices; filtration %.3f s)\n",
-                (long long)n, f.order.size(), t_f);
-    std::printf("    union-find            %8.3f s   (%zu pairs, with the void structure)\n", t_uf, uf.pairs.size());
+    std::printf(
+        "\n(c) persistence, obj1, s = %lld, direction 90 (%zu simplices; filtration %.3f s)\n",
+        (long long)n, f.order.size(), t_f);
+    std::printf("    union-find            %8.3f s   (%zu pairs, with the void structure)\n", t_uf,
+                uf.pairs.size());
     std::printf("    PHAT twist            %8.3f s   (%zu pairs)%s\n", t_ph, ph.pairs.size(),
                 uf.pairs == ph.pairs ? "" : "  PAIRS DIFFER");
     std::printf("    speed-up              %8.1f x   (target >= 10x)\n", t_ph / t_uf);
@@ -167,10 +179,12 @@ int main(int argc, char** argv) {
 
   double obj1_one_direction = 0;
   if (sections.find('b') != std::string::npos) {
-    std::printf("\n(b) one direction end to end, s = %lld, %d threads (paper: ~170 s single-threaded; "
-                "target <= 5 s)\n", (long long)n, threads);
-    std::printf("    %-6s %9s %9s %9s %9s %9s %9s %7s %9s\n", "part", "sampling", "triang.", "filtr.",
-                "persist.", "total", "best", "cages", "RSS MB");
+    std::printf(
+        "\n(b) one direction end to end, s = %lld, %d threads (paper: ~170 s single-threaded; "
+        "target <= 5 s)\n",
+        (long long)n, threads);
+    std::printf("    %-6s %9s %9s %9s %9s %9s %9s %7s %9s\n", "part", "sampling", "triang.",
+                "filtr.", "persist.", "total", "best", "cages", "RSS MB");
     double sum = 0;
     for (const std::string& p : parts) {
       TempDir dir;
@@ -180,13 +194,15 @@ int main(int argc, char** argv) {
       sum += wall;
       if (p == "obj1") obj1_one_direction = wall;
       const DirectionCages& d = r.cages.directions.at(0);
-      std::printf("    %-6s %9.2f %9.2f %9.2f %9.2f %9.2f %9.4g %7zu %9.0f\n", p.c_str(), get(r.timings, "sampling"),
-                  get(r.timings, "triangulation"), get(r.timings, "filtration"), get(r.timings, "persistence"),
-                  wall, d.cages.empty() ? 0.0 : d.cages[0].escape_energy, d.cages.size(), peak_rss_mb());
+      std::printf("    %-6s %9.2f %9.2f %9.2f %9.2f %9.2f %9.4g %7zu %9.0f\n", p.c_str(),
+                  get(r.timings, "sampling"), get(r.timings, "triangulation"),
+                  get(r.timings, "filtration"), get(r.timings, "persistence"), wall,
+                  d.cages.empty() ? 0.0 : d.cages[0].escape_energy, d.cages.size(), peak_rss_mb());
       std::fflush(stdout);
     }
-    std::printf("    mean %.2f s per part; paper 170 s -> %.0fx faster; target 5 s -> %.2fx of it\n",
-                sum / parts.size(), 170 / (sum / parts.size()), (sum / parts.size()) / 5);
+    std::printf(
+        "    mean %.2f s per part; paper 170 s -> %.0fx faster; target 5 s -> %.2fx of it\n",
+        sum / parts.size(), 170 / (sum / parts.size()), (sum / parts.size()) / 5);
   }
 
   if (sections.find('d') != std::string::npos) {
@@ -199,10 +215,11 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const SynthesizeResult r = synth("obj1", n, d5.path, "push");
     const double t5 = since(t0);
-    std::printf("\n(d) push, obj1, s = %lld: M = 5 directions %.2f s (filtration %.2f, persistence %.2f "
-                "summed over directions) vs one direction %.2f s: %.2fx (target <= 1.6x)\n",
-                (long long)n, t5, get(r.timings, "filtration"), get(r.timings, "persistence"),
-                obj1_one_direction, t5 / obj1_one_direction);
+    std::printf(
+        "\n(d) push, obj1, s = %lld: M = 5 directions %.2f s (filtration %.2f, persistence %.2f "
+        "summed over directions) vs one direction %.2f s: %.2fx (target <= 1.6x)\n",
+        (long long)n, t5, get(r.timings, "filtration"), get(r.timings, "persistence"),
+        obj1_one_direction, t5 / obj1_one_direction);
     std::printf("    ranking:");
     for (size_t k : r.ranking) {
       const DirectionCages& d = r.cages.directions[k];
@@ -238,8 +255,9 @@ int main(int argc, char** argv) {
     uintmax_t bytes = 0;
     for (int rep = 0; rep < 3; ++rep) {
       TempDir dir;
-      const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" + jaw_path() +
-                              "' --samples " + std::to_string(n) + " --out '" + dir.path + "/out' >/dev/null";
+      const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" +
+                              jaw_path() + "' --samples " + std::to_string(n) + " --out '" +
+                              dir.path + "/out' >/dev/null";
       const auto t0 = Clock::now();
       rc = std::system(cmd.c_str());
       const double t = since(t0);
@@ -249,12 +267,14 @@ int main(int argc, char** argv) {
       for (const auto& f : std::filesystem::recursive_directory_iterator(dir.path + "/out"))
         if (f.is_regular_file()) bytes += f.file_size();
     }
-    std::printf("\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
-                (long long)n);
+    std::printf(
+        "\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
+        (long long)n);
     if (rc != 0) {
       std::printf("    ebcs-synthesize failed (status %d): %s\n", rc, exe.c_str());
     } else {
-      std::printf("    ebcs-synthesize       %8.2f s   best of 3 (%.0f MB written)\n", t_cold, bytes / 1e6);
+      std::printf("    ebcs-synthesize       %8.2f s   best of 3 (%.0f MB written)\n", t_cold,
+                  bytes / 1e6);
       std::printf("    bare CGAL regular     %8.2f s   best of 3\n", obj1_bare);
       std::printf("    ratio process / bare  %8.2f x   (target <= 2.5x)\n", t_cold / obj1_bare);
     }

@@ -60,9 +60,10 @@ int main(int argc, char** argv) {
   const std::string bound = argc > 3 ? argv[3] : "support";
   const std::string gripper_file = test::data_path("grippers/parallel_jaw_fig5.wkt");
   const PreparedShape gripper = prepare_shape(read_shape_file(gripper_file));
-  std::printf("sampling benchmark: N = %ld kept samples, gripper parallel_jaw_fig5, "
-              "radius_bound %s, depth backend exact, best of %d, %u hardware threads\n",
-              samples, bound.c_str(), repeats, std::thread::hardware_concurrency());
+  std::printf(
+      "sampling benchmark: N = %ld kept samples, gripper parallel_jaw_fig5, "
+      "radius_bound %s, depth backend exact, best of %d, %u hardware threads\n",
+      samples, bound.c_str(), repeats, std::thread::hardware_concurrency());
   std::printf("%-5s %6s %10s %9s %9s %13s %8s %10s %10s\n", "part", "pieces", "acceptance",
               "t1 [s]", "t2 [s]", "kept/s (2t)", "speedup", "efficiency", "cores(2t)");
   double obj1_t2 = 0, obj1_eff = 0;
@@ -87,13 +88,15 @@ int main(int argc, char** argv) {
                 speedup, 100 * eff, m2.cores, same ? "" : "  (1- and 2-thread samples DIFFER)");
     if (k == 1) obj1_t2 = t2, obj1_eff = eff;
   }
-  std::printf("(t1, t2: seconds for N kept samples with 1 and 2 threads; speed-up t1/t2; "
-              "efficiency = speed-up / 2; cores(2t) = CPU s / wall s of the 2-thread run: well "
-              "below 2 means the machine was busy and the 2-thread figures understate)\n");
+  std::printf(
+      "(t1, t2: seconds for N kept samples with 1 and 2 threads; speed-up t1/t2; "
+      "efficiency = speed-up / 2; cores(2t) = CPU s / wall s of the 2-thread run: well "
+      "below 2 means the machine was busy and the 2-thread figures understate)\n");
   const double scale = 200000.0 / double(samples);  // the targets are for 200k samples
-  std::printf("obj1 vs targets: %.3f s on 2 threads for %ld samples = %.2f of the 2 s target "
-              "(<= 1 meets it); efficiency %.1f%% = %.2f of the 90%% target (>= 1 meets it)\n",
-              obj1_t2, samples, obj1_t2 * scale / 2.0, 100 * obj1_eff, obj1_eff / 0.9);
+  std::printf(
+      "obj1 vs targets: %.3f s on 2 threads for %ld samples = %.2f of the 2 s target "
+      "(<= 1 meets it); efficiency %.1f%% = %.2f of the 90%% target (>= 1 meets it)\n",
+      obj1_t2, samples, obj1_t2 * scale / 2.0, 100 * obj1_eff, obj1_eff / 0.9);
   std::printf("obj1 vs the paper's 74 s for 200k samples: %.1fx faster\n",
               74.0 / (obj1_t2 * scale));
   return 0;

@@ -20,15 +20,17 @@ namespace fs = std::filesystem;
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
 std::string synth() {
-  return test::bin_path("ebcs-synthesize") + " -p " + q(test::data_path("parts/obj1.wkt")) + " -g " +
-         q(test::data_path("grippers/parallel_jaw_fig5.wkt"));
+  return test::bin_path("ebcs-synthesize") + " -p " + q(test::data_path("parts/obj1.wkt")) +
+         " -g " + q(test::data_path("grippers/parallel_jaw_fig5.wkt"));
 }
 
-void expect_refused(const std::string& command, const std::string& message, const std::string& out) {
+void expect_refused(const std::string& command, const std::string& message,
+                    const std::string& out) {
   SCOPED_TRACE(command);
   const auto r = test::run_command(command + " 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(message), std::string::npos) << "expected '" << message << "' in: " << r.output;
+  EXPECT_NE(r.output.find(message), std::string::npos)
+      << "expected '" << message << "' in: " << r.output;
   EXPECT_FALSE(fs::exists(out)) << "a refused command line wrote " << out;
 }
 
@@ -41,11 +43,15 @@ TEST(CliRefusals, OptionsThatDoNotFitTheMode) {
   expect_refused(s + "--angle-limit 30", "are for --mode push", out);
   expect_refused(s + "--center 80", "are for --mode push", out);
   expect_refused(s + "--mode push --direction 80", "--direction is for --mode gravity", out);
-  expect_refused(s + "--mode push --angles 60,90 --directions 3", "--angles cannot be combined", out);
-  expect_refused(s + "--mode push --angles 60,90 --angle-limit 10", "--angles cannot be combined", out);
+  expect_refused(s + "--mode push --angles 60,90 --directions 3", "--angles cannot be combined",
+                 out);
+  expect_refused(s + "--mode push --angles 60,90 --angle-limit 10", "--angles cannot be combined",
+                 out);
   expect_refused(s + "--mode push --angles 60,90 --center 10", "--angles cannot be combined", out);
-  expect_refused(s + "--mode push --angle-limit 180", "--angle-limit must be in [0, 180), got 180", out);
-  expect_refused(s + "--mode push --angle-limit -1", "--angle-limit must be in [0, 180), got -1", out);
+  expect_refused(s + "--mode push --angle-limit 180", "--angle-limit must be in [0, 180), got 180",
+                 out);
+  expect_refused(s + "--mode push --angle-limit -1", "--angle-limit must be in [0, 180), got -1",
+                 out);
   expect_refused(s + "--mode push --angles 60,90,60", "same direction twice (60 and 60)", out);
   expect_refused(s + "--mode push --angles 90,450", "same direction twice (90 and 450)", out);
   expect_refused(s + "--mode push --directions 3 --angle-limit 0", "same direction 3 times", out);
@@ -67,20 +73,26 @@ TEST(CliRefusals, NumbersOutOfRange) {
   expect_refused(s + "--force-bound 0", "--force-bound must be > 0, got 0", out);
   expect_refused(s + "--min-energy -1", "--min-energy must be >= 0, got -1", out);
   expect_refused(s + "--min-energy inf", "--min-energy must be >= 0, got inf", out);
-  expect_refused(s + "--min-energy 1e400", "--min-energy must be >= 0, got inf", out);  // no 309 digits
+  expect_refused(s + "--min-energy 1e400", "--min-energy must be >= 0, got inf",
+                 out);  // no 309 digits
   expect_refused(s + "--top -1", "--top must be an integer >= 0, got -1", out);
   expect_refused(s + "--threads -1", "--threads must be an integer >= 0, got -1", out);
-  expect_refused(s + "--mode push --directions 0", "--directions must be an integer >= 1, got 0", out);
+  expect_refused(s + "--mode push --directions 0", "--directions must be an integer >= 1, got 0",
+                 out);
   expect_refused(s + "--direction nan", "--direction must be a finite number, got nan", out);
-  expect_refused(s + "--mode push --angles 60,inf", "--angles must be a finite number, got inf", out);
-  expect_refused(s + "--rotation-center 0,inf", "--rotation-center must be a finite number, got inf", out);
+  expect_refused(s + "--mode push --angles 60,inf", "--angles must be a finite number, got inf",
+                 out);
+  expect_refused(s + "--rotation-center 0,inf",
+                 "--rotation-center must be a finite number, got inf", out);
 
   // The stages and ebcs-gripper check theirs the same way.
   const std::string o = " -o " + q(dir.file("x.h5"));
-  const std::string sample = test::bin_path("ebcs-sample") + " -p " + q(test::data_path("parts/obj1.wkt")) +
-                             " -g " + q(test::data_path("grippers/parallel_jaw_fig5.wkt")) + o;
+  const std::string sample = test::bin_path("ebcs-sample") + " -p " +
+                             q(test::data_path("parts/obj1.wkt")) + " -g " +
+                             q(test::data_path("grippers/parallel_jaw_fig5.wkt")) + o;
   expect_refused(sample + " --nu 2", "--nu must be in (0, 1], got 2", dir.file("x.h5"));
-  expect_refused(sample + " --max-attempts -5", "--max-attempts must be an integer >= 0, got -5", dir.file("x.h5"));
+  expect_refused(sample + " --max-attempts -5", "--max-attempts must be an integer >= 0, got -5",
+                 dir.file("x.h5"));
   expect_refused(test::bin_path("ebcs-triangulate") + " in.h5" + o + " --frame-margin 20",
                  "--frame-margin must be in [0.001, 10], got 20", dir.file("x.h5"));
   expect_refused(test::bin_path("ebcs-filtration") + " in.h5" + o + " --force-bound -1",
@@ -89,15 +101,18 @@ TEST(CliRefusals, NumbersOutOfRange) {
                  "--min-energy must be >= 0, got -1", dir.file("x.h5"));
   expect_refused(test::bin_path("ebcs-gripper") + " discs --radius 1 --ring 0 --ring-radius 2" + o,
                  "--ring must be an integer >= 1, got 0", dir.file("x.h5"));
-  expect_refused(test::bin_path("ebcs-gripper") + " parallel-jaw --jaw-width 3 --jaw-height -1 --opening 2" + o,
+  expect_refused(test::bin_path("ebcs-gripper") +
+                     " parallel-jaw --jaw-width 3 --jaw-height -1 --opening 2" + o,
                  "--jaw-height must be > 0, got -1", dir.file("x.h5"));
 }
 
 TEST(CliRefusals, UnknownOptionsSuggestTheNearest) {
   test::TempDir dir;
   const std::string out = dir.file("run");
-  expect_refused(synth() + " -o " + q(out) + " --sampels 10", "unknown option --sampels (did you mean --samples?)", out);
-  expect_refused(synth() + " -o " + q(out) + " --min-enrgy 1", "unknown option --min-enrgy (did you mean --min-energy?)", out);
+  expect_refused(synth() + " -o " + q(out) + " --sampels 10",
+                 "unknown option --sampels (did you mean --samples?)", out);
+  expect_refused(synth() + " -o " + q(out) + " --min-enrgy 1",
+                 "unknown option --min-enrgy (did you mean --min-energy?)", out);
   expect_refused(test::bin_path("ebcs-gripper") + " paralel-jaw -o " + q(out),
                  "unexpected argument 'paralel-jaw' (did you mean parallel-jaw?)", out);
 }
@@ -114,18 +129,21 @@ TEST(CliRefusals, ConfigErrorsNameFileLineKeyAndSuggest) {
   expect_refused(synth() + " -o " + q(out) + " --config " + q(cfg),
                  cfg + ":2: key 'nu': --nu must be in (0, 1], got 1.5", out);
   // The command line wins, and its value is the one named.
-  const auto r = test::run_command(synth() + " -o " + q(out) + " --config " + q(cfg) + " --nu 3 2>&1");
+  const auto r =
+      test::run_command(synth() + " -o " + q(out) + " --config " + q(cfg) + " --nu 3 2>&1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--nu must be in (0, 1], got 3"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find(cfg + ":2"), std::string::npos) << r.output;
   // A mode mismatch that comes from the file is refused too.
   test::write_file(cfg, "mode = \"push\"\ndirections = 3\n");
-  expect_refused(synth() + " -o " + q(out) + " --config " + q(cfg) + " --angles 60,90", "--angles cannot be combined", out);
+  expect_refused(synth() + " -o " + q(out) + " --config " + q(cfg) + " --angles 60,90",
+                 "--angles cannot be combined", out);
   // Sections: an unknown one, and an unknown key in a known one (ebcs-gripper).
   test::write_file(cfg, "[parallel-jaww]\njaw-width = 3\n");
   expect_refused(test::bin_path("ebcs-gripper") + " --config " + q(cfg),
                  cfg + ":1: unknown section 'parallel-jaww' (did you mean 'parallel-jaw'?)", out);
-  test::write_file(cfg, "[parallel-jaw]\njaw-width = 3\njaw-hieght = 2\nopening = 1\noutput = \"x.wkt\"\n");
+  test::write_file(
+      cfg, "[parallel-jaw]\njaw-width = 3\njaw-hieght = 2\nopening = 1\noutput = \"x.wkt\"\n");
   expect_refused(test::bin_path("ebcs-gripper") + " --config " + q(cfg),
                  cfg + ":3: unknown key 'jaw-hieght' (did you mean 'jaw-height'?)", out);
   EXPECT_FALSE(fs::exists(dir.file("x.wkt")));
@@ -171,8 +189,10 @@ TEST(CliRefusals, FewerDirectionsRemoveStaleFilesAndReuseIsPerDirection) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   j = summary(out);
   EXPECT_EQ(j["reused"]["filtration"], false);
-  EXPECT_EQ(j["reused"]["directions"][0], (nlohmann::json{{"angle_deg", 60}, {"filtration", true}, {"persistence", true}}));
-  EXPECT_EQ(j["reused"]["directions"][1], (nlohmann::json{{"angle_deg", 100}, {"filtration", false}, {"persistence", false}}));
+  EXPECT_EQ(j["reused"]["directions"][0],
+            (nlohmann::json{{"angle_deg", 60}, {"filtration", true}, {"persistence", true}}));
+  EXPECT_EQ(j["reused"]["directions"][1],
+            (nlohmann::json{{"angle_deg", 100}, {"filtration", false}, {"persistence", false}}));
   // Gravity, one direction: "reused" is the four stages only, as it always was.
   r = test::run_command(synth() + " -q -n 3000 -o " + q(out));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -184,7 +204,8 @@ TEST(CliRefusals, FewerDirectionsRemoveStaleFilesAndReuseIsPerDirection) {
 TEST(CliRefusals, StageTimesAddUpToTheTotal) {
   test::TempDir dir;
   const std::string out = dir.file("run");
-  for (const std::string& extra : {"", " --mode push --directions 3 --angle-limit 30 --center 90"}) {
+  for (const std::string& extra :
+       {"", " --mode push --directions 3 --angle-limit 30 --center 90"}) {
     for (int run = 0; run < 2; ++run) {  // computed, then reused
       const auto r = test::run_command(synth() + " -q -n 3000 -o " + q(out) + extra);
       ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -205,13 +226,14 @@ TEST(CliRefusals, QuietSilencesStderrButNotTheResults) {
   test::TempDir dir;
   const std::string out = dir.file("run");
   // (In a subshell: run_command adds its own 2>&1.)
-  const auto r = test::run_command("(" + synth() + " -q -n 2000 -o " + q(out) + " 2>" + q(dir.file("err")) + ")");
+  const auto r = test::run_command("(" + synth() + " -q -n 2000 -o " + q(out) + " 2>" +
+                                   q(dir.file("err")) + ")");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(test::read_file(dir.file("err")), "");
   EXPECT_NE(r.output.find("escape_energy"), std::string::npos) << r.output;  // the table
   // Without -q, stderr is a file here: plain progress lines, no bar.
-  const auto v = test::run_command("(EBCS_PROGRESS_INTERVAL=0 " + synth() + " -n 2000 --force -o " + q(out) +
-                                   " 2>" + q(dir.file("err")) + ")");
+  const auto v = test::run_command("(EBCS_PROGRESS_INTERVAL=0 " + synth() + " -n 2000 --force -o " +
+                                   q(out) + " 2>" + q(dir.file("err")) + ")");
   ASSERT_EQ(v.exit_code, 0) << v.output;
   const std::string err = test::read_file(dir.file("err"));
   EXPECT_NE(err.find("ebcs-synthesize: sampling done (2000/2000)"), std::string::npos) << err;

@@ -79,12 +79,12 @@ TEST_P(ComplexOnRealShapes, AlphaComplexIsInsideTheCollisionSpace) {
   EXPECT_EQ(back.geometry.part_wkt, cf.geometry.part_wkt);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Shapes, ComplexOnRealShapes,
-    ::testing::Values(Case{"parts/obj1.wkt", "grippers/parallel_jaw_fig5.wkt"},
-                      Case{"parts/obj4.wkt", "grippers/barrett_fig5.wkt"},
-                      Case{"parts/obj7.wkt", "grippers/zymark_fig5.wkt"},
-                      Case{"scenes/ring-spinning/part.wkt", "scenes/ring-spinning/gripper.wkt"}));
+INSTANTIATE_TEST_SUITE_P(Shapes, ComplexOnRealShapes,
+                         ::testing::Values(Case{"parts/obj1.wkt", "grippers/parallel_jaw_fig5.wkt"},
+                                           Case{"parts/obj4.wkt", "grippers/barrett_fig5.wkt"},
+                                           Case{"parts/obj7.wkt", "grippers/zymark_fig5.wkt"},
+                                           Case{"scenes/ring-spinning/part.wkt",
+                                                "scenes/ring-spinning/gripper.wkt"}));
 
 }  // namespace
 }  // namespace ebcs

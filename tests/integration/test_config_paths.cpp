@@ -27,8 +27,9 @@ std::string json_string(const std::string& json, const std::string& key) {
 TEST(ConfigPaths, DefaultExampleFromAnotherFolder) {
   test::TempDir cwd, out;
   const std::string cfg = test::source_path("configs/default-example.toml");
-  auto r = test::run_command("cd " + q(cwd.path()) + " && " + q(test::bin_path("ebcs-synthesize")) +
-                             " -q --config " + q(cfg) + " --samples 3000 --out " + q(out.file("run")));
+  auto r =
+      test::run_command("cd " + q(cwd.path()) + " && " + q(test::bin_path("ebcs-synthesize")) +
+                        " -q --config " + q(cfg) + " --samples 3000 --out " + q(out.file("run")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(test::file_exists(out.file("run/summary.json")));
   const std::string summary = test::read_file(out.file("run/summary.json"));

@@ -28,8 +28,7 @@ TEST(GripperCli, ParallelJaw) {
   Shape s = read_shape_file(out);
   ASSERT_EQ(s.polygons.size(), 2u);
   EXPECT_DOUBLE_EQ(area(s), 36.0);
-  EXPECT_DOUBLE_EQ(bounding_box(s.polygons[1].outer).xmin -
-                       bounding_box(s.polygons[0].outer).xmax,
+  EXPECT_DOUBLE_EQ(bounding_box(s.polygons[1].outer).xmin - bounding_box(s.polygons[0].outer).xmax,
                    14.0);
   // Only the output is left in the folder (the temporary file was renamed).
   int files = 0;
@@ -39,16 +38,17 @@ TEST(GripperCli, ParallelJaw) {
 
 TEST(GripperCli, DiscsOnARingAndAtCentres) {
   test::TempDir dir;
-  auto r = test::run_command(exe() + " discs --radius 1 --ring 4 --ring-radius 3 --phase 45 "
-                             "--segments 16 -q -o " + dir.file("ring.wkt"));
+  auto r = test::run_command(exe() +
+                             " discs --radius 1 --ring 4 --ring-radius 3 --phase 45 "
+                             "--segments 16 -q -o " +
+                             dir.file("ring.wkt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet
   Shape s = read_shape_file(dir.file("ring.wkt"));
   ASSERT_EQ(s.polygons.size(), 4u);
   EXPECT_EQ(s.polygons[0].outer.size(), 16u);
   EXPECT_NEAR(area(s), 4 * 0.5 * 16 * std::sin(2 * M_PI / 16), 1e-12);
-  r = test::run_command(exe() + " discs --radius 0.5 --centers '0,0; 2,1' -o " +
-                        dir.file("c.wkt"));
+  r = test::run_command(exe() + " discs --radius 0.5 --centers '0,0; 2,1' -o " + dir.file("c.wkt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   s = read_shape_file(dir.file("c.wkt"));
   ASSERT_EQ(s.polygons.size(), 2u);
@@ -67,9 +67,10 @@ TEST(GripperCli, ExitCodes) {
             2);
   EXPECT_EQ(test::run_command(exe() + " discs --radius 1" + o).exit_code, 2);
   EXPECT_EQ(test::run_command(exe() + " discs --radius 1 --ring 3" + o).exit_code, 2);
-  EXPECT_EQ(test::run_command(exe() + " discs --radius 1 --centers 1,2 --ring 3 --ring-radius 1" + o)
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      test::run_command(exe() + " discs --radius 1 --centers 1,2 --ring 3 --ring-radius 1" + o)
+          .exit_code,
+      2);
   EXPECT_EQ(test::run_command(exe() + " discs --radius 1 --centers 1,2 --segments 7" + o).exit_code,
             2);
   EXPECT_FALSE(test::file_exists(dir.file("x.wkt")));
@@ -78,7 +79,8 @@ TEST(GripperCli, ExitCodes) {
 TEST(GripperCli, ExampleConfig) {
   test::TempDir dir;
   const std::string out = dir.file("from-config.wkt");
-  auto r = test::run_command(exe() + " --config " + test::source_path("configs/gripper-parallel-jaw.toml") +
+  auto r = test::run_command(exe() + " --config " +
+                             test::source_path("configs/gripper-parallel-jaw.toml") +
                              " parallel-jaw -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   Shape s = read_shape_file(out);

@@ -62,9 +62,9 @@ namespace ebcs {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kEdgeDepth = 5;   // grid edges: up to 32 proved sub-segments
-constexpr int kLinkDepth = 8;   // cage pose to a grid cell: up to 256 by bisection,
-constexpr int kLinkWalk = 2000; // or walking up to 2000 steps
+constexpr int kEdgeDepth = 5;    // grid edges: up to 32 proved sub-segments
+constexpr int kLinkDepth = 8;    // cage pose to a grid cell: up to 256 by bisection,
+constexpr int kLinkWalk = 2000;  // or walking up to 2000 steps
 
 // Largest gap between convex polygons a and b along the edge normals of either: for any unit
 // direction n, min_b n.x - max_a n.x is at most their distance (projection is 1-Lipschitz),
@@ -159,9 +159,10 @@ struct GridCheck {
   int nx = 160, ny = 160, nt = 64;
   double x0 = 0, y0 = 0, dx = 0, dy = 0, dt = 0;
   double rho = 0;
-  BBox colliding;         // poses outside it cannot collide
+  BBox colliding;            // poses outside it cannot collide
   std::vector<float> clear;  // per cell (float is enough: we subtract a margin when used)
-  std::vector<uint8_t> certified;  // per cell: bit k = the edge to the +x, +y, +theta neighbour is proved free
+  std::vector<uint8_t>
+      certified;  // per cell: bit k = the edge to the +x, +y, +theta neighbour is proved free
   std::vector<double> L_cert, L_grid;  // bottleneck escape levels per cell (certified, grid)
   std::array<double, 2> g{0, 0};
 
@@ -217,9 +218,13 @@ std::vector<double> bottleneck_levels(const GridCheck& G, EdgeOk&& edge_ok) {
   // Columns (ix, iy) in increasing P; all theta cells of a column share it.
   std::vector<int32_t> cols(size_t(G.nx) * G.ny);
   std::iota(cols.begin(), cols.end(), 0);
-  auto colP = [&](int32_t c) { return G.P(G.x0 + (c % G.nx + 0.5) * G.dx, G.y0 + (c / G.nx + 0.5) * G.dy); };
-  std::stable_sort(cols.begin(), cols.end(), [&](int32_t a, int32_t b) { return colP(a) < colP(b); });
-  const int dxs[6] = {1, -1, 0, 0, 0, 0}, dys[6] = {0, 0, 1, -1, 0, 0}, dts[6] = {0, 0, 0, 0, 1, -1};
+  auto colP = [&](int32_t c) {
+    return G.P(G.x0 + (c % G.nx + 0.5) * G.dx, G.y0 + (c / G.nx + 0.5) * G.dy);
+  };
+  std::stable_sort(cols.begin(), cols.end(),
+                   [&](int32_t a, int32_t b) { return colP(a) < colP(b); });
+  const int dxs[6] = {1, -1, 0, 0, 0, 0}, dys[6] = {0, 0, 1, -1, 0, 0},
+            dts[6] = {0, 0, 0, 0, 1, -1};
   for (int32_t c : cols) {
     const int ix = c % G.nx, iy = c / G.nx;
     const double level = colP(c);
@@ -269,7 +274,8 @@ GridCheck build_grid(const CollisionChecker& cc, double angle_deg, int nx, int n
   G.clear.assign(size_t(nx) * ny * nt, 0.f);
   tbb::parallel_for(0, nt * ny, [&](int row) {
     const int it = row / ny, iy = row % ny;
-    for (int ix = 0; ix < nx; ++ix) G.clear[G.id(ix, iy, it)] = float(clearance(cc, G.centre(ix, iy, it), cap));
+    for (int ix = 0; ix < nx; ++ix)
+      G.clear[G.id(ix, iy, it)] = float(clearance(cc, G.centre(ix, iy, it), cap));
   });
   G.certified.assign(G.clear.size(), 0);
   tbb::parallel_for(0, nt * ny, [&](int row) {
@@ -291,9 +297,8 @@ GridCheck build_grid(const CollisionChecker& cc, double angle_deg, int nx, int n
     // An edge joins a and b; it is stored at its lower (x, y, theta) end.
     return (G.certified[a] & G.edge_bit(a, b)) || (G.certified[b] & G.edge_bit(b, a));
   });
-  G.L_grid = bottleneck_levels(G, [&](size_t a, size_t b, double) {
-    return G.clear[a] > 0 && G.clear[b] > 0;
-  });
+  G.L_grid = bottleneck_levels(
+      G, [&](size_t a, size_t b, double) { return G.clear[a] > 0 && G.clear[b] > 0; });
   return G;
 }
 
@@ -312,7 +317,8 @@ Bound upper_bound(const CollisionChecker& cc, const GridCheck& G, const Pose& q)
   const int ct = int(std::floor(q.theta / G.dt));
   double best_grid_dist = kInf;
   if (std::getenv("EBCS_LB_DEBUG"))
-    std::printf("    q clearance %.4g, cell steps dx %.4g dy %.4g rho*dt %.4g\n", dq, G.dx, G.dy, G.rho * G.dt);
+    std::printf("    q clearance %.4g, cell steps dx %.4g dy %.4g rho*dt %.4g\n", dq, G.dx, G.dy,
+                G.rho * G.dt);
   // Candidate cells around q, best escape first: the first one q reaches by a proved
   // segment gives the bound.
   std::vector<std::pair<double, size_t>> cand;
@@ -408,10 +414,12 @@ int check_case(const Case& k) {
     complete += std::isinf(cg.escape_energy);
     const double tol = 1e-9 * (1 + std::abs(cg.potential));
     if (&cg - d.cages.data() < 4 || std::getenv("EBCS_LB_DEBUG"))
-      std::printf("  %s/%s %5.1f deg: cage (%8.4f, %8.4f, %7.2f deg) reported %10.5g (paper %10.5g)"
-                "  certified upper %10.5g  grid %10.5g%s\n",
-                k.part.c_str(), k.gripper.c_str(), k.angle, cg.pose.x, cg.pose.y, cg.pose.theta * 180 / M_PI,
-                cg.escape_energy, cg.paper_energy, b.certified, b.grid, b.linked ? "" : "  (q not linked)");
+      std::printf(
+          "  %s/%s %5.1f deg: cage (%8.4f, %8.4f, %7.2f deg) reported %10.5g (paper %10.5g)"
+          "  certified upper %10.5g  grid %10.5g%s\n",
+          k.part.c_str(), k.gripper.c_str(), k.angle, cg.pose.x, cg.pose.y,
+          cg.pose.theta * 180 / M_PI, cg.escape_energy, cg.paper_energy, b.certified, b.grid,
+          b.linked ? "" : "  (q not linked)");
     EXPECT_LE(cg.escape_energy, b.certified + tol)
         << "REPORTED ESCAPE ENERGY ABOVE A PROVEN UPPER BOUND OF THE TRUTH at pose (" << cg.pose.x
         << ", " << cg.pose.y << ", " << cg.pose.theta << ")";
@@ -419,12 +427,16 @@ int check_case(const Case& k) {
     if (b.certified < kInf && cg.escape_energy < kInf && b.certified > 0)
       worst_ratio = std::max(worst_ratio, cg.escape_energy / b.certified);
   }
-  std::printf("  %s/%s: %zu cages, %zu checked (%d complete), %d linked to the grid, %d with a finite certified "
-              "bound; largest reported/upper ratio %.3f\n",
-              k.part.c_str(), k.gripper.c_str(), d.cages.size(), checked_cages, complete, linked, finite_upper, worst_ratio);
+  std::printf(
+      "  %s/%s: %zu cages, %zu checked (%d complete), %d linked to the grid, %d with a finite "
+      "certified "
+      "bound; largest reported/upper ratio %.3f\n",
+      k.part.c_str(), k.gripper.c_str(), d.cages.size(), checked_cages, complete, linked,
+      finite_upper, worst_ratio);
   // The check must have bitten: some cages with a finite, certified escape bound, or
   // complete cages (checked against every certified escape the grid has).
-  EXPECT_GT(finite_upper + complete, 0) << "no cage could be checked: grid too coarse for this scene";
+  EXPECT_GT(finite_upper + complete, 0)
+      << "no cage could be checked: grid too coarse for this scene";
   return complete;
 }
 
@@ -461,21 +473,24 @@ TEST(LowerBound, Obj3ParallelJawOneCagePerEscapeEvent) {
   expect_one_cage_per_escape_event(d);
   const ComplexFile cf = read_complex(dir.file("complex.h5"));
   const FiltrationFile ff = read_filtration(dir.file("filtration-0.h5"));
-  const PersistenceResult pr = make_persistence_engine("union-find")->compute(cf.complex, ff.directions.at(0));
+  const PersistenceResult pr =
+      make_persistence_engine("union-find")->compute(cf.complex, ff.directions.at(0));
   EXPECT_EQ(int64_t(d.pairs.size()) + d.zero_persistence_pairs, int64_t(pr.pairs.size()));
   EXPECT_GT(d.zero_persistence_pairs, int64_t(d.pairs.size()));
   size_t grouped = 0;
   for (const PairStatus s : d.status) grouped += s == PairStatus::kSameEscape;
   for (const Cage& cg : d.cages) {
     const size_t t = size_t(cg.tetrahedron);
-    const int64_t event = pr.voids.escape_triangle[t] >= 0 ? int64_t(pr.voids.escape_triangle[t])
-                                                           : -1 - int64_t(pr.voids.caged_component[t]);
+    const int64_t event = pr.voids.escape_triangle[t] >= 0
+                              ? int64_t(pr.voids.escape_triangle[t])
+                              : -1 - int64_t(pr.voids.caged_component[t]);
     EXPECT_EQ(cg.escape_event, event);
     EXPECT_EQ(cg.escape_level, pr.voids.escape_level[t]);
   }
-  std::printf("  obj3/parallel_jaw_fig5 at 10k: %zu cages listed, %zu pairs same-escape, %zu pairs with "
-              "persistence, %lld zero-persistence pairs\n",
-              d.cages.size(), grouped, d.pairs.size(), (long long)d.zero_persistence_pairs);
+  std::printf(
+      "  obj3/parallel_jaw_fig5 at 10k: %zu cages listed, %zu pairs same-escape, %zu pairs with "
+      "persistence, %lld zero-persistence pairs\n",
+      d.cages.size(), grouped, d.pairs.size(), (long long)d.zero_persistence_pairs);
 }
 
 }  // namespace

@@ -55,8 +55,8 @@ std::vector<std::string> folder_entries(const std::string& dir) {
 TEST(SampleCli, SameSeedAnyThreadCount) {
   test::TempDir dir;
   const std::string a = dir.file("t1.h5"), b = dir.file("t2.h5");
-  const std::string base = exe() + " -q -p " + q(part("obj4")) + " -g " + q(jaw()) +
-                           " --samples 40000 --seed 42";
+  const std::string base =
+      exe() + " -q -p " + q(part("obj4")) + " -g " + q(jaw()) + " --samples 40000 --seed 42";
   auto r1 = test::run_command(base + " --threads 1 -o " + q(a));
   ASSERT_EQ(r1.exit_code, 0) << r1.output;
   EXPECT_EQ(r1.output, "");  // --quiet
@@ -119,17 +119,17 @@ TEST(SampleCli, BadInputsExit3WithoutOutput) {
                                " --samples 100 -o " + q(out));
     EXPECT_EQ(r.exit_code, 3) << r.output;
     const std::string& named = part_file == part() ? gripper_file : part_file;
-    EXPECT_NE(r.output.find(named), std::string::npos) << "message does not name the file: "
-                                                       << r.output;
-    EXPECT_NE(r.output.find(problem), std::string::npos) << "message does not say '" << problem
-                                                         << "': " << r.output;
+    EXPECT_NE(r.output.find(named), std::string::npos)
+        << "message does not name the file: " << r.output;
+    EXPECT_NE(r.output.find(problem), std::string::npos)
+        << "message does not say '" << problem << "': " << r.output;
     EXPECT_FALSE(test::file_exists(out));
   };
   for (const BadInput& b : bad) {
     const std::string f = dir.file(b.name);
     test::write_file(f, b.text);
-    run_bad(f, jaw(), b.problem);      // as the part
-    run_bad(part(), f, b.problem);     // as the gripper
+    run_bad(f, jaw(), b.problem);   // as the part
+    run_bad(part(), f, b.problem);  // as the gripper
   }
   run_bad(dir.file("missing.wkt"), jaw(), "cannot open");
   run_bad(part(), dir.file("missing.wkt"), "cannot open");
@@ -153,8 +153,8 @@ TEST(SampleCli, FailedRunKeepsExistingOutput) {
   EXPECT_EQ(read_samples(out).size(), 500u);
   // So does an arbitrary file, also after a missing-input failure.
   test::write_file(out, "precious\n");
-  r = test::run_command(exe() + " -q -p " + q(dir.file("nope.wkt")) + " -g " + q(jaw()) +
-                        " -o " + q(out));
+  r = test::run_command(exe() + " -q -p " + q(dir.file("nope.wkt")) + " -g " + q(jaw()) + " -o " +
+                        q(out));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_EQ(test::read_file(out), "precious\n");
   EXPECT_EQ(folder_entries(dir.path()).size(), 2u);
@@ -164,15 +164,21 @@ TEST(SampleCli, ConfigFileSetsOptions) {
   test::TempDir dir;
   const std::string cfg = dir.file("sample.toml");
   const std::string from_cfg = dir.file("cfg.h5");
-  test::write_file(cfg, "# ebcs-sample options\n"
-                        "part = \"" + part("obj2") + "\"\n"
-                        "gripper = \"" + jaw() + "\"\n"
-                        "samples = 1234\n"
-                        "seed = 99\n"
-                        "radius-bound = \"rho\"\n"
-                        "nu = 0.9\n"
-                        "quiet = true\n"
-                        "output = \"" + from_cfg + "\"\n");
+  test::write_file(cfg,
+                   "# ebcs-sample options\n"
+                   "part = \"" +
+                       part("obj2") +
+                       "\"\n"
+                       "gripper = \"" +
+                       jaw() +
+                       "\"\n"
+                       "samples = 1234\n"
+                       "seed = 99\n"
+                       "radius-bound = \"rho\"\n"
+                       "nu = 0.9\n"
+                       "quiet = true\n"
+                       "output = \"" +
+                       from_cfg + "\"\n");
   auto r = test::run_command(exe() + " --config " + q(cfg));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string cmd = dir.file("cmd.h5");
@@ -234,14 +240,16 @@ bool kill_and_reap(pid_t pid) {
 // Whatever a killed run left in `dir`: nothing at `out` that read_samples accepts, and no
 // leftover temporary file that it accepts either.
 void expect_nothing_readable(const std::string& dir, const std::string& out) {
-  EXPECT_FALSE(test::file_exists(out) && [&] {
-    try {
-      read_samples(out);
-      return true;
-    } catch (const InputError&) {
-      return false;
-    }
-  }()) << out << " is readable after SIGKILL";
+  EXPECT_FALSE(test::file_exists(out) &&
+               [&] {
+                 try {
+                   read_samples(out);
+                   return true;
+                 } catch (const InputError&) {
+                   return false;
+                 }
+               }())
+      << out << " is readable after SIGKILL";
   for (const std::string& f : folder_entries(dir)) {
     SCOPED_TRACE(f);
     EXPECT_THROW(read_samples(f), InputError);
@@ -249,8 +257,8 @@ void expect_nothing_readable(const std::string& dir, const std::string& out) {
 }
 
 TEST(SampleCli, SigkillLeavesNoReadableOutput) {
-  const std::vector<std::string> args = {"-q", "-p", part(), "-g", jaw(), "--threads", "2",
-                                         "--samples", "2000000"};
+  const std::vector<std::string> args = {"-q",        "-p", part(),      "-g",     jaw(),
+                                         "--threads", "2",  "--samples", "2000000"};
   for (int delay_ms : {500, 750, 1000}) {
     SCOPED_TRACE("kill after " + std::to_string(delay_ms) + " ms");
     test::TempDir dir;
@@ -274,8 +282,8 @@ TEST(SampleCli, SigkillWhileWritingLeavesNoReadableOutput) {
     SCOPED_TRACE("kill " + std::to_string(extra_us) + " us after the temporary file appeared");
     test::TempDir dir;
     const std::string out = dir.file("w.h5");
-    const pid_t pid = spawn_sample({"-q", "-p", part(), "-g", jaw(), "--threads", "2",
-                                    "--samples", "250000", "-o", out});
+    const pid_t pid = spawn_sample(
+        {"-q", "-p", part(), "-g", jaw(), "--threads", "2", "--samples", "250000", "-o", out});
     ASSERT_GT(pid, 0);
     bool temp_seen = false;
     const auto t0 = std::chrono::steady_clock::now();

@@ -29,7 +29,7 @@ namespace {
 
 struct Case {
   std::string name;
-  std::string part, gripper;        // paths
+  std::string part, gripper;  // paths
   std::optional<Vec2> rotation_center;
 };
 
@@ -37,10 +37,8 @@ std::vector<Case> cases() {
   std::vector<Case> out;
   for (const char* p : {"obj1", "obj4", "obj7"})
     for (const char* g : {"parallel_jaw_fig5", "barrett_fig5", "four_finger_disc_fig5_row2"})
-      out.push_back({std::string(p) + "/" + g,
-                     test::data_path(std::string("parts/") + p + ".wkt"),
-                     test::data_path(std::string("grippers/") + g + ".wkt"),
-                     std::nullopt});
+      out.push_back({std::string(p) + "/" + g, test::data_path(std::string("parts/") + p + ".wkt"),
+                     test::data_path(std::string("grippers/") + g + ".wkt"), std::nullopt});
   // The scene's part frame has its rotation centre at the origin (scene.toml).
   out.push_back({"ring-spinning", test::data_path("scenes/ring-spinning/part.wkt"),
                  test::data_path("scenes/ring-spinning/gripper.wkt"), Vec2{0, 0}});
@@ -57,8 +55,7 @@ Prepared prepare(const Case& c) {
           prepare_shape(read_shape_file(c.gripper))};
 }
 
-SampleStageOptions options_for(const Case& c, const std::string& bound, int64_t n,
-                               uint64_t seed) {
+SampleStageOptions options_for(const Case& c, const std::string& bound, int64_t n, uint64_t seed) {
   SampleStageOptions o;
   o.part_file = c.part;
   o.gripper_file = c.gripper;
@@ -96,8 +93,8 @@ struct BallProbe {
   size_t probes = 0, free = 0, samples_with_free = 0;
   std::string examples;  // the first few free poses, for the failure message
 };
-BallProbe probe_balls(const CollisionChecker& checker, const SampleSet& s, double scale,
-                      int inside, int surface, uint64_t seed) {
+BallProbe probe_balls(const CollisionChecker& checker, const SampleSet& s, double scale, int inside,
+                      int surface, uint64_t seed) {
   std::mt19937_64 rng(seed);
   const double ts = s.params.theta_scale;
   BallProbe out;
@@ -116,8 +113,7 @@ BallProbe probe_balls(const CollisionChecker& checker, const SampleSet& s, doubl
           std::snprintf(buf, sizeof buf,
                         "\n  sample %zu at (%.17g, %.17g, %.17g) depth %.6g radius %.6g: free "
                         "pose (%.17g, %.17g, %.17g)",
-                        i, s.x[i], s.y[i], s.theta[i], s.depth[i], s.radius[i], q.x, q.y,
-                        q.theta);
+                        i, s.x[i], s.y[i], s.theta[i], s.depth[i], s.radius[i], q.x, q.y, q.theta);
           out.examples += buf;
         }
         any_free = true;
@@ -161,8 +157,8 @@ void check_basic_invariants(const Case& c, const Prepared& p, const CollisionChe
       ++bad_box;
     // Kept means a positive radius; the radius never exceeds nu (depth - eps) (every
     // rotation factor is <= 1) and never falls below docs/design.md's rho bound.
-    const double rho_r = ball_radius(s.depth[i], s.geometry.rho, s.params.theta_scale,
-                                     s.params.nu, s.params.eps);
+    const double rho_r =
+        ball_radius(s.depth[i], s.geometry.rho, s.params.theta_scale, s.params.nu, s.params.eps);
     const double tol = 1e-12 * std::max(1.0, s.depth[i]);
     if (!(s.radius[i] > 0) || s.radius[i] > s.params.nu * (s.depth[i] - s.params.eps) + tol ||
         s.radius[i] < rho_r - tol)
@@ -298,8 +294,8 @@ TEST(SampleSoundnessProbe, KeptAreTheFirstPositiveRadiusAttempts) {
       if (bound == "support")
         r = o.nu * checker.depth_and_clearance(q, s.params.theta_scale, o.eps, true).clearance;
       else
-        r = ball_radius(checker.penetration_depth(q), s.geometry.rho, s.params.theta_scale,
-                        o.nu, o.eps);
+        r = ball_radius(checker.penetration_depth(q), s.geometry.rho, s.params.theta_scale, o.nu,
+                        o.eps);
       const bool is_kept = kept.count(a) > 0;
       if (r > 0 && !is_kept) ++missed;
       if (!(r > 0) && is_kept) ++spurious;

@@ -26,7 +26,8 @@ std::string q(const std::string& s) { return "'" + s + "'"; }
 std::string repo() { return fs::weakly_canonical(test::source_path("")).string(); }
 
 bool in_git_checkout() {
-  return test::run_command("git -C " + q(repo()) + " rev-parse --is-inside-work-tree").exit_code == 0;
+  return test::run_command("git -C " + q(repo()) + " rev-parse --is-inside-work-tree").exit_code ==
+         0;
 }
 
 // The string value of `"key": "..."` in a JSON text ("" if absent).

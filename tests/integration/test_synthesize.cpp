@@ -92,13 +92,15 @@ void expect_same_direction(const DirectionCages& a, const DirectionCages& b) {
 void expect_same_cages_file(const CagesFile& a, const CagesFile& b) {
   EXPECT_EQ(a.filtration_content_sha256, b.filtration_content_sha256);
   ASSERT_EQ(a.directions.size(), b.directions.size());
-  for (size_t k = 0; k < a.directions.size(); ++k) expect_same_direction(a.directions[k], b.directions[k]);
+  for (size_t k = 0; k < a.directions.size(); ++k)
+    expect_same_direction(a.directions[k], b.directions[k]);
 }
 
 // The folder's per-direction cages files, in direction order.
 std::vector<CagesFile> read_run_cages(const std::string& dir, size_t m) {
   std::vector<CagesFile> out;
-  for (size_t k = 0; k < m; ++k) out.push_back(read_cages(dir + "/cages-" + std::to_string(k) + ".h5"));
+  for (size_t k = 0; k < m; ++k)
+    out.push_back(read_cages(dir + "/cages-" + std::to_string(k) + ".h5"));
   return out;
 }
 
@@ -123,7 +125,8 @@ std::string reused_of(const std::string& dir) {
   const auto s = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
   std::string out = "{";
   for (const char* k : {"complex", "filtration", "persistence", "samples"})
-    out += std::string(out.size() > 1 ? ", " : "") + "\"" + k + "\": " + (s.at("reused").at(k).get<bool>() ? "true" : "false");
+    out += std::string(out.size() > 1 ? ", " : "") + "\"" + k +
+           "\": " + (s.at("reused").at(k).get<bool>() ? "true" : "false");
   return out + "}";
 }
 std::string all_reused(bool v) {
@@ -277,11 +280,14 @@ TEST(Synthesize, ReuseForceAndChangedParameters) {
   // Only the persistence parameter changes: samples, complex and filtration reused.
   r = synthesize(obj1_jaw_args(a, n, 2) + " --min-energy 0.25");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
+  EXPECT_EQ(reused_of(a),
+            "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
   // A different direction: filtration and persistence redone.
   r = synthesize(obj1_jaw_args(a, n, 2) + " --min-energy 0.25 --direction 80");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": false, \"persistence\": false, \"samples\": true}");
+  EXPECT_EQ(
+      reused_of(a),
+      "{\"complex\": true, \"filtration\": false, \"persistence\": false, \"samples\": true}");
   EXPECT_EQ(read_cages(a + "/cages-0.h5").directions.at(0).angle_deg, 80);
   // Back to seed 1: equal to the first run again.
   r = synthesize(obj1_jaw_args(a, n));
@@ -292,7 +298,8 @@ TEST(Synthesize, ReuseForceAndChangedParameters) {
 
 // Starts `command` (no shell redirections needed: output goes to `log`), waits `delay`,
 // SIGKILLs it; returns true if it was killed (false if it had already finished).
-bool kill_after(const std::string& command, const std::string& log, std::chrono::milliseconds delay) {
+bool kill_after(const std::string& command, const std::string& log,
+                std::chrono::milliseconds delay) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string cmd = "exec " + command + " >" + log + " 2>&1";
@@ -335,8 +342,8 @@ TEST(Synthesize, KilledRunsResumeToIdenticalResults) {
     SCOPED_TRACE(testing::Message() << "killed at " << fractions[i] << " of " << full << " s");
     expect_same_run(ref, out, 3);
   }
-  std::printf("[kill] uninterrupted run %.2f s; %d of %zu runs were killed before finishing\n", full,
-              killed, fractions.size() + 1);
+  std::printf("[kill] uninterrupted run %.2f s; %d of %zu runs were killed before finishing\n",
+              full, killed, fractions.size() + 1);
   EXPECT_GE(killed, 3);
 }
 
@@ -372,15 +379,19 @@ TEST(Synthesize, PushModeFiveDirections) {
     SCOPED_TRACE(testing::Message() << "direction " << angles[k]);
     char arg[32];
     std::snprintf(arg, sizeof arg, "%.17g", angles[k]);
-    const std::string f = dir.file("f" + std::to_string(k) + ".h5"), c = dir.file("c" + std::to_string(k) + ".h5");
-    r = test::run_command(bin("ebcs-filtration") + " -q " + a + "/complex.h5 --direction " + arg + " -o " + f);
+    const std::string f = dir.file("f" + std::to_string(k) + ".h5"),
+                      c = dir.file("c" + std::to_string(k) + ".h5");
+    r = test::run_command(bin("ebcs-filtration") + " -q " + a + "/complex.h5 --direction " + arg +
+                          " -o " + f);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    r = test::run_command(bin("ebcs-persistence") + " -q --mode push --min-energy 0.2 " + a + "/complex.h5 " +
-                          f + " -o " + c);
+    r = test::run_command(bin("ebcs-persistence") + " -q --mode push --min-energy 0.2 " + a +
+                          "/complex.h5 " + f + " -o " + c);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    expect_same_filtration(read_filtration(f).directions.at(0),
-                           read_filtration(a + "/filtration-" + std::to_string(k) + ".h5").directions.at(0));
-    const CagesFile hand = read_cages(c), run = read_cages(a + "/cages-" + std::to_string(k) + ".h5");
+    expect_same_filtration(
+        read_filtration(f).directions.at(0),
+        read_filtration(a + "/filtration-" + std::to_string(k) + ".h5").directions.at(0));
+    const CagesFile hand = read_cages(c),
+                    run = read_cages(a + "/cages-" + std::to_string(k) + ".h5");
     expect_same_cages_file(hand, run);
     ASSERT_EQ(run.directions.size(), 1u);
     EXPECT_EQ(run.directions[0].angle_deg, angles[k]);
@@ -411,8 +422,10 @@ TEST(Synthesize, PushModeFiveDirections) {
   std::printf("[push obj1/jaw n=%lld] ranking:", (long long)n);
   for (size_t i = 0; i < ranked.size(); ++i) {
     const Cage* c = best_of(ranked[i]);
-    std::printf(" %g (%s)", ranked[i],
-                c ? (std::to_string(c->escape_energy) + (c->reachable ? "" : " unreachable")).c_str() : "none");
+    std::printf(
+        " %g (%s)", ranked[i],
+        c ? (std::to_string(c->escape_energy) + (c->reachable ? "" : " unreachable")).c_str()
+          : "none");
     if (i == 0) continue;
     const Cage *p = best_of(ranked[i - 1]), *q = c;
     if (!q) continue;
@@ -446,7 +459,8 @@ TEST(Synthesize, FourFingerDiscGivesACompleteCage) {
     const bool complete = !d.cages.empty() && std::isinf(d.cages[0].escape_energy);
     complete_seeds += complete;
     std::printf("[four-finger obj1 n=%lld seed %llu] %zu cages, best %g\n", (long long)o.samples,
-                (unsigned long long)seed, d.cages.size(), d.cages.empty() ? 0.0 : d.cages[0].escape_energy);
+                (unsigned long long)seed, d.cages.size(),
+                d.cages.empty() ? 0.0 : d.cages[0].escape_energy);
   }
   EXPECT_EQ(complete_seeds, int(seeds.size()));
 }
@@ -464,7 +478,8 @@ TEST(Synthesize, PhatAndUnionFindAgree) {
   // redone (engine is one of its parameters), the others reused.
   r = synthesize(obj1_jaw_args(a, 8000) + " --mode push --directions 2 --engine phat");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(reused_of(a), "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
+  EXPECT_EQ(reused_of(a),
+            "{\"complex\": true, \"filtration\": true, \"persistence\": false, \"samples\": true}");
   const std::vector<CagesFile> ph = read_run_cages(a, 2);
   size_t pairs = 0;
   for (size_t k = 0; k < 2; ++k) {
@@ -475,8 +490,8 @@ TEST(Synthesize, PhatAndUnionFindAgree) {
   }
   EXPECT_GT(pairs, 10u);
   // The stage by hand with --engine phat on one filtration file.
-  r = test::run_command(bin("ebcs-persistence") + " -q --mode push --engine phat " + a + "/complex.h5 " + a +
-                        "/filtration-1.h5 -o " + dir.file("c.h5"));
+  r = test::run_command(bin("ebcs-persistence") + " -q --mode push --engine phat " + a +
+                        "/complex.h5 " + a + "/filtration-1.h5 -o " + dir.file("c.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_direction(read_cages(dir.file("c.h5")).directions.at(0), uf[1].directions.at(0));
 }
@@ -487,7 +502,8 @@ TEST(Synthesize, PhatAndUnionFindAgree) {
 void expect_bad_input(const std::string& command, const std::string& file) {
   const auto r = test::run_command(command);
   EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
-  EXPECT_NE(r.output.find(file), std::string::npos) << "message does not name " << file << ": " << r.output;
+  EXPECT_NE(r.output.find(file), std::string::npos)
+      << "message does not name " << file << ": " << r.output;
 }
 
 void write_stub(const std::string& path, const std::string& format, int64_t version) {
@@ -507,7 +523,8 @@ TEST(Synthesize, BadInputsExit3NamingTheFile) {
   const std::string a = dir.file("run");
   auto r = synthesize(obj1_jaw_args(a, 3000));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string samples = a + "/samples.h5", complex = a + "/complex.h5", filt = a + "/filtration-0.h5";
+  const std::string samples = a + "/samples.h5", complex = a + "/complex.h5",
+                    filt = a + "/filtration-0.h5";
   const std::string tri = bin("ebcs-triangulate") + " -q ", fil = bin("ebcs-filtration") + " -q ",
                     per = bin("ebcs-persistence") + " -q ";
   const std::string out = " -o " + dir.file("out.h5");
@@ -537,7 +554,8 @@ TEST(Synthesize, BadInputsExit3NamingTheFile) {
   // Truncated files at several lengths.
   for (double frac : {0.1, 0.5, 0.9, 0.999}) {
     SCOPED_TRACE(frac);
-    const std::string ts = dir.file("cut-samples.h5"), tc = dir.file("cut-complex.h5"), tf = dir.file("cut-filtration.h5");
+    const std::string ts = dir.file("cut-samples.h5"), tc = dir.file("cut-complex.h5"),
+                      tf = dir.file("cut-filtration.h5");
     copy_truncated(samples, ts, frac);
     copy_truncated(complex, tc, frac);
     copy_truncated(filt, tf, frac);

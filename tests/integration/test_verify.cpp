@@ -20,9 +20,11 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-std::string synthesize(const std::string& part, const std::string& gripper, const std::string& out, int samples) {
-  const auto r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + part + " --gripper " + gripper +
-                                   " --samples " + std::to_string(samples) + " --quiet --out " + out);
+std::string synthesize(const std::string& part, const std::string& gripper, const std::string& out,
+                       int samples) {
+  const auto r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + part +
+                                   " --gripper " + gripper + " --samples " +
+                                   std::to_string(samples) + " --quiet --out " + out);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
 }
@@ -31,7 +33,9 @@ test::CommandResult verify(const std::string& dir, const std::string& extra) {
   return test::run_command(test::bin_path("ebcs-verify") + " " + dir + " --quiet " + extra);
 }
 
-double number(const Json& j) { return j.is_string() ? (j == "inf" ? INFINITY : NAN) : j.get<double>(); }
+double number(const Json& j) {
+  return j.is_string() ? (j == "inf" ? INFINITY : NAN) : j.get<double>();
+}
 
 // The 32-gon rests flat (centre cos(pi/32) above its support) on the floor and on the wall it
 // escapes over: the true escape level of every pose of the cup is the wall's height plus that.
@@ -54,7 +58,8 @@ TEST(Verify, AnalyticScenesUpperBoundWithinTwoPercent) {
         EXPECT_GE(upper, truth - 1e-9) << scene << ": an escape path below the true level";
         EXPECT_LE(upper, 1.02 * truth) << scene;
         std::printf("%s cage %d: u- %.4f u+ %.4f truth %.4f (u+/truth %.4f) in %.2f s\n", scene,
-                    c["cage_rank"].get<int>(), lower, upper, truth, upper / truth, c["seconds"].get<double>());
+                    c["cage_rank"].get<int>(), lower, upper, truth, upper / truth,
+                    c["seconds"].get<double>());
       }
     EXPECT_GT(cages, 0) << scene;
     // verify.h5 holds the same bounds and a path from the cage pose out of the pose box.
@@ -65,7 +70,8 @@ TEST(Verify, AnalyticScenesUpperBoundWithinTwoPercent) {
     EXPECT_TRUE(c.found);
     EXPECT_GE(c.path.size(), 2u);
     EXPECT_EQ(c.path.front().x, c.pose.x);
-    EXPECT_NEAR(c.escape_energy_upper, number(j["directions"][0]["cages"][0]["escape_energy_upper"]), 1e-8);
+    EXPECT_NEAR(c.escape_energy_upper,
+                number(j["directions"][0]["cages"][0]["escape_energy_upper"]), 1e-8);
   }
 }
 
@@ -92,7 +98,8 @@ TEST(Verify, CompleteCageHasNoEscapePathAndNoCageStaysEmpty) {
   const auto rw = verify(wide, "--time-limit 5");
   ASSERT_EQ(rw.exit_code, 0) << rw.output;
   for (const Json& d : Json::parse(test::read_file(wide + "/verify.json"))["directions"])
-    for (const Json& c : d["cages"]) EXPECT_LE(number(c["escape_energy"]), number(c["escape_energy_upper"]));
+    for (const Json& c : d["cages"])
+      EXPECT_LE(number(c["escape_energy"]), number(c["escape_energy_upper"]));
 }
 
 // Multiplies every lower bound of a run by `factor`: the cages files and summary.json.
@@ -108,7 +115,8 @@ void inflate(const std::string& dir, double factor) {
   Json s = Json::parse(test::read_file(dir + "/summary.json"));
   for (Json& d : s["directions"])
     for (Json& c : d["cages"])
-      if (c["escape_energy"].is_number()) c["escape_energy"] = c["escape_energy"].get<double>() * factor;
+      if (c["escape_energy"].is_number())
+        c["escape_energy"] = c["escape_energy"].get<double>() * factor;
   test::write_file(dir + "/summary.json", s.dump(2));
 }
 
@@ -121,7 +129,9 @@ TEST(Verify, InflatedLowerBoundIsCaught) {
     for (const char* planner : {"lattice", "rrtstar"}) {  // rrtstar: seeded, 4 s is ample here
       const auto r = verify(dir, std::string("--time-limit 4 --planner ") + planner);
       EXPECT_EQ(r.exit_code, 4) << scene << " " << planner << ": " << r.output;
-      EXPECT_NE(r.output.find("broken lower bound: direction 90 deg (rank 1), cage 1"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("broken lower bound: direction 90 deg (rank 1), cage 1"),
+                std::string::npos)
+          << r.output;
       const Json j = Json::parse(test::read_file(dir + "/verify.json"));
       ASSERT_FALSE(j["broken"].empty());
       EXPECT_TRUE(j["directions"][0]["cages"][0]["broken"].get<bool>());
@@ -147,8 +157,9 @@ TEST(Verify, SynthesizeVerifyMergesTheIntervalIntoTheRun) {
   test::TempDir tmp;
   const std::string out = tmp.file("run");
   const std::string scene = test::data_path("scenes/cup/");
-  auto r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + scene + "part.wkt --gripper " +
-                             scene + "gripper.wkt --samples 15000 --quiet --verify --verify-time-limit 2 --out " + out);
+  auto r = test::run_command(
+      test::bin_path("ebcs-synthesize") + " --part " + scene + "part.wkt --gripper " + scene +
+      "gripper.wkt --samples 15000 --quiet --verify --verify-time-limit 2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto check = [&] {
     std::FILE* f = std::fopen((out + "/summary.json").c_str(), "r");
@@ -156,7 +167,8 @@ TEST(Verify, SynthesizeVerifyMergesTheIntervalIntoTheRun) {
     Json s = Json::parse(f);
     std::fclose(f);
     ASSERT_TRUE(s["best"].is_object());
-    const double lower = number(s["best"]["escape_energy"]), upper = number(s["best"]["escape_energy_upper"]);
+    const double lower = number(s["best"]["escape_energy"]),
+                 upper = number(s["best"]["escape_energy_upper"]);
     EXPECT_LE(lower, upper);
     EXPECT_NEAR(upper, 3.5, 0.07);  // the cup's truth, within 2%
     for (const Json& d : s["directions"])
@@ -174,8 +186,9 @@ TEST(Verify, SynthesizeVerifyMergesTheIntervalIntoTheRun) {
   ASSERT_EQ(verify(out, "--time-limit 2").exit_code, 0);
   check();
   // The verify options alone are refused (exit 2) and write nothing.
-  r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + scene + "part.wkt --gripper " + scene +
-                        "gripper.wkt --verify-time-limit 3 --out " + tmp.file("x"));
+  r = test::run_command(test::bin_path("ebcs-synthesize") + " --part " + scene +
+                        "part.wkt --gripper " + scene + "gripper.wkt --verify-time-limit 3 --out " +
+                        tmp.file("x"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--verify-time-limit needs --verify"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("x")));
@@ -188,9 +201,9 @@ TEST(Verify, RealPartsLowerBelowUpper) {
   for (const char* gripper : {"parallel_jaw_fig5", "barrett_fig5", "zymark_fig5"})
     for (int k = 1; k <= 7; ++k) {
       const std::string name = "obj" + std::to_string(k) + "-" + gripper;
-      const std::string dir = synthesize(test::data_path("parts/obj" + std::to_string(k) + ".wkt"),
-                                         test::data_path(std::string("grippers/") + gripper + ".wkt"),
-                                         tmp.file(name), 20000);
+      const std::string dir = synthesize(
+          test::data_path("parts/obj" + std::to_string(k) + ".wkt"),
+          test::data_path(std::string("grippers/") + gripper + ".wkt"), tmp.file(name), 20000);
       const auto r = verify(dir, "--time-limit 1");
       EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
       const Json j = Json::parse(test::read_file(dir + "/verify.json"));
@@ -204,7 +217,9 @@ TEST(Verify, RealPartsLowerBelowUpper) {
           if (best)
             std::printf("%-28s best cage: u- %.4g u+ %s u+/u- %s (%.2f s)\n", name.c_str(), lower,
                         found ? std::to_string(upper).c_str() : "none",
-                        found && lower > 0 && std::isfinite(lower) ? std::to_string(upper / lower).c_str() : "-",
+                        found && lower > 0 && std::isfinite(lower)
+                            ? std::to_string(upper / lower).c_str()
+                            : "-",
                         c["seconds"].get<double>());
           best = false;
         }

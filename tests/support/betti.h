@@ -43,7 +43,9 @@ inline std::array<int64_t, 4> betti_numbers(const Complex& c,
     if (id[1][i] >= 0) set(1, i, {id[0][c.edges[i][0]], id[0][c.edges[i][1]]});
   for (size_t i = 0; i < counts[2]; ++i)
     if (id[2][i] >= 0)
-      set(2, i, {id[1][c.triangle_edges[i][0]], id[1][c.triangle_edges[i][1]], id[1][c.triangle_edges[i][2]]});
+      set(2, i,
+          {id[1][c.triangle_edges[i][0]], id[1][c.triangle_edges[i][1]],
+           id[1][c.triangle_edges[i][2]]});
   for (size_t i = 0; i < counts[3]; ++i)
     if (id[3][i] >= 0) {
       const auto& t = c.tetrahedron_triangles[i];
@@ -63,8 +65,8 @@ inline std::array<int64_t, 4> betti_numbers(const Complex& c,
 }
 
 inline std::array<int64_t, 4> alpha_betti_numbers(const Complex& c) {
-  return betti_numbers(c, {c.vertex_in_alpha, c.edge_in_alpha, c.triangle_in_alpha,
-                           c.tetrahedron_in_alpha});
+  return betti_numbers(
+      c, {c.vertex_in_alpha, c.edge_in_alpha, c.triangle_in_alpha, c.tetrahedron_in_alpha});
 }
 
 }  // namespace ebcs::test

@@ -27,7 +27,8 @@ inline size_t expect_same_complex(const Complex& a, const Complex& b,
     size_t far = 0;
     for (size_t i = 0; i < a.num_vertices(); ++i)
       for (int k = 0; k < 3; ++k)
-        far += !(std::abs(a.vertex_position[i][k] - b.vertex_position[i][k]) <= o.position_tolerance);
+        far +=
+            !(std::abs(a.vertex_position[i][k] - b.vertex_position[i][k]) <= o.position_tolerance);
     EXPECT_EQ(far, 0u) << "vertex positions differ beyond " << o.position_tolerance;
   }
   EXPECT_TRUE(a.vertex_radius == b.vertex_radius) << "vertex_radius";

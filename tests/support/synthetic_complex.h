@@ -25,7 +25,8 @@ using Point3 = std::array<double, 3>;
 namespace synthetic_detail {
 
 template <size_t K>
-int32_t find_simplex(const std::vector<std::array<int32_t, K>>& sorted, const std::array<int32_t, K>& s) {
+int32_t find_simplex(const std::vector<std::array<int32_t, K>>& sorted,
+                     const std::array<int32_t, K>& s) {
   const auto it = std::lower_bound(sorted.begin(), sorted.end(), s);
   if (it == sorted.end() || *it != s) throw std::logic_error("synthetic complex: missing face");
   return int32_t(it - sorted.begin());
@@ -47,7 +48,8 @@ inline Complex complex_from_points(const std::vector<Point3>& points) {
   for (size_t i = 0; i < points.size(); ++i)
     input.emplace_back(K::Point_3(points[i][0], points[i][1], points[i][2]), int32_t(i));
   Delaunay dt(input.begin(), input.end());
-  if (dt.dimension() != 3) throw std::invalid_argument("complex_from_points: points are degenerate");
+  if (dt.dimension() != 3)
+    throw std::invalid_argument("complex_from_points: points are degenerate");
   if (dt.number_of_vertices() != points.size())
     throw std::invalid_argument("complex_from_points: duplicate points");
 
@@ -156,8 +158,8 @@ inline void set_alpha_full_subcomplex(Complex& c, const std::vector<uint8_t>& ma
   }
   for (size_t i = 0; i < c.num_tetrahedra(); ++i) {
     const auto& t = c.tetrahedra[i];
-    c.tetrahedron_in_alpha[i] = marked[size_t(t[0])] && marked[size_t(t[1])] && marked[size_t(t[2])] &&
-                                marked[size_t(t[3])];
+    c.tetrahedron_in_alpha[i] = marked[size_t(t[0])] && marked[size_t(t[1])] &&
+                                marked[size_t(t[2])] && marked[size_t(t[3])];
   }
 }
 

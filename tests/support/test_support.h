@@ -6,8 +6,8 @@
 namespace ebcs::test {
 
 std::string data_path(const std::string& relative);    // <repo>/data/<relative>
-std::string bin_path(const std::string& exe);            // <build>/bin/<exe>
-std::string source_path(const std::string& relative);    // <repo>/<relative>
+std::string bin_path(const std::string& exe);          // <build>/bin/<exe>
+std::string source_path(const std::string& relative);  // <repo>/<relative>
 
 // A fresh empty folder, removed at destruction.
 class TempDir {

@@ -33,8 +33,7 @@ inline ConvexPiece rect(double x0, double y0, double x1, double y1) {
 
 // A strictly convex CCW polygon: 3..max_n points on a rotated ellipse with random angular gaps
 // (each gap at least 0.05 rad, so rounding cannot make it reflex), centred at `centre`.
-inline ConvexPiece random_convex(std::mt19937_64& rng, Vec2 centre, double scale,
-                                 int max_n = 12) {
+inline ConvexPiece random_convex(std::mt19937_64& rng, Vec2 centre, double scale, int max_n = 12) {
   std::uniform_int_distribution<int> nd(3, max_n);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int n = nd(rng);

@@ -133,7 +133,8 @@ TEST(AlphaClassification, RawCellsOfThePaddedTriangulation) {
   EXPECT_EQ(direct.base_vertex_in_alpha, reference.base_vertex_in_alpha);
   auto key = [](const RawCell& c) { return std::make_tuple(c.rank, c.shift); };
   auto sorted = [&](std::vector<RawCell> v) {
-    std::sort(v.begin(), v.end(), [&](const RawCell& a, const RawCell& b) { return key(a) < key(b); });
+    std::sort(v.begin(), v.end(),
+              [&](const RawCell& a, const RawCell& b) { return key(a) < key(b); });
     return v;
   };
   std::vector<RawCell> a = sorted(direct.cells), b = sorted(reference.cells);

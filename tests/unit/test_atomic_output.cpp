@@ -85,8 +85,7 @@ TEST(AtomicOutput, UncommittedTempIsRemovedAndOldFileSurvives) {
     t2 = b.temp_path();
     write_file(t2, "half of the new");
     throw std::runtime_error("stage failed");
-  } catch (const std::runtime_error&) {
-  }
+  } catch (const std::runtime_error&) {}
   EXPECT_FALSE(file_exists(t2));
   EXPECT_EQ(read_file(existing), "previous run");
   EXPECT_EQ(folder_entries(dir.path()), std::vector<std::string>{"existing.h5"});
@@ -150,12 +149,14 @@ TEST(AtomicOutput, ACompleteButUnpublishedTemporaryIsRefused) {
     h5::File::open(temp, "ebcs-test", 1);
     FAIL() << "a temporary file was opened";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("temporary file of an interrupted writer"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("temporary file of an interrupted writer"),
+              std::string::npos)
         << e.what();
   }
-  for (const char* name : {"cages.h5", "/a/b/.cages.h5", ".cages.h5.tmp.host.12.0123456789abcde",
-                           ".cages.h5.tmp.host.x1.0123456789abcdef", "cages.h5.tmp.h.1.0123456789abcdef",
-                           ".cages.h5.tmp.host.12.0123456789ABCDEF"})
+  for (const char* name :
+       {"cages.h5", "/a/b/.cages.h5", ".cages.h5.tmp.host.12.0123456789abcde",
+        ".cages.h5.tmp.host.x1.0123456789abcdef", "cages.h5.tmp.h.1.0123456789abcdef",
+        ".cages.h5.tmp.host.12.0123456789ABCDEF"})
     EXPECT_FALSE(is_atomic_output_temporary(name)) << name;
   EXPECT_TRUE(is_atomic_output_temporary("/x/.samples.h5.tmp.vm.4242.00ff00ff00ff00ff"));
 }
@@ -175,7 +176,7 @@ void kill_writer_mid_write(const std::string& final_path) {
       h5::File f = h5::File::create(out.temp_path());
       f.set_format("ebcs-test", 1);
       std::vector<double> block(1 << 18, 1.5);  // 2 MiB
-      for (int i = 0; i < 512; ++i) {          // 1 GiB, far more than is written before the kill
+      for (int i = 0; i < 512; ++i) {           // 1 GiB, far more than is written before the kill
         f.write("d" + std::to_string(i), block);
         if (i == 0 && write(ready[1], "r", 1) != 1) _exit(3);
       }

@@ -104,10 +104,12 @@ void check_invariants(const SceneRun& r) {
   // One cage per escape event; the listed pair has status cage (or unreachable).
   std::set<int64_t> events;
   for (const Cage& cg : d.cages) {
-    EXPECT_TRUE(events.insert(cg.escape_event).second) << "escape event " << cg.escape_event << " listed twice";
+    EXPECT_TRUE(events.insert(cg.escape_event).second)
+        << "escape event " << cg.escape_event << " listed twice";
     ASSERT_GE(cg.pair, 0);
     ASSERT_LT(size_t(cg.pair), d.pairs.size());
-    EXPECT_TRUE(d.status[size_t(cg.pair)] == PairStatus::kCage || d.status[size_t(cg.pair)] == PairStatus::kUnreachable);
+    EXPECT_TRUE(d.status[size_t(cg.pair)] == PairStatus::kCage ||
+                d.status[size_t(cg.pair)] == PairStatus::kUnreachable);
     const auto& v = r.persistence.voids;
     if (std::isinf(cg.escape_level)) {
       EXPECT_EQ(v.escape_triangle[size_t(cg.tetrahedron)], -1);
@@ -117,14 +119,16 @@ void check_invariants(const SceneRun& r) {
     }
     EXPECT_EQ(cg.escape_energy, cg.escape_level - cg.potential);
   }
-  size_t listed_status = count_status(d, PairStatus::kCage) + count_status(d, PairStatus::kUnreachable);
+  size_t listed_status =
+      count_status(d, PairStatus::kCage) + count_status(d, PairStatus::kUnreachable);
   EXPECT_EQ(listed_status, d.cages.size());
 }
 
 // The escape event of each tetrahedron is what the sweep says: one triangle per component
 // joining the outside, and every tetrahedron with a finite escape level has one.
 TEST(Cages, EscapeEventsOfTheSweep) {
-  const Complex c = grid_scene(10, [](int i, int j, int k) { return cup_wall(i, j, k, 2, 7, 2, 6, 2, 7); });
+  const Complex c =
+      grid_scene(10, [](int i, int j, int k) { return cup_wall(i, j, k, 2, 7, 2, 6, 2, 7); });
   const Filtration f = make_filtration(c, 90, 1.0);
   const PersistenceResult r = make_persistence_engine("union-find")->compute(c, f);
   const auto& v = r.voids;
@@ -240,7 +244,8 @@ TEST(Cages, CompleteCagesAreGroupedByComponent) {
   // Two closed shells; the left one has a partial divider, so its halves meet (at the
   // divider's top) but never the outside: one complete cage per shell.
   const Complex c = grid_scene(16, [](int i, int j, int k) {
-    if (shell_wall(i, j, k, 1, 8, 1, 6, 1, 6) || shell_wall(i, j, k, 10, 14, 1, 5, 1, 5)) return true;
+    if (shell_wall(i, j, k, 1, 8, 1, 6, 1, 6) || shell_wall(i, j, k, 10, 14, 1, 5, 1, 5))
+      return true;
     return i == 4 && j >= 1 && j <= 3 && k >= 1 && k <= 6;
   });
   for (const double angle : {90.0, 30.0}) {
@@ -256,7 +261,8 @@ TEST(Cages, CompleteCagesAreGroupedByComponent) {
     EXPECT_NE(d.cages[0].pose.x < 9, d.cages[1].pose.x < 9) << "one cage per shell";
     // At 90 degrees the halves' floors tie, and both pairs may even pick the same lowest
     // tetrahedron (duplicate-pose); either way the divider pair is not listed.
-    EXPECT_EQ(count_status(d, PairStatus::kSameEscape) + count_status(d, PairStatus::kDuplicatePose), 1u);
+    EXPECT_EQ(
+        count_status(d, PairStatus::kSameEscape) + count_status(d, PairStatus::kDuplicatePose), 1u);
     if (angle == 30.0) {
       EXPECT_EQ(count_status(d, PairStatus::kSameEscape), 1u);
     }
@@ -313,7 +319,8 @@ TEST(Cages, CompactDiagramRoundTrips) {
   // cages renumbered.
   DirectionCages h;
   h.pairs = {{0, 0, 1, 1}, {1, 1, 3, 2}, {2, 2, kInf, kInf}, {3, 3, kInf, 2}};
-  h.status = {PairStatus::kZeroPersistence, PairStatus::kCage, PairStatus::kZeroPersistence, PairStatus::kSameEscape};
+  h.status = {PairStatus::kZeroPersistence, PairStatus::kCage, PairStatus::kZeroPersistence,
+              PairStatus::kSameEscape};
   h.zero_persistence_pairs = 5;
   Cage cg;
   cg.pair = 1;

@@ -53,10 +53,11 @@ TEST(ConfigPaths, RelativeValuesResolveAgainstTheConfigFolder) {
   test::TempDir a;
   fs::create_directories(a.file("cfg"));
   const std::string cfg = a.file("cfg/tool.toml");
-  test::write_file(cfg, "part = \"parts/p.wkt\"\n"
-                        "out = \"../results/run\"\n"
-                        "input = \"in.h5\"\n"
-                        "name = \"not/a/path\"\n");
+  test::write_file(cfg,
+                   "part = \"parts/p.wkt\"\n"
+                   "out = \"../results/run\"\n"
+                   "input = \"in.h5\"\n"
+                   "name = \"not/a/path\"\n");
   Tool t;
   parse(t.app, {"--config", cfg});
   const std::string base = canonical_folder(a.path());

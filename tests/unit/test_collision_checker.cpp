@@ -55,17 +55,17 @@ TEST(CollisionChecker, KnownPoses) {
     };
     const double diamond = 0.5 + std::sqrt(0.5) - 1;  // corner of the 45-degree square past x = 1
     const Case cases[] = {
-        {{0, 0, 0}, false, 0},                 // free between the jaws
-        {{0.5, 0, 0}, false, 0},               // touching the right jaw along an edge
-        {{-0.5, 0, 0}, false, 0},              // touching the left jaw
-        {{0.7, 0, 0}, true, 0.2},              // 0.2 into the right jaw
-        {{-0.9, 0.3, 0}, true, 0.4},           // 0.4 into the left jaw
-        {{0.5, 0, M_PI / 4}, true, diamond},   // turned: a corner pokes in
-        {{0.5, 0, M_PI / 2}, false, 0},        // turned a quarter: touching again
-        {{2, 0, 0}, true, 1.5},                // inside the right jaw
-        {{2, 1.5, 0}, false, 0},               // above the right jaw, touching its top
-        {{2, 1.4, 0}, true, 0.1},              // 0.1 into its top
-        {{0, 5, 0.3}, false, 0},               // far away
+        {{0, 0, 0}, false, 0},                // free between the jaws
+        {{0.5, 0, 0}, false, 0},              // touching the right jaw along an edge
+        {{-0.5, 0, 0}, false, 0},             // touching the left jaw
+        {{0.7, 0, 0}, true, 0.2},             // 0.2 into the right jaw
+        {{-0.9, 0.3, 0}, true, 0.4},          // 0.4 into the left jaw
+        {{0.5, 0, M_PI / 4}, true, diamond},  // turned: a corner pokes in
+        {{0.5, 0, M_PI / 2}, false, 0},       // turned a quarter: touching again
+        {{2, 0, 0}, true, 1.5},               // inside the right jaw
+        {{2, 1.5, 0}, false, 0},              // above the right jaw, touching its top
+        {{2, 1.4, 0}, true, 0.1},             // 0.1 into its top
+        {{0, 5, 0.3}, false, 0},              // far away
     };
     for (const Case& c : cases) {
       SCOPED_TRACE(testing::Message() << "pose " << c.q.x << " " << c.q.y << " " << c.q.theta);

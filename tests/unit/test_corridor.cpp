@@ -33,7 +33,8 @@ ConvexPiece bar(Vec2 c, double a_deg, double len, double w) {
 TEST(Corridor, SealedBehindAWallAlongThePushIsUnreachable) {
   // A cup open downward around the origin, closed by a lid ahead (+y): pushing along +y the
   // part would have to come through the lid.
-  const std::vector<ConvexPiece> cup = {rect(-2, -3, -1, 2), rect(1, -3, 2, 2), rect(-2, 2, 2, 2.5)};
+  const std::vector<ConvexPiece> cup = {rect(-2, -3, -1, 2), rect(1, -3, 2, 2),
+                                        rect(-2, 2, 2, 2.5)};
   const CollisionChecker cc(unit_square(), cup);
   ASSERT_FALSE(cc.in_collision({0, 0, 0}));
   EXPECT_FALSE(cc.corridor_free({0, 0, 0}, {0, 1}));
@@ -45,8 +46,8 @@ TEST(Corridor, SealedBehindAWallAlongThePushIsUnreachable) {
   // A wall far ahead (1000 units) still blocks: the sweep runs until past the gripper.
   const CollisionChecker far(unit_square(), {rect(-5, 1000, 5, 1001)});
   EXPECT_FALSE(far.corridor_free({0, 0, 0}, {0, 1}));
-  EXPECT_TRUE(far.corridor_free({0, 0, 0}, {0, -1}));  // behind: t >= 0 only
-  EXPECT_TRUE(far.corridor_free({0, 1001.5, 0}, {0, 1}));  // already past it (touching)
+  EXPECT_TRUE(far.corridor_free({0, 0, 0}, {0, -1}));       // behind: t >= 0 only
+  EXPECT_TRUE(far.corridor_free({0, 1001.5, 0}, {0, 1}));   // already past it (touching)
   EXPECT_FALSE(far.corridor_free({0, 1001.4, 0}, {0, 1}));  // in it
 }
 
@@ -76,7 +77,8 @@ TEST(Corridor, ThinObstacleAcrossTheCorridorIsCaught) {
 
 TEST(Corridor, ClearCorridorPasses) {
   // Obstacles on both sides of the corridor and behind the part.
-  const std::vector<ConvexPiece> g = {rect(-3, -1, -0.6, 8), rect(0.6, -1, 3, 8), rect(-3, -4, 3, -0.6)};
+  const std::vector<ConvexPiece> g = {rect(-3, -1, -0.6, 8), rect(0.6, -1, 3, 8),
+                                      rect(-3, -4, 3, -0.6)};
   const CollisionChecker cc(unit_square(), g);
   EXPECT_TRUE(cc.corridor_free({0, 0, 0}, {0, 1}));
   EXPECT_TRUE(cc.corridor_free({0, 0, 0}, {0, 7.5}));  // d need not be a unit vector
@@ -86,7 +88,8 @@ TEST(Corridor, ClearCorridorPasses) {
   EXPECT_FALSE(cc.corridor_free({0.3, 0, 0}, {0, 1}));
   // No gripper piece near at all.
   const CollisionChecker empty_ahead(unit_square(), {rect(10, 10, 11, 11)});
-  for (double a = 0; a < 360; a += 30) EXPECT_TRUE(empty_ahead.corridor_free({0, 0, 0}, dir_deg(a))) << a;
+  for (double a = 0; a < 360; a += 30)
+    EXPECT_TRUE(empty_ahead.corridor_free({0, 0, 0}, dir_deg(a))) << a;
 }
 
 TEST(Corridor, TouchingTheCorridorEdgeIsNotACollision) {
@@ -105,8 +108,8 @@ TEST(Corridor, TouchingTheCorridorEdgeIsNotACollision) {
   // passes, with e = -1e-6 it cuts into the bar. (Exactly e = 0 is not asserted: the unit
   // direction is rounded.)
   for (double e : {1e-9, -1e-6}) {
-    const ConvexPiece b = make_piece({{2.5 + e, 1.5 - e}, {3.5 + e, 0.5 - e}, {13.5 + e, 10.5 - e},
-                                      {12.5 + e, 11.5 - e}});
+    const ConvexPiece b = make_piece(
+        {{2.5 + e, 1.5 - e}, {3.5 + e, 0.5 - e}, {13.5 + e, 10.5 - e}, {12.5 + e, 11.5 - e}});
     const CollisionChecker edge(unit_square(), {b});
     EXPECT_FALSE(edge.in_collision({0, 0, 0}));
     EXPECT_EQ(edge.corridor_free({0, 0, 0}, dir_deg(45)), e > 0) << e;

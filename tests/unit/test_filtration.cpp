@@ -26,14 +26,16 @@ Complex random_complex(size_t n, uint64_t seed, bool quantize) {
 }
 
 template <size_t K>
-void expect_values(const std::vector<std::array<int32_t, K>>& simplices, const std::vector<uint8_t>& in_alpha,
-                   const std::vector<double>& value, const Complex& c, double gx, double gy) {
+void expect_values(const std::vector<std::array<int32_t, K>>& simplices,
+                   const std::vector<uint8_t>& in_alpha, const std::vector<double>& value,
+                   const Complex& c, double gx, double gy) {
   ASSERT_EQ(value.size(), simplices.size());
   for (size_t i = 0; i < simplices.size(); ++i) {
     double expected = kInf;
     if (!in_alpha[i])
       for (const int32_t v : simplices[i])
-        expected = std::min(expected, gx * c.vertex_position[size_t(v)][0] + gy * c.vertex_position[size_t(v)][1]);
+        expected = std::min(
+            expected, gx * c.vertex_position[size_t(v)][0] + gy * c.vertex_position[size_t(v)][1]);
     ASSERT_EQ(value[i], expected) << "simplex " << i;
   }
 }
@@ -110,7 +112,8 @@ TEST(Filtration, FacesBeforeCofacesAndDecreasingValues) {
       for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_LT(pos[2][size_t(tr)], pos[3][t]);
     // Positions invert the order.
     for (size_t p = 0; p < f.order.size(); ++p)
-      ASSERT_EQ(pos[size_t(SimplexId::dim(f.order[p]))][size_t(SimplexId::index(f.order[p]))], int64_t(p));
+      ASSERT_EQ(pos[size_t(SimplexId::dim(f.order[p]))][size_t(SimplexId::index(f.order[p]))],
+                int64_t(p));
   }
 }
 
@@ -138,7 +141,8 @@ TEST(Filtration, ExactTiesAlongAnAxis) {
   // On a grid with gravity along y, every vertex of a row has exactly the same potential.
   Complex c = test::complex_from_points(test::grid_points(5, 0.5));
   const Filtration f = make_filtration(c, 90, 3.0);
-  for (size_t v = 0; v < c.num_vertices(); ++v) ASSERT_EQ(f.value[0][v], 3.0 * c.vertex_position[v][1]);
+  for (size_t v = 0; v < c.num_vertices(); ++v)
+    ASSERT_EQ(f.value[0][v], 3.0 * c.vertex_position[v][1]);
   EXPECT_EQ(f.order, test::reference_order(f));
   // The first simplex is the lowest-index vertex of the top row (y = 2): vertex (0, 4, 0).
   EXPECT_EQ(f.order.front(), SimplexId::make(0, 4 * 5));

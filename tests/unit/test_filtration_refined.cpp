@@ -26,7 +26,8 @@ using P3 = std::array<double, 3>;
 
 double potential(const std::array<double, 2>& g, const P3& p) { return g[0] * p[0] + g[1] * p[1]; }
 double dist(const P3& a, const P3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 // A Delaunay complex of n points in [0,1) x [0,1) x [0, 3) stored the periodic way: period 1,
@@ -69,7 +70,8 @@ Complex shifted_complex(size_t n, uint64_t seed, double max_radius, double verte
 }
 
 template <size_t K>
-std::array<P3, K> lifted_vertices(const Complex& c, const std::array<int32_t, K>& s, const std::array<int8_t, K>& sh) {
+std::array<P3, K> lifted_vertices(const Complex& c, const std::array<int32_t, K>& s,
+                                  const std::array<int8_t, K>& sh) {
   std::array<P3, K> p;
   for (size_t k = 0; k < K; ++k) {
     p[k] = c.vertex_position[size_t(s[k])];
@@ -86,8 +88,9 @@ double effective_radius(const Complex& c, int32_t v) {
 // outside the ball of each vertex (along rays towards uniform points), and ones on the facets.
 // Returns how many points were checked; fails on a point below `value`.
 template <size_t K>
-size_t check_simplex(const std::array<P3, K>& p, const std::array<double, K>& r, const std::array<double, 2>& g,
-                     double value, std::mt19937_64& rng, int samples) {
+size_t check_simplex(const std::array<P3, K>& p, const std::array<double, K>& r,
+                     const std::array<double, 2>& g, double value, std::mt19937_64& rng,
+                     int samples) {
   std::exponential_distribution<double> ex(1.0);
   std::uniform_int_distribution<int> pick(0, int(K) - 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -121,7 +124,8 @@ size_t check_simplex(const std::array<P3, K>& p, const std::array<double, K>& r,
       const double d = dist(q, p[a]);
       const double t = r[a] * (1 + 1e-9 + 0.05 * u(rng) * u(rng));
       if (!(d > t)) continue;
-      for (int c = 0; c < 3; ++c) q[size_t(c)] = p[a][size_t(c)] + (q[size_t(c)] - p[a][size_t(c)]) * (t / d);
+      for (int c = 0; c < 3; ++c)
+        q[size_t(c)] = p[a][size_t(c)] + (q[size_t(c)] - p[a][size_t(c)]) * (t / d);
     }
     if (!check(q)) return checked;
   }
@@ -130,9 +134,9 @@ size_t check_simplex(const std::array<P3, K>& p, const std::array<double, K>& r,
 
 template <size_t K>
 size_t check_dimension(const Complex& c, const std::vector<std::array<int32_t, K>>& simplices,
-                       const std::vector<std::array<int8_t, K>>& shifts, const std::vector<uint8_t>& in_alpha,
-                       const std::vector<double>& value, const std::array<double, 2>& g, std::mt19937_64& rng,
-                       int samples) {
+                       const std::vector<std::array<int8_t, K>>& shifts,
+                       const std::vector<uint8_t>& in_alpha, const std::vector<double>& value,
+                       const std::array<double, 2>& g, std::mt19937_64& rng, int samples) {
   size_t checked = 0;
   for (size_t i = 0; i < simplices.size(); ++i) {
     if (in_alpha[i]) {
@@ -163,9 +167,10 @@ TEST(BallAwareFiltration, FreePointsAreNeverBelowTheValue) {
       const Filtration f = make_filtration(c, angle, 1.3);
       const auto g = potential_gradient(angle, 1.3);
       checked += check_dimension(c, c.edges, c.edge_shift, c.edge_in_alpha, f.value[1], g, rng, 24);
-      checked += check_dimension(c, c.triangles, c.triangle_shift, c.triangle_in_alpha, f.value[2], g, rng, 24);
-      checked +=
-          check_dimension(c, c.tetrahedra, c.tetrahedron_shift, c.tetrahedron_in_alpha, f.value[3], g, rng, 24);
+      checked += check_dimension(c, c.triangles, c.triangle_shift, c.triangle_in_alpha, f.value[2],
+                                 g, rng, 24);
+      checked += check_dimension(c, c.tetrahedra, c.tetrahedron_shift, c.tetrahedron_in_alpha,
+                                 f.value[3], g, rng, 24);
       ASSERT_FALSE(HasFailure()) << "seed " << seed << " angle " << angle;
     }
   }
@@ -182,11 +187,13 @@ TEST(BallAwareFiltration, FacesNeverBelowCofacesAndOrderIsTheDefinition) {
       for (size_t t = 0; t < c.num_triangles(); ++t)
         for (const int32_t e : c.triangle_edges[t]) ASSERT_GE(f.value[1][size_t(e)], f.value[2][t]);
       for (size_t t = 0; t < c.num_tetrahedra(); ++t)
-        for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_GE(f.value[2][size_t(tr)], f.value[3][t]);
+        for (const int32_t tr : c.tetrahedron_triangles[t])
+          ASSERT_GE(f.value[2][size_t(tr)], f.value[3][t]);
       ASSERT_EQ(f.order, test::reference_order(f)) << "seed " << seed << " angle " << angle;
       const FiltrationPositions pos = filtration_positions(f);
       for (size_t t = 0; t < c.num_tetrahedra(); ++t)
-        for (const int32_t tr : c.tetrahedron_triangles[t]) ASSERT_LT(pos[2][size_t(tr)], pos[3][t]);
+        for (const int32_t tr : c.tetrahedron_triangles[t])
+          ASSERT_LT(pos[2][size_t(tr)], pos[3][t]);
     }
   }
 }
@@ -273,7 +280,8 @@ TEST(BallAwareFiltration, SignedZeroTiesAndMassiveTies) {
   }
   size_t negative_zero = 0;
   const auto g = potential_gradient(180, 1.0);
-  for (const auto& p : c.vertex_position) negative_zero += std::signbit(potential(g, p)) && potential(g, p) == 0;
+  for (const auto& p : c.vertex_position)
+    negative_zero += std::signbit(potential(g, p)) && potential(g, p) == 0;
   EXPECT_GT(negative_zero, 0u);
 }
 
@@ -311,7 +319,8 @@ std::array<P3, K> random_simplex(std::mt19937_64& rng, int kind) {
   if (kind == 1 && K >= 3) {  // squash towards the plane of the first three vertices
     for (auto& q : p) q[2] *= 1e-7;
   } else if (kind == 2 && K >= 3) {  // vertex 2 close to the line of vertices 0 and 1
-    for (int c = 0; c < 3; ++c) p[2][size_t(c)] = p[0][size_t(c)] + 0.7 * (p[1][size_t(c)] - p[0][size_t(c)]) + 1e-8 * n(rng);
+    for (int c = 0; c < 3; ++c)
+      p[2][size_t(c)] = p[0][size_t(c)] + 0.7 * (p[1][size_t(c)] - p[0][size_t(c)]) + 1e-8 * n(rng);
   } else if (kind == 3 && K == 4) {  // v0 nearly in the plane of the opposite face, inside it
     P3 m{0, 0, 0};
     for (size_t k = 1; k < 4; ++k)
@@ -351,11 +360,13 @@ void check_bound_against_sampling(int kind, double& worst_gap, size_t& tight, si
       if (d < rad[i0]) continue;
       // q, and the point of the same ray at distance r0 (in sigma by convexity).
       P3 on{0, 0, 0};
-      for (int c = 0; c < 3; ++c) on[size_t(c)] = p[i0][size_t(c)] + (q[size_t(c)] - p[i0][size_t(c)]) * (rad[i0] / d);
+      for (int c = 0; c < 3; ++c)
+        on[size_t(c)] = p[i0][size_t(c)] + (q[size_t(c)] - p[i0][size_t(c)]) * (rad[i0] / d);
       for (const P3& x : {q, on}) {
         if (dist(x, p[i0]) < rad[i0]) continue;
         const double px = potential(g, x);
-        ASSERT_GE(px, b - 1e-12 * (1 + std::fabs(b))) << "K " << K << " kind " << kind << " trial " << trial;
+        ASSERT_GE(px, b - 1e-12 * (1 + std::fabs(b)))
+            << "K " << K << " kind " << kind << " trial " << trial;
         lowest = std::min(lowest, px);
       }
     }

@@ -33,7 +33,8 @@ void expect_input_error(F&& f, const std::vector<std::string>& parts) {
     ADD_FAILURE() << "no InputError thrown";
   } catch (const InputError& e) {
     std::string msg = e.what();
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
   }
 }
 
@@ -113,10 +114,9 @@ TEST(Hdf5File, RoundTripEveryTypeAndShape) {
 TEST(Hdf5File, ExtremeValuesSurvive) {
   TempDir dir;
   std::string path = dir.file("x.h5");
-  std::vector<double> d = {std::numeric_limits<double>::infinity(),
-                           -std::numeric_limits<double>::infinity(),
-                           std::numeric_limits<double>::denorm_min(), -0.0,
-                           std::numeric_limits<double>::max()};
+  std::vector<double> d = {
+      std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::denorm_min(), -0.0, std::numeric_limits<double>::max()};
   std::vector<int64_t> l = {std::numeric_limits<int64_t>::min(),
                             std::numeric_limits<int64_t>::max()};
   {
@@ -157,13 +157,13 @@ TEST(Hdf5File, StringsAttributesAndGroups) {
     f.write("g/h/w", std::vector<int32_t>{6});  // through a path
     g.set_attr("pi", 3.25);
     g.set_attr("n", int64_t(-5));
-    g.set_attr("small", 7);             // int
+    g.set_attr("small", 7);               // int
     g.set_attr("size", size_t(1) << 40);  // size_t
     g.set_attr("flag", true);
     g.set_attr("text", "hello");
     g.set_attr("empty_text", std::string());
-    g.set_attr("long_text", big);  // > 64 KiB: needs the 1.8 object format
-    g.set_attr("n", int64_t(9));   // overwrite, type kept
+    g.set_attr("long_text", big);                   // > 64 KiB: needs the 1.8 object format
+    g.set_attr("n", int64_t(9));                    // overwrite, type kept
     g.set_attr("pi", std::string("now a string"));  // overwrite, type changed
     EXPECT_THROW(g.set_attr("huge", std::numeric_limits<uint64_t>::max()), std::invalid_argument);
     EXPECT_THROW(g.set_attr("nul", std::string("a\0b", 3)), std::invalid_argument);
@@ -198,8 +198,8 @@ TEST(Hdf5File, StringsAttributesAndGroups) {
   EXPECT_EQ(g.attr_string("long_text"), big);
   EXPECT_TRUE(g.has_attr("text"));
   EXPECT_FALSE(g.has_attr("nope"));
-  EXPECT_EQ(g.attr_names(), (std::vector<std::string>{"empty_text", "flag", "long_text", "n",
-                                                      "pi", "size", "small", "text"}));
+  EXPECT_EQ(g.attr_names(), (std::vector<std::string>{"empty_text", "flag", "long_text", "n", "pi",
+                                                      "size", "small", "text"}));
   EXPECT_EQ(g.child_names(), (std::vector<std::string>{"h"}));
   EXPECT_EQ(f.child_names(),
             (std::vector<std::string>{"big", "empty", "g", "names", "no_names", "wkt"}));
@@ -378,8 +378,7 @@ TEST(Hdf5File, UnwrittenDatasetIsAnError) {
     hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     hsize_t n = 1000, chunk = 100, big = 1000000;
     hid_t space = H5Screate_simple(1, &n, nullptr);
-    H5Dclose(H5Dcreate2(f, "contig", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                        H5P_DEFAULT));
+    H5Dclose(H5Dcreate2(f, "contig", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
     hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(dcpl, 1, &chunk);
     hid_t d = H5Dcreate2(f, "chunked", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
@@ -510,9 +509,10 @@ TEST(Hdf5File, TruncatedFileNeverReadsSilently) {
   std::string bytes = test::read_file(path);
   size_t n = bytes.size();
   ASSERT_GT(n, 2800000u);
-  std::vector<size_t> cuts = {1, 4, 8, 9, 64, 100, 200, 512, 1000, 2048, 4096, 10000,
-                              n / 10, n / 4, n / 3, n / 2, 2 * n / 3, 3 * n / 4, n - 100000,
-                              n - 10000, n - 2048, n - 512, n - 100, n - 8, n - 1};
+  std::vector<size_t> cuts = {
+      1,          4,         8,        9,       64,      100,   200,   512,       1000,
+      2048,       4096,      10000,    n / 10,  n / 4,   n / 3, n / 2, 2 * n / 3, 3 * n / 4,
+      n - 100000, n - 10000, n - 2048, n - 512, n - 100, n - 8, n - 1};
   for (size_t cut : cuts) {
     std::string cut_path = dir.file("cut_" + std::to_string(cut) + ".h5");
     test::write_file(cut_path, bytes.substr(0, cut));
@@ -539,8 +539,8 @@ TEST(Hdf5File, ZeroedBlocksNeverReadSilently) {
   size_t n = bytes.size();
   std::vector<std::pair<size_t, size_t>> zeroed;  // [from, to)
   // The tail zeroed from several offsets on.
-  for (size_t cut : {size_t(0), size_t(100), size_t(4096), n / 3, n / 2, n - 50000, n - 4096,
-                     n - 100})
+  for (size_t cut :
+       {size_t(0), size_t(100), size_t(4096), n / 3, n / 2, n - 50000, n - 4096, n - 100})
     zeroed.push_back({cut, n});
   // Single 4 KiB blocks zeroed: about 24 spread over the file, plus the last ones (where
   // HDF5 puts most of the metadata it writes at close).
@@ -591,8 +591,7 @@ TEST(Hdf5File, ZeroedBlocksNeverReadSilently) {
   int detected = 0;
   for (size_t i = 0; i < codes.size(); ++i) {
     EXPECT_TRUE(codes[i] == 0 || codes[i] == 1)
-        << "zeroed [" << zeroed[i].first << ", " << zeroed[i].second << "): code "
-        << int(codes[i]);
+        << "zeroed [" << zeroed[i].first << ", " << zeroed[i].second << "): code " << int(codes[i]);
     detected += codes[i] == 1;
   }
   EXPECT_GT(detected, int(zeroed.size()) / 2);  // nearly every block of this file holds data

@@ -23,7 +23,8 @@ TEST(HugePages, KeepsTheUsersOwnTunables) {
 
 TEST(HugePages, NeverRelaunchesTwiceNorOverridesTheUser) {
   EXPECT_EQ(huge_page_tunables("glibc.malloc.hugetlb=1", nullptr, kMadvise), "");
-  EXPECT_EQ(huge_page_tunables("glibc.malloc.arena_max=2:glibc.malloc.hugetlb=0", nullptr, kMadvise), "");
+  EXPECT_EQ(
+      huge_page_tunables("glibc.malloc.arena_max=2:glibc.malloc.hugetlb=0", nullptr, kMadvise), "");
 }
 
 TEST(HugePages, OptOutAndKernelModesWithoutAGain) {

@@ -23,11 +23,11 @@ bool overlap_both_ways(const ConvexPiece& a, const ConvexPiece& b) {
 
 TEST(Overlap, TouchingIsNotOverlap) {
   const ConvexPiece sq = rect(0, 0, 1, 1);
-  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0, 2, 1)));        // shared edge
-  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0.5, 2, 1.5)));    // partly shared edge
-  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 1, 2, 2)));        // shared vertex
-  EXPECT_FALSE(overlap_both_ways(sq, rect(0, 1, 1, 2)));        // shared top edge
-  EXPECT_FALSE(overlap_both_ways(sq, rect(2, 2, 3, 3)));        // apart
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0, 2, 1)));      // shared edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 0.5, 2, 1.5)));  // partly shared edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1, 1, 2, 2)));      // shared vertex
+  EXPECT_FALSE(overlap_both_ways(sq, rect(0, 1, 1, 2)));      // shared top edge
+  EXPECT_FALSE(overlap_both_ways(sq, rect(2, 2, 3, 3)));      // apart
   // A triangle whose vertex touches the square's edge from outside.
   EXPECT_FALSE(overlap_both_ways(sq, make_piece({{0.5, 1}, {1, 2}, {0, 2}})));
   // Diamond touching the square's corner with its own corner.
@@ -40,7 +40,7 @@ TEST(Overlap, OverlappingAndNested) {
   EXPECT_TRUE(overlap_both_ways(sq, rect(0.25, 0.25, 0.75, 0.75)));  // nested
   EXPECT_TRUE(overlap_both_ways(sq, rect(-1, -1, 2, 2)));            // contains
   EXPECT_TRUE(overlap_both_ways(sq, sq));                            // identical
-  EXPECT_TRUE(overlap_both_ways(sq, rect(-5, 0.4, 5, 0.6)));         // crossing bar, no vertex inside
+  EXPECT_TRUE(overlap_both_ways(sq, rect(-5, 0.4, 5, 0.6)));  // crossing bar, no vertex inside
   // Vertex touching from inside the other polygon's edge line but entering it.
   EXPECT_TRUE(overlap_both_ways(sq, make_piece({{0.5, 0.9}, {1, 2}, {0, 2}})));
 }
@@ -51,7 +51,7 @@ TEST(Overlap, TinyOverlaps) {
   EXPECT_TRUE(overlap_both_ways(sq, rect(1 - e, 0, 2, 1)));
   EXPECT_FALSE(overlap_both_ways(sq, rect(1 + e, 0, 2, 1)));
   EXPECT_TRUE(overlap_both_ways(sq, rect(1 - e, 1 - e, 2, 2)));  // corner by 1e-12 both ways
-  EXPECT_FALSE(overlap_both_ways(sq, rect(1 - e, 1, 2, 2)));      // overlap in x only
+  EXPECT_FALSE(overlap_both_ways(sq, rect(1 - e, 1, 2, 2)));     // overlap in x only
   // The smallest possible: one ulp below 1.
   const double below = std::nextafter(1.0, 0.0);
   EXPECT_TRUE(overlap_both_ways(sq, rect(below, 0, 2, 1)));
@@ -65,8 +65,8 @@ TEST(Overlap, DegenerateInput) {
   // Repeated vertices: the zero-length edge must not count as a separating edge.
   const ConvexPiece dup = make_piece({{0.5, 0.5}, {0.5, 0.5}, {2, 0.5}, {2, 2}, {0.5, 2}});
   EXPECT_TRUE(overlap_both_ways(sq, dup));
-  const ConvexPiece dup_all = make_piece(
-      {{0.5, 0.5}, {0.5, 0.5}, {2, 0.5}, {2, 0.5}, {2, 2}, {2, 2}, {0.5, 2}, {0.5, 2}});
+  const ConvexPiece dup_all =
+      make_piece({{0.5, 0.5}, {0.5, 0.5}, {2, 0.5}, {2, 0.5}, {2, 2}, {2, 2}, {0.5, 2}, {0.5, 2}});
   EXPECT_TRUE(overlap_both_ways(sq, dup_all));
   EXPECT_FALSE(overlap_both_ways(rect(1, 0, 2, 1), make_piece({{0, 0}, {1, 0}, {1, 0}, {1, 1}})));
   // Collinear vertices on the edges.
@@ -101,9 +101,9 @@ TEST(Overlap, RandomPairsAgreeWithSamplingAndSeparation) {
     const double scale = std::pow(10.0, -1.0 + 2.0 * u(rng));
     const Vec2 c{10 * (u(rng) - 0.5), 10 * (u(rng) - 0.5)};
     const ConvexPiece a = test::random_convex(rng, c, scale);
-    const ConvexPiece b = test::random_convex(
-        rng, c + Vec2{3 * scale * (u(rng) - 0.5), 3 * scale * (u(rng) - 0.5)},
-        scale * (0.2 + u(rng)));
+    const ConvexPiece b =
+        test::random_convex(rng, c + Vec2{3 * scale * (u(rng) - 0.5), 3 * scale * (u(rng) - 0.5)},
+                            scale * (0.2 + u(rng)));
     const bool ov = overlap_both_ways(a, b);
     (ov ? overlapping : separated)++;
     const double margin = 1e-9 * scale;
@@ -116,8 +116,7 @@ TEST(Overlap, RandomPairsAgreeWithSamplingAndSeparation) {
         const Vec2 e = p->vertices[(k + 1) % n] - p->vertices[k];
         const double len = std::sqrt(dot(e, e));
         const Vec2 nrm{e.y / len, -e.x / len};
-        min_ov = std::min({min_ov, test::overlap_along(a, b, nrm),
-                           test::overlap_along(b, a, nrm)});
+        min_ov = std::min({min_ov, test::overlap_along(a, b, nrm), test::overlap_along(b, a, nrm)});
       }
     }
     if (min_ov > margin) {

@@ -46,9 +46,9 @@ TEST(PartFrame, CentroidOfMultiPolygonIsAreaWeighted) {
 }
 
 TEST(PartFrame, CentroidFarFromOriginIsAccurate) {
-  Vec2 c = area_centroid(valid(
-      "POLYGON((100000000 100000000, 100000001 100000000, 100000001 100000003, "
-      "100000000 100000003))"));
+  Vec2 c =
+      area_centroid(valid("POLYGON((100000000 100000000, 100000001 100000000, 100000001 100000003, "
+                          "100000000 100000003))"));
   EXPECT_NEAR(c.x, 100000000.5, 1e-6);
   EXPECT_NEAR(c.y, 100000001.5, 1e-6);
 }
@@ -99,9 +99,7 @@ TEST(PartFrame, DataPartsHaveRhoAndCentroidAtOrigin) {
   }
 }
 
-TEST(PartFrame, ZeroAreaThrows) {
-  EXPECT_THROW(area_centroid(Shape{}), std::invalid_argument);
-}
+TEST(PartFrame, ZeroAreaThrows) { EXPECT_THROW(area_centroid(Shape{}), std::invalid_argument); }
 
 }  // namespace
 }  // namespace ebcs

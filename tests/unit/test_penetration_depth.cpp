@@ -126,10 +126,10 @@ TEST(PenetrationDepth, LibccdOnStructuredPairs) {
     int x0 = g(rng), x1 = g(rng), y0 = g(rng), y1 = g(rng);
     int u0 = g(rng), u1 = g(rng), v0 = g(rng), v1 = g(rng);
     if (x0 == x1 || y0 == y1 || u0 == u1 || v0 == v1) continue;
-    ConvexPiece a = rect(0.25 * std::min(x0, x1), 0.25 * std::min(y0, y1),
-                         0.25 * std::max(x0, x1), 0.25 * std::max(y0, y1));
-    ConvexPiece b = rect(0.25 * std::min(u0, u1), 0.25 * std::min(v0, v1),
-                         0.25 * std::max(u0, u1), 0.25 * std::max(v0, v1));
+    ConvexPiece a = rect(0.25 * std::min(x0, x1), 0.25 * std::min(y0, y1), 0.25 * std::max(x0, x1),
+                         0.25 * std::max(y0, y1));
+    ConvexPiece b = rect(0.25 * std::min(u0, u1), 0.25 * std::min(v0, v1), 0.25 * std::max(u0, u1),
+                         0.25 * std::max(v0, v1));
     // Half the pairs: b turned by a multiple of 45 degrees about the origin.
     if (pairs % 2) {
       const double t = turn(rng) * M_PI / 4, c = std::cos(t), s = std::sin(t);
@@ -144,8 +144,8 @@ TEST(PenetrationDepth, LibccdOnStructuredPairs) {
     // Pairs whose interiors overlap only at rounding level (45-degree turns) have depth ~0.
     if (c == 0 && e > 1e-9) ++zeros;
   }
-  std::printf("libccd on %d structured overlapping pairs: zeros where exact > 1e-9: %d (%.3f%%)\n", pairs, zeros,
-              100.0 * zeros / pairs);
+  std::printf("libccd on %d structured overlapping pairs: zeros where exact > 1e-9: %d (%.3f%%)\n",
+              pairs, zeros, 100.0 * zeros / pairs);
   EXPECT_LT(zeros, pairs / 100);
 }
 

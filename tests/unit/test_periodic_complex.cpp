@@ -233,9 +233,11 @@ TEST(PeriodicComplex, AlphaSimplicesLieInTheirBalls) {
   };
   int checked = 0;
   for (size_t i = 0; i < c.num_tetrahedra(); ++i)
-    if (c.tetrahedron_in_alpha[i]) check(c.tetrahedra[i].data(), c.tetrahedron_shift[i].data(), 4), ++checked;
+    if (c.tetrahedron_in_alpha[i])
+      check(c.tetrahedra[i].data(), c.tetrahedron_shift[i].data(), 4), ++checked;
   for (size_t i = 0; i < c.num_triangles(); ++i)
-    if (c.triangle_in_alpha[i]) check(c.triangles[i].data(), c.triangle_shift[i].data(), 3), ++checked;
+    if (c.triangle_in_alpha[i])
+      check(c.triangles[i].data(), c.triangle_shift[i].data(), 3), ++checked;
   for (size_t i = 0; i < c.num_edges(); ++i)
     if (c.edge_in_alpha[i]) check(c.edges[i].data(), c.edge_shift[i].data(), 2), ++checked;
   EXPECT_GT(checked, 1000);

@@ -77,7 +77,8 @@ void check_voids_brute_force(const Complex& c, const Filtration& f, const Persis
     std::sort(component.begin(), component.end());
     ASSERT_EQ(listed, component) << "void " << i;
     // The death tetrahedron is the void's last to enter the decreasing filtration.
-    for (const int32_t t : component) ASSERT_LE(pos[3][size_t(t)], pos[3][size_t(p.death_tetrahedron)]);
+    for (const int32_t t : component)
+      ASSERT_LE(pos[3][size_t(t)], pos[3][size_t(p.death_tetrahedron)]);
     // The birth triangle separates the void from another component.
     const auto& cf = c.triangle_cofaces[size_t(p.birth_triangle)];
     const bool in0 = cf[0] != kOutside && mark[size_t(cf[0])] == int32_t(i);
@@ -145,8 +146,8 @@ std::vector<Case> random_cases() {
     }
     const bool quantize = seed % 2 == 0;
     if (quantize) test::quantize_xy(c, 3 + int(seed % 4));
-    cases.push_back({std::move(c), "seed " + std::to_string(seed) + " alpha kind " + std::to_string(kind) +
-                                       (quantize ? " quantized" : "")});
+    cases.push_back({std::move(c), "seed " + std::to_string(seed) + " alpha kind " +
+                                       std::to_string(kind) + (quantize ? " quantized" : "")});
   }
   return cases;
 }
@@ -333,7 +334,8 @@ TEST(PersistenceEngines, CupUnderGravityHoldsUntilTheRim) {
   const Filtration up = make_filtration(c, 270, 2.0);
   const PersistenceResult ru = run("union-find", c, up);
   expect_same_pairs(ru.pairs, run("phat", c, up).pairs, "cup turned over");
-  for (size_t t = 0; t < c.num_tetrahedra(); ++t) ASSERT_EQ(ru.voids.escape_level[t], up.value[3][t]) << t;
+  for (size_t t = 0; t < c.num_tetrahedra(); ++t)
+    ASSERT_EQ(ru.voids.escape_level[t], up.value[3][t]) << t;
   for (const auto& p : ru.pairs) ASSERT_EQ(p.birth, p.death);
 }
 

@@ -153,7 +153,8 @@ TEST(ShapeValidation, OrientationOfThinSliverIsConsistent) {
 
 TEST(ShapeValidation, DropsDuplicatesAndClosingVertex) {
   Shape s;
-  s.polygons.push_back({{{0, 0}, {0, 0}, {1, 0}, {1, 1}, {1, 1}, {1, 1}, {0, 1}, {0, 0}, {0, 0}}, {}});
+  s.polygons.push_back(
+      {{{0, 0}, {0, 0}, {1, 0}, {1, 1}, {1, 1}, {1, 1}, {0, 1}, {0, 0}, {0, 0}}, {}});
   validate_and_orient(s, "x");
   ASSERT_EQ(s.polygons[0].outer.size(), 4u);
   EXPECT_DOUBLE_EQ(signed_area(s.polygons[0].outer), 1.0);
@@ -205,7 +206,8 @@ TEST(ShapeValidation, HoleProblems) {
 TEST(ShapeValidation, MultiPolygonMessagesNameThePolygonAndOverlapIsAllowed) {
   Shape overlapping = wkt("MULTIPOLYGON(((0 0, 2 0, 2 2, 0 2)), ((1 1, 3 1, 3 3, 1 3)))");
   EXPECT_NO_THROW(validate_and_orient(overlapping, "x"));
-  std::string msg = shape_error(wkt("MULTIPOLYGON(((0 0, 2 0, 2 2, 0 2)), ((0 0, 2 2, 2 0, 0 2)))"));
+  std::string msg =
+      shape_error(wkt("MULTIPOLYGON(((0 0, 2 0, 2 2, 0 2)), ((0 0, 2 2, 2 0, 0 2)))"));
   EXPECT_NE(msg.find("polygon 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("self-intersecting"), std::string::npos) << msg;
   EXPECT_NE(shape_error(Shape{}).find("empty geometry"), std::string::npos);

@@ -24,7 +24,8 @@ struct Scene {
 
 Scene load_scene(const std::string& name) {
   Scene s;
-  s.part = make_part_frame(read_shape_file(test::data_path("scenes/" + name + "/part.wkt")), std::nullopt);
+  s.part = make_part_frame(read_shape_file(test::data_path("scenes/" + name + "/part.wkt")),
+                           std::nullopt);
   s.gripper = prepare_shape(read_shape_file(test::data_path("scenes/" + name + "/gripper.wkt")));
   s.checker = std::make_unique<CollisionChecker>(s.part.shape.pieces, s.gripper.pieces);
   const BBox& g = s.gripper.box;
@@ -38,7 +39,8 @@ double brute_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
   auto sample = [](const std::vector<Vec2>& p) {
     std::vector<Vec2> out;
     for (size_t i = 0; i < p.size(); ++i)
-      for (int k = 0; k < 400; ++k) out.push_back(p[i] + (k / 400.0) * (p[(i + 1) % p.size()] - p[i]));
+      for (int k = 0; k < 400; ++k)
+        out.push_back(p[i] + (k / 400.0) * (p[(i + 1) % p.size()] - p[i]));
     return out;
   };
   const auto sa = sample(a), sb = sample(b);
@@ -67,9 +69,12 @@ TEST(VerifySeparation, ConvexDistanceMatchesBruteForce) {
   }
   EXPECT_GT(disjoint, 10);
   // Two unit squares 0.5 apart, and corner to corner.
-  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1.5, 0, 2.5, 1).vertices), 0.5, 1e-15);
-  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(2, 2, 3, 3).vertices), std::sqrt(2.0), 1e-15);
-  EXPECT_EQ(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1, 0, 2, 1).vertices), 0);  // touching
+  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1.5, 0, 2.5, 1).vertices),
+              0.5, 1e-15);
+  EXPECT_NEAR(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(2, 2, 3, 3).vertices),
+              std::sqrt(2.0), 1e-15);
+  EXPECT_EQ(convex_distance(test::rect(0, 0, 1, 1).vertices, test::rect(1, 0, 2, 1).vertices),
+            0);  // touching
 }
 
 TEST(VerifySeparation, FreeBallsHoldOnlyFreePoses) {
@@ -78,8 +83,8 @@ TEST(VerifySeparation, FreeBallsHoldOnlyFreePoses) {
     const double s = sc.part.rho * 1.2;
     SeparationQuery q(*sc.checker, s);
     std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> ux(sc.box.xmin, sc.box.xmax), uy(sc.box.ymin, sc.box.ymax),
-        ut(0, 2 * M_PI);
+    std::uniform_real_distribution<double> ux(sc.box.xmin, sc.box.xmax),
+        uy(sc.box.ymin, sc.box.ymax), ut(0, 2 * M_PI);
     std::normal_distribution<double> n(0, 1);
     int balls = 0;
     for (int trial = 0; trial < 3000; ++trial) {
@@ -95,10 +100,11 @@ TEST(VerifySeparation, FreeBallsHoldOnlyFreePoses) {
       for (int k = 0; k < 20; ++k) {
         double d[3] = {n(rng), n(rng), n(rng)};
         const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        const double t = r * (k == 0 ? 0.999999 : std::cbrt(std::uniform_real_distribution<double>(0, 1)(rng)));
+        const double t =
+            r * (k == 0 ? 0.999999 : std::cbrt(std::uniform_real_distribution<double>(0, 1)(rng)));
         const Pose p{c.x + t * d[0] / len, c.y + t * d[1] / len, c.theta + t * d[2] / len / s};
-        ASSERT_FALSE(sc.checker->in_collision(p)) << name << " ball at " << c.x << "," << c.y << "," << c.theta
-                                                  << " r " << r;
+        ASSERT_FALSE(sc.checker->in_collision(p))
+            << name << " ball at " << c.x << "," << c.y << "," << c.theta << " r " << r;
       }
     }
     EXPECT_GT(balls, 200) << name;
@@ -118,7 +124,8 @@ TEST(VerifyMotion, AcceptedSegmentsAreFreeAndSegmentsThroughTheGripperAreRejecte
     const Pose b{a.x + step(rng), a.y + step(rng), wrap_angle(a.theta + 3 * step(rng))};
     // Dense samples of the segment: is it really free?
     bool hit = false;
-    for (int k = 0; k <= 400 && !hit; ++k) hit = sc.checker->in_collision(interpolate(a, b, k / 400.0));
+    for (int k = 0; k <= 400 && !hit; ++k)
+      hit = sc.checker->in_collision(interpolate(a, b, k / 400.0));
     const bool ok = mc.segment_free(a, b);
     if (hit) {
       ++colliding;
@@ -127,7 +134,8 @@ TEST(VerifyMotion, AcceptedSegmentsAreFreeAndSegmentsThroughTheGripperAreRejecte
     }
     if (ok) {
       ++accepted;
-      for (int k = 0; k < 50; ++k) ASSERT_FALSE(sc.checker->in_collision(interpolate(a, b, u01(rng))));
+      for (int k = 0; k < 50; ++k)
+        ASSERT_FALSE(sc.checker->in_collision(interpolate(a, b, u01(rng))));
     }
   }
   EXPECT_GT(accepted, 300);
@@ -136,7 +144,8 @@ TEST(VerifyMotion, AcceptedSegmentsAreFreeAndSegmentsThroughTheGripperAreRejecte
   // Straight through the right wall at mid height, and a pure rotation in place at the floor's
   // contact height (the 32-gon's corners dip into the floor): rejected.
   EXPECT_FALSE(mc.segment_free({0, -1, 0}, {5, -1, 0}));
-  EXPECT_FALSE(mc.segment_free({0, -2.5 + std::cos(M_PI / 32), 0}, {0, -2.5 + std::cos(M_PI / 32), 0.5}));
+  EXPECT_FALSE(
+      mc.segment_free({0, -2.5 + std::cos(M_PI / 32), 0}, {0, -2.5 + std::cos(M_PI / 32), 0.5}));
   EXPECT_TRUE(mc.segment_free({0, -1, 0}, {0, 0.5, 3}));
   // theta the shorter way round: 6.2 -> 0.1 is a turn of 0.18 rad, not 6.1.
   EXPECT_NEAR(lifted_distance({0, 0, 6.2}, {0, 0, 0.1}, 1), 2 * M_PI - 6.1, 1e-12);
@@ -161,8 +170,8 @@ TEST(VerifyLattice, CupEscapesOverTheWallAtTheTrueLevel) {
     EXPECT_TRUE(mc.path_free(path.poses));
     for (size_t i = 0; i < path.poses.size(); ++i)
       ASSERT_FALSE(sc.checker->in_collision(path.poses[i]));
-    std::printf("%s: L %.6f (truth %.6f) in %.2f s: %s\n", name, path.max_potential, truth, path.seconds,
-                path.detail.c_str());
+    std::printf("%s: L %.6f (truth %.6f) in %.2f s: %s\n", name, path.max_potential, truth,
+                path.seconds, path.detail.c_str());
   }
 }
 

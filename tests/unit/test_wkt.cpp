@@ -57,7 +57,8 @@ TEST(Wkt, ClosingVertexIsOptional) {
 
 TEST(Wkt, CaseInsensitiveWhitespaceAnywhereAndHoles) {
   Shape s = parse_wkt(
-      "\n  polygon\t(\n ( 0 0 ,10 0,10 10,0 10,0 0 ) ,\n(2 2,2 4,4 4,4 2,2 2),(6 6, 6 7, 7 7)\n)\n ",
+      "\n  polygon\t(\n ( 0 0 ,10 0,10 10,0 10,0 0 ) ,\n(2 2,2 4,4 4,4 2,2 2),(6 6, 6 7, 7 "
+      "7)\n)\n ",
       "a.wkt");
   ASSERT_EQ(s.polygons.size(), 1u);
   EXPECT_EQ(s.polygons[0].outer.size(), 4u);
@@ -90,7 +91,8 @@ TEST(Wkt, RoundTripIsExact) {
     for (int p = 0; p < np; ++p) {
       Polygon poly;
       for (int k = 0; k < 3 + trial % 7; ++k) poly.outer.push_back({u(rng), u(rng)});
-      if (trial % 2) poly.holes.push_back({{u(rng) * 1e-12, u(rng)}, {1.0 / 3, -0.0}, {1e300, 5e-324}});
+      if (trial % 2)
+        poly.holes.push_back({{u(rng) * 1e-12, u(rng)}, {1.0 / 3, -0.0}, {1e300, 5e-324}});
       s.polygons.push_back(poly);
     }
     std::string text = to_wkt(s);
@@ -113,11 +115,11 @@ TEST(Wkt, CanonicalText) {
 }
 
 TEST(Wkt, NotWktErrorsNameFileAndPosition) {
-  for (const char* text : {"", "hello", "LINESTRING(0 0, 1 1)", "POLYGON(0 0, 1 0, 1 1)",
-                           "POLYGON((0 0, 1 0, 1 1)", "POLYGON((0 0, 1 0, 1 1)) trailing",
-                           "POLYGON((0 0 1, 1 0 1, 1 1 1))", "POLYGON((0 0, 1 x, 1 1))",
-                           "POLYGON((0 0, 1 0,, 1 1))", "POLYGON((0 0, 1e 0, 1 1))",
-                           "MULTIPOLYGON((0 0, 1 0, 1 1))", "POLYGON(())", "{\"type\": 1}"}) {
+  for (const char* text :
+       {"", "hello", "LINESTRING(0 0, 1 1)", "POLYGON(0 0, 1 0, 1 1)", "POLYGON((0 0, 1 0, 1 1)",
+        "POLYGON((0 0, 1 0, 1 1)) trailing", "POLYGON((0 0 1, 1 0 1, 1 1 1))",
+        "POLYGON((0 0, 1 x, 1 1))", "POLYGON((0 0, 1 0,, 1 1))", "POLYGON((0 0, 1e 0, 1 1))",
+        "MULTIPOLYGON((0 0, 1 0, 1 1))", "POLYGON(())", "{\"type\": 1}"}) {
     std::string msg = wkt_error(text);
     EXPECT_NE(msg.find("dir/input.wkt"), std::string::npos) << msg;
     EXPECT_NE(msg.find("not WKT"), std::string::npos) << msg;
