@@ -7,8 +7,9 @@ bash scripts/setup.sh release
 out="results/default-example"
 mkdir -p "$out"
 if [ -x build/release/bin/ebcs-synthesize ]; then
-  build/release/bin/ebcs-synthesize --config configs/default-example.toml --out "$out"
-  echo "Results: $out/summary.json, $out/cages.csv and the stage files in $out/"
+  build/release/bin/ebcs-synthesize --config configs/default-example.toml --out "$out" --render
+  echo "Results: $out/summary.json, $out/cages.csv, the stage files and the pictures in $out/;"
+  echo "open $out/report.html in a browser"
 else
   build/release/bin/ebcs-sample --config configs/default-example.toml -o "$out/samples.h5"
   echo "Results: $out/samples.h5"
