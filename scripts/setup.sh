@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
           libtbb-dev libccd-dev libeigen3-dev libphat-dev libhdf5-dev libcli11-dev libssl-dev
-          libgtest-dev libbenchmark-dev libompl-dev python3
+          libgtest-dev libbenchmark-dev libompl-dev nlohmann-json3-dev python3
           snakemake python3-yaml python3-jsonschema python3-h5py)
 missing=()
 for p in "${packages[@]}"; do
