@@ -1,5 +1,5 @@
 // The repository needs nothing outside itself (issue 13): no tracked file points at the old
-// ../shared folder, and a copy of the committed tree, with no shared/ folder beside it, runs
+// shared folder beside the checkout, and a copy of the committed tree, with none beside it, runs
 // the default example from any current folder.
 //
 // Part (b) runs the executable already built from this checkout against the copy's configs
@@ -43,15 +43,16 @@ TEST(SelfContained, NoTrackedFileNamesTheSharedFolder) {
   if (!in_git_checkout()) GTEST_SKIP() << "not a git checkout";
   auto r = test::run_command("git -C " + q(repo()) + " ls-files");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Only this file is exempt: it has to spell the strings it looks for.
-  const std::string self = "tests/integration/test_self_contained.cpp";
-  const std::vector<std::string> needles = {"../shared", "shared/data", "shared/scenes"};
+  // The strings are assembled, so that this file does not contain them either (and needs no
+  // exemption); every tracked file is checked.
+  const std::string folder = std::string("sha") + "red";
+  const std::vector<std::string> needles = {"../" + folder, folder + "/data", folder + "/scenes"};
   std::vector<std::string> offending;
   std::istringstream files(r.output);
   std::string f;
   size_t checked = 0;
   while (std::getline(files, f)) {
-    if (f.empty() || f == self) continue;
+    if (f.empty()) continue;
     const std::string text = test::read_file(repo() + "/" + f);
     if (text.find('\0') != std::string::npos) continue;  // binary
     ++checked;
@@ -64,7 +65,7 @@ TEST(SelfContained, NoTrackedFileNamesTheSharedFolder) {
   EXPECT_GT(checked, 50u);
   std::string list;
   for (const std::string& o : offending) list += "\n  " + o;
-  EXPECT_TRUE(offending.empty()) << "tracked files that still name the shared folder:" << list;
+  EXPECT_TRUE(offending.empty()) << "tracked files that still name the old folder:" << list;
 }
 
 TEST(SelfContained, CommittedTreeRunsTheDefaultExampleAlone) {
@@ -76,7 +77,7 @@ TEST(SelfContained, CommittedTreeRunsTheDefaultExampleAlone) {
   auto r = test::run_command("git -C " + q(repo()) + " archive HEAD | tar -x -C " + q(copy));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(test::file_exists(copy + "/configs/default-example.toml"));
-  ASSERT_FALSE(test::file_exists(tmp.file("shared")));  // nothing beside the copy
+  ASSERT_FALSE(test::file_exists(tmp.file(std::string("sha") + "red")));  // nothing beside the copy
   r = test::run_command("cd " + q(cwd) + " && " + q(test::bin_path("ebcs-synthesize")) +
                         " -q --config " + q(copy + "/configs/default-example.toml") +
                         " --samples 3000 --out " + q(out));
