@@ -24,24 +24,6 @@ inline Vec2 place_point(double c, double s, const Pose& q, const Vec2& p) {
   return {c * p.x - s * p.y + q.x, s * p.x + c * p.y + q.y};
 }
 
-BBox union_box(const std::vector<ConvexPiece>& pieces) {
-  BBox b{};
-  bool first = true;
-  for (const ConvexPiece& p : pieces) {
-    if (p.vertices.empty()) continue;
-    if (first) {
-      b = p.box;
-      first = false;
-    } else {
-      b.xmin = std::min(b.xmin, p.box.xmin);
-      b.ymin = std::min(b.ymin, p.box.ymin);
-      b.xmax = std::max(b.xmax, p.box.xmax);
-      b.ymax = std::max(b.ymax, p.box.ymax);
-    }
-  }
-  return b;
-}
-
 // Could a disc of radius r around (cx, cy) meet the open box? Conservative: the radius is
 // padded by far more than the rounding of the placement, so a pair whose placed pieces have
 // overlapping interiors is never rejected.

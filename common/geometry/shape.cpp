@@ -18,6 +18,24 @@ BBox bounding_box(const std::vector<Vec2>& pts) {
   return b;
 }
 
+BBox union_box(const std::vector<ConvexPiece>& pieces) {
+  BBox b{};
+  bool first = true;
+  for (const ConvexPiece& p : pieces) {
+    if (p.vertices.empty()) continue;
+    if (first) {
+      b = p.box;
+      first = false;
+    } else {
+      b.xmin = std::min(b.xmin, p.box.xmin);
+      b.ymin = std::min(b.ymin, p.box.ymin);
+      b.xmax = std::max(b.xmax, p.box.xmax);
+      b.ymax = std::max(b.ymax, p.box.ymax);
+    }
+  }
+  return b;
+}
+
 double signed_area(const Ring& ring) {
   const size_t n = ring.size();
   if (n < 3) return 0.0;

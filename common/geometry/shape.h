@@ -56,6 +56,9 @@ struct Pose {
 };
 
 BBox bounding_box(const std::vector<Vec2>& pts);
+// The box of the union of the pieces' boxes (ConvexPiece::box must be set); pieces without
+// vertices are skipped, no piece gives an empty (all-zero) box.
+BBox union_box(const std::vector<ConvexPiece>& pieces);
 double signed_area(const Ring& ring);
 
 }  // namespace ebcs

@@ -78,21 +78,12 @@ SeparationQuery::SeparationQuery(const CollisionChecker& checker, double theta_s
     max_vertices_ = std::max(max_vertices_, p.vertices.size());
     part_.push_back(std::move(pp));
   }
-  bool first = true;
   for (ConvexPiece& g : gripper_) {
     g.box = bounding_box(g.vertices);
     for (const Vec2& v : g.vertices)
       gripper_extent_ = std::max({gripper_extent_, std::fabs(v.x), std::fabs(v.y)});
-    if (first) {
-      gripper_box_ = g.box;
-      first = false;
-    } else {
-      gripper_box_.xmin = std::min(gripper_box_.xmin, g.box.xmin);
-      gripper_box_.ymin = std::min(gripper_box_.ymin, g.box.ymin);
-      gripper_box_.xmax = std::max(gripper_box_.xmax, g.box.xmax);
-      gripper_box_.ymax = std::max(gripper_box_.ymax, g.box.ymax);
-    }
   }
+  gripper_box_ = union_box(gripper_);
 }
 
 double SeparationQuery::free_radius(const Pose& q, double cap) const {
