@@ -169,10 +169,14 @@ void validate_and_orient(Shape& shape, const std::string& source) {
           throw InputError(source + ": " + ring_name(pi, int(h), np) + " lies inside hole " +
                            std::to_string(g + 1) + " (nested holes are not allowed)");
     }
-    if (ring_orientation(poly.outer) == CGAL::CLOCKWISE)
-      std::reverse(poly.outer.begin(), poly.outer.end());
+    // Reversed about the first vertex: a WKT ring repeats its first vertex last, so writing it
+    // the other way round keeps the same first vertex, and reversing the rest gives back the
+    // very ring (and canonical WKT) of the other orientation; a plain reverse would start it
+    // at another vertex, hence another part hash, decomposition and cage list.
+    auto reverse_after_first = [](Ring& r) { std::reverse(r.begin() + 1, r.end()); };
+    if (ring_orientation(poly.outer) == CGAL::CLOCKWISE) reverse_after_first(poly.outer);
     for (Ring& h : poly.holes)
-      if (ring_orientation(h) == CGAL::COUNTERCLOCKWISE) std::reverse(h.begin(), h.end());
+      if (ring_orientation(h) == CGAL::COUNTERCLOCKWISE) reverse_after_first(h);
   }
 }
 

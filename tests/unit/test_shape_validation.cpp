@@ -144,11 +144,28 @@ TEST(ShapeValidation, OrientationOfThinSliverIsConsistent) {
   // A nearly degenerate triangle: both input orientations give the same CCW ring.
   Shape s;
   s.polygons.push_back({{{0, 0}, {1e15, 1}, {2e15, 2 + 1e-15 * 4}}, {}});
+  // Written clockwise as WKT lists it (the reversed coordinate list: WKT repeats the first
+  // vertex last, so it stays first): the very same ring, hence the same canonical WKT.
   Shape r = s;
-  std::reverse(r.polygons[0].outer.begin(), r.polygons[0].outer.end());
+  std::reverse(r.polygons[0].outer.begin() + 1, r.polygons[0].outer.end());
+  // Clockwise from another first vertex: the same cycle, counter-clockwise.
+  Shape t = s;
+  std::reverse(t.polygons[0].outer.begin(), t.polygons[0].outer.end());
   validate_and_orient(s, "x");
   validate_and_orient(r, "x");
+  validate_and_orient(t, "x");
   EXPECT_EQ(to_wkt(s), to_wkt(r));
+  const Ring& a = s.polygons[0].outer;
+  Ring b = t.polygons[0].outer;
+  ASSERT_EQ(a.size(), b.size());
+  const auto start = std::find_if(b.begin(), b.end(),
+                                  [&](const Vec2& v) { return v.x == a[0].x && v.y == a[0].y; });
+  ASSERT_NE(start, b.end());
+  std::rotate(b.begin(), start, b.end());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].x, b[i].x);
+    EXPECT_EQ(a[i].y, b[i].y);
+  }
 }
 
 TEST(ShapeValidation, DropsDuplicatesAndClosingVertex) {
