@@ -1,6 +1,9 @@
 // read_shape_file: WKT text, or a triangle mesh (.obj/.off/.stl) flattened to its silhouette in
 // the xy plane (the exact union of the projected faces, CGAL Boolean set operations on Epeck).
 #include "common/geometry/cgal_kernel.h"
+#include <CGAL/IO/OBJ.h>
+#include <CGAL/IO/OFF.h>
+#include <CGAL/IO/STL.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_2_algorithms.h>
@@ -19,6 +22,7 @@
 
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
+#include "common/util/input_file.h"
 
 namespace ebcs {
 namespace {
@@ -114,16 +118,31 @@ std::vector<std::vector<EPoint>> split_at_repeated_vertices(const std::vector<EP
   return cycles;
 }
 
-Shape read_mesh(const std::string& path) {
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(path + ": cannot open file for reading");
-  }
+// A text mesh that starts with a UTF-8 byte order mark: CGAL's readers would take the mark for
+// part of the first keyword, so the text after it is read from memory with the reader for the
+// extension (STL only when it is the ASCII kind, "solid ...": a binary STL starts with an
+// arbitrary 80-byte header, which is left alone).
+bool read_mesh_text(std::string text, const std::string& ext, std::vector<Epick::Point_3>& points,
+                    std::vector<std::vector<std::size_t>>& faces) {
+  std::istringstream in(text);
+  const auto np = CGAL::parameters::verbose(false);
+  if (ext == "obj") return CGAL::IO::read_OBJ(in, points, faces, np);
+  if (ext == "off") return CGAL::IO::read_OFF(in, points, faces, np);
+  CGAL::IO::set_mode(in, CGAL::IO::ASCII);
+  return CGAL::IO::read_STL(in, points, faces, np.use_binary_mode(false));
+}
+
+Shape read_mesh(const std::string& path, const std::string& ext, const std::string& kind) {
+  std::string text = read_input_file(path, kind);  // refuses folders and FIFOs, never blocks
+  const bool bom = strip_utf8_bom(text) && (ext != "stl" || text.compare(0, 5, "solid") == 0);
   std::vector<Epick::Point_3> points;
   std::vector<std::vector<std::size_t>> faces;
   bool ok = false;
   try {
-    ok = CGAL::IO::read_polygon_soup(path, points, faces, CGAL::parameters::verbose(false));
+    if (bom)
+      ok = read_mesh_text(std::move(text), ext, points, faces);
+    else
+      ok = CGAL::IO::read_polygon_soup(path, points, faces, CGAL::parameters::verbose(false));
   } catch (const std::exception& e) {
     throw InputError(path + ": cannot read mesh: " + e.what());
   }
@@ -235,20 +254,17 @@ Shape read_mesh(const std::string& path) {
 
 }  // namespace
 
-Shape read_shape_file(const std::string& path) {
+Shape read_shape_file(const std::string& path, const std::string& kind) {
   const std::string ext = lower_extension(path);
-  if (ext == "obj" || ext == "off" || ext == "stl") return read_mesh(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
+  if (ext == "obj" || ext == "off" || ext == "stl") return read_mesh(path, ext, kind);
+  std::string text = read_input_file(path, kind);
+  strip_utf8_bom(text);  // an editor's byte order mark is not part of the WKT
   Shape shape;
   if (ext == "wkt" || ext == "txt") {
-    shape = parse_wkt(ss.str(), path);
+    shape = parse_wkt(text, path);
   } else {
     try {
-      shape = parse_wkt(ss.str(), path);
+      shape = parse_wkt(text, path);
     } catch (const InputError& e) {
       const std::string what = e.what();
       if (what.find(": not WKT") == std::string::npos) throw;

@@ -15,13 +15,18 @@ std::string to_wkt(const Shape& shape);
 
 // Checks: at least one polygon, every ring >= 3 distinct vertices, finite coordinates,
 // non-zero area, no self-intersection (rings and holes, exact predicates), holes inside their
-// outer ring. Orients outer rings CCW and holes CW. Throws InputError naming `source`.
+// outer ring. Orients outer rings CCW and holes CW, keeping each ring's first vertex first (so
+// a ring written clockwise, i.e. the reversed WKT coordinate list, becomes exactly the ring
+// written counter-clockwise: the same canonical WKT, part hash, decomposition and samples).
+// Throws InputError naming `source`.
 void validate_and_orient(Shape& shape, const std::string& source);
 
 // Reads a file by extension: .wkt (or any text that parses as WKT), or a triangle mesh
 // (.obj, .off, .stl) projected onto the xy plane as its silhouette (the union of its
-// projected triangles).
-Shape read_shape_file(const std::string& path);
+// projected triangles). A UTF-8 byte order mark at the start of a text file is ignored. A
+// folder or FIFO is refused, never opened (common/util/input_file.h); `kind` names the role
+// in that message ("<path>: is a directory, not a part file").
+Shape read_shape_file(const std::string& path, const std::string& kind = "shape file");
 
 // Convex decomposition (triangulate with holes, then merge greedily while convex).
 std::vector<ConvexPiece> convex_decomposition(const Shape& shape);

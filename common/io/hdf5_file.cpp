@@ -22,6 +22,7 @@
 
 #include "common/io/atomic_output.h"
 #include "common/util/errors.h"
+#include "common/util/input_file.h"
 
 namespace ebcs::h5 {
 namespace {
@@ -836,10 +837,11 @@ File File::create(const std::string& path) {
 
 File File::open(const std::string& path, const std::string& format, int64_t version) {
   quiet();
+  // A missing file, a folder or a FIFO is refused before HDF5 opens it (a FIFO would block).
+  check_input_file(path, format + " file");
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot open: " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a folder, not a file");
   if (is_atomic_output_temporary(path))
     throw InputError(path +
                      ": a temporary file of an interrupted writer (never published; "

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/util/errors.h"
+#include "common/util/input_file.h"
 
 namespace ebcs {
 
@@ -90,6 +91,7 @@ std::string sha256_hex(const void* data, size_t n) {
 std::string sha256_hex(const std::string& bytes) { return sha256_hex(bytes.data(), bytes.size()); }
 
 std::string sha256_file_hex(const std::string& path) {
+  check_input_file(path, "file");  // a FIFO would block fopen
   FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
   Sha256 s;

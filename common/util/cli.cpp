@@ -1,6 +1,8 @@
 #include "common/util/cli.h"
 
+#include <sys/stat.h>
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <regex>
 #include <set>
@@ -19,6 +22,9 @@
 
 #include "common/util/errors.h"
 #include "common/util/huge_pages.h"
+#include "common/util/input_file.h"
+#include "common/util/progress.h"
+#include "common/util/resources.h"
 
 namespace ebcs {
 
@@ -34,7 +40,11 @@ class PathResolvingConfig : public CLI::ConfigTOML {
   void add_path(const CLI::Option* option) { paths_.insert(option); }
 
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
-    std::vector<CLI::ConfigItem> items = CLI::ConfigTOML::from_config(input);
+    // An editor's UTF-8 byte order mark would otherwise be part of the first key's name.
+    std::string text((std::istreambuf_iterator<char>(input)), std::istreambuf_iterator<char>());
+    strip_utf8_bom(text);
+    std::istringstream stripped(text);
+    std::vector<CLI::ConfigItem> items = CLI::ConfigTOML::from_config(stripped);
     const CLI::Option* config = app_.get_config_ptr();
     if (!config) return items;
     const std::string file =
@@ -109,6 +119,7 @@ std::vector<ConfigKey> read_config_keys(const std::string& file) {
   bool in_array = false;  // inside a value that spans lines ([ ... ])
   while (std::getline(in, raw)) {
     ++line;
+    if (line == 1) strip_utf8_bom(raw);
     const std::string t = trim(raw);
     if (in_array) {
       if (t.find(']') != std::string::npos) in_array = false;
@@ -289,6 +300,20 @@ std::string explain_extras(const CLI::App& app, const CLI::ParseError& e) {
   return s;
 }
 
+// The value of --config on the command line ("--config FILE" or "--config=FILE"), or "".
+std::string config_argument(int argc, char** argv) {
+  std::string file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string t = argv[i];
+    if (t == "--") break;
+    if (t == "--config" && i + 1 < argc)
+      file = argv[++i];
+    else if (t.rfind("--config=", 0) == 0)
+      file = t.substr(9);
+  }
+  return file;
+}
+
 // The message for a command line CLI11 refused.
 std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& e, int argc,
                                 char** argv) {
@@ -391,6 +416,17 @@ int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,
             const std::function<void()>& body) {
   relaunch_with_huge_pages(argv);
   try {
+    // CLI11 opens the --config file itself; a folder or a FIFO must be refused before that
+    // (a FIFO would block the parse). A missing file is left to CLI11's own message.
+    const std::string config = config_argument(argc, argv);
+    struct stat st {};
+    if (!config.empty() && ::stat(config.c_str(), &st) == 0)
+      check_input_file(config, "config file");
+  } catch (const InputError& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11 reports --help/--version as "errors" with exit code 0.
@@ -400,8 +436,18 @@ int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,
     return kExitUsage;
   }
   try {
-    size_t threads = common.threads > 0 ? size_t(common.threads)
-                                        : std::max(1u, std::thread::hardware_concurrency());
+    // Never more workers than the cores this process may use: TBB sets up per-thread state up
+    // to the limit, so --threads 100000000 would take gigabytes and gain nothing. The files
+    // record the threads actually used (active_value of this limit).
+    const size_t cores =
+        std::min<size_t>(available_cores(), size_t(tbb::info::default_concurrency()));
+    size_t threads = common.threads > 0 ? size_t(common.threads) : cores;
+    if (threads > cores) {
+      warn(common.quiet, "--threads " + std::to_string(common.threads) + " is more than the " +
+                             std::to_string(cores) + " core(s) this process may use; using " +
+                             std::to_string(cores));
+      threads = cores;
+    }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     body();
     return kExitOk;

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 namespace ebcs {
 
@@ -78,6 +79,19 @@ void ProgressBar::finish() {
   update(total_);
   std::fputc('\n', stderr);
   finished_ = true;
+}
+
+ProgressStep::ProgressStep(bool quiet, const std::string& start_text, std::string done_label)
+    : quiet_(quiet), done_label_(std::move(done_label)), start_(std::chrono::steady_clock::now()) {
+  note(quiet_, start_text);
+}
+
+void ProgressStep::done() {
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", seconds);
+  note(quiet_, done_label_ + " done in " + buf + " s");
 }
 
 void note(bool quiet, const std::string& text) {

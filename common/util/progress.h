@@ -32,6 +32,21 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_line_;
 };
 
+// One step without a count to show (reading a file, building the complex): a line when it
+// starts, "ebcs-triangulate: triangulating 200000 samples", and one when it ends,
+// "ebcs-triangulate: triangulation done in 3.2 s" when done() is called (a step that fails is
+// not reported as done). Silent under `quiet`.
+class ProgressStep {
+ public:
+  ProgressStep(bool quiet, const std::string& start_text, std::string done_label);
+  void done();
+
+ private:
+  bool quiet_;
+  std::string done_label_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 // A note or warning on stderr, prefixed with the program's name, unless `quiet`:
 // note(q, "results in x") -> "ebcs-synthesize: results in x";
 // warn(q, "...") -> "ebcs-synthesize: warning: ...".

@@ -127,7 +127,9 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")
                     ->capture_default_str(),
                 NumberRange::at_least(0).integer());
-  app.add_flag("--force", o.force, "Redo every stage even if its file matches");
+  app.add_flag("--force", o.force,
+               "Redo every stage even if its file matches, and run even if the memory estimate "
+               "for --samples exceeds the available memory");
   bool verify = false;
   ebcs::VerifyOptions vo;
   app.add_flag("--verify", verify,

@@ -18,6 +18,7 @@
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
+#include "common/util/resources.h"
 #include "common/util/timer.h"
 #include "common/cages/ranking.h"
 #include "stages/filtration/filtration_stage.h"
@@ -50,9 +51,9 @@ struct Inputs {
 };
 
 Inputs read_inputs(const SynthesizeOptions& o) {
-  Shape part_shape = read_shape_file(o.part_file);
+  Shape part_shape = read_shape_file(o.part_file, "part file");
   return {make_part_frame(part_shape, o.rotation_center),
-          prepare_shape(read_shape_file(o.gripper_file))};
+          prepare_shape(read_shape_file(o.gripper_file, "gripper file"))};
 }
 
 bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
@@ -202,6 +203,8 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   std::vector<DirectionCages> per(m);
   res.runs.assign(m, DirectionRun());
   ProgressBar bar("directions", int64_t(m), o.quiet || m < 2);
+  if (m == 1)
+    note(o.quiet, "filtration and persistence of direction " + format_number(angles[0]) + " deg");
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
@@ -505,6 +508,12 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   Timer total;
   SynthesizeResult res;
   const std::vector<double> angles = synthesis_angles(o);
+  // The memory a run of this size needs, told before anything is read or written (exit 2, or a
+  // warning under --force). Directions run in parallel, up to the threads.
+  const size_t threads =
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const int parallel = int(std::min(angles.size(), threads));
+  check_memory(synthesize_peak_bytes(o.samples, parallel), o.samples, o.force, o.quiet);
   const Inputs in = read_inputs(o);  // bad inputs are refused before the folder is made
   check_sizes(o, in, res);
   for (const std::string& w : res.warnings) warn(o.quiet, w);

@@ -15,6 +15,7 @@
 #include "common/io/cages_file.h"
 #include "common/io/samples_file.h"
 #include "common/util/errors.h"
+#include "common/util/input_file.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
 #include "common/util/text.h"
@@ -40,10 +41,10 @@ std::vector<RunDirection> read_run(const std::string& dir) {
   if (!fs::exists(path))
     throw InputError(
         path + ": cannot open: No such file or directory (not an ebcs-synthesize run folder?)");
-  std::ifstream in(path);
+  const std::string text = read_input_file(path, "summary.json file");
   Json s;
   try {
-    s = Json::parse(in);
+    s = Json::parse(text);
   } catch (const std::exception& e) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }

@@ -10,6 +10,7 @@ namespace ebcs {
 struct FiltrationStageOptions {
   std::vector<double> angles_deg = {kDefaultDirectionDeg};
   double force = kDefaultForceBound;  // F, the force bound
+  bool quiet = true;                  // false: a progress line on stderr per direction
 };
 
 FiltrationFile run_filtration_stage(const ComplexFile& complex,

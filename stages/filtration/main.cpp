@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "common/util/cli.h"
+#include "common/util/progress.h"
 #include "stages/filtration/filtration_stage.h"
 
 int main(int argc, char** argv) {
@@ -25,9 +26,14 @@ int main(int argc, char** argv) {
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output filtration file (.h5)"))
       ->required();
   return ebcs::run_cli(app, common, argc, argv, [&] {
+    o.quiet = common.quiet;  // a progress line per direction
+    ebcs::ProgressStep reading(common.quiet, "reading " + in, "reading");
     ebcs::ComplexFile c = ebcs::read_complex(in);
+    reading.done();
     ebcs::FiltrationFile f = ebcs::run_filtration_stage(c, o);
+    ebcs::ProgressStep writing(common.quiet, "writing " + out, "writing");
     ebcs::write_filtration(out, f);
+    writing.done();
     if (!common.quiet)
       std::cerr << "ebcs-filtration: " << f.directions.size() << " direction(s) -> " << out << "\n";
   });

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "common/util/cli.h"
+#include "common/util/progress.h"
 #include "stages/persistence/persistence_stage.h"
 
 int main(int argc, char** argv) {
@@ -29,7 +30,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"gravity", "push"}));
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.push = mode == "push";
+    o.quiet = common.quiet;  // a progress line per direction
+    ebcs::ProgressStep reading(common.quiet, "reading " + complex_in, "reading");
     ebcs::ComplexFile c = ebcs::read_complex(complex_in);
+    reading.done();
     ebcs::CagesFile cages = ebcs::run_persistence_stage(c, filtration_in, o);
     ebcs::write_cages(out, cages);
     if (!common.quiet)

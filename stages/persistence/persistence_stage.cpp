@@ -8,6 +8,7 @@
 #include "common/collision/collision_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
+#include "common/util/progress.h"
 #include "common/util/text.h"
 #include "common/util/timer.h"
 
@@ -73,6 +74,12 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
   out.threads =
       int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   for (size_t k = 0; k < header.directions.size(); ++k) {
+    const std::string which =
+        "direction " + std::to_string(k + 1) + "/" + std::to_string(header.directions.size());
+    ProgressStep step(o.quiet,
+                      which + " (" + format_number(header.directions[k].angle_deg) +
+                          " deg): persistence and cages",
+                      which);
     FiltrationFile one = read_filtration(filtration_path, int(k));
     const Filtration& f = one.directions[k];
     for (int dim = 0; dim < 4; ++dim) {
@@ -84,6 +91,7 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
         throw InputError(filtration_path + ": simplex counts do not match the complex");
     }
     out.directions.push_back(run_persistence_direction(c, f, *checker, o, &out.timings));
+    step.done();
   }
   return out;
 }

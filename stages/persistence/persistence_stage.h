@@ -17,6 +17,7 @@ struct PersistenceStageOptions {
   std::string engine = kDefaultPersistenceEngine;
   double min_energy = kDefaultMinEnergy;  // u_t
   bool push = false;                      // pushing: check reachability along the push direction
+  bool quiet = true;  // false: run_persistence_stage prints a progress line per direction
 };
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o);

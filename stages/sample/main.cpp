@@ -5,6 +5,7 @@
 #include "common/util/cli.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
+#include "common/util/resources.h"
 #include "stages/sample/sample_stage.h"
 
 int main(int argc, char** argv) {
@@ -59,8 +60,13 @@ int main(int argc, char** argv) {
                       NumberRange::at_least(0).integer());
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output samples file (.h5)"))
       ->required();
+  bool force = false;
+  app.add_flag("--force", force,
+               "Run even if the memory estimate for --samples exceeds the available memory");
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
+    // Told in advance, before any file is read or written (common/util/resources.h).
+    ebcs::check_memory(ebcs::sample_stage_peak_bytes(o.samples), o.samples, force, common.quiet);
     if (center.size() == 2) o.rotation_center = ebcs::Vec2{center[0], center[1]};
     ebcs::SampleSet s = ebcs::run_sample_stage(o);
     ebcs::write_samples(out, s);

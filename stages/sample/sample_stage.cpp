@@ -7,8 +7,8 @@ namespace ebcs {
 
 SampleSet run_sample_stage(const SampleStageOptions& o) {
   Timer t;
-  Shape part_shape = read_shape_file(o.part_file);
-  Shape gripper_shape = read_shape_file(o.gripper_file);
+  Shape part_shape = read_shape_file(o.part_file, "part file");
+  Shape gripper_shape = read_shape_file(o.gripper_file, "gripper file");
   PartFrame part = make_part_frame(part_shape, o.rotation_center);
   PreparedShape gripper = prepare_shape(gripper_shape);
   double read_s = t.seconds();

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "common/util/cli.h"
+#include "common/util/progress.h"
 #include "stages/triangulate/triangulate_stage.h"
 
 int main(int argc, char** argv) {
@@ -27,9 +28,17 @@ int main(int argc, char** argv) {
       ebcs::NumberRange::between(1e-3, 10.0));
   return ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
+    // Progress: a line as each step starts and ends (the triangulation is one CGAL call).
+    ebcs::ProgressStep reading(common.quiet, "reading " + in, "reading");
     ebcs::SampleSet s = ebcs::read_samples(in);
+    reading.done();
+    ebcs::ProgressStep building(
+        common.quiet, "triangulating " + std::to_string(s.size()) + " samples", "triangulation");
     ebcs::ComplexFile c = ebcs::run_triangulate_stage(s, o);
+    building.done();
+    ebcs::ProgressStep writing(common.quiet, "writing " + out, "writing");
     ebcs::write_complex(out, c);
+    writing.done();
     if (!common.quiet)
       std::cerr << "ebcs-triangulate: " << c.complex.num_vertices() << " vertices, "
                 << c.complex.num_tetrahedra() << " tetrahedra (Euler characteristic "

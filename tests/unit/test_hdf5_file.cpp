@@ -314,7 +314,8 @@ TEST(Hdf5File, OpenChecksFormatVersionAndCompleteness) {
   expect_input_error([&] { File::open(empty, "ebcs-samples", 2); }, {empty, "empty file"});
   expect_input_error([&] { File::open(dir.file("none.h5"), "ebcs-samples", 2); },
                      {dir.file("none.h5"), "No such file"});
-  expect_input_error([&] { File::open(dir.path(), "ebcs-samples", 2); }, {dir.path(), "folder"});
+  expect_input_error([&] { File::open(dir.path(), "ebcs-samples", 2); },
+                     {dir.path(), "is a directory, not an ebcs-samples file"});
 }
 
 // Files as another writer (h5py) makes them: variable-length strings, other integer types.
