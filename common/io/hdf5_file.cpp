@@ -30,6 +30,15 @@ namespace {
 constexpr size_t kCompactBytes = size_t(16) << 10;  // compact up to 16 KiB
 constexpr size_t kChunkBytes = size_t(1) << 20;     // target chunk size
 
+// HDF5 1.10 keeps a file's id registered when H5Fclose fails (a full disk, a quota, an I/O
+// error while it flushes), although it has already freed the file's structures; its atexit
+// handler (H5_term_library -> H5F_term_package) then closes that id again and the process dies
+// of SIGSEGV after the error was reported (gdb: H5F__close_cb from H5I_clear_type at exit).
+// ebcs closes every file explicitly and publishes an output only after its close succeeded, so
+// the cleanup at exit has nothing to do: skip it. H5dont_atexit works only before the
+// library's first use, hence a static initializer (no other code calls HDF5 before main).
+[[maybe_unused]] const bool kNoHdf5Atexit = (H5dont_atexit(), true);
+
 // HDF5's error stack printing is per thread in a thread-safe build: silence it on every
 // entry from a new thread.
 void quiet() {

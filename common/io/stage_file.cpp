@@ -12,7 +12,7 @@ void write_stage_file(const std::string& path, const char* format, int64_t versi
                       const std::map<std::string, double>& timings,
                       const std::function<void(h5::File&)>& body) {
   AtomicOutput out(path);
-  {
+  try {
     h5::File f = h5::File::create(out.temp_path());
     f.set_format(format, version);
     body(f);
@@ -20,6 +20,11 @@ void write_stage_file(const std::string& path, const char* format, int64_t versi
     write_timings(f, timings);
     f.mark_complete();
     f.close();
+  } catch (const std::runtime_error& e) {
+    // HDF5's messages name the temporary file; a person looks for the output they asked for.
+    const std::string m = e.what(), temp = out.temp_path();
+    if (m.compare(0, temp.size(), temp) != 0 || dynamic_cast<const InputError*>(&e)) throw;
+    throw std::runtime_error(path + m.substr(temp.size()));
   }
   out.commit();
 }
