@@ -8,6 +8,7 @@
 #include "common/geometry/gripper_generator.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 
 int main(int argc, char** argv) {
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
     }
     // The generated polygons must pass the same checks as a gripper read from a file.
     ebcs::validate_and_orient(shape, "generated gripper");
+    // A folder or an unwritable place: exit 2.
+    ebcs::check_output_file("--output", out);
     ebcs::write_text_atomically(out, ebcs::to_wkt(shape) + "\n");
     if (!common.quiet)
       std::cerr << "ebcs-gripper: wrote " << out << " (" << shape.polygons.size() << " polygon"

@@ -130,6 +130,11 @@ int main(int argc, char** argv) {
   app.add_flag("--force", o.force,
                "Redo every stage even if its file matches, and run even if the memory estimate "
                "for --samples exceeds the available memory");
+  std::string lock_mode = "wait";
+  app.add_option("--lock", lock_mode,
+                 "When another run is writing --out: wait for it, or fail naming its pid")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wait", "fail"}));
   bool verify = false;
   ebcs::VerifyOptions vo;
   app.add_flag("--verify", verify,
@@ -159,6 +164,7 @@ int main(int argc, char** argv) {
   bool broken = false;
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
+    o.lock = ebcs::parse_lock_mode(lock_mode);
     if (render_top_option->count() > 0 && !render)
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})

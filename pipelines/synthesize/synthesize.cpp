@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <regex>
@@ -14,6 +15,7 @@
 
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
+#include "common/io/output_folder.h"
 #include "common/io/sha256.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
@@ -134,11 +136,46 @@ bool cages_reusable(const CagesFile& file, const std::string& filtration_hash,
   return header.complex_content_sha256 == complex_hash && same_version(header.ebcs_version);
 }
 
+// The folder's summary.json (with cages.csv, verify.*, report.html) describes its stage files
+// as a whole. It is removed, once and durably, just before the first stage file is replaced or
+// removed, so a run that is killed or fails midway never leaves a summary beside stage files
+// it does not describe; a rerun that reuses every file leaves it until the new one replaces it.
+class SummaryGuard {
+ public:
+  SummaryGuard(std::string dir, bool quiet, SynthesizeResult& res)
+      : dir_(std::move(dir)), quiet_(quiet), res_(res) {}
+  void before_change() {
+    std::call_once(once_, [&] {
+      res_.invalidated = remove_run_summary(dir_);
+      std::string names;
+      for (const std::string& f : res_.invalidated) names += (names.empty() ? "" : ", ") + f;
+      if (!names.empty())
+        note(quiet_,
+             "removed " + names + " of the earlier run in " + dir_ + " (its stage files change)");
+    });
+  }
+
+ private:
+  std::string dir_;
+  bool quiet_;
+  SynthesizeResult& res_;
+  std::once_flag once_;
+};
+
+// Test-only (docs/cli.md): with EBCS_TEST_FAIL_AFTER=<stage> the run fails (exit 1) right
+// after that stage, so tests can check what a run that fails midway leaves in its folder.
+void test_failure_point(const char* stage) {
+  const char* v = std::getenv("EBCS_TEST_FAIL_AFTER");
+  if (v && std::string(v) == stage)
+    throw std::runtime_error(std::string("EBCS_TEST_FAIL_AFTER=") + stage +
+                             ": failing after that stage, as asked (a test hook)");
+}
+
 // ---------------------------------------------------------------------------------------
 // Steps 3 and 4: the stages.
 
 SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::string& path,
-                       SynthesizeResult& res) {
+                       SynthesizeResult& res, SummaryGuard& guard) {
   const SampleStageOptions so = sample_options(o);
   const auto wanted = wanted_sampling_parameters(in, so);
   SampleSet samples;
@@ -154,6 +191,7 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   samples = sample_poses(in.part, in.gripper, so);
   samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
   samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
+  guard.before_change();
   write_samples(path, samples);
   res.timings["sampling"] = t.seconds();
   if (int64_t(samples.size()) < o.samples) {
@@ -165,10 +203,11 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
 }
 
 ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
-                         const std::string& path, SynthesizeResult& res) {
+                         const std::string& path, SynthesizeResult& res, SummaryGuard& guard) {
   TriangulateStageOptions to;
   to.quiet = o.quiet;
   const std::string samples_hash = samples_content_sha256(samples);
+  res.stage_hashes["samples.h5"] = samples_hash;
   ComplexFile complex;
   res.reused["complex"] = try_reuse(o.force, path, [&] {
     complex = read_complex(path);
@@ -181,6 +220,7 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
   note(o.quiet, "triangulating " + std::to_string(samples.size()) + " samples");
   Timer t;
   complex = run_triangulate_stage(samples, to);
+  guard.before_change();
   write_complex(path, complex);
   res.timings["triangulation"] = t.seconds();
   note(o.quiet, "triangulation done in " +
@@ -191,13 +231,15 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
 // Filtration and persistence per direction, directions in parallel; each direction holds only
 // its own order while it runs. Fills res.cages.directions and res.runs in angle order.
 void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
-                     const std::vector<double>& angles, SynthesizeResult& res) {
+                     const std::vector<double>& angles, SynthesizeResult& res,
+                     SummaryGuard& guard) {
   PersistenceStageOptions po;
   po.engine = o.engine;
   po.min_energy = o.min_energy;
   po.push = o.mode == "push";
   const auto persistence_parameters = persistence_parameter_text(po);
   const std::string complex_hash = complex_content_sha256(complex);
+  res.stage_hashes["complex.h5"] = complex_hash;
   auto checker = make_checker(complex.geometry);
   const size_t m = angles.size();
   std::vector<DirectionCages> per(m);
@@ -220,7 +262,9 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       cages = read_cages(cpath);
       return cages_reusable(cages, fhash, persistence_parameters, fpath, complex_hash);
     });
+    run.filtration_content_sha256 = fhash;
     if (run.persistence_reused) {
+      run.cages_content_sha256 = cages_content_sha256(cages);
       per[k] = std::move(cages.directions[0]);
       run.filtration_reused = true;
     } else {
@@ -235,6 +279,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
         fo.angles_deg = {angles[k]};
         fo.force = o.force_bound;
         ff = run_filtration_stage(complex, fo);
+        guard.before_change();
         write_filtration(fpath, ff);
         run.timings["filtration"] = t.seconds();
       }
@@ -247,6 +292,8 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       out.directions.push_back(
           run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
       ff = FiltrationFile();
+      run.cages_content_sha256 = cages_content_sha256(out);
+      guard.before_change();
       write_cages(cpath, out);
       run.timings["persistence"] = t.seconds();
       per[k] = std::move(out.directions[0]);
@@ -256,7 +303,11 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
     bar.update(d);
   });
   bar.finish();
-  for (size_t k = 0; k < m; ++k) res.cages.directions.push_back(std::move(per[k]));
+  for (size_t k = 0; k < m; ++k) {
+    res.cages.directions.push_back(std::move(per[k]));
+    res.stage_hashes[res.runs[k].filtration_file] = res.runs[k].filtration_content_sha256;
+    res.stage_hashes[res.runs[k].cages_file] = res.runs[k].cages_content_sha256;
+  }
   res.reused["filtration"] = std::all_of(res.runs.begin(), res.runs.end(),
                                          [](const DirectionRun& r) { return r.filtration_reused; });
   res.reused["persistence"] = std::all_of(
@@ -266,7 +317,8 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
 
 // A rerun with fewer directions leaves filtration-k.h5 / cages-k.h5 with k >= M from the
 // earlier run; they describe directions this run does not have, so they go.
-std::vector<std::string> remove_stale_direction_files(const std::string& dir, size_t m) {
+std::vector<std::string> remove_stale_direction_files(const std::string& dir, size_t m,
+                                                      SummaryGuard& guard) {
   static const std::regex name("(filtration|cages)-([0-9]+)\\.h5");
   std::vector<std::string> removed;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
@@ -274,6 +326,7 @@ std::vector<std::string> remove_stale_direction_files(const std::string& dir, si
     const std::string file = e.path().filename().string();
     if (!std::regex_match(file, match, name)) continue;
     if (match[2].str().size() > 9 || std::stoull(match[2].str()) < m) continue;
+    guard.before_change();
     std::error_code ec;
     if (fs::remove(e.path(), ec)) removed.push_back(file);
   }
@@ -393,6 +446,12 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
                                  {"filtration", run.filtration_reused},
                                  {"persistence", run.persistence_reused}});
   }
+  // "stage_files": the content hash each stage file this summary was made from records in
+  // its provenance (content_sha256 in samples.h5, complex_content_sha256 in complex.h5, ...),
+  // so a reader can check that the files beside it are those files.
+  Json& sf = s["stage_files"];
+  sf = Json::object();
+  for (const auto& [name, hash] : res.stage_hashes) sf[name] = {{"content_sha256", hash}};
   Json& t = s["timings_s"];
   for (const auto& [k, v] : res.timings) t[k] = json_number(v);
   return s.dump(2) + "\n";
@@ -505,6 +564,17 @@ std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
 
 SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   validate_options(o);  // before anything is read or written
+  {
+    // The output folder and the files the run writes there: refused now (exit 2), not after
+    // the whole computation.
+    std::vector<std::string> names = {"samples.h5", "complex.h5", "summary.json", "cages.csv",
+                                      FolderLock::kFileName};
+    for (size_t k = 0; k < synthesis_angles(o).size(); ++k) {
+      names.push_back("filtration-" + std::to_string(k) + ".h5");
+      names.push_back("cages-" + std::to_string(k) + ".h5");
+    }
+    check_output_folder("--out", o.out_dir, names);
+  }
   Timer total;
   SynthesizeResult res;
   const std::vector<double> angles = synthesis_angles(o);
@@ -520,14 +590,19 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   const size_t early_warnings = res.warnings.size();
   fs::create_directories(o.out_dir);
   const std::string dir = o.out_dir;
+  // One writer per folder, for the whole run (the caller keeps res.lock while it writes more).
+  res.lock = std::make_shared<FolderLock>(dir, o.lock, o.quiet, "ebcs-synthesize");
+  SummaryGuard guard(dir, o.quiet, res);
 
-  SampleSet samples = samples_step(o, in, dir + "/samples.h5", res);
-  const ComplexFile complex = complex_step(o, samples, dir + "/complex.h5", res);
+  SampleSet samples = samples_step(o, in, dir + "/samples.h5", res, guard);
+  test_failure_point("samples");
+  const ComplexFile complex = complex_step(o, samples, dir + "/complex.h5", res, guard);
+  test_failure_point("complex");
   samples = SampleSet();  // the complex carries all later stages need
   Timer directions_time;
-  directions_step(o, complex, angles, res);
+  directions_step(o, complex, angles, res, guard);
   const double directions_wall = directions_time.seconds();
-  res.removed = remove_stale_direction_files(dir, angles.size());
+  res.removed = remove_stale_direction_files(dir, angles.size(), guard);
   for (const std::string& f : res.removed)
     note(o.quiet, "removed " + dir + "/" + f + " (a direction of an earlier run)");
   res.ranking = rank_directions(res.cages.directions);

@@ -3,12 +3,14 @@
 // driver calls the same stage functions the executables do and leaves each stage's file in
 // the output folder; a stage whose file is there with matching provenance is not redone.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/geometry/shape.h"
 #include "common/io/cages_file.h"
+#include "common/io/output_folder.h"
 #include "common/cages/cages.h"
 #include "common/collision/collision_checker.h"
 #include "common/io/samples_file.h"
@@ -45,6 +47,9 @@ struct SynthesizeOptions {
   std::string engine = kDefaultPersistenceEngine;
   double min_energy = kDefaultMinEnergy;
   bool force = false;  // redo every stage
+  // A second run into a folder that a run is writing waits for it (kWait) or fails naming its
+  // pid (kFail); the folder stays locked while the run writes (FolderLock).
+  LockMode lock = LockMode::kWait;
   bool quiet = true;
   int top = 5;  // cages per direction in the printed table
   // Which direction options the caller set (on the command line or in a config file); the
@@ -70,6 +75,8 @@ struct DirectionRun {
   std::string filtration_file, cages_file;
   bool filtration_reused = false, persistence_reused = false;
   std::map<std::string, double> timings;  // this direction's stage times (s)
+  // The content hashes that the two files record in their provenance.
+  std::string filtration_content_sha256, cages_content_sha256;
 };
 
 struct SynthesizeResult {
@@ -81,6 +88,13 @@ struct SynthesizeResult {
   std::vector<std::string> removed;    // stale per-direction files removed from the folder
   std::vector<std::string> warnings;   // also printed on stderr unless quiet
   std::string summary_json;
+  // Stage file name -> the content hash it records in its provenance (summary.json
+  // "stage_files"): which files this summary was made from.
+  std::map<std::string, std::string> stage_hashes;
+  // The earlier run's summary.json, cages.csv, ... removed before a stage file changed.
+  std::vector<std::string> invalidated;
+  // The folder's lock; the caller keeps it while it writes more there (--verify, --render).
+  std::shared_ptr<FolderLock> lock;
 };
 
 SynthesizeResult run_synthesis(const SynthesizeOptions& options);

@@ -1,6 +1,7 @@
 // ebcs-filtration: simplex values and the filtration order for one or more directions.
 #include <iostream>
 
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "stages/filtration/filtration_stage.h"
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output filtration file (.h5)"))
       ->required();
   return ebcs::run_cli(app, common, argc, argv, [&] {
+    // A folder or an unwritable place: exit 2 now, not after the work.
+    ebcs::check_output_file("--output", out);
     o.quiet = common.quiet;  // a progress line per direction
     ebcs::ProgressStep reading(common.quiet, "reading " + in, "reading");
     ebcs::ComplexFile c = ebcs::read_complex(in);

@@ -1,6 +1,7 @@
 // ebcs-persistence: H2 persistence pairs, voids and ranked cages.
 #include <iostream>
 
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "stages/persistence/persistence_stage.h"
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"gravity", "push"}));
   return ebcs::run_cli(app, common, argc, argv, [&] {
+    // A folder or an unwritable place: exit 2 now, not after the work.
+    ebcs::check_output_file("--output", out);
     o.push = mode == "push";
     o.quiet = common.quiet;  // a progress line per direction
     ebcs::ProgressStep reading(common.quiet, "reading " + complex_in, "reading");

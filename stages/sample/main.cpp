@@ -2,6 +2,7 @@
 // radius").
 #include <iostream>
 
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force,
                "Run even if the memory estimate for --samples exceeds the available memory");
   return ebcs::run_cli(app, common, argc, argv, [&] {
+    // A folder or an unwritable place: exit 2 now, not after the work.
+    ebcs::check_output_file("--output", out);
     o.quiet = common.quiet;
     // Told in advance, before any file is read or written (common/util/resources.h).
     ebcs::check_memory(ebcs::sample_stage_peak_bytes(o.samples), o.samples, force, common.quiet);

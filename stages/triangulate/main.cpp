@@ -1,6 +1,7 @@
 // ebcs-triangulate: the lifted, periodic weighted alpha complex of a samples file.
 #include <iostream>
 
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "stages/triangulate/triangulate_stage.h"
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
           ->capture_default_str(),
       ebcs::NumberRange::between(1e-3, 10.0));
   return ebcs::run_cli(app, common, argc, argv, [&] {
+    // A folder or an unwritable place: exit 2 now, not after the work.
+    ebcs::check_output_file("--output", out);
     o.quiet = common.quiet;
     // Progress: a line as each step starts and ends (the triangulation is one CGAL call).
     ebcs::ProgressStep reading(common.quiet, "reading " + in, "reading");
