@@ -177,6 +177,12 @@ std::string format_bytes(uint64_t bytes) {
 
 void check_memory(uint64_t need, int64_t samples, bool force, bool quiet) {
   const std::optional<uint64_t> avail = available_memory_bytes();
+  // A large run says what it expects to take, so a tight fit is no surprise either.
+  constexpr uint64_t kTellAbove = uint64_t(1) << 30;
+  if (need > kTellAbove && (!avail || need <= *avail))
+    note(quiet, "memory: about " + format_bytes(need) + " at peak (estimated) for --samples " +
+                    std::to_string(samples) +
+                    (avail ? ", of the " + format_bytes(*avail) + " available" : std::string()));
   if (!avail || need <= *avail) return;
   const std::string what = "--samples " + std::to_string(samples) + " needs about " +
                            format_bytes(need) + " of memory at peak (estimated), more than the " +

@@ -28,7 +28,9 @@ uint64_t sample_stage_peak_bytes(int64_t samples);
 // Refuses (UsageError, exit 2) a run whose estimate `need` exceeds the available memory:
 // "--samples 50000000 needs about 116.5 GiB of memory at peak (estimated), more than the 3.2 GiB
 // available; lower --samples, or give --force to run anyway". With `force` it warns instead
-// (on stderr unless `quiet`). Nothing happens when the available memory is unknown.
+// (on stderr unless `quiet`). An estimate above 1 GiB that fits is told in a note
+// ("memory: about 4.7 GiB at peak (estimated) for --samples 2000000, of the 20.5 GiB
+// available"). Nothing is refused when the available memory is unknown.
 void check_memory(uint64_t need, int64_t samples, bool force, bool quiet);
 
 // "1.5 GiB", "820 MiB": a byte count as a person reads it.

@@ -9,12 +9,14 @@
 #include <tbb/info.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <regex>
 #include <string>
 
 #include "common/geometry/shape_io.h"
 #include "common/io/samples_file.h"
+#include "common/util/errors.h"
 #include "common/util/resources.h"
 #include "support/test_support.h"
 
@@ -242,6 +244,20 @@ TEST(InputChecks, MemoryEstimateRefusesOrWarns) {
   // The estimate grows with the samples.
   EXPECT_GT(synthesize_peak_bytes(2000000, 1), synthesize_peak_bytes(200000, 1));
   EXPECT_GT(synthesize_peak_bytes(200000, 4), synthesize_peak_bytes(200000, 1));
+}
+
+TEST(InputChecks, LargeEstimateIsToldInAdvance) {
+  setenv("EBCS_TEST_MEM_AVAILABLE_MB", "4096", 1);
+  testing::internal::CaptureStderr();
+  check_memory(uint64_t(2) << 30, 123, false, false);
+  const std::string told = testing::internal::GetCapturedStderr();
+  EXPECT_NE(told.find("memory: about 2.0 GiB at peak (estimated) for --samples 123, of the 4.0 GiB "
+                      "available"),
+            std::string::npos)
+      << told;
+  EXPECT_THROW(check_memory(uint64_t(8) << 30, 123, false, true), UsageError);
+  EXPECT_NO_THROW(check_memory(uint64_t(8) << 30, 123, true, true));
+  unsetenv("EBCS_TEST_MEM_AVAILABLE_MB");
 }
 
 TEST(InputChecks, EveryStagePrintsProgress) {
