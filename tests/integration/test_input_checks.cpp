@@ -31,9 +31,10 @@ std::string part() { return test::data_path("parts/obj1.wkt"); }
 std::string jaw() { return test::data_path("grippers/parallel_jaw_fig5.wkt"); }
 
 // Commands run under timeout(1): a command that blocks (a FIFO opened for reading) fails the
-// test with exit 124 instead of hanging it.
-test::CommandResult run(const std::string& command) {
-  return test::run_command("timeout 60 " + command);
+// test with exit 124 instead of hanging it. A refusal takes milliseconds, so those get a short
+// limit (the suite stays quick even where every one of them would block).
+test::CommandResult run(const std::string& command, int seconds = 120) {
+  return test::run_command("timeout " + std::to_string(seconds) + " " + command);
 }
 
 // Every ring's coordinate list reversed, as a person (or a CAD export) writes the same polygon
@@ -141,7 +142,7 @@ TEST(InputChecks, FoldersAndFifosAreRefused) {
   const std::string out = dir.file("run");
   auto expect_refused = [&](const std::string& command, const std::string& message) {
     SCOPED_TRACE(command);
-    const auto r = run(command);
+    const auto r = run(command, 10);
     EXPECT_EQ(r.exit_code, 3) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos)
         << "expected '" << message << "' in: " << r.output;
