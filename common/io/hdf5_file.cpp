@@ -63,6 +63,9 @@ std::string h5_detail() {
   H5Eclear2(H5E_DEFAULT);
   std::string s;
   for (const auto& d : descs) s += (s.empty() ? "" : "; ") + d;
+  // The file drivers' messages have a line break after the time ("time = ...\n, filename");
+  // an error message is one line.
+  std::replace(s.begin(), s.end(), '\n', ' ');
   return s.empty() ? "HDF5 error" : s;
 }
 
