@@ -77,40 +77,108 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<Co
       part_radius_ = std::max(part_radius_, std::hypot(v.x, v.y));
     }
     part_discs_.push_back(d);
-    rotation_lipschitz_.push_back(support_rotation_lipschitz(p.vertices));
     max_piece_vertices_ = std::max(max_piece_vertices_, p.vertices.size());
   }
+  // Stand-ins for large pieces. The circumscribed ring's margin is far above the rounding of
+  // a placement (a few ulps of |q| + rho, and a pose that passes the disc test has |q| within
+  // the gripper's coordinates plus rho) and scales with the scene.
+  double scene = 2 * part_radius_;
+  if (!gripper_.empty())
+    scene += std::max({std::fabs(gripper_box_.xmin), std::fabs(gripper_box_.xmax),
+                       std::fabs(gripper_box_.ymin), std::fabs(gripper_box_.ymax)});
+  const double margin = 1e-10 * scene;
+  const auto stand_ins = [&](const std::vector<ConvexPiece>& pieces,
+                             std::vector<ConvexPiece>& inner, std::vector<ConvexPiece>& outer,
+                             std::vector<char>& large) {
+    inner = pieces;
+    outer.assign(pieces.size(), ConvexPiece());
+    large.assign(pieces.size(), 0);
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      const std::vector<Vec2>& v = pieces[k].vertices;
+      if (v.size() <= kMaxDepthVertices) continue;
+      const std::vector<size_t> subset = inscribed_vertex_subset(v, kMaxDepthVertices);
+      if (subset.size() < 3) continue;  // no interior to speak of: keep the piece
+      large[k] = 1;
+      inner[k].vertices.clear();
+      for (size_t i : subset) inner[k].vertices.push_back(v[i]);
+      inner[k].box = bounding_box(inner[k].vertices);
+      outer[k].vertices = circumscribed_polygon(v, subset, margin);
+      if (!outer[k].vertices.empty()) outer[k].box = bounding_box(outer[k].vertices);
+    }
+  };
+  stand_ins(part_, part_inner_, part_outer_, part_large_);
+  stand_ins(gripper_, gripper_inner_, gripper_outer_, gripper_large_);
+  for (const ConvexPiece& p : part_inner_)
+    rotation_lipschitz_.push_back(support_rotation_lipschitz(p.vertices));
 }
 
 CollisionChecker::~CollisionChecker() = default;
 
-// Calls visit(placed_part_piece, gripper_piece) for each pair whose interiors overlap, until
+// Calls visit(placed_part_piece, gripper_piece, i) for each pair whose interiors overlap,
+// with the pieces the depth is computed on (the inscribed stand-ins of large pieces), until
 // visit returns true (then returns true).
+//
+// Whether a pair overlaps is always decided exactly for the exact pieces. For a pair with a
+// large piece the stand-ins settle it first where they can: the placed inscribed stand-in's
+// vertices are some of the placed piece's own vertices, bit for bit (one placement formula),
+// so if the stand-ins' interiors overlap, the pieces' do; the circumscribed ring contains the
+// piece with a margin that survives the placement's rounding, so if the rings' interiors do
+// not overlap, the pieces' do not. Only the poses in between place the whole piece.
 template <class Visit>
 bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) const {
   if (gripper_.empty() || part_.empty()) return false;
   if (!disc_may_hit_box(q.x, q.y, part_radius_, gripper_box_)) return false;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
-  thread_local ConvexPiece placed;
+  thread_local ConvexPiece placed, placed_inner, placed_outer;
   if (placed.vertices.capacity() < max_piece_vertices_)
     placed.vertices.reserve(max_piece_vertices_);
+  const auto place = [&](const ConvexPiece& src, ConvexPiece& dst) {
+    dst.vertices.resize(src.vertices.size());
+    for (size_t k = 0; k < src.vertices.size(); ++k)
+      dst.vertices[k] = place_point(c, s, q, src.vertices[k]);
+    dst.box = bounding_box(dst.vertices);
+  };
   for (size_t i = 0; i < part_.size(); ++i) {
     const Disc& d = part_discs_[i];
     const Vec2 dc = place_point(c, s, q, d.c);
     if (!disc_may_hit_box(dc.x, dc.y, d.r, gripper_box_)) continue;
-    bool is_placed = false;
-    for (const ConvexPiece& g : gripper_) {
+    bool is_placed = false, inner_placed = false, outer_placed = false;
+    const auto exact = [&]() -> const ConvexPiece& {
+      if (!is_placed) place(part_[i], placed), is_placed = true;
+      return placed;
+    };
+    for (size_t j = 0; j < gripper_.size(); ++j) {
+      const ConvexPiece& g = gripper_[j];
       if (!disc_may_hit_box(dc.x, dc.y, d.r, g.box)) continue;
-      if (!is_placed) {
-        const std::vector<Vec2>& src = part_[i].vertices;
-        placed.vertices.resize(src.size());
-        for (size_t k = 0; k < src.size(); ++k) placed.vertices[k] = place_point(c, s, q, src[k]);
-        placed.box = bounding_box(placed.vertices);
-        is_placed = true;
+      if (!part_large_[i] && !gripper_large_[j]) {
+        const ConvexPiece& p = exact();
+        if (!p.box.overlaps(g.box)) continue;
+        if (!convex_interiors_overlap(p, g)) continue;
+        if (visit(p, g, i)) return true;
+        continue;
       }
-      if (!placed.box.overlaps(g.box)) continue;
-      if (!convex_interiors_overlap(placed, g)) continue;
-      if (visit(static_cast<const ConvexPiece&>(placed), g, i)) return true;
+      const ConvexPiece* p_out = nullptr;
+      if (part_large_[i] && !part_outer_[i].vertices.empty()) {
+        if (!outer_placed) place(part_outer_[i], placed_outer), outer_placed = true;
+        p_out = &placed_outer;
+      } else {
+        p_out = &exact();
+      }
+      const ConvexPiece& g_out = gripper_outer_[j].vertices.empty() ? g : gripper_outer_[j];
+      if (!p_out->box.overlaps(g_out.box) || !convex_interiors_overlap(*p_out, g_out)) continue;
+      const ConvexPiece* p_in = nullptr;
+      if (part_large_[i]) {
+        if (!inner_placed) place(part_inner_[i], placed_inner), inner_placed = true;
+        p_in = &placed_inner;
+      } else {
+        p_in = &exact();
+      }
+      const ConvexPiece& g_in = gripper_inner_[j];
+      if (!(p_in->box.overlaps(g_in.box) && convex_interiors_overlap(*p_in, g_in))) {
+        const ConvexPiece& p = exact();
+        if (!p.box.overlaps(g.box) || !convex_interiors_overlap(p, g)) continue;
+      }
+      if (visit(*p_in, g_in, i)) return true;
     }
   }
   return false;

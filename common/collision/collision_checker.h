@@ -42,7 +42,12 @@ class CollisionChecker {
   // Exact: do the interiors of the placed part and the gripper overlap?
   bool in_collision(const Pose& q) const;
   // Lower bound on the translational penetration depth at q (Zhang et al.): the max over
-  // overlapping convex pairs of their depth; 0 if not in collision.
+  // overlapping convex pairs of their depth; 0 if not in collision. A piece with more than
+  // kMaxDepthVertices vertices (part or gripper) enters the depth as its inscribed stand-in
+  // (depth_part_pieces(), depth_gripper_pieces()): a subset of its vertices, whose hull lies
+  // inside the piece, so every translation that separates the pieces separates the stand-ins
+  // and their depth is never larger. This bounds the depth's cost per pair; in_collision,
+  // corridor_free and the pieces reported by part_pieces() stay exact.
   double penetration_depth(const Pose& q) const;
   // The sound lifted ball radius before the shrink factor nu (docs/design.md, "Sampling and the
   // ball radius"): max over overlapping pairs (i, j) of max(d_ij - eps, 0) / sqrt(1 + lambda_i^2 /
@@ -59,7 +64,10 @@ class CollisionChecker {
   };
   DepthAndClearance depth_and_clearance(const Pose& q, double theta_scale, double eps,
                                         bool per_piece_rotation) const;
-  // lambda_i of each part piece (see above).
+  // lambda_i of each part piece (see above), computed on the piece the depth is computed on
+  // (its inscribed stand-in when it has one). Not the whole piece's lambda: a stand-in's normal
+  // cones are wider (a fine circle centred on the origin has lambda about R pi / n, its 64-gon
+  // about R pi / 64), and the bound must hold for the polygon whose depth is used.
   const std::vector<double>& rotation_lipschitz() const { return rotation_lipschitz_; }
   double part_radius() const { return part_radius_; }
 
@@ -72,6 +80,11 @@ class CollisionChecker {
 
   const std::vector<ConvexPiece>& part_pieces() const { return part_; }
   const std::vector<ConvexPiece>& gripper_pieces() const { return gripper_; }
+  // The pieces depths are computed on (part frame / gripper frame): piece k itself when it has
+  // at most kMaxDepthVertices vertices, else its inscribed stand-in.
+  static constexpr size_t kMaxDepthVertices = 64;
+  const std::vector<ConvexPiece>& depth_part_pieces() const { return part_inner_; }
+  const std::vector<ConvexPiece>& depth_gripper_pieces() const { return gripper_inner_; }
   const PairDepthBackend& backend() const { return *backend_; }
 
  private:
@@ -91,6 +104,11 @@ class CollisionChecker {
   double part_radius_ = 0;        // max distance from the part origin to a part vertex
   size_t max_piece_vertices_ = 0;
   std::vector<double> rotation_lipschitz_;  // one per part piece
+  // Pieces with more than kMaxDepthVertices vertices: the inscribed stand-in (else a copy of
+  // the piece) and a circumscribed ring (else empty), which settle most overlap tests with a
+  // bounded number of vertices before the exact piece is placed (for_each_overlapping_pair).
+  std::vector<ConvexPiece> part_inner_, gripper_inner_, part_outer_, gripper_outer_;
+  std::vector<char> part_large_, gripper_large_;
 };
 
 }  // namespace ebcs
