@@ -25,7 +25,18 @@ inline double auto_theta_scale(double rho, double lambda_max) {
 }
 // Default shrink factor nu and depth tolerance eps (paper, App. C): r = nu * max(depth - eps, 0).
 constexpr double kDefaultNu = 0.95;
-constexpr double kDefaultEps = 1e-6;
+// The default eps is relative to the scene, so that a scene scaled by k samples the scaled
+// balls (an absolute 1e-6 rejects every sample of a part 1e-9 across): kDefaultEps marks
+// "relative" and the sampler uses default_eps(rho, M), M the largest |coordinate| of the pose
+// box. 1e-6 rho is the paper's 1e-6 for a part of unit size; 1e-12 M covers the depth's own
+// rounding (a few ulps of the placed coordinates, which are at most about M) where the part
+// is tiny against the gripper. An explicit --eps (>= 0) is absolute; samples.h5 records the
+// eps used either way.
+constexpr double kDefaultEps = -1;
+constexpr double kRelativeEps = 1e-6, kRoundingEps = 1e-12;
+inline double default_eps(double rho, double coordinate_magnitude) {
+  return kRelativeEps * rho + kRoundingEps * coordinate_magnitude;
+}
 
 // Sound ball radius in the lifted space (docs/design.md). A part point moves by at most
 // |dt| + rho |dtheta| <= sqrt(1 + rho^2 / s^2) * |(dt, s dtheta)| (Cauchy-Schwarz), and a

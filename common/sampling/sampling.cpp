@@ -28,6 +28,14 @@ double resolve_theta_scale(const PartFrame& part, const SamplingOptions& o) {
   return auto_theta_scale(part.rho, max_rotation_lipschitz(part.shape));
 }
 
+double resolve_eps(const PartFrame& part, const BBox& gripper_box, const SamplingOptions& o) {
+  if (o.eps != kDefaultEps) return o.eps;
+  const BBox b = colliding_pose_box(gripper_box, part.rho);
+  const double m =
+      std::max({std::fabs(b.xmin), std::fabs(b.xmax), std::fabs(b.ymin), std::fabs(b.ymax)});
+  return default_eps(part.rho, m);
+}
+
 namespace {
 
 // Attempts are evaluated in blocks; within a block every attempt is independent (its pose is
@@ -44,7 +52,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
                        const SamplingOptions& o) {
   if (o.samples <= 0) throw std::invalid_argument("--samples must be positive");
   if (!(o.nu > 0 && o.nu <= 1)) throw std::invalid_argument("--nu must be in (0, 1]");
-  if (!(o.eps >= 0)) throw std::invalid_argument("--eps must be >= 0");
+  if (!(o.eps >= 0 || o.eps == kDefaultEps)) throw std::invalid_argument("--eps must be >= 0");
   if (!(part.rho > 0))
     throw InputError(o.part_file + ": part has zero extent around its rotation centre");
 
@@ -53,7 +61,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.params.samples = o.samples;
   s.params.seed = o.seed;
   s.params.nu = o.nu;
-  s.params.eps = o.eps;
+  s.params.eps = resolve_eps(part, gripper.box, o);
   s.params.theta_scale_factor = o.theta_scale_factor;
   CollisionChecker checker(part.shape.pieces, gripper.pieces, o.depth_backend);
   s.params.theta_scale = resolve_theta_scale(part, o);
@@ -76,7 +84,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   const CounterRandom rng(o.seed);
   const BBox box = s.box;
   const double w = box.xmax - box.xmin, h = box.ymax - box.ymin;
-  const double rho = part.rho, ts = s.params.theta_scale, nu = o.nu, eps = o.eps;
+  const double rho = part.rho, ts = s.params.theta_scale, nu = o.nu, eps = s.params.eps;
   if (o.radius_bound != "support" && o.radius_bound != "rho")
     throw std::invalid_argument("--radius-bound must be support or rho");
   const bool per_piece = o.radius_bound == "support";

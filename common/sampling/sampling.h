@@ -18,7 +18,7 @@ struct SamplingOptions {
   int64_t samples = kDefaultSamples;
   uint64_t seed = kDefaultSeed;
   double nu = kDefaultNu;
-  double eps = kDefaultEps;
+  double eps = kDefaultEps;  // kDefaultEps: relative to the scene (resolve_eps); else absolute
   double theta_scale_factor = kDefaultThetaScaleFactor;
   double theta_scale = 0;  // > 0 overrides factor * rho
   std::string depth_backend = kDefaultDepthBackend;
@@ -37,6 +37,10 @@ BBox colliding_pose_box(const BBox& gripper_box, double rho);
 // The theta scale s the options ask for: --theta-scale, else factor * rho, else (factor 0)
 // auto_theta_scale from the part's pieces (common/lift/lift.h).
 double resolve_theta_scale(const PartFrame& part, const SamplingOptions& options);
+
+// The depth tolerance the options ask for: --eps when given (>= 0), else default_eps(rho, M)
+// (common/lift/lift.h) with M the largest |coordinate| of the pose box.
+double resolve_eps(const PartFrame& part, const BBox& gripper_box, const SamplingOptions& options);
 
 // The sampling kernel on prepared inputs: deterministic for any thread count.
 SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,

@@ -104,7 +104,9 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str(),
                 NumberRange::between(0, 1, false, true));
   number_option(
-      app.add_option("--eps", o.eps, "Penetration depth tolerance")->capture_default_str(),
+      app.add_option("--eps", o.eps,
+                     "Penetration depth tolerance, absolute (default: relative to the scene, "
+                     "1e-6 rho + 1e-12 times the largest pose-box coordinate)"),
       NumberRange::at_least(0));
   number_option(
       app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")

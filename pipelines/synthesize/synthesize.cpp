@@ -94,7 +94,7 @@ std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in,
   s.params.samples = so.samples;
   s.params.seed = so.seed;
   s.params.nu = so.nu;
-  s.params.eps = so.eps;
+  s.params.eps = resolve_eps(in.part, in.gripper.box, so);
   s.params.theta_scale_factor = so.theta_scale_factor;
   s.params.theta_scale = resolve_theta_scale(in.part, so);
   s.params.depth_backend = so.depth_backend;
@@ -396,7 +396,11 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["theta_scale"] = json_number(complex.complex.theta_scale);
   p["theta_scale_factor"] = json_number(o.theta_scale_factor);
   p["nu"] = json_number(o.nu);
-  p["eps"] = json_number(o.eps);
+  // The eps the samples used (the relative default resolved), as samples.h5 records it.
+  const auto eps_text = complex.parameters.find("eps");
+  p["eps"] = json_number(eps_text != complex.parameters.end()
+                             ? std::strtod(eps_text->second.c_str(), nullptr)
+                             : o.eps);
   p["u_t"] = json_number(o.min_energy);
   p["mode"] = o.mode;
   p["force_bound"] = json_number(o.force_bound);
@@ -535,7 +539,7 @@ void validate_options(const SynthesizeOptions& o) {
                      " times; give --directions 1 or a positive --angle-limit");
   check_number("--samples", double(o.samples), R::at_least(1).integer());
   check_number("--nu", o.nu, R::between(0, 1, false, true));
-  check_number("--eps", o.eps, R::at_least(0));
+  if (o.eps != kDefaultEps) check_number("--eps", o.eps, R::at_least(0));  // else relative
   check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
   check_number("--theta-scale", o.theta_scale, R::at_least(0));
   check_number("--force-bound", o.force_bound, R::above(0));

@@ -32,8 +32,10 @@ int main(int argc, char** argv) {
       app.add_option("--nu", o.nu, "Shrink factor nu of the ball radius")->capture_default_str(),
       NumberRange::between(0, 1, false, true));
   ebcs::number_option(
-      app.add_option("--eps", o.eps, "Depth tolerance eps subtracted before shrinking")
-          ->capture_default_str(),
+      app.add_option("--eps", o.eps,
+                     "Depth tolerance eps subtracted before shrinking, absolute (default: "
+                     "relative to the scene, 1e-6 rho + 1e-12 times the largest pose-box "
+                     "coordinate)"),
       NumberRange::at_least(0));
   ebcs::number_option(
       app.add_option("--theta-scale-factor", o.theta_scale_factor,

@@ -237,8 +237,8 @@ TEST_P(SampleSoundness, BallsAreInCollision) {
       const double rho = s.geometry.rho, ts = s.params.theta_scale;
       size_t mismatches = 0;
       for (size_t i = 0; i < s.size(); ++i) {
-        const double want =
-            o.nu * std::max(s.depth[i] - o.eps, 0.0) / std::sqrt(1.0 + rho * rho / (ts * ts));
+        const double want = o.nu * std::max(s.depth[i] - s.params.eps, 0.0) /
+                            std::sqrt(1.0 + rho * rho / (ts * ts));
         if (s.radius[i] != want) {
           if (mismatches++ < 5)
             ADD_FAILURE() << "sample " << i << ": radius " << s.radius[i] << " != " << want;
@@ -292,10 +292,11 @@ TEST(SampleSoundnessProbe, KeptAreTheFirstPositiveRadiusAttempts) {
                    kTwoPi * rng.uniform(a, 2)};
       double r;
       if (bound == "support")
-        r = o.nu * checker.depth_and_clearance(q, s.params.theta_scale, o.eps, true).clearance;
+        r = o.nu *
+            checker.depth_and_clearance(q, s.params.theta_scale, s.params.eps, true).clearance;
       else
         r = ball_radius(checker.penetration_depth(q), s.geometry.rho, s.params.theta_scale, o.nu,
-                        o.eps);
+                        s.params.eps);
       const bool is_kept = kept.count(a) > 0;
       if (r > 0 && !is_kept) ++missed;
       if (!(r > 0) && is_kept) ++spurious;
