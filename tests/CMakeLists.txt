@@ -29,7 +29,11 @@ function(ebcs_add_tests kind)
     target_compile_definitions(${name} PRIVATE
       EBCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
       EBCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(${name} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+    set(props LABELS ${kind})
+    if(name STREQUAL "test_scale_invariance")
+      list(APPEND props TIMEOUT 300)  # its runs once hung; each also has its own timeout
+    endif()
+    gtest_discover_tests(${name} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 

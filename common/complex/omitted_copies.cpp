@@ -27,7 +27,11 @@ OmittedCopies::OmittedCopies(const std::vector<std::array<double, 3>>& position,
   if (n == 0) {
     x0_ = y0_ = x1 = y1 = 0;
   }
-  const double w = std::max(x1 - x0_, 1e-12), h = std::max(y1 - y0_, 1e-12);
+  // A floor for a degenerate (flat) extent, relative to the geometry so that a scene scaled
+  // by any factor gets the same grid.
+  double floor = 1e-12 * std::max({x1 - x0_, y1 - y0_, period});
+  if (!(floor > 0)) floor = 1;
+  const double w = std::max(x1 - x0_, floor), h = std::max(y1 - y0_, floor);
   cell_ = std::sqrt(w * h * kPointsPerColumn / std::max<double>(1, double(n)));
   nx_ = std::clamp(int(std::ceil(w / cell_)), 1, 4096);
   ny_ = std::clamp(int(std::ceil(h / cell_)), 1, 4096);
@@ -91,11 +95,55 @@ double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double rea
   return deepest;
 }
 
+double OmittedCopies::scan_all_shifts(const std::array<double, 3>& c, double r2, double reach,
+                                      double a, double b, double lo, double hi) const {
+  const double L = period_;
+  const double margin_abs = 1e-12 * L * L;
+  const int ix0 = std::max(0, int(std::floor((c[0] - reach - x0_) / cell_)));
+  const int ix1 = std::min(nx_ - 1, int(std::floor((c[0] + reach - x0_) / cell_)));
+  const int iy0 = std::max(0, int(std::floor((c[1] - reach - y0_) / cell_)));
+  const int iy1 = std::min(ny_ - 1, int(std::floor((c[1] + reach - y0_) / cell_)));
+  double deepest = 0;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double ylo = y0_ + iy * cell_;
+    const double dy = std::max({0.0, ylo - c[1], c[1] - (ylo + cell_)});
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const size_t col = size_t(iy) * nx_ + ix;
+      const double xlo = x0_ + ix * cell_;
+      const double dx = std::max({0.0, xlo - c[0], c[0] - (xlo + cell_)});
+      const double wc = column_wmax_[col];
+      if (dx * dx + dy * dy - wc - r2 > 2e-6 * (std::abs(r2) + wc) + margin_abs) continue;
+      const Point* p = points_.data() + column_offset_[col];
+      const Point* last = points_.data() + column_offset_[col + 1];
+      for (; p != last; ++p) {
+        // scan()'s test, power <= 2e-6 (|r2| + w) + margin_abs, solved for the z offset ez of
+        // a copy: ez^2 <= t. The half-width is widened past its rounding, which can only
+        // report more conflicts.
+        const double ex = p->x - c[0], ey = p->y - c[1];
+        const double t = 2e-6 * (std::abs(r2) + p->w) + margin_abs + p->w + r2 - ex * ex - ey * ey;
+        if (t < 0) continue;
+        const double half = std::sqrt(t) * (1 + 1e-9) + 1e-12 * L;
+        // The lowest and highest conflicting copies p->z + k L.
+        const double zl = p->z + std::ceil((c[2] - half - p->z) / L) * L;
+        const double zh = p->z + std::floor((c[2] + half - p->z) / L) * L;
+        if (zl > zh) continue;
+        if (zl <= lo) deepest = std::max(deepest, std::max(a - zl, kTiny));
+        if (zh >= hi) deepest = std::max(deepest, std::max(zh - b, kTiny));
+      }
+    }
+  }
+  return deepest;
+}
+
 double OmittedCopies::conflict_depth(const std::array<double, 3>& c, double r2, double a, double b,
                                      double padding) const {
   const double L = period_, lo = a - padding, hi = b + padding;
   // Every point that can conflict lies within this distance of the centre (any weight <= wmax).
   const double reach = std::sqrt(std::max(r2 + wmax_, 0.0)) * (1 + 1e-6) + 1e-9 * L;
+  // A sphere much taller than the period (a tiny part, so a short period, beside a frame
+  // point far away) would have scan() visit every period it spans, millions of them: solve
+  // for each nearby point's conflicting shifts instead, in one pass.
+  if (reach > 4 * L) return scan_all_shifts(c, r2, reach, a, b, lo, hi);
   double deepest = 0;
   // Copies k periods up (z + kL) that the sphere can reach, outside the window. The upper
   // ends are inclusive, so a copy exactly at lo (inside the window) is also tested:

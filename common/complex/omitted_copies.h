@@ -47,6 +47,11 @@ class OmittedCopies {
   double scan(const std::array<double, 3>& c, double r2, double reach, double zlo, double zhi,
               double dz, Depth depth) const;
 
+  // The same answer as conflict_depth's loop over shifts, for spheres spanning many periods:
+  // every nearby point, with the range of its shifts that conflict solved for directly.
+  double scan_all_shifts(const std::array<double, 3>& c, double r2, double reach, double a,
+                         double b, double lo, double hi) const;
+
   double period_ = 0, wmax_ = 0;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 1, ny_ = 1;

@@ -138,7 +138,8 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
           (att.raw.padding_sufficient ? att.faces.problem
                                       : std::to_string(att.raw.cells_failing_padding) +
                                             " cells reach beyond the padding") +
-          "); are the samples far too sparse?");
+          "); are the samples far too sparse, or the theta period 2 pi s far shorter than "
+          "their spacing (a part tiny against the gripper: raise --theta-scale)?");
     // Next padding: how deep the conflicting copies lay, with a margin (cells change when the
     // padding grows, so at least a 1.5x step), capped at two whole periods. Only the copies
     // of the wider band are inserted.

@@ -12,10 +12,10 @@ namespace {
 // The brute-force depth: over all copies k != 0 (|k| <= 3) outside [-pad, L + pad) whose
 // power w.r.t. (c, r2) is <= tol, the largest distance beyond the base period.
 double brute(const std::vector<std::array<double, 3>>& p, const std::vector<double>& w, double L,
-             const std::array<double, 3>& c, double r2, double pad, double tol) {
+             const std::array<double, 3>& c, double r2, double pad, double tol, int kmax = 3) {
   double deepest = 0;
   for (size_t i = 0; i < p.size(); ++i)
-    for (int k = -3; k <= 3; ++k) {
+    for (int k = -kmax; k <= kmax; ++k) {
       if (k == 0) continue;
       const double z = p[i][2] + k * L;
       if (z >= -pad && z < L + pad) continue;  // inserted
@@ -63,6 +63,43 @@ TEST(OmittedCopies, MatchesBruteForceOnRandomSpheres) {
   }
   EXPECT_GT(conflicts, 200);
   EXPECT_GT(clear, 200);
+}
+
+// A period far shorter than the spheres (a tiny part's theta period beside frame points a
+// gripper's width away): a sphere spans hundreds of periods, and the index solves for each
+// point's conflicting shifts instead of visiting every period; same answers as brute force.
+TEST(OmittedCopies, SpheresSpanningManyPeriods) {
+  std::mt19937_64 g(23);
+  const double L = 0.01;
+  std::uniform_real_distribution<double> ux(-5, 5), uz(0, L), u01(0, 1);
+  std::vector<std::array<double, 3>> p;
+  std::vector<double> w;
+  for (int i = 0; i < 400; ++i) {
+    p.push_back({ux(g), ux(g), uz(g)});
+    w.push_back(i % 10 == 0 ? 0.0 : 1e-6 * u01(g));
+  }
+  const OmittedCopies index(p, w, L);
+  int conflicts = 0, clear = 0;
+  for (int q = 0; q < 300; ++q) {
+    const double pad = L * (0.05 + 1.5 * u01(g));
+    const std::array<double, 3> c = {ux(g), ux(g), L * (-0.5 + 2 * u01(g))};
+    const double r = 0.05 + 2 * u01(g), r2 = r * r;
+    const int kmax = int(std::ceil((r + 0.1) / L)) + 3;
+    const double got = index.conflict_depth(c, r2, pad);
+    const double strict = brute(p, w, L, c, r2, pad, -1e-9, kmax);
+    const double loose = brute(p, w, L, c, r2, pad, 1e-5 * (1 + r2), kmax);
+    if (strict > 0) {
+      EXPECT_GE(got, strict * (1 - 1e-9)) << "query " << q;
+      ++conflicts;
+    }
+    if (loose == 0) {
+      EXPECT_EQ(got, 0) << "false conflict (query " << q << ")";
+      ++clear;
+    }
+    EXPECT_LE(got, loose * (1 + 1e-9) + 1e-12) << "query " << q;
+  }
+  EXPECT_GT(conflicts, 50);
+  EXPECT_GT(clear, 20);
 }
 
 TEST(OmittedCopies, NothingIsLeftOutOfTwoWholePeriods) {

@@ -1,0 +1,129 @@
+// Scale invariance (issue 14): a scene scaled by 1e-9 or 1e9 gives the scaled answer. The
+// default --eps is relative to the scene (common/lift/lift.h), and the triangulation's
+// padding checks scale with the geometry, so the bundled cup scene with every coordinate
+// multiplied by k must give the same cages with k times the energies and positions (same
+// angles). With the absolute 1e-6 of earlier versions the 1e-9 scene kept no sample at all.
+// And a part 1e-9 across in the normal-sized cup (a theta period far shorter than the sample
+// spacing) must end quickly: an error or a result, never a hang (it once spent hours in the
+// left-out-copy checks, visiting each of the millions of periods a frame cell's sphere spans).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/geometry/shape_io.h"
+#include "common/io/samples_file.h"
+#include "support/test_support.h"
+
+namespace ebcs {
+namespace {
+
+// The scene's file with every coordinate multiplied by k, written as WKT into dir.
+std::string scaled_copy(const std::string& file, double k, const test::TempDir& dir,
+                        const std::string& name) {
+  Shape s = read_shape_file(file);
+  for (Polygon& p : s.polygons) {
+    for (Vec2& v : p.outer) v = k * v;
+    for (Ring& h : p.holes)
+      for (Vec2& v : h) v = k * v;
+  }
+  const std::string out = dir.file(name);
+  test::write_file(out, to_wkt(s));
+  return out;
+}
+
+struct CageRow {
+  double x, y, theta_deg, energy;
+};
+
+std::vector<CageRow> read_cages(const std::string& csv) {
+  std::istringstream in(test::read_file(csv));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<CageRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (f.size() < 7) continue;
+    rows.push_back({std::stod(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6])});
+  }
+  return rows;
+}
+
+struct RunResult {
+  test::CommandResult r;
+  std::vector<CageRow> cages;
+  double eps = 0;
+};
+
+// ebcs-synthesize at 3,000 samples with u_t = 0.5 k (u_t is an energy the user gives: it
+// scales with the scene like every other absolute value).
+RunResult synthesize(const std::string& part, const std::string& gripper, double k,
+                     const test::TempDir& dir, const std::string& name,
+                     const std::string& extra = "") {
+  char ut[64];
+  std::snprintf(ut, sizeof ut, "%.17g", 0.5 * k);
+  RunResult run;
+  const std::string out = dir.file(name);
+  // timeout: a hang fails this test instead of stalling the suite.
+  run.r = test::run_command("timeout 120 " + test::bin_path("ebcs-synthesize") + " -q -p " + part +
+                            " -g " + gripper + " -o " + out + " -n 3000 --min-energy " + ut + " " +
+                            extra);
+  if (run.r.exit_code == 0) {
+    run.cages = read_cages(out + "/cages.csv");
+    run.eps = read_samples(out + "/samples.h5").params.eps;
+  }
+  return run;
+}
+
+TEST(ScaleInvariance, ScaledCupGivesScaledCages) {
+  const test::TempDir dir;
+  const std::string part = test::data_path("scenes/cup/part.wkt");
+  const std::string gripper = test::data_path("scenes/cup/gripper.wkt");
+  const RunResult base = synthesize(part, gripper, 1, dir, "base");
+  ASSERT_EQ(base.r.exit_code, 0) << base.r.output;
+  ASSERT_FALSE(base.cages.empty()) << "the unscaled cup has no cage at 3,000 samples";
+  for (double k : {1e-9, 1e9}) {
+    SCOPED_TRACE("scale " + std::to_string(k));
+    const std::string tag = k < 1 ? "small" : "large";
+    const RunResult run =
+        synthesize(scaled_copy(part, k, dir, tag + "-part.wkt"),
+                   scaled_copy(gripper, k, dir, tag + "-gripper.wkt"), k, dir, tag);
+    ASSERT_EQ(run.r.exit_code, 0) << run.r.output;
+    EXPECT_NEAR(run.eps / k, base.eps, 1e-9 * base.eps);
+    ASSERT_EQ(run.cages.size(), base.cages.size()) << run.r.output;
+    for (size_t i = 0; i < base.cages.size(); ++i) {
+      const CageRow& a = base.cages[i];
+      const CageRow& b = run.cages[i];
+      EXPECT_NEAR(b.energy / k, a.energy, 1e-6 * std::fabs(a.energy)) << "cage " << i;
+      EXPECT_NEAR(b.x / k, a.x, 1e-6 * (1 + std::fabs(a.x))) << "cage " << i;
+      EXPECT_NEAR(b.y / k, a.y, 1e-6 * (1 + std::fabs(a.y))) << "cage " << i;
+      EXPECT_NEAR(b.theta_deg, a.theta_deg, 1e-5) << "cage " << i;
+    }
+  }
+}
+
+TEST(ScaleInvariance, TinyPartInANormalCupEndsQuickly) {
+  const test::TempDir dir;
+  const std::string part = scaled_copy(test::data_path("scenes/cup/part.wkt"), 1e-9, dir, "p.wkt");
+  const std::string gripper = test::data_path("scenes/cup/gripper.wkt");
+  // Default theta scale (about rho, so a period ~1e-8 against samples ~1e-3 apart): no
+  // periodic triangulation exists at this density, and the run must say so, not hang.
+  const RunResult dflt = synthesize(part, gripper, 1, dir, "default");
+  ASSERT_NE(dflt.r.exit_code, 124) << "timed out";
+  if (dflt.r.exit_code != 0)
+    EXPECT_NE(dflt.r.output.find("--theta-scale"), std::string::npos) << dflt.r.output;
+  // With a theta period comparable to the sample spacing it goes through; the balls are
+  // 1e-9 thin, so no cage is expected, only a finished run.
+  const RunResult wide = synthesize(part, gripper, 1, dir, "wide", "--theta-scale 0.3");
+  EXPECT_EQ(wide.r.exit_code, 0) << wide.r.output;
+  EXPECT_GT(wide.eps, 0);
+  EXPECT_LT(wide.eps, 1e-9);  // relative to the part (1e-6 rho) and the scene's rounding
+}
+
+}  // namespace
+}  // namespace ebcs
