@@ -1,6 +1,10 @@
 #include "common/io/cages_file.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <utility>
 
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
@@ -99,11 +103,15 @@ CagesFile read_cages(const std::string& path) {
   h5::File f = h5::File::open(path, kCagesFormat, kCagesFormatVersion);
   CagesFile cf;
   const int64_t n = f.attr_int("num_directions");
+  ValueCheck(path).attr("num_directions", n, rule::count, ">= 0");
   for (int64_t k = 0; k < n; ++k) {
     h5::Group g = f.open_group("directions/" + std::to_string(k));
     DirectionCages d;
     d.angle_deg = g.attr_double("angle_deg");
     d.force = g.attr_double("force");
+    ValueCheck(path, "directions/" + std::to_string(k) + "/")
+        .attr("angle_deg", d.angle_deg, rule::finite, "finite")
+        .attr("force", d.force, rule::positive, "> 0 and finite");
     h5::Group p = g.open_group("diagram");
     auto bt = p.read_int32("birth_triangle"), dt = p.read_int32("death_tetrahedron");
     auto bv = p.read_double("birth"), dv = p.read_double("death");
@@ -112,14 +120,24 @@ CagesFile read_cages(const std::string& path) {
     RowCheck(path, dir + "diagram/", bt.size())("death_tetrahedron", dt.size())("birth", bv.size())(
         "death", dv.size())("status", st.size());
     d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
-    if (d.zero_persistence_pairs < 0) throw InputError(path + ": negative zero_persistence_pairs");
+    const ValueCheck dg(path, dir + "diagram/");
+    dg.attr("zero_persistence_pairs", d.zero_persistence_pairs, rule::count, ">= 0");
+    // Each triangle gives birth at most once, so sorted by birth triangle is increasing.
+    dg.index("birth_triangle", bt, 0, INT32_MAX).increasing("birth_triangle", bt);
+    dg.index("death_tetrahedron", dt, 0, INT32_MAX);
+    dg.finite_or_inf("birth", bv).finite("death", dv);
+    for (size_t i = 0; i < bt.size(); ++i)
+      if (!(bv[i] > dv[i]))  // zero-persistence pairs are only counted, never rows
+        dg.fail("birth", i, 1, format_number(bv[i]),
+                ("above its death " + format_number(dv[i]) + ": positive persistence").c_str());
+    dg.each(
+        "status", st,
+        [](uint8_t v) {
+          return v <= kMaxPairStatus && PairStatus(v) != PairStatus::kZeroPersistence;
+        },
+        "a pair status: 0 or 2..6 (1, zero persistence, is never a row)");
     for (size_t i = 0; i < bt.size(); ++i) {
       d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
-      if (st[i] > kMaxPairStatus)
-        throw InputError(path + ": unknown pair status " + std::to_string(st[i]));
-      if (!(bv[i] > dv[i]) || PairStatus(st[i]) == PairStatus::kZeroPersistence)
-        throw InputError(path +
-                         ": a zero-persistence pair stored as a row (they are only counted)");
       d.status.push_back(PairStatus(st[i]));
     }
     h5::Group c = g.open_group("cages");
@@ -136,6 +154,40 @@ CagesFile read_cages(const std::string& path) {
         "escape_energy", esc.size())("paper_energy", paper.size())("void_volume", vol.size())(
         "pair", pair.size())("tetrahedron", tet.size())("void_tetrahedra", size.size())(
         "escape_event", event.size())("reachable", reach.size());
+    const ValueCheck cg(path, dir + "cages/");
+    cg.poses("pose", pose)
+        .finite("potential", pot)
+        .finite_or_inf("escape_level", esc_level)
+        .finite_or_inf("paper_energy", paper)
+        .non_negative("void_volume", vol)
+        .index("pair", pair, 0, int64_t(d.pairs.size()))
+        .index("tetrahedron", tet, 0, INT32_MAX)
+        .index("void_tetrahedra", size, 0, INT64_MAX)
+        .flag("reachable", reach);
+    // Listed cages passed the --min-energy pruning (>= 0); a complete cage has +inf.
+    cg.each(
+        "escape_energy", esc, [](double v) { return v >= 0; }, ">= 0 or +inf");
+    for (size_t i = 0; i < m; ++i) {
+      // The escape event is a triangle (>= 0) for an escape at a finite level, else -1 - t.
+      if ((event[i] >= 0) != (esc_level[i] != INFINITY))
+        cg.fail("escape_event", i, 1, std::to_string(event[i]),
+                esc_level[i] == INFINITY ? "< 0: the cage is complete (escape_level +inf)"
+                                         : ">= 0: the escape level is finite");
+    }
+    {
+      // No two cages of a direction share an escape event (C is small: a sort is fine).
+      std::vector<std::pair<int64_t, size_t>> events;
+      for (size_t i = 0; i < m; ++i) events.push_back({event[i], i});
+      std::sort(events.begin(), events.end());
+      for (size_t j = 1; j < events.size(); ++j)
+        if (events[j].first == events[j - 1].first)
+          cg.fail(
+              "escape_event", std::max(events[j].second, events[j - 1].second), 1,
+              std::to_string(events[j].first),
+              ("unlike row " + std::to_string(std::min(events[j].second, events[j - 1].second)) +
+               "'s: one cage per escape event")
+                  .c_str());
+    }
     for (size_t i = 0; i < m; ++i) {
       Cage cg;
       cg.pose = {pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]};
@@ -149,9 +201,6 @@ CagesFile read_cages(const std::string& path) {
       cg.void_tetrahedra = size[i];
       cg.escape_event = event[i];
       cg.reachable = reach[i];
-      if (cg.pair < 0 || size_t(cg.pair) >= d.pairs.size())
-        throw InputError(path + ": cage " + std::to_string(i) + " names pair " +
-                         std::to_string(cg.pair) + " of " + std::to_string(d.pairs.size()));
       d.cages.push_back(cg);
     }
     cf.directions.push_back(std::move(d));

@@ -1,11 +1,14 @@
 #include "common/io/complex_file.h"
 
+#include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
 #include "common/io/sha256.h"
 #include "common/io/stage_file.h"
+#include "common/lift/lift.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -87,70 +90,100 @@ ComplexFile read_complex(const std::string& path) {
   c.hidden_samples = f.attr_int("hidden_samples");
   c.frame_points = f.attr_int("frame_points");
   c.padding = f.attr_double("padding");
+  // Checked first: positions are checked against the period.
+  const ValueCheck root(path);
+  root.attr("theta_scale", cx.theta_scale, rule::positive, "> 0 and finite")
+      .attr(
+          "period", cx.period,
+          [&](double v) {
+            return std::isfinite(v) && std::abs(v / (kTwoPi * cx.theta_scale) - 1) < 1e-12;
+          },
+          "2 pi theta_scale")
+      .attr("padding", c.padding, rule::non_negative, "finite and >= 0")
+      .attr("hidden_samples", c.hidden_samples, rule::count, ">= 0")
+      .attr("frame_points", c.frame_points, rule::count, ">= 0");
 
+  // Read flat (row-major, as stored) so the checks can name the row and column.
   h5::Group v = f.open_group("vertices");
-  cx.vertex_position = unflatten<double, 3>(v.read_double("position", 3));
+  const std::vector<double> position = v.read_double("position", 3);
   cx.vertex_radius = v.read_double("radius");
   cx.vertex_sample = v.read_int64("sample_index");
   cx.vertex_in_alpha = v.read_uint8("in_alpha");
-  const size_t nv = cx.vertex_position.size();
-  require_rows(path, "vertices/radius", cx.vertex_radius.size(), nv);
-  require_rows(path, "vertices/sample_index", cx.vertex_sample.size(), nv);
-  require_rows(path, "vertices/in_alpha", cx.vertex_in_alpha.size(), nv);
+  const size_t nv = position.size() / 3;
+  RowCheck(path, "vertices/", nv)("radius", cx.vertex_radius.size())(
+      "sample_index", cx.vertex_sample.size())("in_alpha", cx.vertex_in_alpha.size());
 
   h5::Group e = f.open_group("edges");
-  cx.edges = unflatten<int32_t, 2>(e.read_int32("vertices", 2));
-  cx.edge_shift = unflatten<int8_t, 2>(e.read_int8("shift", 2));
+  const std::vector<int32_t> edges = e.read_int32("vertices", 2);
+  const std::vector<int8_t> edge_shift = e.read_int8("shift", 2);
   cx.edge_in_alpha = e.read_uint8("in_alpha");
-  require_rows(path, "edges/shift", cx.edge_shift.size(), cx.edges.size());
-  require_rows(path, "edges/in_alpha", cx.edge_in_alpha.size(), cx.edges.size());
+  const size_t ne = edges.size() / 2;
+  RowCheck(path, "edges/", ne)("shift", edge_shift.size() / 2)("in_alpha", cx.edge_in_alpha.size());
 
   h5::Group t = f.open_group("triangles");
-  cx.triangles = unflatten<int32_t, 3>(t.read_int32("vertices", 3));
-  cx.triangle_shift = unflatten<int8_t, 3>(t.read_int8("shift", 3));
+  const std::vector<int32_t> triangles = t.read_int32("vertices", 3);
+  const std::vector<int8_t> triangle_shift = t.read_int8("shift", 3);
   cx.triangle_in_alpha = t.read_uint8("in_alpha");
-  cx.triangle_edges = unflatten<int32_t, 3>(t.read_int32("edges", 3));
-  cx.triangle_cofaces = unflatten<int32_t, 2>(t.read_int32("cofaces", 2));
-  const size_t nt = cx.triangles.size();
-  require_rows(path, "triangles/shift", cx.triangle_shift.size(), nt);
-  require_rows(path, "triangles/in_alpha", cx.triangle_in_alpha.size(), nt);
-  require_rows(path, "triangles/edges", cx.triangle_edges.size(), nt);
-  require_rows(path, "triangles/cofaces", cx.triangle_cofaces.size(), nt);
+  const std::vector<int32_t> triangle_edges = t.read_int32("edges", 3);
+  const std::vector<int32_t> cofaces = t.read_int32("cofaces", 2);
+  const size_t nt = triangles.size() / 3;
+  RowCheck(path, "triangles/", nt)("shift", triangle_shift.size() / 3)(
+      "in_alpha", cx.triangle_in_alpha.size())("edges", triangle_edges.size() / 3)(
+      "cofaces", cofaces.size() / 2);
 
   h5::Group k = f.open_group("tetrahedra");
-  cx.tetrahedra = unflatten<int32_t, 4>(k.read_int32("vertices", 4));
-  cx.tetrahedron_shift = unflatten<int8_t, 4>(k.read_int8("shift", 4));
+  const std::vector<int32_t> tetrahedra = k.read_int32("vertices", 4);
+  const std::vector<int8_t> tetrahedron_shift = k.read_int8("shift", 4);
   cx.tetrahedron_in_alpha = k.read_uint8("in_alpha");
-  cx.tetrahedron_triangles = unflatten<int32_t, 4>(k.read_int32("triangles", 4));
-  const size_t nk = cx.tetrahedra.size();
-  require_rows(path, "tetrahedra/shift", cx.tetrahedron_shift.size(), nk);
-  require_rows(path, "tetrahedra/in_alpha", cx.tetrahedron_in_alpha.size(), nk);
-  require_rows(path, "tetrahedra/triangles", cx.tetrahedron_triangles.size(), nk);
+  const std::vector<int32_t> tetrahedron_triangles = k.read_int32("triangles", 4);
+  const size_t nk = tetrahedra.size() / 4;
+  RowCheck(path, "tetrahedra/", nk)("shift", tetrahedron_shift.size() / 4)(
+      "in_alpha", cx.tetrahedron_in_alpha.size())("triangles", tetrahedron_triangles.size() / 4);
 
-  // Index ranges: a corrupt file must not make later stages read out of bounds.
-  auto in_range = [&](int64_t i, size_t n, bool allow_outside) {
-    return (i >= 0 && size_t(i) < n) || (allow_outside && i == kOutside);
-  };
-  for (const auto& a : cx.edges)
-    for (int32_t i : a)
-      if (!in_range(i, nv, false)) throw InputError(path + ": edge vertex index out of range");
-  for (size_t i = 0; i < nt; ++i) {
-    for (int32_t j : cx.triangles[i])
-      if (!in_range(j, nv, false)) throw InputError(path + ": triangle vertex index out of range");
-    for (int32_t j : cx.triangle_edges[i])
-      if (!in_range(j, cx.edges.size(), false))
-        throw InputError(path + ": triangle edge index out of range");
-    for (int32_t j : cx.triangle_cofaces[i])
-      if (!in_range(j, nk, true)) throw InputError(path + ": triangle coface index out of range");
-  }
-  for (size_t i = 0; i < nk; ++i) {
-    for (int32_t j : cx.tetrahedra[i])
-      if (!in_range(j, nv, false))
-        throw InputError(path + ": tetrahedron vertex index out of range");
-    for (int32_t j : cx.tetrahedron_triangles[i])
-      if (!in_range(j, nt, false))
-        throw InputError(path + ": tetrahedron triangle index out of range");
-  }
+  // Every number: a corrupt file must not make later stages compute with NaN or read out of
+  // bounds.
+  const double period = cx.period;
+  const int64_t samples = int64_t(nv) - c.frame_points + c.hidden_samples;  // in the samples file
+  const ValueCheck check(path);
+  check.finite("vertices/position", position, 3, 0)
+      .finite("vertices/position", position, 3, 1)
+      // z = s theta with theta < 2 pi, but the product can round up to the period itself.
+      .each(
+          "vertices/position", position, [&](double z) { return z >= 0 && z <= period; },
+          "in [0, period]", 3, 2)
+      .non_negative("vertices/radius", cx.vertex_radius)
+      .index("vertices/sample_index", cx.vertex_sample, -1, samples)
+      .flag("vertices/in_alpha", cx.vertex_in_alpha)
+      .index("edges/vertices", edges, 0, int64_t(nv), 2)
+      .index("edges/shift", edge_shift, 0, 1, 2, 0)
+      .flag("edges/in_alpha", cx.edge_in_alpha)
+      .index("triangles/vertices", triangles, 0, int64_t(nv), 3)
+      .index("triangles/shift", triangle_shift, 0, 1, 3, 0)
+      .flag("triangles/in_alpha", cx.triangle_in_alpha)
+      .index("triangles/edges", triangle_edges, 0, int64_t(ne), 3)
+      .index("triangles/cofaces", cofaces, kOutside, int64_t(nk), 2)
+      .index("tetrahedra/vertices", tetrahedra, 0, int64_t(nv), 4)
+      .index("tetrahedra/shift", tetrahedron_shift, 0, 1, 4, 0)
+      .flag("tetrahedra/in_alpha", cx.tetrahedron_in_alpha)
+      .index("tetrahedra/triangles", tetrahedron_triangles, 0, int64_t(nt), 4);
+  // The recorded counts (what summaries and tools without the arrays show) must be the arrays'.
+  const std::pair<const char*, size_t> counts[] = {
+      {"num_vertices", nv}, {"num_edges", ne}, {"num_triangles", nt}, {"num_tetrahedra", nk}};
+  for (const auto& [name, n] : counts)
+    root.attr(
+        name, f.attr_int(name), [n = n](int64_t x) { return x == int64_t(n); },
+        ("the rows of its arrays, " + std::to_string(n)).c_str());
+
+  cx.vertex_position = unflatten<double, 3>(position);
+  cx.edges = unflatten<int32_t, 2>(edges);
+  cx.edge_shift = unflatten<int8_t, 2>(edge_shift);
+  cx.triangles = unflatten<int32_t, 3>(triangles);
+  cx.triangle_shift = unflatten<int8_t, 3>(triangle_shift);
+  cx.triangle_edges = unflatten<int32_t, 3>(triangle_edges);
+  cx.triangle_cofaces = unflatten<int32_t, 2>(cofaces);
+  cx.tetrahedra = unflatten<int32_t, 4>(tetrahedra);
+  cx.tetrahedron_shift = unflatten<int8_t, 4>(tetrahedron_shift);
+  cx.tetrahedron_triangles = unflatten<int32_t, 4>(tetrahedron_triangles);
 
   c.geometry = read_geometry(f);
   Provenance p = read_provenance(f);
@@ -161,8 +194,6 @@ ComplexFile read_complex(const std::string& path) {
   c.threads = p.threads;
   c.ebcs_version = p.version;
   c.timings = read_timings(f);
-  if (!(cx.theta_scale > 0) || !(cx.period > 0))
-    throw InputError(path + ": non-positive theta scale or period");
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "common/io/filtration_file.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "common/util/text.h"
@@ -48,10 +49,48 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
                    });
 }
 
+// One direction's values and order, read: no NaN or -inf value (a value is a potential, or
+// +inf inside A), and `order` exactly the filtration order of these values (common/
+// persistence/filtration.h): every entry a simplex of some dimension, each once (a seen
+// bitmap), in decreasing value with ties in increasing SimplexId (lower dimension, then lower
+// index). One linear pass, no sort.
+static void check_direction(const std::string& path, const std::string& dir, const Filtration& d) {
+  const ValueCheck check(path, dir);
+  check.attr("angle_deg", d.angle_deg, rule::finite, "finite")
+      .attr("force", d.force, rule::positive, "> 0 and finite");
+  for (int dim = 0; dim < 4; ++dim) check.finite_or_inf(kDimName[dim], d.value[dim]);
+  std::vector<uint8_t> seen[4];
+  for (int dim = 0; dim < 4; ++dim) seen[dim].assign(d.value[dim].size(), 0);
+  double prev_value = INFINITY;
+  int64_t prev_id = -1;
+  for (size_t p = 0; p < d.order.size(); ++p) {
+    const int64_t id = d.order[p];
+    const int dim = id < 0 ? -1 : SimplexId::dim(id);
+    if (dim < 0 || dim > 3 || SimplexId::index(id) >= int64_t(d.value[dim].size()))
+      check.fail("order", p, 1, std::to_string(id),
+                 "dim << 40 | index of a simplex: dim 0..3, index below its count");
+    const size_t i = size_t(SimplexId::index(id));
+    if (seen[dim][i])
+      check.fail("order", p, 1, std::to_string(id), "a simplex not listed before: a permutation");
+    seen[dim][i] = 1;
+    const double v = d.value[dim][i];
+    // -0 == +0, as in the order's key.
+    if (!(v < prev_value || (v == prev_value && id > prev_id)))
+      check.fail(
+          "order", p, 1, std::to_string(id) + " (value " + format_number(v) + ")",
+          ("a value below row " + std::to_string(p - 1) + "'s " + format_number(prev_value) +
+           ", or equal to it with a larger dim << 40 | index than " + std::to_string(prev_id))
+              .c_str());
+    prev_value = v;
+    prev_id = id;
+  }
+}
+
 static FiltrationFile read_impl(const std::string& path, int only, bool header_only) {
   h5::File f = h5::File::open(path, kFiltrationFormat, kFiltrationFormatVersion);
   FiltrationFile ff;
   const int64_t n = f.attr_int("num_directions");
+  ValueCheck(path).attr("num_directions", n, rule::count, ">= 0");
   Provenance p = read_provenance(f);
   ff.complex_content_sha256 = p.parameters["complex_content_sha256"];
   ff.threads = p.threads;
@@ -59,6 +98,7 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
   ff.timings = read_timings(f);
   if (only >= n) throw InputError(path + ": has no direction " + std::to_string(only));
   for (int64_t k = 0; k < n; ++k) {
+    const std::string dir = "directions/" + std::to_string(k) + "/";
     h5::Group g = f.open_group("directions/" + std::to_string(k));
     Filtration d;
     d.angle_deg = g.attr_double("angle_deg");
@@ -69,10 +109,24 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
       size_t total = 0;
       for (int dim = 0; dim < 4; ++dim) total += d.value[dim].size();
       // One row per simplex of the four value datasets.
-      require_rows(path, "directions/" + std::to_string(k) + "/order", d.order.size(), total);
+      require_rows(path, dir + "order", d.order.size(), total);
+      check_direction(path, dir, d);
+    } else {
+      ValueCheck(path, dir)
+          .attr("angle_deg", d.angle_deg, rule::finite, "finite")
+          .attr("force", d.force, rule::positive, "> 0 and finite");
     }
     ff.directions.push_back(std::move(d));
   }
+  // The root copy of the angles (for tools that list directions) must be the directions'.
+  const std::vector<double> angles = f.read_double("angles_deg");
+  require_rows(path, "angles_deg", angles.size(), size_t(n));
+  for (size_t k = 0; k < angles.size(); ++k)
+    if (!(angles[k] == ff.directions[k].angle_deg))
+      ValueCheck(path).fail("angles_deg", k, 1, format_number(angles[k]),
+                            ("directions/" + std::to_string(k) + "'s angle_deg, " +
+                             format_number(ff.directions[k].angle_deg))
+                                .c_str());
   return ff;
 }
 
@@ -80,5 +134,43 @@ FiltrationFile read_filtration(const std::string& path, int only) {
   return read_impl(path, only, false);
 }
 FiltrationFile read_filtration_header(const std::string& path) { return read_impl(path, -1, true); }
+
+void check_filtration_matches(const std::string& path, size_t k, const Filtration& d,
+                              const Complex& c) {
+  const ValueCheck check(path, "directions/" + std::to_string(k) + "/");
+  const std::vector<uint8_t>* in_alpha[4] = {&c.vertex_in_alpha, &c.edge_in_alpha,
+                                             &c.triangle_in_alpha, &c.tetrahedron_in_alpha};
+  const char* what[4] = {"vertices", "edges", "triangles", "tetrahedra"};
+  for (int dim = 0; dim < 4; ++dim) {
+    if (d.value[dim].size() != in_alpha[dim]->size())
+      throw InvalidValueError(check.dataset(kDimName[dim]) + " has " +
+                              std::to_string(d.value[dim].size()) + " rows, the complex has " +
+                              std::to_string(in_alpha[dim]->size()) + " " + what[dim]);
+    const std::vector<uint8_t>& a = *in_alpha[dim];
+    const std::vector<double>& v = d.value[dim];
+    for (size_t i = 0; i < v.size(); ++i)
+      if ((v[i] == INFINITY) != (a[i] != 0))
+        check.fail(kDimName[dim], i, 1, format_number(v[i]),
+                   a[i] ? "+inf: the simplex is in A" : "finite: the simplex is not in A");
+  }
+  // Faces before cofaces: each simplex's faces stand earlier in the order. With the reader's
+  // checks (values non-increasing along the order) this also makes f(face) >= f(coface).
+  const FiltrationPositions pos = filtration_positions(d);
+  auto faces_first = [&](int dim, size_t i, const int32_t* faces, int count) {
+    const int64_t p = pos[dim][i];
+    for (int j = 0; j < count; ++j)
+      if (!(pos[dim - 1][size_t(faces[j])] < p))
+        check.fail(
+            "order", size_t(p), 1, std::to_string(SimplexId::make(dim, int64_t(i))),
+            ("after its face " + std::to_string(SimplexId::make(dim - 1, int64_t(faces[j]))) +
+             " (row " + std::to_string(pos[dim - 1][size_t(faces[j])]) + "): faces before cofaces")
+                .c_str());
+  };
+  for (size_t i = 0; i < c.edges.size(); ++i) faces_first(1, i, c.edges[i].data(), 2);
+  for (size_t i = 0; i < c.triangle_edges.size(); ++i)
+    faces_first(2, i, c.triangle_edges[i].data(), 3);
+  for (size_t i = 0; i < c.tetrahedron_triangles.size(); ++i)
+    faces_first(3, i, c.tetrahedron_triangles[i].data(), 4);
+}
 
 }  // namespace ebcs

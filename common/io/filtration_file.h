@@ -30,5 +30,11 @@ void write_filtration(const std::string& path, const FiltrationFile& f);
 FiltrationFile read_filtration(const std::string& path, int only = -1);
 // The directions' angles and the complex hash, without reading the orders.
 FiltrationFile read_filtration_header(const std::string& path);
+// What the reader alone cannot check, once the file is known to be of `complex` (its
+// complex_content_sha256 matches): direction k's value arrays have the complex's simplex
+// counts, +inf exactly for the simplices in A, and every simplex's faces come before it in
+// `order`. Throws InvalidValueError naming `path` and the dataset. Linear.
+void check_filtration_matches(const std::string& path, size_t k, const Filtration& direction,
+                              const Complex& complex);
 
 }  // namespace ebcs

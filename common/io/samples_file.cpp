@@ -7,7 +7,11 @@
 #include "common/io/sha256.h"
 #include "common/io/stage_file.h"
 
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -79,6 +83,51 @@ void write_samples(const std::string& path, const SampleSet& s) {
                    });
 }
 
+// The seed is text (the full 64-bit range); std::stoull alone would take "12abc" or throw
+// std::invalid_argument (exit 1) on "abc".
+static uint64_t parse_seed(const std::string& path, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] < '0' || text[0] > '9' || *end != '\0' || errno == ERANGE)
+    throw InvalidValueError(path + ": attribute 'parameters/seed' is '" + text +
+                            "' (must be an integer in [0, 2^64))");
+  return uint64_t(v);
+}
+
+// Every number of the file against the rules of docs/formats.md, so that no later stage
+// computes with a NaN pose or a negative radius (which crashed the triangulation).
+static void check_samples(const std::string& path, const SampleSet& s,
+                          const std::vector<double>& poses) {
+  const ValueCheck data(path);
+  data.poses("poses", poses).non_negative("depth", s.depth).non_negative("radius", s.radius);
+  // Kept samples in increasing attempt index, each below the attempts made.
+  data.index("attempt", s.attempt, 0, s.attempts).increasing("attempt", s.attempt);
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+  auto finite = [](double v) { return std::isfinite(v); };
+  const ValueCheck p(path, "parameters/"), g(path, "geometry/"), st(path, "sampling/");
+  p.attr("theta_scale", s.params.theta_scale, positive, "> 0 and finite")
+      .attr("theta_scale_factor", s.params.theta_scale_factor, non_negative, "finite and >= 0")
+      .attr("nu", s.params.nu, [](double v) { return v > 0 && v <= 1; }, "in (0, 1]")
+      .attr("eps", s.params.eps, non_negative, "finite and >= 0")
+      .attr("samples", s.params.samples, [](int64_t v) { return v >= 0; }, ">= 0")
+      .attr("max_attempts", s.params.max_attempts, [](int64_t v) { return v >= 0; }, ">= 0");
+  g.attr("rho", s.geometry.rho, positive, "> 0 and finite")
+      .attr("rotation_center_x", s.geometry.rotation_center.x, finite, "finite")
+      .attr("rotation_center_y", s.geometry.rotation_center.y, finite, "finite");
+  st.attr("box_xmin", s.box.xmin, finite, "finite")
+      .attr("box_ymin", s.box.ymin, finite, "finite")
+      .attr("box_xmax", s.box.xmax, [&](double v) { return std::isfinite(v) && v >= s.box.xmin; },
+            "finite and >= box_xmin")
+      .attr("box_ymax", s.box.ymax, [&](double v) { return std::isfinite(v) && v >= s.box.ymin; },
+            "finite and >= box_ymin")
+      .attr("attempts", s.attempts, [&](int64_t v) { return v >= int64_t(s.size()); },
+            ">= the kept samples")
+      .attr("acceptance_rate", s.acceptance_rate, [](double v) { return v >= 0 && v <= 1; },
+            "in [0, 1]");
+}
+
 SampleSet read_samples(const std::string& path) {
   h5::File f = h5::File::open(path, kSamplesFormat, kSamplesFormatVersion);
   SampleSet s;
@@ -102,7 +151,7 @@ SampleSet read_samples(const std::string& path) {
 
   h5::Group p = f.open_group("parameters");
   s.params.samples = p.attr_int("samples");
-  s.params.seed = std::stoull(p.attr_string("seed"));
+  s.params.seed = parse_seed(path, p.attr_string("seed"));
   s.params.nu = p.attr_double("nu");
   s.params.eps = p.attr_double("eps");
   s.params.theta_scale_factor = p.attr_double("theta_scale_factor");
@@ -122,8 +171,7 @@ SampleSet read_samples(const std::string& path) {
     s.threads = prov.threads;
     s.ebcs_version = prov.version;
   }
-  if (!(s.params.theta_scale > 0) || !(s.geometry.rho > 0))
-    throw InputError(path + ": theta scale and rho must be positive");
+  check_samples(path, s, poses);
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include "common/io/atomic_output.h"
 #include "common/io/provenance.h"
+#include "common/lift/lift.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -33,6 +34,30 @@ void require_rows(const std::string& path, const std::string& what, size_t got, 
   if (got != want)
     throw InputError(path + ": dataset '" + what + "' has " + std::to_string(got) +
                      " rows, expected " + std::to_string(want));
+}
+
+const ValueCheck& ValueCheck::poses(const std::string& name, const std::vector<double>& v) const {
+  finite(name, v, 3, 0);
+  finite(name, v, 3, 1);
+  return each(
+      name, v, [](double t) { return t >= 0 && t < kTwoPi; }, "in [0, 2 pi)", 3, 2);
+}
+
+std::string ValueCheck::dataset(const std::string& name) const {
+  return path_ + ": dataset '" + prefix_ + name + "'";
+}
+
+void ValueCheck::fail(const std::string& name, size_t element, size_t cols,
+                      const std::string& value, const char* rule) const {
+  std::string where = " row " + std::to_string(element / cols);
+  if (cols > 1) where += " column " + std::to_string(element % cols);
+  throw InvalidValueError(dataset(name) + where + " is " + value + " (must be " + rule + ")");
+}
+
+void ValueCheck::fail_attr(const std::string& name, const std::string& value,
+                           const char* rule) const {
+  throw InvalidValueError(path_ + ": attribute '" + prefix_ + name + "' is " + value +
+                          " (must be " + rule + ")");
 }
 
 }  // namespace ebcs

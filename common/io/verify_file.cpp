@@ -1,6 +1,7 @@
 #include "common/io/verify_file.h"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "common/io/hdf5_file.h"
@@ -64,6 +65,9 @@ VerifyFile read_verify(const std::string& path) {
   VerifyFile v;
   v.tolerance = f.attr_double("tolerance");
   const int64_t n = f.attr_int("num_directions");
+  ValueCheck(path)
+      .attr("tolerance", v.tolerance, rule::non_negative, "finite and >= 0")
+      .attr("num_directions", n, rule::count, ">= 0");
   for (int64_t k = 0; k < n; ++k) {
     h5::Group g = f.open_group("directions/" + std::to_string(k));
     VerifiedDirection d;
@@ -93,10 +97,30 @@ VerifyFile read_verify(const std::string& path) {
         "broken", broken.size())("seconds", secs.size())("path_length", len.size())("planner",
                                                                                     planner.size());
     require_rows(path, dir + "paths/offset", offset.size(), m + 1);
-    if (offset[0] != 0) throw InputError(path + ": " + dir + "paths/offset does not start at 0");
+    const ValueCheck cages(path, dir + "cages/"), paths(path, dir + "paths/");
+    ValueCheck(path, dir)
+        .attr("angle_deg", d.angle_deg, rule::finite, "finite")
+        .attr("force", d.force, rule::positive, "> 0 and finite");
+    cages.index("cage_index", index, 0, INT64_MAX)
+        .poses("pose", pose)
+        .finite("potential", pot)
+        .each(
+            "escape_energy", lower, [](double x) { return x >= 0; }, ">= 0 or +inf")
+        .flag("found", found)
+        .finite_or_inf("escape_level_upper", level_upper)
+        .finite_or_inf("escape_energy_upper", upper)
+        .flag("broken", broken)
+        .non_negative("seconds", secs)
+        .non_negative("path_length", len);
+    if (offset[0] != 0) paths.fail("offset", 0, 1, std::to_string(offset[0]), "0");
+    for (size_t i = 0; i < m; ++i)
+      if (offset[i + 1] < offset[i])
+        paths.fail("offset", i + 1, 1, std::to_string(offset[i + 1]),
+                   (">= row " + std::to_string(i) + "'s " + std::to_string(offset[i])).c_str());
     require_rows(path, dir + "paths/poses", poses.size() / 3, size_t(offset[m]));
+    // Path poses are checked segments between poses; theta need not be wrapped, but finite.
+    paths.finite("poses", poses, 3);
     for (size_t i = 0; i < m; ++i) {
-      if (offset[i + 1] < offset[i]) throw InputError(path + ": paths/offset decreases");
       VerifiedCage vc;
       vc.cage_index = index[i];
       vc.pose = {pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]};

@@ -89,8 +89,9 @@ SeparationQuery::SeparationQuery(const CollisionChecker& checker, double theta_s
 double SeparationQuery::free_radius(const Pose& q, double cap) const {
   if (!(cap > 0)) return 0;
   if (gripper_.empty() || part_.empty()) return cap;
+  // No absolute term: rho > 0, and a scene scaled by k gets k times the margin.
   const double margin =
-      kRelativeMargin * (1 + std::fabs(q.x) + std::fabs(q.y) + rho_ + gripper_extent_);
+      kRelativeMargin * (std::fabs(q.x) + std::fabs(q.y) + rho_ + gripper_extent_);
   // The whole part is within rho of (x, y): far from the gripper's box, nothing to measure.
   if ((disc_box_distance({q.x, q.y}, rho_ * (1 + 1e-12), gripper_box_) - margin) *
           inv_rho_factor_ >=

@@ -28,9 +28,9 @@ class SeparationQuery {
   // rho_i the largest distance of piece i's vertices from the rotation centre: under a
   // motion (dt, dtheta) every point of piece i moves by at most |dt| + rho_i |dtheta|
   // <= sqrt(1 + rho_i^2 / s^2) |(dt, s dtheta)| (Cauchy-Schwarz), less than dist_ij inside
-  // the ball, so the pair cannot meet. margin = kRelativeMargin * (1 + |x| + |y| + rho +
-  // the gripper's largest coordinate): far above the rounding of the placement and of the
-  // distance computation (a few ulps of those magnitudes).
+  // the ball, so the pair cannot meet. margin = kRelativeMargin * (|x| + |y| + rho + the
+  // gripper's largest coordinate): far above the rounding of the placement and of the
+  // distance computation (a few ulps of those magnitudes), and scaling with the scene.
   double free_radius(const Pose& q, double cap) const;
 
   // The same bound with rho in place of every rho_i (docs/design.md's ball factor), for

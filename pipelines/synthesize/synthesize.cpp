@@ -17,6 +17,7 @@
 #include "common/io/atomic_output.h"
 #include "common/io/output_folder.h"
 #include "common/io/sha256.h"
+#include "common/io/stage_file.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
@@ -65,6 +66,10 @@ bool try_reuse(bool force, const std::string& path, F&& check) {
   if (force || !fs::exists(path)) return false;
   try {
     return check();
+  } catch (const InvalidValueError& e) {
+    // It reads cleanly but holds numbers no stage writes (a NaN pose, an order that is not the
+    // filtration's): refused, not silently replaced, so that whatever changed it is noticed.
+    throw InvalidValueError(std::string(e.what()) + "; --force redoes it");
   } catch (const InputError&) {
     return false;  // an unreadable or foreign file is simply redone
   }
@@ -271,7 +276,9 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       FiltrationFile ff;
       run.filtration_reused = try_reuse(o.force, fpath, [&] {
         ff = read_filtration(fpath);
-        return filtration_reusable(ff, complex_hash, angles[k], o.force_bound);
+        if (!filtration_reusable(ff, complex_hash, angles[k], o.force_bound)) return false;
+        check_filtration_matches(fpath, 0, ff.directions[0], complex.complex);
+        return true;
       });
       if (!run.filtration_reused) {
         Timer t;

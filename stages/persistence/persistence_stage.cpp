@@ -82,14 +82,7 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
                       which);
     FiltrationFile one = read_filtration(filtration_path, int(k));
     const Filtration& f = one.directions[k];
-    for (int dim = 0; dim < 4; ++dim) {
-      size_t want = dim == 0   ? c.complex.num_vertices()
-                    : dim == 1 ? c.complex.num_edges()
-                    : dim == 2 ? c.complex.num_triangles()
-                               : c.complex.num_tetrahedra();
-      if (f.value[dim].size() != want)
-        throw InputError(filtration_path + ": simplex counts do not match the complex");
-    }
+    check_filtration_matches(filtration_path, k, f, c.complex);
     out.directions.push_back(run_persistence_direction(c, f, *checker, o, &out.timings));
     step.done();
   }
