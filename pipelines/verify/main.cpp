@@ -1,6 +1,9 @@
 // ebcs-verify: an upper bound on each cage's escape energy from a checked escape path.
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
+#include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/progress.h"
 #include "pipelines/verify/verify.h"
@@ -34,9 +37,21 @@ int main(int argc, char** argv) {
   ebcs::number_option(
       app.add_option("--seed", o.seed, "Random seed of the OMPL planners")->capture_default_str(),
       NumberRange::at_least(0).integer());
+  std::string lock_mode = "wait";
+  app.add_option("--lock", lock_mode,
+                 "When a run is writing run_dir: wait for it, or fail naming its pid")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wait", "fail"}));
   bool broken = false;
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
+    // The run folder's lock (docs/cli.md): verify reads the summary and stage files and
+    // rewrites summary.json and cages.csv, so no ebcs-synthesize may change them meanwhile.
+    // A missing folder is left to run_verify, which names it (exit 3).
+    std::unique_ptr<ebcs::FolderLock> lock;
+    if (std::filesystem::is_directory(o.run_dir))
+      lock = std::make_unique<ebcs::FolderLock>(o.run_dir, ebcs::parse_lock_mode(lock_mode),
+                                                common.quiet, "ebcs-verify");
     ebcs::VerifyResult r = ebcs::run_verify(o);
     ebcs::merge_verify_into_run(o.run_dir, r);
     std::cout << ebcs::verify_table(r);

@@ -218,8 +218,18 @@ std::map<std::string, std::string> provenance_of(const std::string& path, const 
 
 // summary.json agrees with the stage files beside it: the seed of samples.h5, and the content
 // hash each file records (and the chain of hashes from file to file).
+void expect_consistent_or_throw(const std::string& dir);
 void expect_consistent(const std::string& dir) {
   SCOPED_TRACE(dir);
+  try {
+    expect_consistent_or_throw(dir);
+  } catch (const std::exception& e) {  // a missing or unreadable file: say which
+    std::string files;
+    for (const auto& f : fs::directory_iterator(dir)) files += " " + f.path().filename().string();
+    ADD_FAILURE() << "inconsistent folder: " << e.what() << "; files:" << files;
+  }
+}
+void expect_consistent_or_throw(const std::string& dir) {
   const json s = json::parse(test::read_file(dir + "/summary.json"));
   EXPECT_EQ(s.at("parameters").at("seed").get<uint64_t>(),
             read_samples(dir + "/samples.h5").params.seed);
@@ -293,6 +303,10 @@ TEST(OutputSafety, ASecondRunRefusesOrWaitsForTheHolder) {
   EXPECT_NE(r.output.find("another run is writing this folder (" + pid), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(run + "/samples.h5"));
+  r = test::run_command(bin("ebcs-verify") + " " + q(run) + " --lock fail");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("another run is writing this folder (" + pid), std::string::npos)
+      << r.output;
 
   // --lock wait (the default): it says whom it waits for, and runs once the lock is free.
   const std::string log = tmp.file("log"), rc = tmp.file("rc");
