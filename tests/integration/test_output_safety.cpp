@@ -130,8 +130,11 @@ TEST(OutputSafety, DiskFullInSynthesizeIsACleanFailure) {
   // A first run fits (about 5.6 MB); a rerun with more samples needs a 7.9 MB complex.
   auto r = test::run_command(synth_cmd(300, run) + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::map<std::string, std::string> before = {
-      {mnt + "/earlier.txt", test::read_file(mnt + "/earlier.txt")}};
+  // The complex of the first run is not replaced by a half-written one, nor are the later
+  // stage files touched.
+  std::map<std::string, std::string> before;
+  for (const char* f : {"earlier.txt", "run/complex.h5", "run/filtration-0.h5", "run/cages-0.h5"})
+    before[mnt + "/" + f] = test::read_file(mnt + "/" + f);
   expect_clean_enospc(synth_cmd(3000, run, 2) + " -q", "complex.h5", mnt, before);
   // The stage files changed, so the earlier summary is gone rather than wrong; the new
   // samples file is whole.
