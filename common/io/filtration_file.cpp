@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "common/util/text.h"
 #include "common/io/hdf5_file.h"
@@ -156,15 +157,22 @@ void check_filtration_matches(const std::string& path, size_t k, const Filtratio
   // Faces before cofaces: each simplex's faces stand earlier in the order. With the reader's
   // checks (values non-increasing along the order) this also makes f(face) >= f(coface).
   const FiltrationPositions pos = filtration_positions(d);
+  // The complex must be whole (as read_complex gives it); anything else is a caller's bug.
+  if (c.edges.size() != pos[1].size() || c.triangle_edges.size() != pos[2].size() ||
+      c.tetrahedron_triangles.size() != pos[3].size())
+    throw std::invalid_argument("check_filtration_matches: the complex's arrays differ in length");
   auto faces_first = [&](int dim, size_t i, const int32_t* faces, int count) {
     const int64_t p = pos[dim][i];
-    for (int j = 0; j < count; ++j)
+    for (int j = 0; j < count; ++j) {
+      if (faces[j] < 0 || size_t(faces[j]) >= pos[dim - 1].size())
+        throw std::invalid_argument("check_filtration_matches: a face index out of range");
       if (!(pos[dim - 1][size_t(faces[j])] < p))
         check.fail(
             "order", size_t(p), 1, std::to_string(SimplexId::make(dim, int64_t(i))),
             ("after its face " + std::to_string(SimplexId::make(dim - 1, int64_t(faces[j]))) +
              " (row " + std::to_string(pos[dim - 1][size_t(faces[j])]) + "): faces before cofaces")
                 .c_str());
+    }
   };
   for (size_t i = 0; i < c.edges.size(); ++i) faces_first(1, i, c.edges[i].data(), 2);
   for (size_t i = 0; i < c.triangle_edges.size(); ++i)
