@@ -278,11 +278,15 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
   }
   int level = 0;
   SearchResult best;
+  // "Strictly below the bound found": by a hair relative to the potentials' size (F times the
+  // pose box's), not an absolute one, which would ask too much of a scene 1e-9 across.
+  const double hair_scale =
+      pb.force * std::max(pb.pose_box.xmax - pb.pose_box.xmin, pb.pose_box.ymax - pb.pose_box.ymin);
   // Whole-lattice levels: until one finds a path (up to uniform_levels finer ones), and then
   // finer ones below the bound found while they are cheap (a third of the time at most).
   for (;;) {
     const Grid g = grid_at_level(g0, level);
-    const double target = best.found ? best.L - 1e-9 * (1 + std::fabs(best.L)) : kInf;
+    const double target = best.found ? best.L - 1e-9 * (hair_scale + std::fabs(best.L)) : kInf;
     const double deadline = best.found ? o.time_limit / 3 : o.time_limit;
     Search search(mc, pb, g, {pb.start}, nullptr, target, deadline, clock, o.max_nodes);
     SearchResult r = search.run();
@@ -307,7 +311,7 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     const int64_t half = int64_t(std::ceil(o.window * prev.h / g.h));
     const std::unordered_set<int64_t> allowed =
         windows(g, pb, best.path, best.L, delta, half, size_t(o.max_nodes));
-    const double target = best.L - 1e-9 * (1 + std::fabs(best.L));
+    const double target = best.L - 1e-9 * (hair_scale + std::fabs(best.L));
     Search search(mc, pb, g, best.path, &allowed, target, o.time_limit, clock, o.max_nodes);
     SearchResult r = search.run();
     detail << "level " << level << " (windows " << allowed.size() << " nodes): "

@@ -15,8 +15,9 @@
 namespace ebcs {
 
 // Exit code when some u+ < u-: kExitBrokenBound (4), in the table of common/util/errors.h.
-// u+ < u- counts as broken only when u- - u+ > kBoundTolerance * (1 + |u-| + |P(q)|): both
-// are differences of potentials computed in double precision from the same pose.
+// u+ < u- counts as broken only when u- - u+ > kBoundTolerance * (1e-3 F D + |u-| + |P(q)|),
+// D the pose box's larger side: both are differences of potentials computed in double
+// precision from the same pose, and the floor scales with the scene.
 constexpr double kBoundTolerance = 1e-6;
 
 struct VerifyOptions {
