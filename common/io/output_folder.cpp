@@ -9,7 +9,10 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "common/io/provenance.h"
 #include "common/util/errors.h"
@@ -123,6 +126,21 @@ std::string holder_text(int fd) {
   return s;
 }
 
+// The lock files this process holds (device, inode), so that a second lock of the same folder
+// in one process fails instead of waiting for itself.
+std::mutex held_mutex;
+std::set<std::pair<dev_t, ino_t>> held_files;
+
+std::pair<dev_t, ino_t> file_id(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return {0, 0};
+  return {st.st_dev, st.st_ino};
+}
+bool held_here(int fd) {
+  std::lock_guard<std::mutex> lock(held_mutex);
+  return held_files.count(file_id(fd)) > 0;
+}
+
 }  // namespace
 
 FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const std::string& tool)
@@ -145,6 +163,12 @@ FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const 
       throw std::runtime_error(dir + ": another run is writing this folder (" + holder + ", lock " +
                                path_ + "); wait for it to finish, or pass --lock wait");
     }
+    // Waiting for a lock this very process holds would never end.
+    if (held_here(fd_)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw std::logic_error(path_ + ": this process already holds the folder's lock");
+    }
     if (!quiet)
       std::cerr << tool << ": waiting for " << holder << ", which is writing " << dir << " (lock "
                 << path_ << ")" << std::endl;
@@ -155,6 +179,10 @@ FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const 
       ::close(fd_);
       throw std::runtime_error(path_ + ": cannot lock: " + why);
     }
+  }
+  {
+    std::lock_guard<std::mutex> lock(held_mutex);
+    held_files.insert(file_id(fd_));
   }
   // The holder's name, for the refusal message of the next writer. A failure here loses
   // only that message, not the lock.
@@ -167,7 +195,12 @@ FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const 
 }
 
 FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // releases the lock
+  if (fd_ < 0) return;
+  {
+    std::lock_guard<std::mutex> lock(held_mutex);
+    held_files.erase(file_id(fd_));
+  }
+  ::close(fd_);  // releases the lock
 }
 
 std::vector<std::string> remove_run_summary(const std::string& dir) {

@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     o.lock = ebcs::parse_lock_mode(lock_mode);
+    o.keep_lock = true;  // held through --verify and --render, released at exit
     if (render_top_option->count() > 0 && !render)
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})

@@ -630,6 +630,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   res.summary_json = summary_json(o, complex, res);
   write_text_atomically(dir + "/summary.json", res.summary_json);
   write_text_atomically(dir + "/cages.csv", cages_csv(res));
+  if (!o.keep_lock) res.lock.reset();  // a later call into this folder must not wait on it
   return res;
 }
 

@@ -50,6 +50,9 @@ struct SynthesizeOptions {
   // A second run into a folder that a run is writing waits for it (kWait) or fails naming its
   // pid (kFail); the folder stays locked while the run writes (FolderLock).
   LockMode lock = LockMode::kWait;
+  // Keep the lock in SynthesizeResult::lock after returning (ebcs-synthesize does, for
+  // --verify and --render); otherwise it is released when run_synthesis returns.
+  bool keep_lock = false;
   bool quiet = true;
   int top = 5;  // cages per direction in the printed table
   // Which direction options the caller set (on the command line or in a config file); the

@@ -88,6 +88,11 @@ TEST(OutputFolder, LockRefusesASecondHolderNamingTheFirst) {
           << e.what();
     }
   }
+  {
+    // Waiting for a lock this process holds would never end: refused instead.
+    FolderLock first(dir.path(), LockMode::kWait, true, "ebcs-test");
+    EXPECT_THROW(FolderLock(dir.path(), LockMode::kWait, true, "ebcs-test"), std::logic_error);
+  }
   // Released with its holder.
   EXPECT_NO_THROW(FolderLock(dir.path(), LockMode::kFail, true, "ebcs-test"));
   EXPECT_EQ(parse_lock_mode("wait"), LockMode::kWait);
