@@ -38,6 +38,74 @@ std::array<double, 3> lifted_vertex(const Complex& c, int32_t t, int k) {
   p[2] += c.tetrahedron_shift[t][k] * c.period;
   return p;
 }
+
+// The lowest collision-free pose found in a void's candidate tetrahedra (sorted by centroid
+// potential): each tetrahedron's centroid, and from a free centroid a bisection toward each
+// lower vertex (a sample, so in collision) for the last free point on that segment, backed
+// off a tenth toward the centroid (and checked free again). Every
+// point tried lies in its tetrahedron (a convex cell of the void), and all tetrahedra of one
+// is connected to the rest of its tetrahedron, so the energy escape_level[t] - P(q) is sound
+// for any free point q of t exactly as for its centroid (docs/soundness.md); a lower q only
+// tightens it. Candidates are scanned in centroid order, tetrahedra whose lowest vertex is
+// not below the best point are skipped, and the scan ends kAfterFirst tetrahedra after the
+// first free point (cost bounded per void).
+struct FreePose {
+  int32_t tetrahedron = -1;
+  Pose pose;
+  double potential = 0;
+};
+
+FreePose lowest_free_pose(const Complex& c, const std::vector<std::pair<double, int32_t>>& cand,
+                          const CollisionChecker& checker, const std::array<double, 2>& g) {
+  constexpr int kBisections = 10;
+  constexpr double kBackOff = 0.9;
+  constexpr size_t kAfterFirst = 48;  // tetrahedra examined after the first free one
+  FreePose best;
+  size_t examined_after = 0;
+  for (const auto& [centroid_potential, t] : cand) {
+    if (best.tetrahedron >= 0) {
+      if (++examined_after > kAfterFirst) break;
+    }
+    std::array<double, 3> centre = {0, 0, 0}, v[4];
+    for (int k = 0; k < 4; ++k) {
+      v[k] = lifted_vertex(c, t, k);
+      for (int d = 0; d < 3; ++d) centre[size_t(d)] += 0.25 * v[k][size_t(d)];
+    }
+    // The free part of t lies above its lowest vertex: nothing lower can be found in t.
+    double lowest_vertex = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 4; ++k)
+      lowest_vertex = std::min(lowest_vertex, g[0] * v[k][0] + g[1] * v[k][1]);
+    if (best.tetrahedron >= 0 && !(lowest_vertex < best.potential)) continue;
+    const Pose qc = unlift(centre, c.theta_scale);
+    if (checker.in_collision(qc)) continue;
+    auto consider = [&](const Pose& q) {
+      const double p = g[0] * q.x + g[1] * q.y;
+      if (best.tetrahedron < 0 || p < best.potential) best = {t, q, p};
+    };
+    consider(qc);
+    for (int k = 0; k < 4; ++k) {
+      if (!(g[0] * v[k][0] + g[1] * v[k][1] < centroid_potential)) continue;
+      auto at = [&](double w) {
+        std::array<double, 3> x;
+        for (int d = 0; d < 3; ++d)
+          x[size_t(d)] = centre[size_t(d)] + w * (v[k][size_t(d)] - centre[size_t(d)]);
+        return unlift(x, c.theta_scale);
+      };
+      double lo = 0, hi = 1;  // lo: free, hi: the vertex (a sample: in collision)
+      for (int it = 0; it < kBisections; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (checker.in_collision(at(mid)) ? hi : lo) = mid;
+      }
+      // Not the contact itself: a pose kBackOff of the way there keeps a little clearance, so
+      // that a planner (ebcs-verify) can leave it, at a small cost in potential.
+      if (lo > 0) {
+        const Pose q = at(kBackOff * lo);
+        if (!checker.in_collision(q)) consider(q);
+      }
+    }
+  }
+  return best;
+}
 }  // namespace
 
 Pose tetrahedron_centroid_pose(const Complex& c, int32_t t) {
@@ -127,9 +195,11 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
           }
           std::sort(cand.begin(), cand.end());
           out.status[i] = PairStatus::kNoFreeCandidate;
-          for (const auto& [potential, t] : cand) {
-            Pose q = tetrahedron_centroid_pose(c, t);
-            if (checker.in_collision(q)) continue;
+          const FreePose low = lowest_free_pose(c, cand, checker, g);
+          if (low.tetrahedron >= 0) {
+            const int32_t t = low.tetrahedron;
+            const Pose q = low.pose;
+            const double potential = low.potential;
             Cage cg;
             cg.pair = int32_t(i);
             cg.tetrahedron = t;
@@ -156,7 +226,6 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
             out.status[i] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
                             : cg.reachable                      ? PairStatus::kCage
                                                                 : PairStatus::kUnreachable;
-            break;
           }
         }
       });

@@ -7,6 +7,7 @@
 #include "common/io/sha256.h"
 #include "common/io/stage_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -17,7 +18,7 @@
 namespace ebcs {
 
 std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
-  return {{"samples", std::to_string(s.params.samples)},
+  std::map<std::string, std::string> text = {{"samples", std::to_string(s.params.samples)},
           {"seed", std::to_string(s.params.seed)},
           {"nu", exact_text(s.params.nu)},
           {"eps", exact_text(s.params.eps)},
@@ -28,6 +29,11 @@ std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
           {"rho", exact_text(s.geometry.rho)},
           {"part_sha256", s.geometry.part_sha256},
           {"gripper_sha256", s.geometry.gripper_sha256}};
+  if (s.params.refine_rounds > 0) {
+    text["refine_rounds"] = std::to_string(s.params.refine_rounds);
+    text["refine_first_fraction"] = exact_text(s.params.refine_first_fraction);
+  }
+  return text;
 }
 
 // The arrays' bytes, then the parameter lines, hashed in place (the digest of their
@@ -57,6 +63,9 @@ void write_samples(const std::string& path, const SampleSet& s) {
                      f.write("depth", s.depth);
                      f.write("radius", s.radius);
                      f.write("attempt", s.attempt);
+                     f.write("round", s.round.size() == s.size()
+                                          ? s.round
+                                          : std::vector<int32_t>(s.size(), 0));
 
                      write_geometry(f, s.geometry);
 
@@ -71,6 +80,17 @@ void write_samples(const std::string& path, const SampleSet& s) {
                      p.set_attr("depth_backend", s.params.depth_backend);
                      p.set_attr("radius_bound", s.params.radius_bound);
                      p.set_attr("max_attempts", s.params.max_attempts);
+                     p.set_attr("refine_rounds", s.params.refine_rounds);
+                     p.set_attr("refine_first_fraction", s.params.refine_first_fraction);
+
+                     if (!s.refinement.samples_per_round.empty()) {
+                       const RefinementRecord& r = s.refinement;
+                       h5::Group g = f.create_group("refinement");
+                       g.write("samples_per_round", r.samples_per_round);
+                       g.write("attempts_per_round", r.attempts_per_round);
+                       g.write("targets_per_round", r.targets_per_round);
+                       g.write("best_energy_per_round", r.best_energy_per_round);
+                     }
 
                      h5::Group st = f.create_group("sampling");
                      st.set_attr("box_xmin", s.box.xmin);
@@ -112,7 +132,17 @@ static void check_samples(const std::string& path, const SampleSet& s,
       .attr("nu", s.params.nu, [](double v) { return v > 0 && v <= 1; }, "in (0, 1]")
       .attr("eps", s.params.eps, non_negative, "finite and >= 0")
       .attr("samples", s.params.samples, [](int64_t v) { return v >= 0; }, ">= 0")
-      .attr("max_attempts", s.params.max_attempts, [](int64_t v) { return v >= 0; }, ">= 0");
+      .attr("max_attempts", s.params.max_attempts, [](int64_t v) { return v >= 0; }, ">= 0")
+      .attr("refine_rounds", s.params.refine_rounds, [](int64_t v) { return v >= 0; }, ">= 0")
+      .attr("refine_first_fraction", s.params.refine_first_fraction,
+            [](double v) { return v >= 0 && v <= 1; }, "in [0, 1]");
+  // Rounds in order (attempts increase across them), each within the recorded rounds.
+  data.index("round", s.round, 0, s.params.refine_rounds + 1);
+  for (size_t i = 1; i < s.round.size(); ++i)
+    if (s.round[i] < s.round[i - 1])
+      data.fail("round", i, 1, std::to_string(s.round[i]),
+                (">= row " + std::to_string(i - 1) + "'s " + std::to_string(s.round[i - 1]))
+                    .c_str());
   g.attr("rho", s.geometry.rho, positive, "> 0 and finite")
       .attr("rotation_center_x", s.geometry.rotation_center.x, finite, "finite")
       .attr("rotation_center_y", s.geometry.rotation_center.y, finite, "finite");
@@ -144,8 +174,11 @@ SampleSet read_samples(const std::string& path) {
   s.depth = f.read_double("depth");
   s.radius = f.read_double("radius");
   s.attempt = f.read_int64("attempt");
+  // "round" (adaptive refinement) is absent from files of earlier ebcs versions: all uniform.
+  s.round = f.has("round") ? f.read_int32("round") : std::vector<int32_t>(n, 0);
   RowCheck(path, "", n)("depth", s.depth.size())("radius", s.radius.size())("attempt",
-                                                                            s.attempt.size());
+                                                                            s.attempt.size())(
+      "round", s.round.size());
 
   s.geometry = read_geometry(f);
 
@@ -159,6 +192,33 @@ SampleSet read_samples(const std::string& path) {
   s.params.depth_backend = p.attr_string("depth_backend");
   s.params.radius_bound = p.attr_string("radius_bound");
   s.params.max_attempts = p.attr_int("max_attempts");
+  if (p.has_attr("refine_rounds")) {
+    s.params.refine_rounds = p.attr_int("refine_rounds");
+    s.params.refine_first_fraction = p.attr_double("refine_first_fraction");
+  }
+
+  if (f.has("refinement")) {
+    h5::Group g = f.open_group("refinement");
+    RefinementRecord& r = s.refinement;
+    r.samples_per_round = g.read_int64("samples_per_round");
+    r.attempts_per_round = g.read_int64("attempts_per_round");
+    r.targets_per_round = g.read_int64("targets_per_round");
+    r.best_energy_per_round = g.read_double("best_energy_per_round");
+    const size_t rounds = size_t(std::max<int64_t>(s.params.refine_rounds, 0));
+    RowCheck(path, "refinement/", rounds + 1)("samples_per_round", r.samples_per_round.size())(
+        "attempts_per_round", r.attempts_per_round.size());
+    RowCheck(path, "refinement/", rounds)("targets_per_round", r.targets_per_round.size());
+    if (r.best_energy_per_round.size() > rounds)
+      require_rows(path, "refinement/best_energy_per_round", r.best_energy_per_round.size(),
+                   rounds);
+    const ValueCheck rc(path, "refinement/");
+    rc.each("samples_per_round", r.samples_per_round, [](int64_t v) { return v >= 0; }, ">= 0")
+        .each("attempts_per_round", r.attempts_per_round, [](int64_t v) { return v >= 0; },
+              ">= 0")
+        .each("targets_per_round", r.targets_per_round, [](int64_t v) { return v >= 0; }, ">= 0")
+        .each("best_energy_per_round", r.best_energy_per_round,
+              [](double v) { return v == v; }, "a number or +-inf");
+  }
 
   h5::Group st = f.open_group("sampling");
   s.box = {st.attr_double("box_xmin"), st.attr_double("box_ymin"), st.attr_double("box_xmax"),

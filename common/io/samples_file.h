@@ -31,6 +31,23 @@ struct SamplingParameters {
   std::string depth_backend;
   std::string radius_bound;  // "support" or "rho" (see SampleStageOptions)
   int64_t max_attempts = 0;  // 0 = no limit
+  // Adaptive refinement (pipelines/synthesize/refine.h): rounds after the uniform pass (0:
+  // uniform sampling) and the uniform pass's share of the samples. Part of the parameter
+  // text only when rounds > 0, so uniform files keep their identity.
+  int64_t refine_rounds = 0;
+  double refine_first_fraction = 0;
+};
+
+// What adaptive refinement did (pipelines/synthesize/refine.h), kept with its samples so a
+// rerun that reuses them reports the same: per round (0 = the uniform pass) the samples kept,
+// the attempts made and the targets drawn near, and the best escape energy over all
+// directions measured on the samples of the earlier rounds, before that round drew (rounds
+// >= 1; the final value is the run's own best). Empty for uniform sampling.
+struct RefinementRecord {
+  std::vector<int64_t> samples_per_round;
+  std::vector<int64_t> attempts_per_round;
+  std::vector<int64_t> targets_per_round;     // rounds >= 1
+  std::vector<double> best_energy_per_round;  // rounds >= 1 (-inf: no cage yet)
 };
 
 struct SampleSet {
@@ -39,6 +56,9 @@ struct SampleSet {
   std::vector<double> depth;        // penetration-depth lower bound
   std::vector<double> radius;       // sound ball radius in the lifted space
   std::vector<int64_t> attempt;     // attempt index that produced the sample
+  // Adaptive refinement round of each sample (0: the uniform pass); empty means all 0.
+  std::vector<int32_t> round;
+  RefinementRecord refinement;
 
   SamplingParameters params;
   EmbeddedGeometry geometry;  // so later stages need no other input

@@ -63,6 +63,18 @@ int main(int argc, char** argv) {
   number_option(
       app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
       NumberRange::at_least(1).integer());
+  number_option(app.add_option("--refine", o.refine,
+                               "Adaptive refinement rounds after a uniform pass (0: uniform)")
+                    ->capture_default_str(),
+                NumberRange::between(0, 64).integer());
+  number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
+                               "With --refine: share of --samples in the uniform pass")
+                    ->capture_default_str(),
+                NumberRange::between(0, 1, false, true));
+  number_option(app.add_option("--time-budget", o.time_budget,
+                               "With --refine: seconds for the rounds (0: no limit)")
+                    ->capture_default_str(),
+                NumberRange::at_least(0));
   number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
                 NumberRange::at_least(0).integer());
   app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")

@@ -94,8 +94,11 @@ SampleStageOptions sample_options(const SynthesizeOptions& o) {
 
 // The sampling parameters this run records (sampling_parameter_text of what it would write).
 std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in,
-                                                              const SampleStageOptions& so) {
+                                                              const SampleStageOptions& so,
+                                                              const SynthesizeOptions& o) {
   SampleSet s;
+  s.params.refine_rounds = o.refine;
+  s.params.refine_first_fraction = o.refine > 0 ? o.refine_first_fraction : 0;
   s.params.samples = so.samples;
   s.params.seed = so.seed;
   s.params.nu = so.nu;
@@ -182,7 +185,7 @@ void test_failure_point(const char* stage) {
 SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::string& path,
                        SynthesizeResult& res, SummaryGuard& guard) {
   const SampleStageOptions so = sample_options(o);
-  const auto wanted = wanted_sampling_parameters(in, so);
+  const auto wanted = wanted_sampling_parameters(in, so, o);
   SampleSet samples;
   res.reused["samples"] = try_reuse(o.force, path, [&] {
     samples = read_samples(path);
@@ -190,14 +193,28 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   });
   if (res.reused["samples"]) {
     note(o.quiet, "samples: reused " + path);
+    res.refinement = samples.refinement;
     return samples;
   }
   Timer t;
-  samples = sample_poses(in.part, in.gripper, so);
+  if (o.refine > 0) {
+    PersistenceStageOptions po;
+    po.engine = o.engine;
+    po.min_energy = o.min_energy;
+    po.push = o.mode == "push";
+    RefineOptions ro;
+    ro.rounds = o.refine;
+    ro.first_fraction = o.refine_first_fraction;
+    ro.time_budget = o.time_budget;
+    samples = refine_samples(in.part, in.gripper, so, synthesis_angles(o), o.force_bound, po, ro);
+  } else {
+    samples = sample_poses(in.part, in.gripper, so);
+  }
   samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
   samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
   guard.before_change();
   write_samples(path, samples);
+  res.refinement = samples.refinement;
   res.timings["sampling"] = t.seconds();
   if (int64_t(samples.size()) < o.samples) {
     res.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " +
@@ -463,6 +480,23 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   Json& sf = s["stage_files"];
   sf = Json::object();
   for (const auto& [name, hash] : res.stage_hashes) sf[name] = {{"content_sha256", hash}};
+  // "refinement": what the adaptive rounds did (absent for uniform sampling and reused samples).
+  // best_energy has one value per round measured before that round's samples, then the final.
+  if (o.refine > 0 && !res.refinement.samples_per_round.empty()) {
+    const RefinementRecord& r = res.refinement;
+    Json& j = s["refinement"];
+    j["rounds"] = o.refine;
+    j["first_fraction"] = json_number(o.refine_first_fraction);
+    j["samples_per_round"] = r.samples_per_round;
+    j["attempts_per_round"] = r.attempts_per_round;
+    j["targets_per_round"] = r.targets_per_round;
+    j["best_energy"] = Json::array();
+    for (double e : r.best_energy_per_round) j["best_energy"].push_back(json_number(e));
+    const DirectionCages* top0 =
+        res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
+    const Cage* b = top0 ? best_cage(*top0) : nullptr;
+    j["best_energy"].push_back(b ? json_number(b->escape_energy) : Json(nullptr));
+  }
   Json& t = s["timings_s"];
   for (const auto& [k, v] : res.timings) t[k] = json_number(v);
   return s.dump(2) + "\n";

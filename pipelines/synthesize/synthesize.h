@@ -17,6 +17,7 @@
 #include "common/lift/lift.h"
 #include "common/persistence/filtration.h"
 #include "common/persistence/persistence_engine.h"
+#include "pipelines/synthesize/refine.h"
 
 namespace ebcs {
 
@@ -35,6 +36,11 @@ struct SynthesizeOptions {
          theta_scale = 0;
   std::string depth_backend = kDefaultDepthBackend;
   std::string radius_bound = kDefaultRadiusBound;
+  // Adaptive refinement (pipelines/synthesize/refine.h): rounds (0 = uniform sampling), the
+  // share of --samples in the uniform pass, and a time budget for the rounds (0 = none).
+  int refine = kDefaultRefineRounds;
+  double refine_first_fraction = kDefaultRefineFirstFraction;
+  double time_budget = 0;
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
   // evenly spaced over [center - limit, center + limit].
   std::string mode = "gravity";  // or "push"
@@ -90,6 +96,7 @@ struct SynthesizeResult {
   std::vector<DirectionRun> runs;      // per direction, in the order of cages.directions
   std::vector<std::string> removed;    // stale per-direction files removed from the folder
   std::vector<std::string> warnings;   // also printed on stderr unless quiet
+  RefinementRecord refinement;         // what refinement did (also for reused samples)
   std::string summary_json;
   // Stage file name -> the content hash it records in its provenance (summary.json
   // "stage_files"): which files this summary was made from.

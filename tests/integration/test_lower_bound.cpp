@@ -365,7 +365,8 @@ struct Case {
   std::string part, gripper;  // names in data/parts and data/grippers, or scene folders
   double angle;
   int64_t samples;
-  bool scene = false;  // part and gripper of data/scenes/<part>
+  bool scene = false;                 // part and gripper of data/scenes/<part>
+  int refine = kDefaultRefineRounds;  // adaptive refinement rounds (default on; 0: uniform)
 };
 
 int check_case(const Case& k) {
@@ -381,8 +382,11 @@ int check_case(const Case& k) {
   o.seed = 3;
   o.direction = k.angle;
   o.min_energy = 0;  // check every cage, not only those above the paper's u_t
+  o.refine = k.refine;
   const SynthesizeResult r = run_synthesis(o);
   EXPECT_EQ(r.cages.directions.size(), 1u);
+  if (k.refine > 0)  // the refined samples were drawn: refinement did run here
+    EXPECT_EQ(r.refinement.samples_per_round.size(), size_t(k.refine) + 1);
   const DirectionCages& d = r.cages.directions[0];
   const ComplexFile cf = read_complex(dir.file("complex.h5"));
   const auto cc = make_checker(cf.geometry);
@@ -440,7 +444,16 @@ int check_case(const Case& k) {
   return complete;
 }
 
+// Every case runs with the default adaptive refinement (the samples it adds near passages and
+// void bottoms must keep every energy under the certified upper bound); these two also cover
+// uniform sampling and more rounds.
 TEST(LowerBound, Obj1ParallelJaw) { check_case({"obj1", "parallel_jaw_fig5", 90, 20000}); }
+TEST(LowerBound, Obj1ParallelJawUniform) {
+  check_case({"obj1", "parallel_jaw_fig5", 90, 20000, false, 0});
+}
+TEST(LowerBound, Obj7ZymarkThreeRounds) {
+  check_case({"obj7", "zymark_fig5", 90, 20000, false, 3});
+}
 TEST(LowerBound, Obj3Barrett) { check_case({"obj3", "barrett_fig5", 90, 20000}); }
 TEST(LowerBound, Obj5Zymark) { check_case({"obj5", "zymark_fig5", 90, 20000}); }
 TEST(LowerBound, Obj1ParallelJawAt60) { check_case({"obj1", "parallel_jaw_fig5", 60, 20000}); }

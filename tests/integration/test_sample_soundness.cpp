@@ -20,6 +20,7 @@
 #include "common/geometry/shape_io.h"
 #include "common/lift/lift.h"
 #include "common/util/random.h"
+#include "common/sampling/refined_sampling.h"
 #include "stages/sample/sample_stage.h"
 #include "support/sample_compare.h"
 #include "support/test_support.h"
@@ -257,6 +258,53 @@ TEST_P(SampleSoundness, BallsAreInCollision) {
 
 INSTANTIATE_TEST_SUITE_P(RadiusBound, SampleSoundness, ::testing::Values("support", "rho"),
                          [](const auto& info) { return info.param; });
+
+// Refinement samples (common/sampling/refined_sampling.h) get the same sound balls wherever
+// they are drawn: here near targets at the boundary of the collision space (small cubes around
+// uniform samples, where balls are small and free poses close), with both radius rules. Also:
+// every appended sample collides, the attempt indices continue the set's, the rounds are
+// recorded, and a round with no targets draws uniformly.
+TEST_P(SampleSoundness, RefinedBallsAreInCollision) {
+  const std::string bound = GetParam();
+  uint64_t seed = bound == "rho" ? 301 : 211;
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name + " radius_bound=" + bound);
+    const Prepared p = prepare(c);
+    const SampleStageOptions o = options_for(c, bound, 600, ++seed);
+    SampleSet s = sample_poses(p.part, p.gripper, o);
+    const CollisionChecker checker(p.part.shape.pieces, p.gripper.pieces, o.depth_backend);
+    std::vector<RefinementTarget> targets;
+    for (size_t i = 0; i < s.size(); i += 7)
+      targets.push_back({{s.x[i], s.y[i], s.params.theta_scale * s.theta[i]},
+                         2.0 * s.radius[i] + 1e-3 * p.part.rho});
+    const size_t before = s.size();
+    const int64_t before_attempts = s.attempts;
+    sample_near_targets(p.part, p.gripper, targets, 1, 1500, 6000, s);
+    sample_near_targets(p.part, p.gripper, {}, 2, 200, 0, s);
+    ASSERT_EQ(s.size(), before + 1700);
+    ASSERT_EQ(s.round.size(), s.size());
+    EXPECT_EQ(s.round[before - 1], 0);
+    EXPECT_EQ(s.round[before], 1);
+    EXPECT_EQ(s.round.back(), 2);
+    EXPECT_GT(s.attempts, before_attempts + 1700);
+    for (size_t i = 1; i < s.size(); ++i) ASSERT_LT(s.attempt[i - 1], s.attempt[i]);
+    EXPECT_LT(s.attempt.back(), s.attempts);
+    // Refinement samples only: probe their balls.
+    SampleSet refined = s;
+    for (auto* v : {&refined.x, &refined.y, &refined.theta, &refined.depth, &refined.radius})
+      v->erase(v->begin(), v->begin() + long(before));
+    for (size_t i = 0; i < refined.x.size(); ++i) {
+      ASSERT_TRUE(checker.in_collision({refined.x[i], refined.y[i], refined.theta[i]}));
+      ASSERT_GE(refined.theta[i], 0);
+      ASSERT_LT(refined.theta[i], kTwoPi);
+    }
+    refined.attempt.assign(refined.x.size(), 0);
+    refined.round.assign(refined.x.size(), 1);
+    const BallProbe b = probe_balls(checker, refined, 1.0, 32, 16, seed);
+    EXPECT_EQ(b.free, 0u) << b.free << " of " << b.probes << " poses inside " << refined.x.size()
+                          << " refined balls are collision-free" << b.examples;
+  }
+}
 
 // The same probe finds overstated balls: the check above is not vacuous.
 TEST(SampleSoundnessProbe, DetectsOverstatedRadii) {

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -205,9 +206,10 @@ TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   test::TempDir dir;
   const std::string a = dir.file("t1"), b = dir.file("t2"), h = dir.file("hand");
   const int64_t n = 10000;
-  auto r = synthesize(obj1_jaw_args(a, n, 5) + " --threads 1");
+  // Uniform sampling (--refine 0) is what ebcs-sample does by hand.
+  auto r = synthesize(obj1_jaw_args(a, n, 5) + " --refine 0 --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = synthesize(obj1_jaw_args(b, n, 5) + " --threads 2");
+  r = synthesize(obj1_jaw_args(b, n, 5) + " --refine 0 --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_run(a, b, 1);
 
@@ -238,6 +240,62 @@ TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   ASSERT_FALSE(ca.directions.at(0).cages.empty()) << "obj1 in the parallel jaw: no cage at all";
   std::printf("[obj1/jaw n=%lld] %zu cages, best escape energy %.5g\n", (long long)n,
               ca.directions[0].cages.size(), ca.directions[0].cages[0].escape_energy);
+}
+
+// Adaptive refinement (the default): --threads 1 equals --threads 2 on every file; the rounds
+// are recorded in samples.h5 and summary.json, and a rerun reuses them and reports the same.
+TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
+  test::TempDir dir;
+  const std::string a = dir.file("t1"), b = dir.file("t2"), u = dir.file("uniform");
+  const int64_t n = 20000;  // 12,000 uniform: enough for cages to refine
+  auto r = synthesize(obj1_jaw_args(a, n, 5) + " --refine 2 --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = synthesize(obj1_jaw_args(b, n, 5) + " --refine 2 --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const SampleSet sa = read_samples(a + "/samples.h5"), sb = read_samples(b + "/samples.h5");
+  EXPECT_EQ(samples_content_sha256(sa), samples_content_sha256(sb));
+  EXPECT_TRUE(sa.x == sb.x && sa.y == sb.y && sa.theta == sb.theta && sa.radius == sb.radius &&
+              sa.attempt == sb.attempt && sa.round == sb.round);
+  expect_same_run(a, b, 1);
+
+  ASSERT_EQ(sa.size(), size_t(n));
+  std::vector<int64_t> per_round(3, 0);
+  for (int32_t k : sa.round) {
+    ASSERT_TRUE(k >= 0 && k <= 2);
+    ++per_round[size_t(k)];
+  }
+  EXPECT_EQ(per_round[0], std::llround(n * kDefaultRefineFirstFraction));
+  EXPECT_GT(per_round[1], 0);
+  EXPECT_GT(per_round[2], 0);
+  EXPECT_EQ(sa.params.refine_rounds, 2);
+  const auto s = nlohmann::json::parse(test::read_file(a + "/summary.json"));
+  const auto& ref = s.at("refinement");
+  EXPECT_EQ(ref.at("rounds").get<int>(), 2);
+  EXPECT_EQ(ref.at("samples_per_round").get<std::vector<int64_t>>(), per_round);
+  EXPECT_EQ(ref.at("best_energy").size(), 3u);  // before rounds 1 and 2, then the final
+  EXPECT_GT(ref.at("targets_per_round").at(0).get<int64_t>(), 0) << "no target to refine";
+
+  // A rerun reuses everything and reports the same refinement.
+  const std::string before = test::read_file(a + "/summary.json");
+  r = synthesize(obj1_jaw_args(a, n, 5) + " --refine 2 --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(true));
+  const auto again = nlohmann::json::parse(test::read_file(a + "/summary.json"));
+  EXPECT_EQ(again.at("refinement"), ref);
+  // Other rounds are other samples: not reused.
+  r = synthesize(obj1_jaw_args(a, n, 5) + " --refine 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(nlohmann::json::parse(test::read_file(a + "/summary.json"))
+                   .at("reused")
+                   .at("samples")
+                   .get<bool>());
+  // --refine 0: uniform, no refinement record, every sample of round 0.
+  r = synthesize(obj1_jaw_args(u, n, 5) + " --refine 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(nlohmann::json::parse(test::read_file(u + "/summary.json")).contains("refinement"));
+  const SampleSet su = read_samples(u + "/samples.h5");
+  EXPECT_TRUE(std::all_of(su.round.begin(), su.round.end(), [](int32_t k) { return k == 0; }));
+  EXPECT_EQ(su.params.refine_rounds, 0);
 }
 
 // ---------------------------------------------------------------------------------------

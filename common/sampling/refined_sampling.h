@@ -1,0 +1,27 @@
+#pragma once
+// Refinement sampling (docs/design.md, "Adaptive refinement"): colliding poses drawn near given
+// places of the lifted space instead of uniformly in the pose box. Where a sample comes from
+// never matters for soundness: each kept pose gets the same sound radius as a uniform one
+// (CollisionChecker::depth_and_clearance, or the "rho" rule), so the union of balls still lies
+// in the collision space. Deterministic for any thread count: every attempt has its own index
+// (the set's attempt counter continues across rounds) and is a pure function of the seed, that
+// index and the targets.
+#include <cstdint>
+#include <vector>
+
+#include "common/cages/refinement_targets.h"
+#include "common/sampling/sampling.h"
+
+namespace ebcs {
+
+// Appends to `samples` `count` colliding poses of refinement round `round` (>= 1): the first
+// up to `target_attempts` attempts go near `targets` (attempt k of the round to target k mod T,
+// uniform in its cube, theta wrapped; poses outside the pose box are dropped), the rest
+// uniformly in the pose box, as the uniform pass draws them, until `count` are kept. The
+// radius rule and parameters are those recorded in samples.params; samples.attempts counts on
+// and samples.round records the round. Throws InputError when no colliding pose turns up.
+void sample_near_targets(const PartFrame& part, const PreparedShape& gripper,
+                         const std::vector<RefinementTarget>& targets, int round, int64_t count,
+                         int64_t target_attempts, SampleSet& samples);
+
+}  // namespace ebcs

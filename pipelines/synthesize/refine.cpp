@@ -1,0 +1,76 @@
+#include "pipelines/synthesize/refine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/cages/ranking.h"
+#include "common/persistence/filtration.h"
+#include "common/persistence/persistence_engine.h"
+#include "common/sampling/refined_sampling.h"
+#include "common/util/progress.h"
+#include "common/util/timer.h"
+#include "stages/triangulate/triangulate_stage.h"
+
+namespace ebcs {
+
+SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
+                         const SamplingOptions& so, const std::vector<double>& angles, double force,
+                         const PersistenceStageOptions& po, const RefineOptions& o) {
+  Timer total;
+  RefinementRecord rec;
+  const int64_t n = so.samples;
+  // One progress line for all of sampling: the uniform pass, then each round's samples.
+  ProgressBar bar("sampling", n, so.quiet);
+  SamplingOptions first = so;
+  first.quiet = true;
+  if (o.rounds > 0)
+    first.samples = std::max<int64_t>(1, std::llround(double(n) * o.first_fraction));
+  SampleSet s = sample_poses(part, gripper, first);
+  s.params.samples = n;
+  s.params.refine_rounds = o.rounds;
+  s.params.refine_first_fraction = o.rounds > 0 ? o.first_fraction : 0;
+  s.round.assign(s.size(), 0);
+  rec.samples_per_round.push_back(int64_t(s.size()));
+  rec.attempts_per_round.push_back(s.attempts);
+  bar.update(int64_t(s.size()));
+  auto engine = make_persistence_engine("union-find");
+  CageOptions co;
+  // Every cage is a target candidate, also those under u_t: at the uniform pass the best
+  // final cage often still leaks low (its energy then rises once its passage is refined).
+  co.min_energy = 0;
+  co.push_reachability = po.push;
+  for (int r = 1; r <= o.rounds; ++r) {
+    const int64_t want = (n - int64_t(s.size())) / (o.rounds - r + 1);
+    std::vector<RefinementTarget> targets;
+    // Past the time budget a round only draws uniformly (no complex is built).
+    if (!(o.time_budget > 0 && total.seconds() > o.time_budget)) {
+      const ComplexFile complex = run_triangulate_stage(s, TriangulateStageOptions());
+      auto checker = make_checker(complex.geometry);
+      double best = -std::numeric_limits<double>::infinity();
+      for (double angle : angles) {
+        const Filtration f = make_filtration(complex.complex, angle, force);
+        const PersistenceResult pr = engine->compute(complex.complex, f);
+        const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, co);
+        if (const Cage* b = best_cage(d)) best = std::max(best, b->escape_energy);
+        const auto t = refinement_targets(complex.complex, f, pr, d, o.targets);
+        targets.insert(targets.end(), t.begin(), t.end());
+      }
+      rec.best_energy_per_round.push_back(best);
+    }
+    rec.targets_per_round.push_back(int64_t(targets.size()));
+    const int64_t before_attempts = s.attempts;
+    // Attempts near targets: enough for `want` kept at a modest acceptance; what they do not
+    // place (targets in free space) is drawn uniformly, so every round adds `want`.
+    sample_near_targets(part, gripper, targets, r, want, 8 * want, s);
+    rec.samples_per_round.push_back(want);
+    rec.attempts_per_round.push_back(s.attempts - before_attempts);
+    bar.update(int64_t(s.size()));
+  }
+  bar.finish();
+  s.timings["sampling"] = total.seconds();
+  s.refinement = rec;
+  return s;
+}
+
+}  // namespace ebcs

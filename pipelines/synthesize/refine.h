@@ -1,0 +1,35 @@
+#pragma once
+// Adaptive refinement (docs/design.md, "Adaptive refinement"; issue 10): a uniform pass with
+// part of the sample budget, then rounds that draw the rest near the escape passages and void
+// bottoms of every direction's best cages (common/cages/refinement_targets.h), rebuilding the
+// complex in memory between rounds. The result is one sample set for all directions, which
+// the driver then triangulates and sorts as usual, so every soundness argument of a uniform
+// run applies to it unchanged. What the rounds did is in the result's `refinement`.
+#include <cstdint>
+#include <vector>
+
+#include "common/cages/refinement_targets.h"
+#include "common/geometry/shape_io.h"
+#include "common/io/samples_file.h"
+#include "common/sampling/sampling.h"
+#include "stages/persistence/persistence_stage.h"
+
+namespace ebcs {
+
+constexpr int kDefaultRefineRounds = 1;
+constexpr double kDefaultRefineFirstFraction = 0.6;
+
+struct RefineOptions {
+  int rounds = kDefaultRefineRounds;                    // 0: the paper's uniform sampling
+  double first_fraction = kDefaultRefineFirstFraction;  // of the samples, in the uniform pass
+  double time_budget = 0;  // seconds for the rounds (0: none); a round that would start past
+                           // it is skipped and its samples drawn uniformly instead
+  RefinementTargetOptions targets;
+};
+
+SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
+                         const SamplingOptions& sampling, const std::vector<double>& angles,
+                         double force, const PersistenceStageOptions& persistence,
+                         const RefineOptions& options);
+
+}  // namespace ebcs
