@@ -1,11 +1,13 @@
 #include "common/io/output_folder.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -117,12 +119,31 @@ LockMode parse_lock_mode(const std::string& text) {
 
 namespace {
 
-// What the holder wrote into the lock file ("pid 1234 on host"), or "" if nothing yet.
+// What the holder wrote into the lock file ("pid 1234 on host (tool)"), or "" if nothing.
 std::string holder_text(int fd) {
   char buf[256] = {0};
   const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
   std::string s = n > 0 ? std::string(buf, size_t(n)) : "";
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  s = s.substr(0, s.find('\n'));
+  return s;
+}
+
+// The current holder, as it wrote itself into the lock file. A holder writes its line just
+// after it got the lock, so for a moment the file can be empty (a new folder) or still name
+// the previous holder, whose process is gone: read again for up to about a second.
+std::string current_holder(int fd) {
+  const std::string here = " on " + host_name() + " ";
+  std::string s;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    s = holder_text(fd);
+    bool stale = s.empty();
+    if (!stale && s.rfind("pid ", 0) == 0 && s.find(here) != std::string::npos) {
+      const long pid = std::strtol(s.c_str() + 4, nullptr, 10);
+      stale = pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH;
+    }
+    if (!stale) break;
+    ::usleep(50000);
+  }
   return s;
 }
 
@@ -155,7 +176,7 @@ FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const 
       ::close(fd_);
       throw std::runtime_error(path_ + ": cannot lock: " + std::strerror(err));
     }
-    std::string holder = holder_text(fd_);
+    std::string holder = current_holder(fd_);
     if (holder.empty()) holder = "a process that has not yet written its pid";
     if (mode == LockMode::kFail) {
       ::close(fd_);
@@ -188,9 +209,10 @@ FolderLock::FolderLock(const std::string& dir, LockMode mode, bool quiet, const 
   // only that message, not the lock.
   const std::string me =
       "pid " + std::to_string(::getpid()) + " on " + host_name() + " (" + tool + ")\n";
-  if (::ftruncate(fd_, 0) == 0) {
-    const ssize_t n = ::pwrite(fd_, me.data(), me.size(), 0);
-    (void)n;
+  // Written over the old line, then cut to length, so the file is never empty meanwhile.
+  if (::pwrite(fd_, me.data(), me.size(), 0) == ssize_t(me.size())) {
+    const int rc = ::ftruncate(fd_, off_t(me.size()));
+    (void)rc;
   }
 }
 
