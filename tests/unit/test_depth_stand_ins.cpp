@@ -11,6 +11,8 @@
 #include "common/collision/collision_checker.h"
 #include "common/collision/depth_backends.h"
 #include "common/geometry/shape_io.h"
+#include "common/sampling/sampling.h"
+#include "support/test_support.h"
 #include "unit/collision_test_util.h"
 
 namespace ebcs {
@@ -182,6 +184,46 @@ TEST(DepthStandIns, CheckerOnAFineCircle) {
   }
   EXPECT_GT(hits, 600);
   EXPECT_GT(near, 100);  // poses between the stand-ins, decided by the exact pieces
+}
+
+// The whole chain on a 20,000-vertex circle in the parallel jaw: every sampled ball (depth on
+// the stand-in, the stand-in's rotation bound) holds only colliding poses by the exact test.
+TEST(DepthStandIns, FineCircleBallsAreInCollision) {
+  Shape circle;
+  circle.polygons.resize(1);
+  const int n = 20000;
+  for (int k = 0; k < n; ++k)
+    circle.polygons[0].outer.push_back(
+        {5 * std::cos(2 * M_PI * k / n), 5 * std::sin(2 * M_PI * k / n)});
+  const std::string gripper_file = test::data_path("grippers/parallel_jaw_fig5.wkt");
+  const PreparedShape gripper = prepare_shape(read_shape_file(gripper_file));
+  for (const Vec2 centre : {Vec2{0, 0}, Vec2{2.5, 1}}) {  // about the centre, and off it
+    SCOPED_TRACE(centre.x);
+    const PartFrame part = make_part_frame(circle, centre);
+    SamplingOptions o;
+    o.samples = 1500;
+    o.seed = 3;
+    const SampleSet s = sample_poses(part, gripper, o);
+    const CollisionChecker cc(part.shape.pieces, gripper.pieces);
+    ASSERT_EQ(cc.depth_part_pieces()[0].vertices.size(), 64u);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double ts = s.params.theta_scale;
+    size_t free = 0, probes = 0;
+    for (size_t i = 0; i < s.size(); ++i) {
+      ASSERT_TRUE(cc.in_collision({s.x[i], s.y[i], s.theta[i]}));
+      for (int k = 0; k < 16; ++k) {
+        double d[3] = {g(rng), g(rng), g(rng)};
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double r = s.radius[i] * (k < 4 ? 1.0 : std::cbrt(u(rng))) / len;
+        ++probes;
+        free +=
+            !cc.in_collision({s.x[i] + r * d[0], s.y[i] + r * d[1], s.theta[i] + r * d[2] / ts});
+      }
+    }
+    EXPECT_EQ(free, 0u) << "of " << probes << " poses in " << s.size() << " balls";
+  }
 }
 
 }  // namespace
