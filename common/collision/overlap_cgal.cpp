@@ -27,16 +27,22 @@ inline bool left_turn(const Vec2& a, const Vec2& b, const Vec2& c) {
 }
 
 // True if some non-degenerate edge of p has all vertices of q on its closed outer (right) side.
+// The scan of q starts at the vertex that was inside the previous edge: consecutive edges have
+// close normals, so it usually is inside this one too, and two large polygons cost about
+// O(|p| + |q|) predicates instead of O(|p| |q|). The order of the scan does not change the
+// answer.
 bool has_separating_edge(const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
-  const size_t n = p.size();
+  const size_t n = p.size(), m = q.size();
+  size_t hint = 0;
   for (size_t i = 0; i < n; ++i) {
     const Vec2& a = p[i];
     const Vec2& b = p[i + 1 == n ? 0 : i + 1];
     if (a.x == b.x && a.y == b.y) continue;  // repeated vertex: not an edge
     bool all_outside = true;
-    for (const Vec2& v : q) {
-      if (left_turn(a, b, v)) {  // strictly on the inner side
+    for (size_t k = 0, j = hint; k < m; ++k, j = j + 1 == m ? 0 : j + 1) {
+      if (left_turn(a, b, q[j])) {  // strictly on the inner side
         all_outside = false;
+        hint = j;
         break;
       }
     }
