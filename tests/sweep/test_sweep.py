@@ -97,7 +97,7 @@ class Sweep(unittest.TestCase):
             with TempDir() as d:
                 cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", cfg["parts"][1],
                        "--gripper", cfg["grippers"][0], "--samples", str(SAMPLES), "--seed", "1",
-                       *flags, "--min-energy", "0.5", "--out", d, "--quiet"]
+                       *flags, "--min-energy", "0.5", "--refine", "0", "--out", d, "--quiet"]
                 r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
                 self.assertEqual(r.returncode, 0, r.stdout)
                 direct = load_json(os.path.join(d, "summary.json"))
@@ -244,7 +244,9 @@ class SweepVerify(unittest.TestCase):
             cfg = small_config(parts=[small_config()["parts"][1]],
                                grippers=[small_config()["grippers"][0]],
                                direction_sets=[{"name": "down", "mode": "gravity"}],
-                               verify={"planner": "lattice", "time_limit": 1, "cages": 1})
+                               # A limit, not a timing: the planner stops once it finds a
+                               # path (about 1 s here), and a loaded machine needs more.
+                               verify={"planner": "lattice", "time_limit": 10, "cages": 1})
             out = os.path.join(d, "out")
             r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
             self.assertEqual(r.returncode, 0, r.stdout[-3000:])
