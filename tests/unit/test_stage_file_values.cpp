@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "common/io/stage_file.h"
 #include "common/io/verify_file.h"
 #include "common/lift/lift.h"
+#include "common/sampling/refined_sampling.h"
 #include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
@@ -215,6 +217,47 @@ TEST_F(StageFileValues, Samples) {
   if (std::find(names.begin(), names.end(), "round") != names.end())
     ms.push_back(set_int("round", 99));
   check_kind(file("samples.h5"), kSamplesFormat, kSamplesFormatVersion, ms,
+             [](const std::string& p) { read_samples(p); });
+}
+
+// A refined samples file (adaptive refinement: rounds and the refinement group): every value
+// of those datasets is checked too.
+TEST_F(StageFileValues, RefinedSamples) {
+  SampleStageOptions so;
+  so.part_file = test::data_path("scenes/cup/part.wkt");
+  so.gripper_file = test::data_path("scenes/cup/gripper.wkt");
+  so.samples = 600;
+  SampleSet s = run_sample_stage(so);
+  s.params.refine_rounds = 2;
+  s.params.refine_first_fraction = 0.5;
+  s.round.assign(s.size(), 0);
+  const PartFrame part = make_part_frame(read_shape_file(so.part_file), std::nullopt);
+  const PreparedShape gripper = prepare_shape(read_shape_file(so.gripper_file));
+  const std::vector<RefinementTarget> targets = {
+      {{s.x[0], s.y[0], s.params.theta_scale * s.theta[0]}, 1.0}};
+  sample_near_targets(part, gripper, targets, 1, 300, 3000, s);
+  sample_near_targets(part, gripper, {}, 2, 300, 0, s);
+  s.refinement.samples_per_round = {600, 300, 300};
+  s.refinement.attempts_per_round = {1000, 500, 500};
+  s.refinement.targets_per_round = {1, 0};
+  s.refinement.best_energy_per_round = {1.5, 2.5};
+  s.params.samples = int64_t(s.size());
+  const std::string path = file("refined-samples.h5");
+  write_samples(path, s);
+  EXPECT_EQ(read_samples(path).refinement.best_energy_per_round,
+            s.refinement.best_energy_per_round);
+  std::vector<Mutation> ms;
+  add_non_finite(ms, "poses", 3);
+  for (const char* ds : {"depth", "radius"}) add_non_finite(ms, ds);
+  ms.push_back(set_int("attempt", -1));
+  ms.push_back(set_int("round", 3));  // above refine_rounds
+  ms.push_back(set_int("round", -1));
+  ms.push_back(swap_rows("round", 599, 600));  // rounds never decrease
+  for (const char* ds : {"refinement/samples_per_round", "refinement/attempts_per_round",
+                         "refinement/targets_per_round"})
+    ms.push_back(set_int(ds, -1));
+  ms.push_back(set_real("refinement/best_energy_per_round", std::nan("")));
+  check_kind(path, kSamplesFormat, kSamplesFormatVersion, ms,
              [](const std::string& p) { read_samples(p); });
 }
 
