@@ -97,4 +97,13 @@ void sample_near_targets(const PartFrame& part, const PreparedShape& gripper,
   s.acceptance_rate = s.attempts > 0 ? double(s.size()) / double(s.attempts) : 0;
 }
 
+std::vector<RefinementTarget> boundary_targets(const SampleSet& s, double scale) {
+  std::vector<RefinementTarget> out;
+  out.reserve(s.size());
+  const double ts = s.params.theta_scale;
+  for (size_t i = 0; i < s.size(); ++i)
+    out.push_back({{s.x[i], s.y[i], ts * s.theta[i]}, scale * s.radius[i]});
+  return out;
+}
+
 }  // namespace ebcs

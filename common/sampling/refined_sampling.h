@@ -24,4 +24,10 @@ void sample_near_targets(const PartFrame& part, const PreparedShape& gripper,
                          const std::vector<RefinementTarget>& targets, int round, int64_t count,
                          int64_t target_attempts, SampleSet& samples);
 
+// Targets toward the boundary of the collision space, for a round that has no cage to refine
+// (thin walls and thin parts, where the uniform pass leaves every void leaking): a cube of
+// half-width `scale` x radius around each sample, so that the new samples crowd where balls
+// are small (their density around sample i goes as 1 / r_i^3), i.e. near the boundary.
+std::vector<RefinementTarget> boundary_targets(const SampleSet& samples, double scale = 3.0);
+
 }  // namespace ebcs

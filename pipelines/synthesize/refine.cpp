@@ -57,6 +57,8 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
         targets.insert(targets.end(), t.begin(), t.end());
       }
       rec.best_energy_per_round.push_back(best);
+      // No cage anywhere yet: densify toward the collision space's boundary instead.
+      if (targets.empty()) targets = boundary_targets(s);
     }
     rec.targets_per_round.push_back(int64_t(targets.size()));
     const int64_t before_attempts = s.attempts;

@@ -182,6 +182,26 @@ void check_cup(const std::string& scene, double truth) {
 TEST(Scenes, Cup) { check_cup("cup", 3.5); }
 TEST(Scenes, CupLowWall) { check_cup("cup-low-wall", 2.5); }
 
+// The thin stick in the thin-walled cup (scene.toml: 3.5): small balls everywhere, so the
+// uniform pass finds no cage and refinement densifies toward the collision boundary instead
+// (refined_sampling.h, boundary_targets). Every cage it reports stays under the truth.
+TEST(Scenes, StickCupRefinesTowardTheBoundaryAndStaysABound) {
+  test::TempDir dir;
+  const DirectionCages d = run_scene("stick-cup", 50000, dir.path());
+  for (const Cage& c : d.cages)
+    EXPECT_LE(c.escape_energy, 3.5 * (1 + 1e-12))
+        << "ESCAPE ENERGY ABOVE THE TRUE VALUE at (" << c.pose.x << ", " << c.pose.y << ", "
+        << c.pose.theta << ")";
+  const auto s = nlohmann::json::parse(test::read_file(dir.file("summary.json")));
+  const auto& ref = s.at("refinement");
+  EXPECT_EQ(ref.at("best_energy").at(0), "-inf") << "the uniform pass found a cage after all";
+  EXPECT_EQ(ref.at("targets_per_round").at(0).get<int64_t>(),
+            ref.at("samples_per_round").at(0).get<int64_t>())
+      << "one boundary target per uniform sample";
+  std::printf("[scene stick-cup] best escape energy %s\n",
+              d.cages.empty() ? "none" : std::to_string(d.cages[0].escape_energy).c_str());
+}
+
 TEST(Scenes, RingSpinningIsACompleteCage) {
   test::TempDir dir;
   const DirectionCages d = run_scene("ring-spinning", 20000, dir.path());
