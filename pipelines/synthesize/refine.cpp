@@ -43,6 +43,7 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
   for (int r = 1; r <= o.rounds; ++r) {
     const int64_t want = (n - int64_t(s.size())) / (o.rounds - r + 1);
     std::vector<RefinementTarget> targets;
+    bool boundary = false;
     // Past the time budget a round only draws uniformly (no complex is built).
     if (!(o.time_budget > 0 && total.seconds() > o.time_budget)) {
       const ComplexFile complex = run_triangulate_stage(s, TriangulateStageOptions());
@@ -58,13 +59,22 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       }
       rec.best_energy_per_round.push_back(best);
       // No cage anywhere yet: densify toward the collision space's boundary instead.
-      if (targets.empty()) targets = boundary_targets(s);
+      if (targets.empty()) {
+        targets = boundary_targets(s);
+        boundary = true;
+      }
     }
     rec.targets_per_round.push_back(int64_t(targets.size()));
     const int64_t before_attempts = s.attempts;
     // Attempts near targets: enough for `want` kept at a modest acceptance; what they do not
     // place (targets in free space) is drawn uniformly, so every round adds `want`.
-    sample_near_targets(part, gripper, targets, r, want, 8 * want, s);
+    // Boundary densification takes only part of the round: at small sample counts the rest,
+    // drawn uniformly, is what first closes a void (obj1 in the jaw at 8,000 samples has no
+    // cage with the whole round near the boundary, cages in every direction with half).
+    const double share = boundary ? o.boundary_share : 1.0;
+    const int64_t near = int64_t(std::llround(share * double(want)));
+    sample_near_targets(part, gripper, targets, r, near, 8 * near, s);
+    sample_near_targets(part, gripper, {}, r, want - near, 0, s);
     rec.samples_per_round.push_back(want);
     rec.attempts_per_round.push_back(s.attempts - before_attempts);
     bar.update(int64_t(s.size()));

@@ -24,6 +24,9 @@ struct RefineOptions {
   double first_fraction = kDefaultRefineFirstFraction;  // of the samples, in the uniform pass
   double time_budget = 0;  // seconds for the rounds (0: none); a round that would start past
                            // it is skipped and its samples drawn uniformly instead
+  // A round with no cage to refine draws this share of its samples toward the collision
+  // boundary (common/sampling/refined_sampling.h, boundary_targets) and the rest uniformly.
+  double boundary_share = 0.5;
   RefinementTargetOptions targets;
 };
 

@@ -308,7 +308,8 @@ TEST_F(StageFileValues, Filtration) {
   ms.push_back(set_int(d + "order", SimplexId::make(4, 0)));
   ms.push_back(set_int(d + "order", SimplexId::make(1, 1 << 30)));
   ms.push_back(copy_row(d + "order", 100, 101));
-  const Filtration& f = read_filtration(file("filtration.h5")).directions[0];
+  const FiltrationFile whole = read_filtration(file("filtration.h5"));
+  const Filtration& f = whole.directions[0];
   size_t tie = 0, drop = 0;  // a pair of neighbours with equal and with different values
   auto value = [&](int64_t id) { return f.value[SimplexId::dim(id)][SimplexId::index(id)]; };
   for (size_t p = 1; p < f.order.size() && (!tie || !drop); ++p)
