@@ -60,16 +60,14 @@ OmittedCopies::OmittedCopies(const std::vector<std::array<double, 3>>& position,
               [](const Point& a, const Point& b) { return a.z < b.z; });
 }
 
-template <class Depth>
-double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double reach, double zlo,
-                           double zhi, double dz, Depth depth) const {
-  if (!(zlo <= zhi)) return 0;
+template <class Visit>
+void OmittedCopies::for_each_near_column(const std::array<double, 3>& c, double r2, double reach,
+                                         Visit visit) const {
   const double margin_abs = 1e-12 * period_ * period_;
   const int ix0 = std::max(0, int(std::floor((c[0] - reach - x0_) / cell_)));
   const int ix1 = std::min(nx_ - 1, int(std::floor((c[0] + reach - x0_) / cell_)));
   const int iy0 = std::max(0, int(std::floor((c[1] - reach - y0_) / cell_)));
   const int iy1 = std::min(ny_ - 1, int(std::floor((c[1] + reach - y0_) / cell_)));
-  double deepest = 0;
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double ylo = y0_ + iy * cell_;
     const double dy = std::max({0.0, ylo - c[1], c[1] - (ylo + cell_)});
@@ -80,18 +78,27 @@ double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double rea
       const double wc = column_wmax_[col];
       // No point of this column can be within the margin of the sphere.
       if (dx * dx + dy * dy - wc - r2 > 2e-6 * (std::abs(r2) + wc) + margin_abs) continue;
-      const Point* first = points_.data() + column_offset_[col];
-      const Point* last = points_.data() + column_offset_[col + 1];
-      const Point* p =
-          std::lower_bound(first, last, zlo, [](const Point& a, double z) { return a.z < z; });
-      for (; p != last && p->z <= zhi; ++p) {
-        const double ex = p->x - c[0], ey = p->y - c[1], ez = p->z + dz - c[2];
-        const double power = ex * ex + ey * ey + ez * ez - p->w - r2;
-        if (power <= 2e-6 * (std::abs(r2) + p->w) + margin_abs)
-          deepest = std::max(deepest, depth(p->z + dz));
-      }
+      visit(points_.data() + column_offset_[col], points_.data() + column_offset_[col + 1]);
     }
   }
+}
+
+template <class Depth>
+double OmittedCopies::scan(const std::array<double, 3>& c, double r2, double reach, double zlo,
+                           double zhi, double dz, Depth depth) const {
+  if (!(zlo <= zhi)) return 0;
+  const double margin_abs = 1e-12 * period_ * period_;
+  double deepest = 0;
+  for_each_near_column(c, r2, reach, [&](const Point* first, const Point* last) {
+    const Point* p =
+        std::lower_bound(first, last, zlo, [](const Point& a, double z) { return a.z < z; });
+    for (; p != last && p->z <= zhi; ++p) {
+      const double ex = p->x - c[0], ey = p->y - c[1], ez = p->z + dz - c[2];
+      const double power = ex * ex + ey * ey + ez * ez - p->w - r2;
+      if (power <= 2e-6 * (std::abs(r2) + p->w) + margin_abs)
+        deepest = std::max(deepest, depth(p->z + dz));
+    }
+  });
   return deepest;
 }
 
@@ -99,39 +106,24 @@ double OmittedCopies::scan_all_shifts(const std::array<double, 3>& c, double r2,
                                       double a, double b, double lo, double hi) const {
   const double L = period_;
   const double margin_abs = 1e-12 * L * L;
-  const int ix0 = std::max(0, int(std::floor((c[0] - reach - x0_) / cell_)));
-  const int ix1 = std::min(nx_ - 1, int(std::floor((c[0] + reach - x0_) / cell_)));
-  const int iy0 = std::max(0, int(std::floor((c[1] - reach - y0_) / cell_)));
-  const int iy1 = std::min(ny_ - 1, int(std::floor((c[1] + reach - y0_) / cell_)));
   double deepest = 0;
-  for (int iy = iy0; iy <= iy1; ++iy) {
-    const double ylo = y0_ + iy * cell_;
-    const double dy = std::max({0.0, ylo - c[1], c[1] - (ylo + cell_)});
-    for (int ix = ix0; ix <= ix1; ++ix) {
-      const size_t col = size_t(iy) * nx_ + ix;
-      const double xlo = x0_ + ix * cell_;
-      const double dx = std::max({0.0, xlo - c[0], c[0] - (xlo + cell_)});
-      const double wc = column_wmax_[col];
-      if (dx * dx + dy * dy - wc - r2 > 2e-6 * (std::abs(r2) + wc) + margin_abs) continue;
-      const Point* p = points_.data() + column_offset_[col];
-      const Point* last = points_.data() + column_offset_[col + 1];
-      for (; p != last; ++p) {
-        // scan()'s test, power <= 2e-6 (|r2| + w) + margin_abs, solved for the z offset ez of
-        // a copy: ez^2 <= t. The half-width is widened past its rounding, which can only
-        // report more conflicts.
-        const double ex = p->x - c[0], ey = p->y - c[1];
-        const double t = 2e-6 * (std::abs(r2) + p->w) + margin_abs + p->w + r2 - ex * ex - ey * ey;
-        if (t < 0) continue;
-        const double half = std::sqrt(t) * (1 + 1e-9) + 1e-12 * L;
-        // The lowest and highest conflicting copies p->z + k L.
-        const double zl = p->z + std::ceil((c[2] - half - p->z) / L) * L;
-        const double zh = p->z + std::floor((c[2] + half - p->z) / L) * L;
-        if (zl > zh) continue;
-        if (zl <= lo) deepest = std::max(deepest, std::max(a - zl, kTiny));
-        if (zh >= hi) deepest = std::max(deepest, std::max(zh - b, kTiny));
-      }
+  for_each_near_column(c, r2, reach, [&](const Point* p, const Point* last) {
+    for (; p != last; ++p) {
+      // scan()'s test, power <= 2e-6 (|r2| + w) + margin_abs, solved for the z offset ez of
+      // a copy: ez^2 <= t. The half-width is widened past its rounding, which can only
+      // report more conflicts.
+      const double ex = p->x - c[0], ey = p->y - c[1];
+      const double t = 2e-6 * (std::abs(r2) + p->w) + margin_abs + p->w + r2 - ex * ex - ey * ey;
+      if (t < 0) continue;
+      const double half = std::sqrt(t) * (1 + 1e-9) + 1e-12 * L;
+      // The lowest and highest conflicting copies p->z + k L.
+      const double zl = p->z + std::ceil((c[2] - half - p->z) / L) * L;
+      const double zh = p->z + std::floor((c[2] + half - p->z) / L) * L;
+      if (zl > zh) continue;
+      if (zl <= lo) deepest = std::max(deepest, std::max(a - zl, kTiny));
+      if (zh >= hi) deepest = std::max(deepest, std::max(zh - b, kTiny));
     }
-  }
+  });
   return deepest;
 }
 

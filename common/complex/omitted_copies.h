@@ -41,6 +41,12 @@ class OmittedCopies {
   struct Point {
     double x, y, z, w;
   };
+  // Calls visit(first, last) for the points of every grid column that can hold a point
+  // within the conflict margin of sphere (c, r2) (columns within `reach` in x and y).
+  template <class Visit>
+  void for_each_near_column(const std::array<double, 3>& c, double r2, double reach,
+                            Visit visit) const;
+
   // Points of base z in [zlo, zhi], shifted by dz, that conflict; returns the largest
   // depth(z + dz) over them (or 0).
   template <class Depth>
