@@ -92,6 +92,15 @@ SampleStageOptions sample_options(const SynthesizeOptions& o) {
   return so;
 }
 
+// The persistence stage's options of this run (refinement's rounds use them too).
+PersistenceStageOptions persistence_options(const SynthesizeOptions& o) {
+  PersistenceStageOptions po;
+  po.engine = o.engine;
+  po.min_energy = o.min_energy;
+  po.push = o.mode == "push";
+  return po;
+}
+
 // The sampling parameters this run records (sampling_parameter_text of what it would write).
 std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in,
                                                               const SampleStageOptions& so,
@@ -198,10 +207,7 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   }
   Timer t;
   if (o.refine > 0) {
-    PersistenceStageOptions po;
-    po.engine = o.engine;
-    po.min_energy = o.min_energy;
-    po.push = o.mode == "push";
+    const PersistenceStageOptions po = persistence_options(o);
     RefineOptions ro;
     ro.rounds = o.refine;
     ro.first_fraction = o.refine_first_fraction;
@@ -255,10 +261,7 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
 void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
                      const std::vector<double>& angles, SynthesizeResult& res,
                      SummaryGuard& guard) {
-  PersistenceStageOptions po;
-  po.engine = o.engine;
-  po.min_energy = o.min_energy;
-  po.push = o.mode == "push";
+  const PersistenceStageOptions po = persistence_options(o);
   const auto persistence_parameters = persistence_parameter_text(po);
   const std::string complex_hash = complex_content_sha256(complex);
   res.stage_hashes["complex.h5"] = complex_hash;
