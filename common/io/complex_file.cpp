@@ -1,7 +1,6 @@
 #include "common/io/complex_file.h"
 
 #include <cmath>
-#include <cstring>
 #include <utility>
 
 #include "common/io/hdf5_file.h"
@@ -12,22 +11,12 @@
 #include "common/util/errors.h"
 
 namespace ebcs {
-namespace {
-
-template <typename T, size_t K>
-std::vector<T> flatten(const std::vector<std::array<T, K>>& v) {
-  std::vector<T> out(v.size() * K);
-  if (!v.empty()) std::memcpy(out.data(), v.data(), out.size() * sizeof(T));
-  return out;
+std::array<int64_t, 4> complex_rows(const ComplexFile& c) {
+  if (!c.arrays_read) return c.recorded_rows;
+  const Complex& cx = c.complex;
+  return {int64_t(cx.num_vertices()), int64_t(cx.num_edges()), int64_t(cx.num_triangles()),
+          int64_t(cx.num_tetrahedra())};
 }
-template <typename T, size_t K>
-std::vector<std::array<T, K>> unflatten(const std::vector<T>& v) {
-  std::vector<std::array<T, K>> out(v.size() / K);
-  if (!out.empty()) std::memcpy(out.data(), v.data(), out.size() * K * sizeof(T));
-  return out;
-}
-
-}  // namespace
 
 std::string complex_content_sha256(const ComplexFile& c) {
   std::string text = c.samples_content_sha256;
@@ -54,25 +43,25 @@ void write_complex(const std::string& path, const ComplexFile& c) {
                      f.set_attr("padding", c.padding);
 
                      h5::Group v = f.create_group("vertices");
-                     v.write("position", flatten(cx.vertex_position), 3);
+                     v.write_rows("position", cx.vertex_position);
                      v.write("radius", cx.vertex_radius);
                      v.write("sample_index", cx.vertex_sample);
                      v.write("in_alpha", cx.vertex_in_alpha);
                      h5::Group e = f.create_group("edges");
-                     e.write("vertices", flatten(cx.edges), 2);
-                     e.write("shift", flatten(cx.edge_shift), 2);
+                     e.write_rows("vertices", cx.edges);
+                     e.write_rows("shift", cx.edge_shift);
                      e.write("in_alpha", cx.edge_in_alpha);
                      h5::Group t = f.create_group("triangles");
-                     t.write("vertices", flatten(cx.triangles), 3);
-                     t.write("shift", flatten(cx.triangle_shift), 3);
+                     t.write_rows("vertices", cx.triangles);
+                     t.write_rows("shift", cx.triangle_shift);
                      t.write("in_alpha", cx.triangle_in_alpha);
-                     t.write("edges", flatten(cx.triangle_edges), 3);
-                     t.write("cofaces", flatten(cx.triangle_cofaces), 2);
+                     t.write_rows("edges", cx.triangle_edges);
+                     t.write_rows("cofaces", cx.triangle_cofaces);
                      h5::Group k = f.create_group("tetrahedra");
-                     k.write("vertices", flatten(cx.tetrahedra), 4);
-                     k.write("shift", flatten(cx.tetrahedron_shift), 4);
+                     k.write_rows("vertices", cx.tetrahedra);
+                     k.write_rows("shift", cx.tetrahedron_shift);
                      k.write("in_alpha", cx.tetrahedron_in_alpha);
-                     k.write("triangles", flatten(cx.tetrahedron_triangles), 4);
+                     k.write_rows("triangles", cx.tetrahedron_triangles);
                      // (Version 1 also wrote tetrahedra/touches_outside, which no reader used and
                      // any can derive from triangles/cofaces.)
 
@@ -80,8 +69,10 @@ void write_complex(const std::string& path, const ComplexFile& c) {
                    });
 }
 
-ComplexFile read_complex(const std::string& path) {
-  h5::File f = h5::File::open(path, kComplexFormat, kComplexFormatVersion);
+namespace {
+
+// Root attributes, geometry and provenance: everything but the arrays.
+ComplexFile read_header(const h5::File& f, const std::string& path) {
   ComplexFile c;
   Complex& cx = c.complex;
   cx.theta_scale = f.attr_double("theta_scale");
@@ -90,6 +81,8 @@ ComplexFile read_complex(const std::string& path) {
   c.hidden_samples = f.attr_int("hidden_samples");
   c.frame_points = f.attr_int("frame_points");
   c.padding = f.attr_double("padding");
+  const char* names[4] = {"num_vertices", "num_edges", "num_triangles", "num_tetrahedra"};
+  for (int d = 0; d < 4; ++d) c.recorded_rows[size_t(d)] = f.attr_int(names[d]);
   // Checked first: positions are checked against the period.
   const ValueCheck root(path);
   root.attr("theta_scale", cx.theta_scale, rule::positive, "> 0 and finite")
@@ -102,43 +95,74 @@ ComplexFile read_complex(const std::string& path) {
       .attr("padding", c.padding, rule::non_negative, "finite and >= 0")
       .attr("hidden_samples", c.hidden_samples, rule::count, ">= 0")
       .attr("frame_points", c.frame_points, rule::count, ">= 0");
+  for (int d = 0; d < 4; ++d) root.attr(names[d], c.recorded_rows[size_t(d)], rule::count, ">= 0");
 
-  // Read flat (row-major, as stored) so the checks can name the row and column.
+  c.geometry = read_geometry(f);
+  Provenance p = read_provenance(f);
+  c.parameters = p.parameters;
+  c.samples_content_sha256 = c.parameters["samples_content_sha256"];
+  c.parameters.erase("samples_content_sha256");
+  c.parameters.erase("complex_content_sha256");
+  c.threads = p.threads;
+  c.ebcs_version = p.version;
+  c.timings = read_timings(f);
+  c.arrays_read = false;
+  return c;
+}
+
+}  // namespace
+
+ComplexFile read_complex_header(const std::string& path) {
+  h5::File f = h5::File::open(path, kComplexFormat, kComplexFormatVersion);
+  return read_header(f, path);
+}
+
+ComplexFile read_complex(const std::string& path) {
+  h5::File f = h5::File::open(path, kComplexFormat, kComplexFormatVersion);
+  ComplexFile c = read_header(f, path);
+  Complex& cx = c.complex;
+  const ValueCheck root(path);
+  // Read straight into the complex's rows; the checks see them row-major, as stored, so
+  // they can name the row and column.
   h5::Group v = f.open_group("vertices");
-  const std::vector<double> position = v.read_double("position", 3);
+  cx.vertex_position = v.read_rows<double, 3>("position");
+  const auto& position = cx.vertex_position;
   cx.vertex_radius = v.read_double("radius");
   cx.vertex_sample = v.read_int64("sample_index");
   cx.vertex_in_alpha = v.read_uint8("in_alpha");
-  const size_t nv = position.size() / 3;
+  const size_t nv = position.size();
   RowCheck(path, "vertices/", nv)("radius", cx.vertex_radius.size())(
       "sample_index", cx.vertex_sample.size())("in_alpha", cx.vertex_in_alpha.size());
 
   h5::Group e = f.open_group("edges");
-  const std::vector<int32_t> edges = e.read_int32("vertices", 2);
-  const std::vector<int8_t> edge_shift = e.read_int8("shift", 2);
+  cx.edges = e.read_rows<int32_t, 2>("vertices");
+  const auto& edges = cx.edges;
+  cx.edge_shift = e.read_rows<int8_t, 2>("shift");
   cx.edge_in_alpha = e.read_uint8("in_alpha");
-  const size_t ne = edges.size() / 2;
-  RowCheck(path, "edges/", ne)("shift", edge_shift.size() / 2)("in_alpha", cx.edge_in_alpha.size());
+  const size_t ne = edges.size();
+  RowCheck(path, "edges/", ne)("shift", cx.edge_shift.size())("in_alpha", cx.edge_in_alpha.size());
 
   h5::Group t = f.open_group("triangles");
-  const std::vector<int32_t> triangles = t.read_int32("vertices", 3);
-  const std::vector<int8_t> triangle_shift = t.read_int8("shift", 3);
+  cx.triangles = t.read_rows<int32_t, 3>("vertices");
+  const auto& triangles = cx.triangles;
+  cx.triangle_shift = t.read_rows<int8_t, 3>("shift");
   cx.triangle_in_alpha = t.read_uint8("in_alpha");
-  const std::vector<int32_t> triangle_edges = t.read_int32("edges", 3);
-  const std::vector<int32_t> cofaces = t.read_int32("cofaces", 2);
-  const size_t nt = triangles.size() / 3;
-  RowCheck(path, "triangles/", nt)("shift", triangle_shift.size() / 3)(
-      "in_alpha", cx.triangle_in_alpha.size())("edges", triangle_edges.size() / 3)(
-      "cofaces", cofaces.size() / 2);
+  cx.triangle_edges = t.read_rows<int32_t, 3>("edges");
+  cx.triangle_cofaces = t.read_rows<int32_t, 2>("cofaces");
+  const size_t nt = triangles.size();
+  RowCheck(path, "triangles/", nt)("shift", cx.triangle_shift.size())(
+      "in_alpha", cx.triangle_in_alpha.size())("edges", cx.triangle_edges.size())(
+      "cofaces", cx.triangle_cofaces.size());
 
   h5::Group k = f.open_group("tetrahedra");
-  const std::vector<int32_t> tetrahedra = k.read_int32("vertices", 4);
-  const std::vector<int8_t> tetrahedron_shift = k.read_int8("shift", 4);
+  cx.tetrahedra = k.read_rows<int32_t, 4>("vertices");
+  const auto& tetrahedra = cx.tetrahedra;
+  cx.tetrahedron_shift = k.read_rows<int8_t, 4>("shift");
   cx.tetrahedron_in_alpha = k.read_uint8("in_alpha");
-  const std::vector<int32_t> tetrahedron_triangles = k.read_int32("triangles", 4);
-  const size_t nk = tetrahedra.size() / 4;
-  RowCheck(path, "tetrahedra/", nk)("shift", tetrahedron_shift.size() / 4)(
-      "in_alpha", cx.tetrahedron_in_alpha.size())("triangles", tetrahedron_triangles.size() / 4);
+  cx.tetrahedron_triangles = k.read_rows<int32_t, 4>("triangles");
+  const size_t nk = tetrahedra.size();
+  RowCheck(path, "tetrahedra/", nk)("shift", cx.tetrahedron_shift.size())(
+      "in_alpha", cx.tetrahedron_in_alpha.size())("triangles", cx.tetrahedron_triangles.size());
 
   // Every number: a corrupt file must not make later stages compute with NaN or read out of
   // bounds.
@@ -155,17 +179,17 @@ ComplexFile read_complex(const std::string& path) {
       .index("vertices/sample_index", cx.vertex_sample, -1, samples)
       .flag("vertices/in_alpha", cx.vertex_in_alpha)
       .index("edges/vertices", edges, 0, int64_t(nv), 2)
-      .index("edges/shift", edge_shift, 0, 1, 2, 0)
+      .index("edges/shift", cx.edge_shift, 0, 1, 2, 0)
       .flag("edges/in_alpha", cx.edge_in_alpha)
       .index("triangles/vertices", triangles, 0, int64_t(nv), 3)
-      .index("triangles/shift", triangle_shift, 0, 1, 3, 0)
+      .index("triangles/shift", cx.triangle_shift, 0, 1, 3, 0)
       .flag("triangles/in_alpha", cx.triangle_in_alpha)
-      .index("triangles/edges", triangle_edges, 0, int64_t(ne), 3)
-      .index("triangles/cofaces", cofaces, kOutside, int64_t(nk), 2)
+      .index("triangles/edges", cx.triangle_edges, 0, int64_t(ne), 3)
+      .index("triangles/cofaces", cx.triangle_cofaces, kOutside, int64_t(nk), 2)
       .index("tetrahedra/vertices", tetrahedra, 0, int64_t(nv), 4)
-      .index("tetrahedra/shift", tetrahedron_shift, 0, 1, 4, 0)
+      .index("tetrahedra/shift", cx.tetrahedron_shift, 0, 1, 4, 0)
       .flag("tetrahedra/in_alpha", cx.tetrahedron_in_alpha)
-      .index("tetrahedra/triangles", tetrahedron_triangles, 0, int64_t(nt), 4);
+      .index("tetrahedra/triangles", cx.tetrahedron_triangles, 0, int64_t(nt), 4);
   // The recorded counts (what summaries and tools without the arrays show) must be the arrays'.
   const std::pair<const char*, size_t> counts[] = {
       {"num_vertices", nv}, {"num_edges", ne}, {"num_triangles", nt}, {"num_tetrahedra", nk}};
@@ -173,27 +197,7 @@ ComplexFile read_complex(const std::string& path) {
     root.attr(
         name, f.attr_int(name), [n = n](int64_t x) { return x == int64_t(n); },
         ("the rows of its arrays, " + std::to_string(n)).c_str());
-
-  cx.vertex_position = unflatten<double, 3>(position);
-  cx.edges = unflatten<int32_t, 2>(edges);
-  cx.edge_shift = unflatten<int8_t, 2>(edge_shift);
-  cx.triangles = unflatten<int32_t, 3>(triangles);
-  cx.triangle_shift = unflatten<int8_t, 3>(triangle_shift);
-  cx.triangle_edges = unflatten<int32_t, 3>(triangle_edges);
-  cx.triangle_cofaces = unflatten<int32_t, 2>(cofaces);
-  cx.tetrahedra = unflatten<int32_t, 4>(tetrahedra);
-  cx.tetrahedron_shift = unflatten<int8_t, 4>(tetrahedron_shift);
-  cx.tetrahedron_triangles = unflatten<int32_t, 4>(tetrahedron_triangles);
-
-  c.geometry = read_geometry(f);
-  Provenance p = read_provenance(f);
-  c.parameters = p.parameters;
-  c.samples_content_sha256 = c.parameters["samples_content_sha256"];
-  c.parameters.erase("samples_content_sha256");
-  c.parameters.erase("complex_content_sha256");
-  c.threads = p.threads;
-  c.ebcs_version = p.version;
-  c.timings = read_timings(f);
+  c.arrays_read = true;
   return c;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The complex file (format "ebcs-complex", docs/formats.md): what ebcs-triangulate writes and
 // the filtration and persistence stages read. The one owner of that layout.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -28,7 +29,15 @@ struct ComplexFile {
   int64_t threads = 0;
   std::string ebcs_version;  // the ebcs that wrote the file (provenance)
   std::map<std::string, double> timings;
+  // Rows of vertices, edges, triangles and tetrahedra as the file records them (read_*), and
+  // whether `complex` holds the arrays: read_complex_header leaves them empty (false).
+  std::array<int64_t, 4> recorded_rows{};
+  bool arrays_read = true;
 };
+
+// Rows per dimension (vertices, edges, triangles, tetrahedra): the arrays' when read, else
+// the counts the file records.
+std::array<int64_t, 4> complex_rows(const ComplexFile& c);
 
 // A hash of what a complex depends on, independent of file timestamps: the content hash of
 // the samples and the triangulation parameters. Later stages compare it to decide reuse.
@@ -36,5 +45,8 @@ std::string complex_content_sha256(const ComplexFile& c);
 
 void write_complex(const std::string& path, const ComplexFile& c);
 ComplexFile read_complex(const std::string& path);
+// The attributes, geometry and provenance only (what reuse checks and summaries need): no
+// arrays are read, so it costs milliseconds where read_complex reads about 120 MB at 200k.
+ComplexFile read_complex_header(const std::string& path);
 
 }  // namespace ebcs

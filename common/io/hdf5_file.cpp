@@ -496,18 +496,18 @@ Id dataset_plist(const std::vector<hsize_t>& dims, size_t elem) {
 }
 
 template <typename T>
-void write_array(const Group& g, hid_t gid, const std::string& name, const std::vector<T>& v,
+void write_array(const Group& g, hid_t gid, const std::string& name, const T* data, size_t size,
                  size_t cols) {
   quiet();
   require_open(gid, g.path());
   const std::string& file = g.path();
   std::string where = object_path(gid, name);
-  if (cols == 0 || v.size() % cols != 0)
-    throw std::invalid_argument(file + ": dataset '" + where + "': " + std::to_string(v.size()) +
+  if (cols == 0 || size % cols != 0)
+    throw std::invalid_argument(file + ": dataset '" + where + "': " + std::to_string(size) +
                                 " elements do not fill " + std::to_string(cols) + " columns");
   if (g.has(name)) throw std::runtime_error(file + ": dataset '" + where + "' already exists");
   ElementSpec s = spec<T>();
-  hsize_t rows = v.size() / cols;
+  hsize_t rows = size / cols;
   std::vector<hsize_t> dims =
       cols == 1 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, hsize_t(cols)};
   Id space(H5Screate_simple(int(dims.size()), dims.data(), nullptr));
@@ -515,12 +515,15 @@ void write_array(const Group& g, hid_t gid, const std::string& name, const std::
   Id lcpl = intermediate_lcpl();
   Id dset(H5Dcreate2(gid, name.c_str(), s.file, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!dset.ok()) fail_write(file, "cannot create dataset '" + where + "'");
-  if (!v.empty() && H5Dwrite(dset.get(), s.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+  if (size && H5Dwrite(dset.get(), s.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail_write(file, "cannot write dataset '" + where + "'");
 }
 
+// Opens a dataset for reading as T with `cols` columns (the checks of the read_* functions);
+// `n` gets its element count.
 template <typename T>
-std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, size_t cols) {
+OpenDataset open_array(const Group& g, hid_t gid, const std::string& name, size_t cols,
+                       size_t& count) {
   quiet();
   require_open(gid, g.path());
   const std::string& file = g.path();
@@ -551,32 +554,45 @@ std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, si
     n *= x;
   }
   check_storage(file, d, size_t(n), sizeof(T));
-  std::vector<T> out(static_cast<size_t>(n));
-  if (n && H5Dread(d.dset.get(), s.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw InputError(file + ": cannot read dataset '" + d.where +
+  count = size_t(n);
+  return d;
+}
+
+template <typename T>
+void read_opened(const Group& g, OpenDataset& d, size_t count, T* out) {
+  if (count && H5Dread(d.dset.get(), spec<T>().mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+    throw InputError(g.path() + ": cannot read dataset '" + d.where +
                      "' (truncated or corrupt: " + h5_detail() + ")");
+}
+
+template <typename T>
+std::vector<T> read_array(const Group& g, hid_t gid, const std::string& name, size_t cols) {
+  size_t n = 0;
+  OpenDataset d = open_array<T>(g, gid, name, cols, n);
+  std::vector<T> out(n);
+  read_opened(g, d, n, out.data());
   return out;
 }
 
 }  // namespace
 
 void Group::write(const std::string& n, const std::vector<double>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 void Group::write(const std::string& n, const std::vector<float>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 void Group::write(const std::string& n, const std::vector<int64_t>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 void Group::write(const std::string& n, const std::vector<int32_t>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 void Group::write(const std::string& n, const std::vector<int8_t>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 void Group::write(const std::string& n, const std::vector<uint8_t>& v, size_t c) const {
-  write_array(*this, id_, n, v, c);
+  write_array(*this, id_, n, v.data(), v.size(), c);
 }
 std::vector<double> Group::read_double(const std::string& n, size_t c) const {
   return read_array<double>(*this, id_, n, c);
@@ -596,6 +612,33 @@ std::vector<int8_t> Group::read_int8(const std::string& n, size_t c) const {
 std::vector<uint8_t> Group::read_uint8(const std::string& n, size_t c) const {
   return read_array<uint8_t>(*this, id_, n, c);
 }
+
+template <typename T, size_t K>
+void Group::write_rows(const std::string& n, const std::vector<std::array<T, K>>& v) const {
+  static_assert(sizeof(std::array<T, K>) == K * sizeof(T), "rows must be contiguous");
+  write_array(*this, id_, n, v.empty() ? nullptr : v.front().data(), v.size() * K, K);
+}
+template <typename T, size_t K>
+std::vector<std::array<T, K>> Group::read_rows(const std::string& n) const {
+  static_assert(sizeof(std::array<T, K>) == K * sizeof(T), "rows must be contiguous");
+  size_t count = 0;
+  OpenDataset d = open_array<T>(*this, id_, n, K, count);
+  std::vector<std::array<T, K>> out(count / K);
+  read_opened(*this, d, count, out.empty() ? nullptr : out.front().data());
+  return out;
+}
+#define EBCS_H5_ROWS(T, K)                                                                      \
+  template void Group::write_rows<T, K>(const std::string&, const std::vector<std::array<T, K>>&) \
+      const;                                                                                    \
+  template std::vector<std::array<T, K>> Group::read_rows<T, K>(const std::string&) const;
+EBCS_H5_ROWS(double, 3)
+EBCS_H5_ROWS(int32_t, 2)
+EBCS_H5_ROWS(int32_t, 3)
+EBCS_H5_ROWS(int32_t, 4)
+EBCS_H5_ROWS(int8_t, 2)
+EBCS_H5_ROWS(int8_t, 3)
+EBCS_H5_ROWS(int8_t, 4)
+#undef EBCS_H5_ROWS
 
 std::vector<uint64_t> Group::shape(const std::string& name) const {
   quiet();

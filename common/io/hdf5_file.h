@@ -1,6 +1,8 @@
 #pragma once
 // A small RAII layer over the HDF5 C API: the only place in the project that includes hdf5.h.
 // Readers throw ebcs::InputError naming the file for anything missing, foreign or truncated.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -41,6 +43,14 @@ class Group {
   void write(const std::string& name, const std::vector<int8_t>& v, size_t cols = 1) const;
   void write(const std::string& name, const std::vector<uint8_t>& v, size_t cols = 1) const;
   void write_string(const std::string& name, const std::string& text) const;  // a dataset
+  // Rows of K columns written from, and read into, a vector of arrays, without a flat copy
+  // (the complex's simplices: a copy of a 200k-sample complex is about 100 MB of memory to
+  // fault in). The file holds what write(name, flat, K) writes; read_rows checks what
+  // read_*(name, K) checks. Instantiated for double K = 3, int32 K = 2, 3, 4, int8 K = 2, 3, 4.
+  template <typename T, size_t K>
+  void write_rows(const std::string& name, const std::vector<std::array<T, K>>& v) const;
+  template <typename T, size_t K>
+  std::vector<std::array<T, K>> read_rows(const std::string& name) const;
 
   // Readers check the element type exactly (class, size and signedness: an int32 dataset
   // cannot be read with read_int64) and the shape: cols = 1 accepts a 1-D dataset (or 2-D

@@ -3,6 +3,7 @@
 // and format_version, the stage's own datasets, then groups provenance and timings and the
 // `complete` marker; and the readers' checks: a set of columns all have the same rows, and
 // every number read obeys its kind's rules (ValueCheck). Used by every common/io/*_file.cpp.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -62,6 +63,30 @@ inline bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
 inline bool count(int64_t v) { return v >= 0; }
 }  // namespace rule
 
+// A dataset as read, element by element in row-major order: a flat vector, or the rows of a
+// vector of arrays (read_rows) seen as one.
+template <typename T>
+struct FlatView {
+  const T* data;
+  size_t size;
+  FlatView(const std::vector<T>& v) : data(v.data()), size(v.size()) {}
+  template <size_t K>
+  FlatView(const std::vector<std::array<T, K>>& v)
+      : data(v.empty() ? nullptr : v.front().data()), size(v.size() * K) {}
+};
+template <typename C>
+struct FlatElement;
+template <typename T>
+struct FlatElement<std::vector<T>> {
+  using type = T;
+};
+template <typename T, size_t K>
+struct FlatElement<std::vector<std::array<T, K>>> {
+  using type = T;
+};
+template <typename C>
+using flat_element_t = typename FlatElement<C>::type;
+
 // The number checks of a reader, one linear pass each. The first bad element throws
 // InvalidValueError naming the file, the dataset (prefix + name, its path inside the file)
 // and the row: "samples.h5: dataset 'radius' row 17 is -0.5 (must be >= 0)"; with
@@ -72,18 +97,15 @@ class ValueCheck {
   ValueCheck(std::string path, std::string prefix = "")
       : path_(std::move(path)), prefix_(std::move(prefix)) {}
 
-  template <typename T, typename Ok>
-  const ValueCheck& each(const std::string& name, const std::vector<T>& v, Ok ok, const char* rule,
+  template <typename C, typename Ok>
+  const ValueCheck& each(const std::string& name, const C& c, Ok ok, const char* rule,
                          size_t cols = 1, int col = -1) const {
-    const size_t step = col < 0 ? 1 : cols;
-    for (size_t i = col < 0 ? 0 : size_t(col); i < v.size(); i += step)
-      if (!ok(v[i])) fail(name, i, cols, text(v[i]), rule);
-    return *this;
+    return each_view(name, FlatView<flat_element_t<C>>(c), ok, rule, cols, col);
   }
   // Common rules. NaN never passes; +inf only where said.
-  const ValueCheck& finite(const std::string& name, const std::vector<double>& v, size_t cols = 1,
+  const ValueCheck& finite(const std::string& name, FlatView<double> v, size_t cols = 1,
                            int col = -1) const {
-    return each(name, v, rule::finite, "finite", cols, col);
+    return each_view(name, v, rule::finite, "finite", cols, col);
   }
   const ValueCheck& non_negative(const std::string& name, const std::vector<double>& v) const {
     return each(name, v, rule::non_negative, "finite and >= 0");
@@ -95,9 +117,10 @@ class ValueCheck {
   }
   // Poses (x, y, theta), N x 3: x and y finite, theta in [0, 2 pi).
   const ValueCheck& poses(const std::string& name, const std::vector<double>& v) const;
-  template <typename T>
-  const ValueCheck& index(const std::string& name, const std::vector<T>& v, int64_t lo, int64_t hi,
+  template <typename C>
+  const ValueCheck& index(const std::string& name, const C& v, int64_t lo, int64_t hi,
                           size_t cols = 1, int col = -1) const {
+    using T = flat_element_t<C>;
     const std::string rule = "in [" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
     return each(
         name, v, [&](T x) { return int64_t(x) >= lo && int64_t(x) < hi; }, rule.c_str(), cols, col);
@@ -120,6 +143,15 @@ class ValueCheck {
   template <typename T, typename Ok>
   const ValueCheck& attr(const std::string& name, T v, Ok ok, const char* rule) const {
     if (!ok(v)) fail_attr(name, text(v), rule);
+    return *this;
+  }
+
+  template <typename T, typename Ok>
+  const ValueCheck& each_view(const std::string& name, FlatView<T> v, Ok ok, const char* rule,
+                              size_t cols, int col) const {
+    const size_t step = col < 0 ? 1 : cols;
+    for (size_t i = col < 0 ? 0 : size_t(col); i < v.size; i += step)
+      if (!ok(v.data[i])) fail(name, i, cols, text(v.data[i]), rule);
     return *this;
   }
 

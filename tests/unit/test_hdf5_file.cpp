@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -109,6 +110,48 @@ TEST(Hdf5File, RoundTripEveryTypeAndShape) {
   EXPECT_EQ(f.attr_string("format"), "ebcs-test");
   EXPECT_EQ(f.attr_int("format_version"), 1);
   EXPECT_EQ(f.attr_int("complete"), 1);
+}
+
+// Rows written from and read into vectors of arrays are the flat datasets write(name, v, K)
+// gives: either reader reads either writer's dataset, and read_rows checks the columns.
+TEST(Hdf5File, RowsAreTheFlatDatasets) {
+  TempDir dir;
+  std::string path = dir.file("rows.h5");
+  std::vector<std::array<double, 3>> d(300007);  // ~7 MB: chunked, a partial last chunk
+  for (size_t i = 0; i < d.size(); ++i) d[i] = {0.5 * double(i), -double(i), 1e-300 * double(i)};
+  std::vector<std::array<int32_t, 4>> t(1000);
+  for (size_t i = 0; i < t.size(); ++i)
+    t[i] = {int32_t(i), -int32_t(i), int32_t(3 * i), std::numeric_limits<int32_t>::max()};
+  std::vector<std::array<int8_t, 2>> c = {{0, 1}, {-128, 127}, {5, -5}};
+  const std::vector<int32_t> flat3 = ramp<int32_t>(3 * 500, 7);
+  {
+    File f = File::create(path);
+    f.set_format("ebcs-test", 1);
+    f.write_rows("d", d);
+    f.write_rows("t", t);
+    f.write_rows("c", c);
+    f.write_rows("empty", std::vector<std::array<int32_t, 2>>{});
+    f.write("flat3", flat3, 3);
+    f.mark_complete();
+    f.close();
+  }
+  File f = File::open(path, "ebcs-test", 1);
+  EXPECT_EQ((f.read_rows<double, 3>("d")), d);
+  EXPECT_EQ((f.read_rows<int32_t, 4>("t")), t);
+  EXPECT_EQ((f.read_rows<int8_t, 2>("c")), c);
+  EXPECT_TRUE((f.read_rows<int32_t, 2>("empty")).empty());
+  EXPECT_EQ(f.shape("d"), (std::vector<uint64_t>{300007, 3}));
+  EXPECT_EQ(f.shape("empty"), (std::vector<uint64_t>{0, 2}));
+  const std::vector<double> dflat = f.read_double("d", 3);
+  ASSERT_EQ(dflat.size(), 3 * d.size());
+  EXPECT_EQ(dflat[3 * 1234 + 1], d[1234][1]);
+  const auto rows3 = f.read_rows<int32_t, 3>("flat3");
+  ASSERT_EQ(rows3.size(), 500u);
+  EXPECT_EQ(rows3[17][2], flat3[3 * 17 + 2]);
+  // The readers' type and shape checks hold for rows too.
+  EXPECT_THROW((f.read_rows<int32_t, 3>("t")), InputError);  // 4 columns
+  EXPECT_THROW((f.read_rows<int8_t, 4>("t")), InputError);   // int32
+  EXPECT_THROW((f.read_rows<double, 3>("missing")), InputError);
 }
 
 TEST(Hdf5File, ExtremeValuesSurvive) {

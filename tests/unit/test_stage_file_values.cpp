@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -112,7 +113,9 @@ void expect_refused(const std::string& valid, const std::string& format, int64_t
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind(bad + ": ", 0), 0u) << "does not start with the file: " << msg;
     EXPECT_NE(msg.find("'" + m.dataset + "'"), std::string::npos) << "no dataset in: " << msg;
-    if (m.row >= 0) EXPECT_NE(msg.find(" row " + std::to_string(m.row)), std::string::npos) << msg;
+    if (m.row >= 0) {
+      EXPECT_NE(msg.find(" row " + std::to_string(m.row)), std::string::npos) << msg;
+    }
   } catch (const std::exception& e) {
     ADD_FAILURE() << "not an InvalidValueError: " << e.what();
   }
@@ -139,7 +142,9 @@ void check_kind(const std::string& valid, const std::string& format, int64_t ver
     covered.insert(m.dataset);
   }
   for (const auto& [name, n] : rows)
-    if (n > 0) EXPECT_TRUE(covered.count(name)) << format << ": no value check tested for " << name;
+    if (n > 0) {
+      EXPECT_TRUE(covered.count(name)) << format << ": no value check tested for " << name;
+    }
 }
 
 // Small valid files of every kind, made once: the cup scene at 1000 samples (a cage).
@@ -293,6 +298,36 @@ TEST_F(StageFileValues, Complex) {
   }
   check_kind(file("complex.h5"), kComplexFormat, kComplexFormatVersion, ms,
              [](const std::string& p) { read_complex(p); });
+}
+
+// The header alone: what read_complex gives but the arrays, with the recorded row counts.
+TEST_F(StageFileValues, ComplexHeader) {
+  const ComplexFile whole = read_complex(file("complex.h5"));
+  const ComplexFile head = read_complex_header(file("complex.h5"));
+  EXPECT_TRUE(whole.arrays_read);
+  EXPECT_FALSE(head.arrays_read);
+  EXPECT_TRUE(head.complex.vertex_position.empty());
+  EXPECT_TRUE(head.complex.tetrahedra.empty());
+  const std::array<int64_t, 4> rows = {
+      int64_t(complex_->complex.num_vertices()), int64_t(complex_->complex.num_edges()),
+      int64_t(complex_->complex.num_triangles()), int64_t(complex_->complex.num_tetrahedra())};
+  EXPECT_EQ(complex_rows(whole), rows);
+  EXPECT_EQ(complex_rows(head), rows);
+  EXPECT_EQ(complex_rows(*complex_), rows);
+  EXPECT_EQ(complex_content_sha256(head), complex_content_sha256(whole));
+  EXPECT_EQ(head.parameters, whole.parameters);
+  EXPECT_EQ(head.geometry.part_wkt, whole.geometry.part_wkt);
+  EXPECT_EQ(head.complex.theta_scale, whole.complex.theta_scale);
+  EXPECT_EQ(head.hidden_samples, whole.hidden_samples);
+  EXPECT_EQ(head.ebcs_version, whole.ebcs_version);
+  // A tampered array is for the full reader to find: the header reader does not look.
+  const std::string bad = file("complex-count.h5");
+  test::rewrite_h5(file("complex.h5"), bad, kComplexFormat, kComplexFormatVersion,
+                   [](const std::string& n, test::NumericData& d) {
+                     if (n == "vertices/radius") d.real.at(3) = -1;
+                   });
+  EXPECT_NO_THROW(read_complex_header(bad));
+  EXPECT_THROW(read_complex(bad), InvalidValueError);
 }
 
 TEST_F(StageFileValues, Filtration) {
