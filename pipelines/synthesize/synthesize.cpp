@@ -230,6 +230,23 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   return samples;
 }
 
+std::string direction_file(const char* kind, size_t k) {
+  return std::string(kind) + "-" + std::to_string(k) + ".h5";
+}
+
+// Whether direction k's cages file can be reused as it is (then `cages` holds it).
+bool reusable_cages(const SynthesizeOptions& o, size_t k, double angle,
+                    const std::string& complex_hash, CagesFile& cages) {
+  const std::string fpath = o.out_dir + "/" + direction_file("filtration", k),
+                    cpath = o.out_dir + "/" + direction_file("cages", k);
+  const std::string fhash = filtration_content_sha256(complex_hash, {angle}, o.force_bound);
+  return try_reuse(o.force, cpath, [&] {
+    cages = read_cages(cpath);
+    return cages_reusable(cages, fhash, persistence_parameter_text(persistence_options(o)), fpath,
+                          complex_hash);
+  });
+}
+
 ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
                          const std::string& path, SynthesizeResult& res, SummaryGuard& guard) {
   TriangulateStageOptions to;
@@ -237,10 +254,28 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
   const std::string samples_hash = samples_content_sha256(samples);
   res.stage_hashes["samples.h5"] = samples_hash;
   ComplexFile complex;
+  // The header decides reuse. The arrays (about 120 MB at 200k) are read only when some
+  // direction has no reusable cages file: a rerun that reuses every direction (a sweep's cell
+  // summary) reads a few kB of the complex. Arrays that cannot be read redo the complex, as
+  // any unreadable stage file does.
   res.reused["complex"] = try_reuse(o.force, path, [&] {
-    complex = read_complex(path);
+    complex = read_complex_header(path);
     return complex_reusable(complex, samples, samples_hash, to);
   });
+  if (res.reused["complex"]) {
+    const std::vector<double> angles = synthesis_angles(o);
+    const std::string complex_hash = complex_content_sha256(complex);
+    bool arrays_needed = false;
+    for (size_t k = 0; k < angles.size() && !arrays_needed; ++k) {
+      CagesFile unused;
+      arrays_needed = !reusable_cages(o, k, angles[k], complex_hash, unused);
+    }
+    if (arrays_needed)
+      res.reused["complex"] = try_reuse(o.force, path, [&] {
+        complex = read_complex(path);
+        return complex_reusable(complex, samples, samples_hash, to);
+      });
+  }
   if (res.reused["complex"]) {
     note(o.quiet, "complex: reused " + path);
     return complex;
@@ -277,22 +312,23 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
     DirectionRun& run = res.runs[k];
     run.angle_deg = angles[k];
-    run.filtration_file = "filtration-" + std::to_string(k) + ".h5";
-    run.cages_file = "cages-" + std::to_string(k) + ".h5";
+    run.filtration_file = direction_file("filtration", k);
+    run.cages_file = direction_file("cages", k);
     const std::string fpath = o.out_dir + "/" + run.filtration_file,
                       cpath = o.out_dir + "/" + run.cages_file;
     const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound);
     CagesFile cages;
-    run.persistence_reused = try_reuse(o.force, cpath, [&] {
-      cages = read_cages(cpath);
-      return cages_reusable(cages, fhash, persistence_parameters, fpath, complex_hash);
-    });
+    run.persistence_reused = reusable_cages(o, k, angles[k], complex_hash, cages);
     run.filtration_content_sha256 = fhash;
     if (run.persistence_reused) {
       run.cages_content_sha256 = cages_content_sha256(cages);
       per[k] = std::move(cages.directions[0]);
       run.filtration_reused = true;
     } else {
+      // complex_step read the arrays when it saw a direction to compute; the same check here
+      // cannot answer otherwise while this run holds the folder.
+      if (!complex.arrays_read)
+        throw std::logic_error("directions_step: the complex's arrays were not read");
       FiltrationFile ff;
       run.filtration_reused = try_reuse(o.force, fpath, [&] {
         ff = read_filtration(fpath);
@@ -435,10 +471,11 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["depth_backend"] = o.depth_backend;
   p["radius_bound"] = o.radius_bound;
   Json& c = s["complex"];
-  c["vertices"] = complex.complex.num_vertices();
-  c["edges"] = complex.complex.num_edges();
-  c["triangles"] = complex.complex.num_triangles();
-  c["tetrahedra"] = complex.complex.num_tetrahedra();
+  const std::array<int64_t, 4> rows = complex_rows(complex);
+  c["vertices"] = rows[0];
+  c["edges"] = rows[1];
+  c["triangles"] = rows[2];
+  c["tetrahedra"] = rows[3];
   c["euler_characteristic"] = complex.euler_whole;
   c["hidden_samples"] = complex.hidden_samples;
   c["hidden_fraction"] =

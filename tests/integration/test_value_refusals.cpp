@@ -141,5 +141,39 @@ TEST(ValueRefusals, SynthesizeRerunRefusesATamperedFileAndKeepsTheFolder) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+// A rerun reads the complex's arrays only when a direction must be computed: reusing every
+// direction it reads the header (a sweep's cell summary reads a few kB, not the whole
+// complex); once a direction needs them, the arrays are read and checked, and a tampered
+// complex is refused like any other stage file.
+TEST(ValueRefusals, SynthesizeReadsTheComplexArraysOnlyWhenADirectionNeedsThem) {
+  test::TempDir dir;
+  const std::string run = dir.file("run");
+  const std::string push = synthesize(run) + " --mode push --directions 2 --angle-limit 20";
+  auto r = test::run_command(push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string cages_csv = test::read_file(run + "/cages.csv");
+  const std::string copy = dir.file("copy.h5");
+  tamper(run + "/complex.h5", copy, kComplexFormat, kComplexFormatVersion, "vertices/position", 4,
+         kNaN);
+  fs::copy_file(copy, run + "/complex.h5", fs::copy_options::overwrite_existing);
+  // Every direction reused: the arrays are not needed, so not read.
+  r = test::run_command(push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::read_file(run + "/cages.csv"), cages_csv);
+  const std::string summary = test::read_file(run + "/summary.json");
+  EXPECT_NE(summary.find("\"complex\": true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"persistence\": true"), std::string::npos) << summary;
+  // One direction to compute: now the arrays are read, and the NaN is refused.
+  fs::remove(run + "/cages-1.h5");
+  expect_refused(push, run + "/complex.h5", "vertices/position", run + "/complex.h5");
+  // An untampered complex serves the recomputed direction: the same cages as at first.
+  r = test::run_command(push + " --force");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::remove(run + "/cages-1.h5");
+  r = test::run_command(push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::read_file(run + "/cages.csv"), cages_csv);
+}
+
 }  // namespace
 }  // namespace ebcs
