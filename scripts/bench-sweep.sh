@@ -7,7 +7,11 @@
 # kept per cell (200k samples). Prints, never asserts.
 # The workflow's jobs run on one thread each, as many at once as there are cores (the way a
 # throughput sweep is run: jobs, not threads, fill the cores); each ebcs-synthesize run uses
-# every core, as a user running the cells one after the other would.
+# every core, as a user running the cells one after the other would. The synthesize runs are
+# uniform (--refine 0), like the sweep's cells.
+# This machine is shared and its speed drifts by 10% within minutes, so the two sides run in
+# ABBA order (workflow, synthesize, synthesize, workflow; EBCS_BENCH_ROUNDS=1 for one each) and
+# the ratio is of the sums. EBCS_BENCH_KEEP=1 keeps the work folder.
 # Usage: scripts/bench-sweep.sh [samples=200000] [parts=obj1,...,obj7] [grippers=parallel_jaw_fig5,barrett_fig5,zymark_fig5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +22,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 [ -x build/release/bin/ebcs-sweep ] || bash scripts/setup.sh release
 bin=$PWD/build/release/bin
 work=$(mktemp -d "${TMPDIR:-/tmp}/ebcs-bench-sweep-XXXXXX")
-trap 'rm -rf "$work"' EXIT
+[ -n "${EBCS_BENCH_KEEP:-}" ] || trap 'rm -rf "$work"' EXIT
 
 /usr/bin/python3 - "$work" "$PWD/data" "$samples" "$parts" "$grippers" <<'PY'
 import sys, yaml
@@ -39,44 +43,69 @@ for name, cfg in (("push", push), ("four", four)):
 PY
 
 now() { date +%s.%N; }
-echo "bench-sweep: $samples samples, parts $parts, grippers $grippers (+ four-finger gravity), $jobs cores"
-t0=$(now)
-for cfg in push four; do
-  "$bin/ebcs-sweep" "$work/$cfg.yaml" --out "$work/sweep-$cfg" --jobs "$jobs" --quiet >"$work/sweep-$cfg.log" 2>&1 ||
-    { echo "ebcs-sweep failed, log:"; tail -30 "$work/sweep-$cfg.log"; exit 1; }
-done
-t_sweep=$(echo "$(now) - $t0" | bc)
-
-t0=$(now)
-cells=0
+[ -n "${EBCS_BENCH_KEEP:-}" ] && echo "work folder kept: $work"
+rounds="${EBCS_BENCH_ROUNDS:-2}"
+echo "bench-sweep: $samples samples, parts $parts, grippers $grippers (+ four-finger gravity), $jobs cores, $rounds round(s)"
 IFS=, read -ra P <<<"$parts"
 IFS=, read -ra G <<<"$grippers"
-for g in "${G[@]}"; do
-  for p in "${P[@]}"; do
-    "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/$g.wkt --samples "$samples" \
-      --mode push --directions 5 --angle-limit 45 --center 90 --min-energy 0.5 --quiet \
-      --out "$work/synth/$p-$g" >/dev/null 2>&1
-    cells=$((cells + 1))
+
+# The workflow over the grid, into sweep-<name>-<round>; prints its wall time.
+run_sweep() {
+  local round=$1 t0
+  t0=$(now)
+  for cfg in push four; do
+    "$bin/ebcs-sweep" "$work/$cfg.yaml" --out "$work/sweep-$cfg-$round" --jobs "$jobs" --quiet \
+      >"$work/sweep-$cfg-$round.log" 2>&1 ||
+      { echo "ebcs-sweep failed, log:" >&2; tail -30 "$work/sweep-$cfg-$round.log" >&2; exit 1; }
+  done
+  echo "$(now) - $t0" | bc
+}
+
+# One ebcs-synthesize run per cell, into synth-<round>/; prints its wall time.
+run_synth() {
+  local round=$1 t0 g p
+  t0=$(now)
+  for g in "${G[@]}"; do
+    for p in "${P[@]}"; do
+      "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/$g.wkt --samples "$samples" \
+        --mode push --directions 5 --angle-limit 45 --center 90 --min-energy 0.5 --refine 0 --quiet \
+        --out "$work/synth-$round/$p-$g" >/dev/null 2>&1
+    done
+  done
+  for p in "${P[@]:0:3}"; do
+    "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/four_finger_disc_fig5_row1.wkt \
+      --samples "$samples" --mode gravity --direction 90 --min-energy 0.5 --refine 0 --quiet \
+      --out "$work/synth-$round/$p-four" >/dev/null 2>&1
+  done
+  rm -rf "$work/synth-$round"
+  echo "$(now) - $t0" | bc
+}
+
+P3=("${P[@]:0:3}")
+cells=$(( ${#G[@]} * ${#P[@]} + ${#P3[@]} ))
+t_sweep=0
+t_synth=0
+times=""
+for ((r = 1; r <= rounds; r++)); do
+  if (( r % 2 == 1 )); then order="sweep synth"; else order="synth sweep"; fi
+  for side in $order; do
+    t=$(run_$side "$r")
+    times="$times $side$r=$t"
+    if [ "$side" = sweep ]; then t_sweep=$(echo "$t_sweep + $t" | bc); else t_synth=$(echo "$t_synth + $t" | bc); fi
   done
 done
-for p in "${P[@]:0:3}"; do
-  "$bin/ebcs-synthesize" --part data/parts/$p.wkt --gripper data/grippers/four_finger_disc_fig5_row1.wkt \
-    --samples "$samples" --mode gravity --direction 90 --min-energy 0.5 --quiet \
-    --out "$work/synth/$p-four" >/dev/null 2>&1
-  cells=$((cells + 1))
-done
-t_synth=$(echo "$(now) - $t0" | bc)
+echo "wall times (s):$times"
 
 /usr/bin/python3 - "$work" "$t_sweep" "$t_synth" "$cells" <<'PY'
 import csv, sys
 work, t_sweep, t_synth, cells = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
 rows = []
 for name in ("push", "four"):
-    rows += list(csv.DictReader(open(f"{work}/sweep-{name}/aggregate.csv")))
+    rows += list(csv.DictReader(open(f"{work}/sweep-{name}-1/aggregate.csv")))
 kept = [int(r["bytes_kept"]) for r in rows]
 print(f"cells                     {cells} (workflow: {len(rows)})")
-print(f"workflow wall time        {t_sweep:8.1f} s")
-print(f"sum of ebcs-synthesize    {t_synth:8.1f} s")
+print(f"workflow wall time        {t_sweep:8.1f} s   (all rounds)")
+print(f"sum of ebcs-synthesize    {t_synth:8.1f} s   (all rounds)")
 print(f"ratio workflow/synthesize {t_sweep / t_synth:8.3f}   (target <= 1.15)")
 print(f"bytes kept per cell       max {max(kept) / 2**20:.3f} MB, mean {sum(kept) / len(kept) / 2**20:.3f} MB   (target <= 10 MB)")
 PY

@@ -385,8 +385,9 @@ int check_case(const Case& k) {
   o.refine = k.refine;
   const SynthesizeResult r = run_synthesis(o);
   EXPECT_EQ(r.cages.directions.size(), 1u);
-  if (k.refine > 0)  // the refined samples were drawn: refinement did run here
+  if (k.refine > 0) {  // the refined samples were drawn: refinement did run here
     EXPECT_EQ(r.refinement.samples_per_round.size(), size_t(k.refine) + 1);
+  }
   const DirectionCages& d = r.cages.directions[0];
   const ComplexFile cf = read_complex(dir.file("complex.h5"));
   const auto cc = make_checker(cf.geometry);
