@@ -78,11 +78,13 @@ class Sweep(unittest.TestCase):
         self.assertEqual(glob.glob(os.path.join(self.a, "work", "**", "*.h5"), recursive=True), [])
         timings = self.rows("timings.csv")
         stages = {t["stage"] for t in timings}
-        self.assertEqual(stages, {"sample", "triangulate", "filtration", "persistence", "summary"})
-        # One filtration per distinct direction: 60, 90, 120 per run (90 shared by both sets),
-        # one persistence per (direction, mode): 90 twice.
-        self.assertEqual(sum(t["stage"] == "filtration" for t in timings), 4 * 3)
-        self.assertEqual(sum(t["stage"] == "persistence" for t in timings), 4 * 4)
+        self.assertEqual(stages, {"sample", "triangulate", "direction", "summary"})
+        # One direction job (filtration, then persistence per mode) per distinct direction:
+        # 60, 90, 120 per run, 90 shared by both sets and computed for both modes.
+        directions = [t for t in timings if t["stage"] == "direction"]
+        self.assertEqual(len(directions), 4 * 3)
+        self.assertEqual(sorted({(t["direction"], t["mode"]) for t in directions}),
+                         [("120", "push"), ("60", "push"), ("90", "gravity+push")])
 
     def test_a_finished_sweep_has_nothing_left_to_do(self):
         r = run_sweep(self.config, self.a, "--dry-run", "--quiet")
@@ -152,14 +154,18 @@ class Sweep(unittest.TestCase):
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(r.returncode, 0, r.stdout)
         self.assertEqual(job_counts(r.stdout),
-                         {"filtration": 4, "persistence": 4, "summary": 4, "aggregate": 1, "all": 1},
-                         r.stdout)
-        # A persistence option: every persistence and summary job, no sampling or filtration.
+                         {"direction": 4, "summary": 4, "aggregate": 1, "all": 1}, r.stdout)
+        # A persistence option: every direction and summary job, no sampling or triangulation.
         cfg = small_config(keep_intermediates=True, options={"min-energy": 0.25})
         changed = write_config(self.root, cfg, "keep.yaml")
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout),
-                         {"persistence": 16, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
+                         {"direction": 12, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
+        # A summary option: the summaries only.
+        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.5, "top": 3})
+        changed = write_config(self.root, cfg, "keep.yaml")
+        r = run_sweep(changed, c, "--dry-run", "--quiet")
+        self.assertEqual(job_counts(r.stdout), {"summary": 8, "aggregate": 1, "all": 1}, r.stdout)
         # Back to the original: nothing to do.
         keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
         r = run_sweep(keep, c, "--dry-run", "--quiet")

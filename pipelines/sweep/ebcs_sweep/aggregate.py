@@ -60,8 +60,8 @@ def cell_row(plan: Plan, cell, summary: dict, out_dir: str) -> dict:
     for name in ("samples.h5", "complex.h5"):
         kept += file_bytes(os.path.join(run_dir, name))
     for akey in plan.angle_keys(dset):
-        kept += file_bytes(os.path.join(run_dir, "dir", akey, "filtration.h5"))
-        kept += file_bytes(os.path.join(run_dir, "dir", akey, f"cages-{mode}.h5"))
+        kept += file_bytes(os.path.join(run_dir, "dir", akey, "out", "filtration.h5"))
+        kept += file_bytes(os.path.join(run_dir, "dir", akey, "out", f"cages-{mode}.h5"))
     energy = None if best is None else best["escape_energy"]
     return {
         "part": part, "gripper": gripper, "direction_set": dset, "mode": mode,
@@ -119,14 +119,10 @@ def timing_rows(plan: Plan, out_dir: str):
         done = set()
         for dset, ds in plan.sets.items():
             for akey in plan.angle_keys(dset):
-                if akey not in done:
-                    add("filtration", f"benchmarks/{rd}/dir/{akey}/filtration.tsv", p, g, n,
-                        seed, t, akey[1:])
+                if akey not in done:  # filtration and the persistence of its modes
+                    add("direction", f"benchmarks/{rd}/dir/{akey}/direction.tsv", p, g, n,
+                        seed, t, akey[1:], "+".join(plan.akey_modes(akey)))
                     done.add(akey)
-                if (akey, ds.mode) not in done:
-                    add("persistence", f"benchmarks/{rd}/dir/{akey}/persistence-{ds.mode}.tsv",
-                        p, g, n, seed, t, akey[1:], ds.mode)
-                    done.add((akey, ds.mode))
             add("summary", f"benchmarks/{Plan.cell_dir(p, g, dset, n, seed, t)}/summary.tsv",
                 p, g, n, seed, t, "", ds.mode, dset)
     return rows

@@ -19,7 +19,9 @@ class ConfigError(Exception):
 
 
 # ebcs-synthesize options (long names) that a sweep may set under `options:`, and the stage
-# whose job receives them. The summary job receives all of them (it runs ebcs-synthesize).
+# they belong to: the sample job takes the sampling ones, a direction job (filtration and
+# persistence) those of every stage but the summary, and the summary job all of them (each
+# of the last two runs ebcs-synthesize).
 STAGE_OF_OPTION = {
     "nu": "sample",
     "eps": "sample",
@@ -130,10 +132,23 @@ class Plan:
     def angle_keys(self, dset: str) -> list[str]:
         return ["a" + number_text(a) for a in self.sets[dset].angles]
 
+    def akey_modes(self, akey: str) -> list[str]:
+        """The modes whose persistence direction `akey` needs: those of the sets that have it."""
+        return sorted({ds.mode for name, ds in self.sets.items() if akey in self.angle_keys(name)})
+
     def stage_options(self, stage: str) -> list[str]:
         out = []
         for k, v in sorted(self.options.items()):
             if STAGE_OF_OPTION[k] == stage:
+                out += [f"--{k}", v]
+        return out
+
+    def direction_options(self) -> list[str]:
+        """What a direction job's ebcs-synthesize needs: the options of sampling (to reuse the
+        run's samples and complex), filtration and persistence; not the summary's."""
+        out = []
+        for k, v in sorted(self.options.items()):
+            if STAGE_OF_OPTION[k] in ("sample", "filtration", "persistence"):
                 out += [f"--{k}", v]
         return out
 

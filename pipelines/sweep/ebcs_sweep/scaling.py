@@ -16,7 +16,8 @@ import statistics
 import sys
 from collections import defaultdict
 
-STAGES = ["sample", "triangulate", "filtration", "persistence", "summary"]
+# A direction job is the filtration and the persistence of one direction (in one process).
+STAGES = ["sample", "triangulate", "direction", "summary"]
 
 
 def mean_spread(values):
