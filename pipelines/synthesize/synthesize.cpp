@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -247,13 +248,18 @@ bool reusable_cages(const SynthesizeOptions& o, size_t k, double angle,
   });
 }
 
-ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
-                         const std::string& path, SynthesizeResult& res, SummaryGuard& guard) {
+// Fills `complex` (reused, or computed); a computed complex is written to `path` in the
+// background (`write`) while the directions are computed: the write (about 120 MB with
+// checksums at 200k) only reads `complex`. Every later file waits for it (directions_step), so
+// no direction's file is published before the complex it comes from, and a failed write
+// (a full disk) fails the run before anything else is replaced.
+void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const std::string& path,
+                  SynthesizeResult& res, SummaryGuard& guard, ComplexFile& complex,
+                  std::shared_future<void>& write) {
   TriangulateStageOptions to;
   to.quiet = o.quiet;
   const std::string samples_hash = samples_content_sha256(samples);
   res.stage_hashes["samples.h5"] = samples_hash;
-  ComplexFile complex;
   // The header decides reuse. The arrays (about 120 MB at 200k) are read only when some
   // direction has no reusable cages file: a rerun that reuses every direction (a sweep's cell
   // summary) reads a few kB of the complex. Arrays that cannot be read redo the complex, as
@@ -278,22 +284,23 @@ ComplexFile complex_step(const SynthesizeOptions& o, const SampleSet& samples,
   }
   if (res.reused["complex"]) {
     note(o.quiet, "complex: reused " + path);
-    return complex;
+    return;
   }
   note(o.quiet, "triangulating " + std::to_string(samples.size()) + " samples");
   Timer t;
   complex = run_triangulate_stage(samples, to);
   guard.before_change();
-  write_complex(path, complex);
+  write = std::async(std::launch::async, [path, &complex] { write_complex(path, complex); })
+              .share();
   res.timings["triangulation"] = t.seconds();
   note(o.quiet, "triangulation done in " +
                     number_text(std::round(res.timings["triangulation"] * 10) / 10) + " s");
-  return complex;
 }
 
 // Filtration and persistence per direction, directions in parallel; each direction holds only
 // its own order while it runs. Fills res.cages.directions and res.runs in angle order.
 void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
+                     const std::shared_future<void>& complex_written,
                      const std::vector<double>& angles, SynthesizeResult& res,
                      SummaryGuard& guard) {
   const PersistenceStageOptions po = persistence_options(o);
@@ -336,14 +343,18 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
         check_filtration_matches(fpath, 0, ff.directions[0], complex.complex);
         return true;
       });
+      // The filtration file is written while persistence runs (both only read `ff`).
+      std::future<void> filtration_write;
       if (!run.filtration_reused) {
         Timer t;
         FiltrationStageOptions fo;
         fo.angles_deg = {angles[k]};
         fo.force = o.force_bound;
         ff = run_filtration_stage(complex, fo);
+        if (complex_written.valid()) complex_written.get();  // rethrows its error
         guard.before_change();
-        write_filtration(fpath, ff);
+        filtration_write =
+            std::async(std::launch::async, [fpath, &ff] { write_filtration(fpath, ff); });
         run.timings["filtration"] = t.seconds();
       }
       Timer t;
@@ -354,8 +365,10 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
           int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
       out.directions.push_back(
           run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
+      if (filtration_write.valid()) filtration_write.get();  // its error, if any, is the run's
       ff = FiltrationFile();
       run.cages_content_sha256 = cages_content_sha256(out);
+      if (complex_written.valid()) complex_written.get();  // (a reused filtration did not wait)
       guard.before_change();
       write_cages(cpath, out);
       run.timings["persistence"] = t.seconds();
@@ -681,11 +694,16 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
 
   SampleSet samples = samples_step(o, in, dir + "/samples.h5", res, guard);
   test_failure_point("samples");
-  const ComplexFile complex = complex_step(o, samples, dir + "/complex.h5", res, guard);
+  ComplexFile complex;
+  // Declared after `complex`: an exception unwinding from here waits for the write to end
+  // before `complex` goes.
+  std::shared_future<void> complex_write;
+  complex_step(o, samples, dir + "/complex.h5", res, guard, complex, complex_write);
+  if (complex_write.valid() && std::getenv("EBCS_TEST_FAIL_AFTER")) complex_write.get();
   test_failure_point("complex");
   samples = SampleSet();  // the complex carries all later stages need
   Timer directions_time;
-  directions_step(o, complex, angles, res, guard);
+  directions_step(o, complex, complex_write, angles, res, guard);
   const double directions_wall = directions_time.seconds();
   res.removed = remove_stale_direction_files(dir, angles.size(), guard);
   for (const std::string& f : res.removed)
@@ -700,6 +718,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
                            ") resolve narrower voids, and a lower --min-energy keeps weaker cages");
   for (size_t i = early_warnings; i < res.warnings.size(); ++i) warn(o.quiet, res.warnings[i]);
 
+  if (complex_write.valid()) complex_write.get();  // written (or its error) before the summary
   finish_timings(res, directions_wall, total.seconds());
   res.summary_json = summary_json(o, complex, res);
   write_text_atomically(dir + "/summary.json", res.summary_json);
