@@ -248,36 +248,43 @@ int main(int argc, char** argv) {
         obj1_bare = std::min(obj1_bare, since(t0));
       }
     }
-    // Best of three cold processes, each into a fresh folder (nothing to reuse).
+    // Best of three cold processes, each into a fresh folder (nothing to reuse): uniform
+    // sampling (--refine 0, the paper's method, what the target was set for) and the default
+    // (adaptive refinement, which builds a complex of 60% of the samples first).
     const std::string exe = std::string(EBCS_BIN_DIR) + "/ebcs-synthesize";
-    double t_cold = 1e300;
-    int rc = 0;
-    uintmax_t bytes = 0;
-    for (int rep = 0; rep < 3; ++rep) {
-      TempDir dir;
-      const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" +
-                              jaw_path() + "' --samples " + std::to_string(n) + " --out '" +
-                              dir.path + "/out' >/dev/null";
-      const auto t0 = Clock::now();
-      rc = std::system(cmd.c_str());
-      const double t = since(t0);
-      if (rc != 0) break;
-      t_cold = std::min(t_cold, t);
-      bytes = 0;
-      for (const auto& f : std::filesystem::recursive_directory_iterator(dir.path + "/out"))
-        if (f.is_regular_file()) bytes += f.file_size();
-    }
     std::printf(
         "\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
         (long long)n);
-    if (rc != 0) {
-      std::printf("    ebcs-synthesize failed (status %d): %s\n", rc, exe.c_str());
-    } else {
-      std::printf("    ebcs-synthesize       %8.2f s   best of 3 (%.0f MB written)\n", t_cold,
-                  bytes / 1e6);
-      std::printf("    bare CGAL regular     %8.2f s   best of 3\n", obj1_bare);
-      std::printf("    ratio process / bare  %8.2f x   (target <= 2.5x)\n", t_cold / obj1_bare);
+    for (const char* refine : {"0", "1"}) {
+      double t_cold = 1e300;
+      int rc = 0;
+      uintmax_t bytes = 0;
+      for (int rep = 0; rep < 3; ++rep) {
+        TempDir dir;
+        const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" +
+                                jaw_path() + "' --samples " + std::to_string(n) + " --refine " +
+                                refine + " --out '" + dir.path + "/out' >/dev/null";
+        const auto t0 = Clock::now();
+        rc = std::system(cmd.c_str());
+        const double t = since(t0);
+        if (rc != 0) break;
+        t_cold = std::min(t_cold, t);
+        bytes = 0;
+        for (const auto& f : std::filesystem::recursive_directory_iterator(dir.path + "/out"))
+          if (f.is_regular_file()) bytes += f.file_size();
+      }
+      const bool uniform = std::string(refine) == "0";
+      if (rc != 0) {
+        std::printf("    ebcs-synthesize --refine %s failed (status %d): %s\n", refine, rc,
+                    exe.c_str());
+        continue;
+      }
+      std::printf("    ebcs-synthesize --refine %s  %6.2f s   best of 3 (%.0f MB written)%s\n",
+                  refine, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
+      std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
+                  uniform ? "(target <= 2.5x)" : "(refined: two triangulations)");
     }
+    std::printf("    bare CGAL regular     %8.2f s   best of 3\n", obj1_bare);
   }
   std::printf("\npeak RSS of the whole run: %.0f MB\n", peak_rss_mb());
   return 0;
