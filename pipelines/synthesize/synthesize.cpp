@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -182,11 +183,13 @@ class SummaryGuard {
 
 // Test-only (docs/cli.md): with EBCS_TEST_FAIL_AFTER=<stage> the run fails (exit 1) right
 // after that stage, so tests can check what a run that fails midway leaves in its folder.
-void test_failure_point(const char* stage) {
+// The stage's file is written by then (`pending`: its background write, waited for).
+void test_failure_point(const char* stage, const std::shared_future<void>* pending = nullptr) {
   const char* v = std::getenv("EBCS_TEST_FAIL_AFTER");
-  if (v && std::string(v) == stage)
-    throw std::runtime_error(std::string("EBCS_TEST_FAIL_AFTER=") + stage +
-                             ": failing after that stage, as asked (a test hook)");
+  if (!v || std::string(v) != stage) return;
+  if (pending && pending->valid()) pending->get();
+  throw std::runtime_error(std::string("EBCS_TEST_FAIL_AFTER=") + stage +
+                           ": failing after that stage, as asked (a test hook)");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -253,9 +256,13 @@ bool reusable_cages(const SynthesizeOptions& o, size_t k, double angle,
 // checksums at 200k) only reads `complex`. Every later file waits for it (directions_step), so
 // no direction's file is published before the complex it comes from, and a failed write
 // (a full disk) fails the run before anything else is replaced.
+//
+// Reusing the complex, it checks every direction's cages file; `reusable` gets one entry per
+// direction (the file when it can be reused), so that directions_step reads none again.
 void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const std::string& path,
                   SynthesizeResult& res, SummaryGuard& guard, ComplexFile& complex,
-                  std::shared_future<void>& write) {
+                  std::shared_future<void>& write,
+                  std::vector<std::optional<CagesFile>>& reusable) {
   TriangulateStageOptions to;
   to.quiet = o.quiet;
   const std::string samples_hash = samples_content_sha256(samples);
@@ -272,15 +279,20 @@ void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const st
     const std::vector<double> angles = synthesis_angles(o);
     const std::string complex_hash = complex_content_sha256(complex);
     bool arrays_needed = false;
-    for (size_t k = 0; k < angles.size() && !arrays_needed; ++k) {
-      CagesFile unused;
-      arrays_needed = !reusable_cages(o, k, angles[k], complex_hash, unused);
+    reusable.assign(angles.size(), std::nullopt);
+    for (size_t k = 0; k < angles.size(); ++k) {
+      CagesFile cages;
+      if (reusable_cages(o, k, angles[k], complex_hash, cages))
+        reusable[k] = std::move(cages);
+      else
+        arrays_needed = true;
     }
     if (arrays_needed)
       res.reused["complex"] = try_reuse(o.force, path, [&] {
         complex = read_complex(path);
         return complex_reusable(complex, samples, samples_hash, to);
       });
+    if (!res.reused["complex"]) reusable.clear();  // a new complex: directions_step checks
   }
   if (res.reused["complex"]) {
     note(o.quiet, "complex: reused " + path);
@@ -299,8 +311,10 @@ void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const st
 
 // Filtration and persistence per direction, directions in parallel; each direction holds only
 // its own order while it runs. Fills res.cages.directions and res.runs in angle order.
+// `checked`: complex_step's reuse check of each direction's cages file (empty: not made).
 void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
                      const std::shared_future<void>& complex_written,
+                     std::vector<std::optional<CagesFile>>& checked,
                      const std::vector<double>& angles, SynthesizeResult& res,
                      SummaryGuard& guard) {
   const PersistenceStageOptions po = persistence_options(o);
@@ -325,15 +339,18 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
                       cpath = o.out_dir + "/" + run.cages_file;
     const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound);
     CagesFile cages;
-    run.persistence_reused = reusable_cages(o, k, angles[k], complex_hash, cages);
+    if (checked.empty()) {
+      run.persistence_reused = reusable_cages(o, k, angles[k], complex_hash, cages);
+    } else if ((run.persistence_reused = checked[k].has_value())) {
+      cages = std::move(*checked[k]);
+    }
     run.filtration_content_sha256 = fhash;
     if (run.persistence_reused) {
       run.cages_content_sha256 = cages_content_sha256(cages);
       per[k] = std::move(cages.directions[0]);
       run.filtration_reused = true;
     } else {
-      // complex_step read the arrays when it saw a direction to compute; the same check here
-      // cannot answer otherwise while this run holds the folder.
+      // complex_step read the arrays when its check found a direction to compute.
       if (!complex.arrays_read)
         throw std::logic_error("directions_step: the complex's arrays were not read");
       FiltrationFile ff;
@@ -698,12 +715,13 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
   // Declared after `complex`: an exception unwinding from here waits for the write to end
   // before `complex` goes.
   std::shared_future<void> complex_write;
-  complex_step(o, samples, dir + "/complex.h5", res, guard, complex, complex_write);
-  if (complex_write.valid() && std::getenv("EBCS_TEST_FAIL_AFTER")) complex_write.get();
-  test_failure_point("complex");
+  std::vector<std::optional<CagesFile>> reusable_cages_files;
+  complex_step(o, samples, dir + "/complex.h5", res, guard, complex, complex_write,
+               reusable_cages_files);
+  test_failure_point("complex", &complex_write);
   samples = SampleSet();  // the complex carries all later stages need
   Timer directions_time;
-  directions_step(o, complex, complex_write, angles, res, guard);
+  directions_step(o, complex, complex_write, reusable_cages_files, angles, res, guard);
   const double directions_wall = directions_time.seconds();
   res.removed = remove_stale_direction_files(dir, angles.size(), guard);
   for (const std::string& f : res.removed)

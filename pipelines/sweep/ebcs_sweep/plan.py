@@ -136,27 +136,25 @@ class Plan:
         """The modes whose persistence direction `akey` needs: those of the sets that have it."""
         return sorted({ds.mode for name, ds in self.sets.items() if akey in self.angle_keys(name)})
 
-    def stage_options(self, stage: str) -> list[str]:
+    def options_of(self, *stages: str) -> list[str]:
+        """The config's options that belong to these stages (all of them with none named),
+        as ebcs-synthesize flags in key order."""
         out = []
         for k, v in sorted(self.options.items()):
-            if STAGE_OF_OPTION[k] == stage:
+            if not stages or STAGE_OF_OPTION[k] in stages:
                 out += [f"--{k}", v]
         return out
+
+    def stage_options(self, stage: str) -> list[str]:
+        return self.options_of(stage)
 
     def direction_options(self) -> list[str]:
         """What a direction job's ebcs-synthesize needs: the options of sampling (to reuse the
         run's samples and complex), filtration and persistence; not the summary's."""
-        out = []
-        for k, v in sorted(self.options.items()):
-            if STAGE_OF_OPTION[k] in ("sample", "filtration", "persistence"):
-                out += [f"--{k}", v]
-        return out
+        return self.options_of("sample", "filtration", "persistence")
 
     def synthesize_options(self) -> list[str]:
-        out = []
-        for k, v in sorted(self.options.items()):
-            out += [f"--{k}", v]
-        return out
+        return self.options_of()
 
     def gripper_path(self, name: str) -> str:
         g = self.grippers[name]
