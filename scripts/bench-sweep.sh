@@ -28,18 +28,19 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/ebcs-bench-sweep-XXXXXX")
 import sys, yaml
 work, data, samples, parts, grippers = sys.argv[1:]
 parts = parts.split(",")
-push = {"name": "fig5-push", "parts": [f"{data}/parts/{p}.wkt" for p in parts],
-        "grippers": [f"{data}/grippers/{g}.wkt" for g in grippers.split(",")],
-        "direction_sets": [{"name": "push5", "mode": "push", "directions": 5,
-                            "angle_limit": 45, "center": 90}],
-        "samples": [int(samples)], "seeds": [1], "threads": [1], "options": {"min-energy": 0.5},
-        "render": False}  # the same work as the ebcs-synthesize runs, which draw nothing
-four = dict(push, name="fig5-four-finger",
-            parts=[f"{data}/parts/{p}.wkt" for p in parts[:3]],
-            grippers=[f"{data}/grippers/four_finger_disc_fig5_row1.wkt"],
-            direction_sets=[{"name": "down", "mode": "gravity", "direction": 90}])
-for name, cfg in (("push", push), ("four", four)):
-    yaml.safe_dump(cfg, open(f"{work}/{name}.yaml", "w"), sort_keys=False)
+# One sweep of two grids, as configs/sweeps/paper-fig5.yaml: the push cells and the
+# four-finger gravity cells share one Snakemake run (one start, one schedule).
+cfg = {"name": "fig5",
+       "grids": [{"parts": [f"{data}/parts/{p}.wkt" for p in parts],
+                  "grippers": [f"{data}/grippers/{g}.wkt" for g in grippers.split(",")],
+                  "direction_sets": [{"name": "push5", "mode": "push", "directions": 5,
+                                      "angle_limit": 45, "center": 90}]},
+                 {"parts": [f"{data}/parts/{p}.wkt" for p in parts[:3]],
+                  "grippers": [f"{data}/grippers/four_finger_disc_fig5_row1.wkt"],
+                  "direction_sets": [{"name": "down", "mode": "gravity", "direction": 90}]}],
+       "samples": [int(samples)], "seeds": [1], "threads": [1], "options": {"min-energy": 0.5},
+       "render": False}  # the same work as the ebcs-synthesize runs, which draw nothing
+yaml.safe_dump(cfg, open(f"{work}/fig5.yaml", "w"), sort_keys=False)
 PY
 
 now() { date +%s.%N; }
@@ -49,15 +50,13 @@ echo "bench-sweep: $samples samples, parts $parts, grippers $grippers (+ four-fi
 IFS=, read -ra P <<<"$parts"
 IFS=, read -ra G <<<"$grippers"
 
-# The workflow over the grid, into sweep-<name>-<round>; prints its wall time.
+# The workflow over the grid, into sweep-<round>; prints its wall time.
 run_sweep() {
   local round=$1 t0
   t0=$(now)
-  for cfg in push four; do
-    "$bin/ebcs-sweep" "$work/$cfg.yaml" --out "$work/sweep-$cfg-$round" --jobs "$jobs" --quiet \
-      >"$work/sweep-$cfg-$round.log" 2>&1 ||
-      { echo "ebcs-sweep failed, log:" >&2; tail -30 "$work/sweep-$cfg-$round.log" >&2; exit 1; }
-  done
+  "$bin/ebcs-sweep" "$work/fig5.yaml" --out "$work/sweep-$round" --jobs "$jobs" --quiet \
+    >"$work/sweep-$round.log" 2>&1 ||
+    { echo "ebcs-sweep failed, log:" >&2; tail -30 "$work/sweep-$round.log" >&2; exit 1; }
   echo "$(now) - $t0" | bc
 }
 
@@ -99,9 +98,7 @@ echo "wall times (s):$times"
 /usr/bin/python3 - "$work" "$t_sweep" "$t_synth" "$cells" <<'PY'
 import csv, sys
 work, t_sweep, t_synth, cells = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
-rows = []
-for name in ("push", "four"):
-    rows += list(csv.DictReader(open(f"{work}/sweep-{name}-1/aggregate.csv")))
+rows = list(csv.DictReader(open(f"{work}/sweep-1/aggregate.csv")))
 kept = [int(r["bytes_kept"]) for r in rows]
 print(f"cells                     {cells} (workflow: {len(rows)})")
 print(f"workflow wall time        {t_sweep:8.1f} s   (all rounds)")

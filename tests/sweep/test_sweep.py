@@ -142,6 +142,40 @@ class Sweep(unittest.TestCase):
         for f in files:
             self.assertEqual(read_bytes(os.path.join(b, f)), read_bytes(os.path.join(self.a, f)), f)
 
+    def test_grids_run_the_union_of_their_cells(self):
+        # Two grids in one sweep: (obj1, obj3) x the jaw file x both sets, and obj3 x the
+        # generated jaw x push3. Every cell is one of the full grid's, so its files must be
+        # the same bytes; the generated jaw's direction 90 is pushed only (no gravity set).
+        cfg = small_config()
+        del cfg["parts"], cfg["grippers"], cfg["direction_sets"]
+        full = small_config()
+        cfg["grids"] = [
+            {"parts": full["parts"], "grippers": full["grippers"][:1],
+             "direction_sets": full["direction_sets"]},
+            {"parts": full["parts"][1:], "grippers": full["grippers"][1:],
+             "direction_sets": full["direction_sets"][1:]},
+        ]
+        g = os.path.join(self.root, "grids")
+        r = run_sweep(write_config(self.root, cfg, "grids.yaml"), g, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        with open(os.path.join(g, "aggregate.csv")) as f:
+            rows = list(csv.DictReader(f))
+        gen = "parallel-jaw-jaw_width3.8-jaw_height6.1-opening12"
+        self.assertEqual([(r["part"], r["gripper"], r["direction_set"]) for r in rows], [
+            ("obj1", "parallel_jaw_fig5", "down"), ("obj1", "parallel_jaw_fig5", "push3"),
+            ("obj3", gen, "push3"),
+            ("obj3", "parallel_jaw_fig5", "down"), ("obj3", "parallel_jaw_fig5", "push3")])
+        cells = [f for f in result_files(g) if f.startswith("cells")]
+        self.assertEqual(len([f for f in cells if f.endswith("summary.json")]), 5)
+        for f in cells:
+            self.assertEqual(read_bytes(os.path.join(g, f)), read_bytes(os.path.join(self.a, f)), f)
+        with open(os.path.join(g, "timings.csv")) as f:
+            directions = [t for t in csv.DictReader(f) if t["stage"] == "direction"]
+        self.assertEqual(len(directions), 9)
+        self.assertEqual({t["mode"] for t in directions if t["gripper"] == gen}, {"push"})
+        self.assertEqual({t["mode"] for t in directions if t["direction"] == "90"
+                          and t["gripper"] != gen}, {"gravity+push"})
+
     def test_a_change_reruns_only_what_depends_on_it(self):
         c = os.path.join(self.root, "c")
         keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
@@ -222,6 +256,20 @@ class BadConfigs(unittest.TestCase):
         cfg = small_config()
         cfg["direction_sets"][1]["name"] = "down"
         self.refused(cfg, "two direction sets are named 'down'")
+
+    def test_grids(self):
+        grid = {k: small_config()[k] for k in ("parts", "grippers", "direction_sets")}
+        cfg = small_config(grids=[grid])
+        self.refused(cfg, "'parts' cannot be given together with 'grids'")
+        cfg = small_config(grids=[dict(grid, part=[])])
+        for k in ("parts", "grippers", "direction_sets"):
+            del cfg[k]
+        self.refused(cfg, "grids[0]: unknown key 'part' (did you mean 'parts'?)")
+        other = dict(grid, direction_sets=[{"name": "down", "mode": "gravity", "direction": 45}])
+        cfg["grids"] = [grid, other]
+        self.refused(cfg, "grids[1]: direction_sets[0] ('down'): two direction sets are named 'down'")
+        cfg["grids"] = []
+        self.refused(cfg, "grids: the grid is empty")
 
     def test_options(self):
         self.refused(small_config(options={"min-enrgy": 1}), "(did you mean 'min-energy'?)")

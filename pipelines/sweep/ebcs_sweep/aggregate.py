@@ -117,11 +117,12 @@ def timing_rows(plan: Plan, out_dir: str):
         add("sample", f"benchmarks/{rd}/sample.tsv", p, g, n, seed, t)
         add("triangulate", f"benchmarks/{rd}/triangulate.tsv", p, g, n, seed, t)
         done = set()
-        for dset, ds in plan.sets.items():
+        for dset in plan.sets_of(p, g):
+            ds = plan.sets[dset]
             for akey in plan.angle_keys(dset):
                 if akey not in done:  # filtration and the persistence of its modes
                     add("direction", f"benchmarks/{rd}/dir/{akey}/direction.tsv", p, g, n,
-                        seed, t, akey[1:], "+".join(plan.akey_modes(akey)))
+                        seed, t, akey[1:], "+".join(plan.akey_modes(akey, p, g)))
                     done.add(akey)
             add("summary", f"benchmarks/{Plan.cell_dir(p, g, dset, n, seed, t)}/summary.tsv",
                 p, g, n, seed, t, "", ds.mode, dset)

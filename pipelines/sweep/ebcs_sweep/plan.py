@@ -49,7 +49,8 @@ GENERATOR_PARAMS = {
     "parallel-jaw": {"jaw_width", "jaw_height", "opening"},
     "discs": {"radius", "centers", "centres", "ring", "ring_radius", "phase", "segments"},
 }
-TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "samples", "seeds", "threads",
+GRID_KEYS = ("parts", "grippers", "direction_sets")
+TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "grids", "samples", "seeds", "threads",
             "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
@@ -110,16 +111,29 @@ class Plan:
     verify: dict | None   # {planner, time_limit, cages} or None: ebcs-verify per cell
     cells_per_job: int
     mem_mb_per_sample: float
+    # The config's grids, each (parts, grippers, sets) by name: the cells are the union of
+    # their products (one grid, the top-level keys, when the config has no `grids:`).
+    grids: list = field(default_factory=list)
 
     # --- the grid -------------------------------------------------------------------------
+    def sets_of(self, part: str, gripper: str) -> list[str]:
+        """The direction sets a (part, gripper) pair is run in, in config order."""
+        wanted = set()
+        for parts, grippers, sets in self.grids:
+            if part in parts and gripper in grippers:
+                wanted.update(sets)
+        return [s for s in self.sets if s in wanted]
+
     def runs(self):
         """(part, gripper, samples, seed, threads): one sample + triangulate each."""
-        return list(itertools.product(sorted(self.parts), sorted(self.grippers), self.samples,
-                                      self.seeds, self.threads))
+        return [r for r in itertools.product(sorted(self.parts), sorted(self.grippers),
+                                             self.samples, self.seeds, self.threads)
+                if self.sets_of(r[0], r[1])]
 
     def cells(self):
         """(part, gripper, set, samples, seed, threads): one summary each."""
-        return [(p, g, s, n, seed, t) for (p, g, n, seed, t) in self.runs() for s in self.sets]
+        return [(p, g, s, n, seed, t) for (p, g, n, seed, t) in self.runs()
+                for s in self.sets_of(p, g)]
 
     @staticmethod
     def run_dir(part, gripper, samples, seed, threads) -> str:
@@ -132,9 +146,11 @@ class Plan:
     def angle_keys(self, dset: str) -> list[str]:
         return ["a" + number_text(a) for a in self.sets[dset].angles]
 
-    def akey_modes(self, akey: str) -> list[str]:
-        """The modes whose persistence direction `akey` needs: those of the sets that have it."""
-        return sorted({ds.mode for name, ds in self.sets.items() if akey in self.angle_keys(name)})
+    def akey_modes(self, akey: str, part: str, gripper: str) -> list[str]:
+        """The modes whose persistence direction `akey` needs in a (part, gripper) run: those
+        of the run's sets that have it."""
+        return sorted({self.sets[name].mode for name in self.sets_of(part, gripper)
+                       if akey in self.angle_keys(name)})
 
     def options_of(self, *stages: str) -> list[str]:
         """The config's options that belong to these stages (all of them with none named),
@@ -221,40 +237,55 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     for k in config:
         if k not in TOP_KEYS:
             raise ConfigError(f"{where}: unknown key '{k}'{_near(k, TOP_KEYS)}")
-    for k in ("name", "parts", "grippers", "direction_sets", "samples"):
+    for k in ("name", "samples"):
         if k not in config:
             raise ConfigError(f"{where}: missing key '{k}'")
 
-    # Parts.
-    parts, part_display = {}, {}
-    for i, entry in enumerate(_as_list(config["parts"])):
-        if not isinstance(entry, str) or not entry:
-            raise ConfigError(f"{where}: parts[{i}] must be a file name or a glob")
-        for p in _expand_paths(f"{where}: parts[{i}]", entry, cdir, "part"):
-            name = _stem(p)
-            if name in parts and parts[name] != p:
-                raise ConfigError(f"{where}: parts[{i}]: two parts are named '{name}' "
-                                  f"({parts[name]} and {p}); rename one")
-            parts[name] = p
-            part_display[name] = os.path.relpath(p, cdir) if not os.path.isabs(entry) else p
-    if not parts:
-        raise ConfigError(f"{where}: parts: the grid is empty (no part)")
+    # Parts, grippers and direction sets, by name over all grids: a name used in two grids
+    # must mean the same thing in both (it is one folder of the output).
+    parts, part_display, grippers, sets = {}, {}, {}, {}
 
-    # Grippers.
-    grippers = {}
+    def grid_parts(where, entries):
+        names = []
+        for i, entry in enumerate(_as_list(entries)):
+            if not isinstance(entry, str) or not entry:
+                raise ConfigError(f"{where}: parts[{i}] must be a file name or a glob")
+            for p in _expand_paths(f"{where}: parts[{i}]", entry, cdir, "part"):
+                name = _stem(p)
+                if name in parts and parts[name] != p:
+                    raise ConfigError(f"{where}: parts[{i}]: two parts are named '{name}' "
+                                      f"({parts[name]} and {p}); rename one")
+                parts[name] = p
+                part_display[name] = os.path.relpath(p, cdir) if not os.path.isabs(entry) else p
+                names.append(name)
+        if not names:
+            raise ConfigError(f"{where}: parts: the grid is empty (no part)")
+        return names
 
-    def add_gripper(i, g):
-        if g.name in grippers:
-            raise ConfigError(f"{where}: grippers[{i}]: two grippers are named '{g.name}'; "
-                              "give one a `name:`")
-        grippers[g.name] = g
+    def grid_grippers(where, entries):
+        names = []
 
-    for i, entry in enumerate(_as_list(config["grippers"])):
+        def add_gripper(i, g):
+            old = grippers.get(g.name)
+            if g.name in names or (old and (old.path, old.generator, old.args) !=
+                                   (g.path, g.generator, g.args)):
+                raise ConfigError(f"{where}: grippers[{i}]: two grippers are named '{g.name}'; "
+                                  "give one a `name:`")
+            grippers.setdefault(g.name, g)
+            names.append(g.name)
+
+        for i, entry in enumerate(_as_list(entries)):
+            grid_gripper(where, i, entry, add_gripper)
+        if not names:
+            raise ConfigError(f"{where}: grippers: the grid is empty (no gripper)")
+        return names
+
+    def grid_gripper(where, i, entry, add_gripper):
         if isinstance(entry, str):
             for p in _expand_paths(f"{where}: grippers[{i}]", entry, cdir, "gripper"):
                 add_gripper(i, Gripper(name=_stem(p), path=p,
                                        display=os.path.relpath(p, cdir) if not os.path.isabs(entry) else p))
-            continue
+            return
         if not isinstance(entry, dict) or "generator" not in entry:
             raise ConfigError(f"{where}: grippers[{i}] must be a file name or "
                               "{generator: parallel-jaw|discs, ...}")
@@ -292,24 +323,27 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 else base + "-" + "-".join(tags)
             add_gripper(i, Gripper(name=name, generator=gen, args=args,
                                    display=f"grippers/{name}.wkt"))
-    if not grippers:
-        raise ConfigError(f"{where}: grippers: the grid is empty (no gripper)")
 
-    # Direction sets.
-    sets = {}
-    dsets = config["direction_sets"]
-    if not isinstance(dsets, list) or not dsets:
-        raise ConfigError(f"{where}: direction_sets: the grid is empty (no direction set)")
-    for i, ds in enumerate(dsets):
+    def grid_sets(where, dsets):
+        if not isinstance(dsets, list) or not dsets:
+            raise ConfigError(f"{where}: direction_sets: the grid is empty (no direction set)")
+        names = []
+        for i, ds in enumerate(dsets):
+            name = grid_set(where, i, ds, names)
+            names.append(name)
+        return names
+
+    def grid_set(where, i, ds, names):
         w = f"{where}: direction_sets[{i}]"
         if not isinstance(ds, dict):
             raise ConfigError(f"{w} must be a mapping {{name:, mode:, ...}}")
         name, mode = ds.get("name"), ds.get("mode")
         if not name:
             raise ConfigError(f"{w}: missing key 'name'")
-        if name in sets:
+        if name in names:
             raise ConfigError(f"{w}: two direction sets are named '{name}'")
         w = f"{where}: direction_sets[{i}] ('{name}')"
+        old = sets.pop(name, None)
         if mode == "gravity":
             for k in ds:
                 if k not in ("name", "mode", "direction"):
@@ -349,6 +383,42 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                     "--center", number_text(c)])
         else:
             raise ConfigError(f"{w}: mode must be gravity or push, not {mode!r}")
+        if old is not None:
+            if (old.mode, old.angles) != (sets[name].mode, sets[name].angles):
+                raise ConfigError(f"{w}: two direction sets are named '{name}' (another grid "
+                                  "has a different one); rename one")
+            sets[name] = old
+        return name
+
+    # The grids: `grids: [{parts, grippers, direction_sets}, ...]`, or the top-level keys.
+    if "grids" in config:
+        for k in GRID_KEYS:
+            if k in config:
+                raise ConfigError(f"{where}: '{k}' cannot be given together with 'grids' "
+                                  f"(give each grid its own '{k}')")
+        raw_grids = config["grids"]
+        if not isinstance(raw_grids, list) or not raw_grids:
+            raise ConfigError(f"{where}: grids: the grid is empty (no grid)")
+    else:
+        for k in GRID_KEYS:
+            if k not in config:
+                raise ConfigError(f"{where}: missing key '{k}'")
+        raw_grids = [{k: config[k] for k in GRID_KEYS}]
+    grids = []
+    for i, g in enumerate(raw_grids):
+        w = f"{where}: grids[{i}]" if "grids" in config else where
+        if not isinstance(g, dict):
+            raise ConfigError(f"{w} must be a mapping {{parts:, grippers:, direction_sets:}}")
+        for k in g:
+            if k not in GRID_KEYS:
+                raise ConfigError(f"{w}: unknown key '{k}'{_near(str(k), GRID_KEYS)}")
+        for k in GRID_KEYS:
+            if k not in g:
+                raise ConfigError(f"{w}: missing key '{k}'")
+        grids.append((grid_parts(w, g["parts"]), grid_grippers(w, g["grippers"]),
+                      grid_sets(w, g["direction_sets"])))
+    # Config order over all grids (the order a cell's sets are listed in).
+    sets = dict(sorted(sets.items(), key=lambda kv: _first_index(kv[0], grids)))
 
     def int_list(key, default, minimum):
         vs = _as_list(config.get(key, default))
@@ -421,7 +491,17 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 parts=parts, part_display=part_display, grippers=grippers, sets=sets,
                 samples=samples, seeds=seeds, threads=threads, options=options,
                 keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
-                mem_mb_per_sample=mps)
+                mem_mb_per_sample=mps, grids=grids)
+
+
+def _first_index(set_name, grids):
+    k = 0
+    for _, _, sets in grids:
+        for s in sets:
+            if s == set_name:
+                return k
+            k += 1
+    return k
 
 
 def load_yaml(path: str):

@@ -5,11 +5,63 @@
 $schema: "http://json-schema.org/draft-07/schema#"
 type: object
 additionalProperties: false
-required: [name, parts, grippers, direction_sets, samples]
+required: [name, samples]
+oneOf:
+  - required: [parts, grippers, direction_sets]
+  - required: [grids]
 properties:
   name:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"
+  parts: {$ref: "#/definitions/parts"}
+  grippers: {$ref: "#/definitions/grippers"}
+  direction_sets: {$ref: "#/definitions/direction_sets"}
+  # Several grids in one sweep: the cells are the union of each grid's parts x grippers x
+  # direction sets (with the top-level samples, seeds, threads and options), in place of
+  # the top-level parts, grippers and direction_sets.
+  grids:
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [parts, grippers, direction_sets]
+      properties:
+        parts: {$ref: "#/definitions/parts"}
+        grippers: {$ref: "#/definitions/grippers"}
+        direction_sets: {$ref: "#/definitions/direction_sets"}
+  samples:
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+  seeds:
+    oneOf:
+      - {type: integer, minimum: 0}
+      - {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+  threads:
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+  options:
+    type: object
+    additionalProperties:
+      type: [number, string, boolean, array]
+  keep_intermediates: {type: boolean}
+  render: {type: boolean}
+  verify:
+    oneOf:
+      - {type: boolean}
+      - type: object
+        additionalProperties: false
+        properties:
+          planner: {enum: [lattice, rrtstar, prmstar, rrtconnect, rrt]}
+          time_limit: {type: number, exclusiveMinimum: 0}
+          cages: {type: integer, minimum: 0}
+  cells_per_job: {type: integer, minimum: 1}
+  mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
+  ebcs_bin: {type: string}
+  config_dir: {type: string}
+definitions:
   parts:
     type: array
     minItems: 1
@@ -43,34 +95,3 @@ properties:
           type: array
           minItems: 1
           items: {type: number}
-  samples:
-    oneOf:
-      - {type: integer, minimum: 1}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
-  seeds:
-    oneOf:
-      - {type: integer, minimum: 0}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 0}}
-  threads:
-    oneOf:
-      - {type: integer, minimum: 1}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
-  options:
-    type: object
-    additionalProperties:
-      type: [number, string, boolean, array]
-  keep_intermediates: {type: boolean}
-  render: {type: boolean}
-  verify:
-    oneOf:
-      - {type: boolean}
-      - type: object
-        additionalProperties: false
-        properties:
-          planner: {enum: [lattice, rrtstar, prmstar, rrtconnect, rrt]}
-          time_limit: {type: number, exclusiveMinimum: 0}
-          cages: {type: integer, minimum: 0}
-  cells_per_job: {type: integer, minimum: 1}
-  mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
-  ebcs_bin: {type: string}
-  config_dir: {type: string}
