@@ -16,3 +16,8 @@ seeds: [1, 2]
 options: {min-energy: 0.5}           # any ebcs-synthesize option, by its long name
 keep_intermediates: false
 render: true                         # best.svg and report.html per cell, report.html of the sweep
+# Grids that are not one product: put `grids:` in place of parts, grippers and
+# direction_sets; the cells are the union of each grid's product (see paper-fig5.yaml):
+#   grids:
+#     - {parts: [...], grippers: [...], direction_sets: [...]}
+#     - {parts: [...], grippers: [...], direction_sets: [...]}
