@@ -163,9 +163,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   DirectionCages out;
   out.angle_deg = f.angle_deg;
   out.force = f.force;
-  out.pairs = pr.pairs;
   const size_t np = pr.pairs.size();
-  out.status.assign(np, PairStatus::kZeroPersistence);
   const auto g = potential_gradient(f.angle_deg, f.force);
   const auto& voids = pr.voids;
   if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra() ||
@@ -175,14 +173,26 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
         "extract_cages: the persistence engine gave no void structure "
         "(use the union-find engine)");
 
-  std::vector<Cage> found(np);
-  std::vector<uint8_t> has(np, 0);
+  // Only pairs with positive persistence are voids; at 200k samples they are a few thousand
+  // of about a million pairs, so they are kept (as drop_zero_persistence_pairs would keep
+  // them, in order) before any per-void work space is made: a Cage per pair would be 100 MB
+  // to allocate and clear for every direction. From here on a pair's index is its index
+  // among the kept ones.
+  std::vector<size_t> live;
+  for (size_t i = 0; i < np; ++i)
+    if (pr.pairs[i].birth > pr.pairs[i].death) live.push_back(i);  // not zero (nor inf == inf)
+  out.zero_persistence_pairs = int64_t(np - live.size());
+  out.pairs.reserve(live.size());
+  for (size_t i : live) out.pairs.push_back(pr.pairs[i]);
+  out.status.assign(live.size(), PairStatus::kZeroPersistence);
+  std::vector<Cage> found(live.size());
+  std::vector<uint8_t> has(live.size(), 0);
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, np, 16), [&](const tbb::blocked_range<size_t>& r) {
+      tbb::blocked_range<size_t>(0, live.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<std::pair<double, int32_t>> cand;
-        for (size_t i = r.begin(); i != r.end(); ++i) {
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+          const size_t i = live[k];  // the void's index in pr
           const PersistencePair& p = pr.pairs[i];
-          if (!(p.birth > p.death)) continue;  // zero persistence (also +inf == +inf)
           const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
           cand.clear();
           double volume = 0;
@@ -194,14 +204,14 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
             cand.push_back({g[0] * q.x + g[1] * q.y, t});
           }
           std::sort(cand.begin(), cand.end());
-          out.status[i] = PairStatus::kNoFreeCandidate;
+          out.status[k] = PairStatus::kNoFreeCandidate;
           const FreePose low = lowest_free_pose(c, cand, checker, g);
           if (low.tetrahedron >= 0) {
             const int32_t t = low.tetrahedron;
             const Pose q = low.pose;
             const double potential = low.potential;
             Cage cg;
-            cg.pair = int32_t(i);
+            cg.pair = int32_t(k);
             cg.tetrahedron = t;
             cg.pose = q;
             cg.potential = potential;
@@ -221,18 +231,20 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
               const double a = f.angle_deg * M_PI / 180.0;
               cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
             }
-            found[i] = cg;
-            has[i] = 1;
-            out.status[i] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
+            found[k] = cg;
+            has[k] = 1;
+            out.status[k] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
                             : cg.reachable                      ? PairStatus::kCage
                                                                 : PairStatus::kUnreachable;
           }
         }
       });
   std::vector<Cage> ranked;
-  for (size_t i = 0; i < np; ++i)
-    if (has[i] && (out.status[i] == PairStatus::kCage || out.status[i] == PairStatus::kUnreachable))
-      ranked.push_back(found[i]);
+  for (size_t k = 0; k < live.size(); ++k) {
+    const PairStatus st = out.status[k];
+    if (has[k] && (st == PairStatus::kCage || st == PairStatus::kUnreachable))
+      ranked.push_back(found[k]);
+  }
   std::sort(ranked.begin(), ranked.end(), cage_ranks_before);
   // One cage per escape event. Voids whose poses were in one component when it joined the
   // outside (the same triangle; for complete cages, the same component of the free
@@ -263,7 +275,6 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
     event_used[ev] = 1;
     out.cages.push_back(cg);
   }
-  drop_zero_persistence_pairs(out);
   return out;
 }
 
