@@ -29,7 +29,7 @@ def main():
     for th in threads:
         rs = [r for r in rows if r["threads"] == th]
         s = [r["samples"] for r in rs]
-        for stage in table.STAGES:
+        for stage in table.stages_in(rows):
             ax[0].plot(s, [r[f"{stage}_s"] or 0 for r in rs], marker="o",
                        label=f"{stage} ({th} thr)")
         ax[1].plot(s, [r["peak_rss_mb"] or 0 for r in rs], marker="o", label=f"{th} thr")

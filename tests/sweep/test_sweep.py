@@ -206,6 +206,58 @@ class Sweep(unittest.TestCase):
         self.assertEqual(job_counts(r.stdout), {}, r.stdout)
 
 
+class RefinedSweep(unittest.TestCase):
+    """options.refine >= 1: one ebcs-synthesize job per cell (refined samples depend on the
+    cell's directions); the cell summary still equals a direct run's, field for field."""
+
+    def test_refined_cells_equal_ebcs_synthesize_and_rerun_alone(self):
+        cfg = small_config(parts=small_config()["parts"][1:], grippers=small_config()["grippers"][:1],
+                           options={"min-energy": 0.5, "refine": 1}, keep_intermediates=True)
+        with TempDir() as root:
+            out = os.path.join(root, "out")
+            config = write_config(root, cfg)
+            r = run_sweep(config, out, "--jobs", "2")
+            self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+            with open(os.path.join(out, "timings.csv")) as f:
+                self.assertEqual({t["stage"] for t in csv.DictReader(f)}, {"refined", "summary"})
+            for dset, flags in (("down", ["--mode", "gravity", "--direction", "90"]),
+                                ("push3", ["--mode", "push", "--directions", "3", "--angle-limit",
+                                           "30", "--center", "90"])):
+                with TempDir() as d:
+                    cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", cfg["parts"][0],
+                           "--gripper", cfg["grippers"][0], "--samples", str(SAMPLES), "--seed",
+                           "1", *flags, "--min-energy", "0.5", "--refine", "1", "--out", d,
+                           "--quiet"]
+                    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                    self.assertEqual(r.returncode, 0, r.stdout)
+                    direct = load_json(os.path.join(d, "summary.json"))
+                    cell_dir = os.path.join(out, "cells", "obj3", "parallel_jaw_fig5", dset,
+                                            f"s{SAMPLES}-seed1-t1")
+                    cell = load_json(os.path.join(cell_dir, "summary.json"))
+                    for s in (direct, cell):
+                        s.pop("timings_s", None)
+                        s.pop("reused", None)
+                        s["parameters"].pop("part")
+                        s["parameters"].pop("gripper")
+                    self.assertIn("refinement", cell, dset)
+                    self.assertEqual(cell, direct, dset)
+                    self.assertEqual(read_bytes(os.path.join(cell_dir, "cages.csv")),
+                                     read_bytes(os.path.join(d, "cages.csv")), dset)
+            # The scaling table times the refined jobs (there are no stage jobs to time).
+            sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
+            from ebcs_sweep import scaling
+            rows = scaling.build_table(out)
+            self.assertEqual(scaling.stages_in(rows), scaling.REFINED_STAGES)
+            self.assertGreater(rows[0]["refined_s"], 0)
+            self.assertIsNone(rows[0]["sample_s"])
+            # A new push set: only its cell's refined job and summary run again.
+            cfg["direction_sets"][1] = {"name": "push3", "mode": "push", "angles": [60, 90, 100]}
+            r = run_sweep(write_config(root, cfg), out, "--dry-run", "--quiet")
+            self.assertEqual(r.returncode, 0, r.stdout)
+            self.assertEqual(job_counts(r.stdout),
+                             {"refined": 1, "summary": 1, "aggregate": 1, "all": 1}, r.stdout)
+
+
 class BadConfigs(unittest.TestCase):
     def refused(self, cfg, expect, text=None):
         with TempDir() as d:
@@ -274,6 +326,13 @@ class BadConfigs(unittest.TestCase):
     def test_options(self):
         self.refused(small_config(options={"min-enrgy": 1}), "(did you mean 'min-energy'?)")
         self.refused(small_config(options={"samples": 10}), "set by the sweep itself")
+        self.refused(small_config(options={"refine": -1}), "options.refine must be a whole number")
+        self.refused(small_config(options={"refine-first-fraction": 0.5}),
+                     "options.refine-first-fraction needs options.refine >= 1")
+        self.refused(small_config(options={"refine": 1, "refine-first-fraction": 1.5}),
+                     "options.refine-first-fraction must be in (0, 1]")
+        self.refused(small_config(options={"refine": 1, "time-budget": 10}),
+                     "options.time-budget cannot be used in a sweep")
 
     def test_generator_parameter(self):
         cfg = small_config()

@@ -203,9 +203,10 @@ def render_sweep(out_dir):
         import sys
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
             os.path.abspath(__file__)))), "sweep"))
-        from ebcs_sweep.scaling import STAGES, build_table
+        from ebcs_sweep.scaling import build_table, stages_in
         from .charts import scaling_charts
-        charts = scaling_charts(build_table(out_dir), STAGES)
+        rows = build_table(out_dir)
+        charts = scaling_charts(rows, stages_in(rows))
         body += ('<h2>Scaling (the paper\'s Fig. 7)</h2><div class="pics">' +
                  "".join(f'<div class="pic">{c}</div>' for c in charts if c) + "</div>")
     write(os.path.join(out_dir, "report.html"), page(f"ebcs sweep {name}", body))

@@ -114,6 +114,14 @@ def timing_rows(plan: Plan, out_dir: str):
 
     for (p, g, n, seed, t) in plan.runs():
         rd = Plan.run_dir(p, g, n, seed, t)
+        if plan.refine:  # one ebcs-synthesize job per cell, then its summary
+            for dset in plan.sets_of(p, g):
+                mode = plan.sets[dset].mode
+                add("refined", f"benchmarks/{rd}/refined/{dset}.tsv", p, g, n, seed, t, "",
+                    mode, dset)
+                add("summary", f"benchmarks/{Plan.cell_dir(p, g, dset, n, seed, t)}/summary.tsv",
+                    p, g, n, seed, t, "", mode, dset)
+            continue
         add("sample", f"benchmarks/{rd}/sample.tsv", p, g, n, seed, t)
         add("triangulate", f"benchmarks/{rd}/triangulate.tsv", p, g, n, seed, t)
         done = set()

@@ -61,8 +61,9 @@ def main(argv=None):
     links += [(f"cages-{k}.h5", p) for k, p in enumerate(a.cages)]
     for name, target in links:
         os.symlink(os.path.abspath(target), os.path.join(scratch, name))
-    # The sweep's samples come from ebcs-sample, uniformly: the summary must ask for that.
-    cmd = [os.path.join(a.bin, "ebcs-synthesize"), *args, "--refine", "0", "--out", scratch,
+    # The caller passes the cell's --refine: 0 for samples from ebcs-sample, else the rounds
+    # its `refined` job ran with.
+    cmd = [os.path.join(a.bin, "ebcs-synthesize"), *args, "--out", scratch,
            "--threads", str(a.threads), "--quiet"]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if r.returncode != 0:

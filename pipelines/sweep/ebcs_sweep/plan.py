@@ -35,6 +35,10 @@ STAGE_OF_OPTION = {
     "min-energy": "persistence",
     "top": "summary",
 }
+# Adaptive refinement (ebcs-synthesize --refine N): the refined samples depend on the
+# directions they were refined for, so a refined sweep samples and triangulates once per cell
+# (rule `refined`: one ebcs-synthesize run) instead of once per (part, gripper, samples, seed).
+REFINE_OPTIONS = ("refine", "refine-first-fraction")
 # Options that the sweep's own keys decide; naming them under `options:` is an error.
 SWEEP_OWNED = {
     "part": "parts", "gripper": "grippers", "out": "the --out of ebcs-sweep",
@@ -114,6 +118,8 @@ class Plan:
     # The config's grids, each (parts, grippers, sets) by name: the cells are the union of
     # their products (one grid, the top-level keys, when the config has no `grids:`).
     grids: list = field(default_factory=list)
+    refine: int = 0                              # options.refine: rounds (0: uniform)
+    refine_first_fraction: str | None = None     # options.refine-first-fraction, as text
 
     # --- the grid -------------------------------------------------------------------------
     def sets_of(self, part: str, gripper: str) -> list[str]:
@@ -171,6 +177,19 @@ class Plan:
 
     def synthesize_options(self) -> list[str]:
         return self.options_of()
+
+    def refine_args(self) -> list[str]:
+        """How ebcs-synthesize is told the cells' sampling: --refine 0 (uniform, the stage
+        jobs' ebcs-sample) or the config's rounds and first fraction."""
+        a = ["--refine", str(self.refine)]
+        if self.refine and self.refine_first_fraction is not None:
+            a += ["--refine-first-fraction", self.refine_first_fraction]
+        return a
+
+    @staticmethod
+    def refined_dir(part, gripper, dset, samples, seed, threads) -> str:
+        """A refined cell's stage files (rule `refined`)."""
+        return f"{Plan.run_dir(part, gripper, samples, seed, threads)}/refined/{dset}/out"
 
     def gripper_path(self, name: str) -> str:
         g = self.grippers[name]
@@ -439,8 +458,26 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     raw = config.get("options") or {}
     if not isinstance(raw, dict):
         raise ConfigError(f"{where}: options must be a mapping of ebcs-synthesize options")
+    refine, first_fraction = 0, None
     for k, v in raw.items():
         key = str(k).lstrip("-")
+        if key == "refine":
+            if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= 64:
+                raise ConfigError(f"{where}: options.refine must be a whole number from 0 to 64 "
+                                  f"(refinement rounds; 0: uniform), not {v!r}")
+            refine = v
+            continue
+        if key == "time-budget":
+            raise ConfigError(f"{where}: options.time-budget cannot be used in a sweep: it would "
+                              "make the results depend on the machine and its load (give "
+                              "options.refine rounds instead)")
+        if key == "refine-first-fraction":
+            f = _num(where, v, "options.refine-first-fraction")
+            if not 0 < f <= 1:
+                raise ConfigError(f"{where}: options.refine-first-fraction must be in (0, 1], "
+                                  f"not {number_text(f)}")
+            first_fraction = number_text(f)
+            continue
         if key in SWEEP_OWNED:
             raise ConfigError(f"{where}: options.{key} is set by the sweep itself "
                               f"(use {SWEEP_OWNED[key]})")
@@ -448,6 +485,9 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
             raise ConfigError(f"{where}: options.{key} is not an ebcs-synthesize option a sweep "
                               f"can set{_near(key, STAGE_OF_OPTION)}")
         options[key] = _option_text(where, key, v)
+    if first_fraction is not None and refine == 0:
+        raise ConfigError(f"{where}: options.refine-first-fraction needs options.refine >= 1 "
+                          "(the sweep samples uniformly otherwise)")
 
     keep = config.get("keep_intermediates", False)
     if not isinstance(keep, bool):
@@ -491,7 +531,8 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 parts=parts, part_display=part_display, grippers=grippers, sets=sets,
                 samples=samples, seeds=seeds, threads=threads, options=options,
                 keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
-                mem_mb_per_sample=mps, grids=grids)
+                mem_mb_per_sample=mps, grids=grids, refine=refine,
+                refine_first_fraction=first_fraction)
 
 
 def _first_index(set_name, grids):

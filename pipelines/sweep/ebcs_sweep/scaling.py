@@ -18,6 +18,17 @@ from collections import defaultdict
 
 # A direction job is the filtration and the persistence of one direction (in one process).
 STAGES = ["sample", "triangulate", "direction", "summary"]
+# A refined sweep (options.refine >= 1) runs one `refined` job per cell in place of the first
+# three.
+REFINED_STAGES = ["refined", "summary"]
+
+
+def stages_in(rows):
+    """The stages a table's rows have times for: STAGES, or REFINED_STAGES for a refined sweep."""
+    if rows and all(r.get("sample_s") is None for r in rows) and \
+            any(r.get("refined_s") is not None for r in rows):
+        return REFINED_STAGES
+    return STAGES
 
 
 def mean_spread(values):
@@ -63,7 +74,7 @@ def build_table(out):
     for s, th in groups:
         row = {"samples": s, "threads": th}
         total = 0.0
-        for stage in STAGES:
+        for stage in STAGES + REFINED_STAGES[:1]:
             m, sd = mean_spread(stage_times.get((s, th, stage), []))
             row[f"{stage}_s"], row[f"{stage}_s_sd"] = m, sd
             total += m or 0.0
@@ -106,7 +117,7 @@ def main():
         w.writerow(cols)
         for r in rows:
             w.writerow([fmt(r[c], 6) for c in cols])
-    shown = ["samples", "threads"] + [f"{s}_s" for s in STAGES] + \
+    shown = ["samples", "threads"] + [f"{s}_s" for s in stages_in(rows)] + \
         ["total_s", "peak_rss_mb", "energy_mean", "ratio_to_largest_mean", "ratio_to_largest_sd",
          "cells_with_cage"]
     print("| " + " | ".join(shown) + " |")
