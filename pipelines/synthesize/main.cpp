@@ -144,6 +144,10 @@ int main(int argc, char** argv) {
   app.add_flag("--force", o.force,
                "Redo every stage even if its file matches, and run even if the memory estimate "
                "for --samples exceeds the available memory");
+  bool no_filtration_files = false;
+  app.add_flag("--no-filtration-files", no_filtration_files,
+               "Write no filtration-k.h5 for the directions computed (cages are enough for a "
+               "rerun to reuse a direction); an earlier one for such a direction is removed");
   std::string lock_mode = "wait";
   app.add_option("--lock", lock_mode,
                  "When another run is writing --out: wait for it, or fail naming its pid")
@@ -179,7 +183,12 @@ int main(int argc, char** argv) {
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
     o.lock = ebcs::parse_lock_mode(lock_mode);
+    o.filtration_files = !no_filtration_files;
     o.keep_lock = true;  // held through --verify and --render, released at exit
+    if (no_filtration_files && render)
+      throw ebcs::UsageError(
+          "--no-filtration-files cannot go with --render: the pictures of a cage's void read "
+          "its direction's filtration file");
     if (render_top_option->count() > 0 && !render)
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})

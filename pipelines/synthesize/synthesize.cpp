@@ -149,8 +149,12 @@ bool cages_reusable(const CagesFile& file, const std::string& filtration_hash,
                     const std::map<std::string, std::string>& wanted, const std::string& fpath,
                     const std::string& complex_hash) {
   if (!(same_version(file.ebcs_version) && file.filtration_content_sha256 == filtration_hash &&
-        file.parameters == wanted && file.directions.size() == 1 && fs::exists(fpath)))
+        file.parameters == wanted && file.directions.size() == 1))
     return false;
+  // The recorded filtration hash already ties the cages to this complex, direction and force.
+  // The folder's filtration file may be absent (--no-filtration-files: nothing reads it for
+  // reused cages), but one that is there must be the same stage, or the folder is mixed.
+  if (!fs::exists(fpath)) return true;
   const FiltrationFile header = read_filtration_header(fpath);
   return header.complex_content_sha256 == complex_hash && same_version(header.ebcs_version);
 }
@@ -370,8 +374,18 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
         ff = run_filtration_stage(complex, fo);
         if (complex_written.valid()) complex_written.get();  // rethrows its error
         guard.before_change();
-        filtration_write =
-            std::async(std::launch::async, [fpath, &ff] { write_filtration(fpath, ff); });
+        if (o.filtration_files) {
+          filtration_write =
+              std::async(std::launch::async, [fpath, &ff] { write_filtration(fpath, ff); });
+        } else {
+          // Not written (summary.json still names it and its content hash: a run's summary
+          // does not depend on what it keeps). An earlier file of this name belongs to other
+          // inputs (it was not reusable), so it goes rather than lie beside the new cages.
+          std::error_code ec;
+          fs::remove(fpath, ec);
+          if (ec)
+            throw std::runtime_error(fpath + ": cannot remove the earlier file: " + ec.message());
+        }
         run.timings["filtration"] = t.seconds();
       }
       Timer t;

@@ -53,6 +53,10 @@ struct SynthesizeOptions {
   std::string engine = kDefaultPersistenceEngine;
   double min_energy = kDefaultMinEnergy;
   bool force = false;  // redo every stage
+  // Write each computed direction's filtration-k.h5 (false: --no-filtration-files). Only a
+  // direction whose cages must be redone reads it back, so a run that keeps only cages (the
+  // sweep's temporary direction jobs) need not write 55 MB per direction at 200k samples.
+  bool filtration_files = true;
   // A second run into a folder that a run is writing waits for it (kWait) or fails naming its
   // pid (kFail); the folder stays locked while the run writes (FolderLock).
   LockMode lock = LockMode::kWait;

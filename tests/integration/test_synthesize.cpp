@@ -374,6 +374,49 @@ TEST(Synthesize, ReuseForceAndChangedParameters) {
   expect_same_cages_file(read_run_cages(a, 1)[0], first[0]);
 }
 
+// --no-filtration-files keeps only the cages: the same cages and the same summary (which
+// still names each filtration file and its content hash), no filtration file, an earlier
+// one of another run removed, and a rerun reuses everything without one.
+TEST(Synthesize, NoFiltrationFilesKeepsTheSameResults) {
+  test::TempDir dir;
+  const std::string a = dir.file("with"), b = dir.file("without");
+  const std::string push = " --mode push --directions 2 --angle-limit 20 --center 90 --refine 0";
+  const int64_t n = 4000;
+  auto r = synthesize(obj1_jaw_args(a, n) + push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // An earlier run of another seed leaves filtration files that do not fit the next one.
+  r = synthesize(obj1_jaw_args(b, n, 2) + push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(b + "/filtration-1.h5"));
+  r = synthesize(obj1_jaw_args(b, n) + push + " --no-filtration-files");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(b), all_reused(false));
+  EXPECT_FALSE(fs::exists(b + "/filtration-0.h5"));
+  EXPECT_FALSE(fs::exists(b + "/filtration-1.h5"));
+  for (size_t k = 0; k < 2; ++k)
+    expect_same_cages_file(read_run_cages(a, 2)[k], read_run_cages(b, 2)[k]);
+  EXPECT_EQ(test::read_file(a + "/cages.csv"), test::read_file(b + "/cages.csv"));
+  auto summary = [](const std::string& d) {
+    auto s = nlohmann::json::parse(test::read_file(d + "/summary.json"));
+    s.erase("timings_s");
+    s.erase("reused");
+    s["parameters"].erase("out");
+    return s;
+  };
+  EXPECT_EQ(summary(a), summary(b));
+  EXPECT_TRUE(summary(b).at("stage_files").contains("filtration-1.h5"));
+  // Without the flag a rerun reuses the cages and needs no filtration file.
+  r = synthesize(obj1_jaw_args(b, n) + push);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(b), all_reused(true));
+  EXPECT_FALSE(fs::exists(b + "/filtration-0.h5"));
+  // Pictures of the voids need the filtration files.
+  r = synthesize(obj1_jaw_args(b, n) + push + " --no-filtration-files --render");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--no-filtration-files cannot go with --render"), std::string::npos)
+      << r.output;
+}
+
 // Starts `command` (no shell redirections needed: output goes to `log`), waits `delay`,
 // SIGKILLs it; returns true if it was killed (false if it had already finished).
 bool kill_after(const std::string& command, const std::string& log,

@@ -74,7 +74,8 @@ class Sweep(unittest.TestCase):
         # Every cage of every cell, with its cell's keys.
         cages = self.rows("cages.csv")
         self.assertEqual(len(cages), sum(int(r["cages"]) for r in rows))
-        # Stage files were temporary: nothing big is left.
+        # Stage files were temporary: nothing big is left (and no direction job wrote a
+        # filtration file, which no job reads).
         self.assertEqual(glob.glob(os.path.join(self.a, "work", "**", "*.h5"), recursive=True), [])
         timings = self.rows("timings.csv")
         stages = {t["stage"] for t in timings}
@@ -127,7 +128,7 @@ class Sweep(unittest.TestCase):
         # Mid-run: some complex exists, the aggregate does not.
         while time.time() < deadline and p.poll() is None:
             if glob.glob(os.path.join(b, "work", "**", "complex.h5"), recursive=True) and \
-                    glob.glob(os.path.join(b, "work", "**", "filtration.h5"), recursive=True):
+                    glob.glob(os.path.join(b, "work", "**", "cages-*.h5"), recursive=True):
                 break
             time.sleep(0.05)
         self.assertIsNone(p.poll(), "the sweep ended before it could be killed")
@@ -176,11 +177,26 @@ class Sweep(unittest.TestCase):
         self.assertEqual({t["mode"] for t in directions if t["direction"] == "90"
                           and t["gripper"] != gen}, {"gravity+push"})
 
+    def test_direction_jobs_write_a_filtration_file_only_when_it_is_kept(self):
+        # No job reads a direction's filtration file: with temporary intermediates it is not
+        # written at all (--no-filtration-files), with keep_intermediates it is.
+        for keep in (False, True):
+            with TempDir() as d:
+                cfg = write_config(d, small_config(keep_intermediates=keep))
+                r = run_sweep(cfg, os.path.join(d, "out"), "--dry-run", "--", "--printshellcmds")
+                self.assertEqual(r.returncode, 0, r.stdout)
+                lines = [ln for ln in r.stdout.splitlines() if "direction.sh" in ln]
+                self.assertEqual(len(lines), 12, r.stdout)
+                for ln in lines:
+                    self.assertEqual("--no-filtration-files" in ln, not keep, ln)
+
     def test_a_change_reruns_only_what_depends_on_it(self):
         c = os.path.join(self.root, "c")
         keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
         r = run_sweep(keep, c, "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        self.assertEqual(len(glob.glob(os.path.join(c, "work", "**", "filtration.h5"),
+                                       recursive=True)), 12)
         # A new push set: one new direction (100) per run; 60 and 90 are kept.
         cfg = small_config(keep_intermediates=True)
         cfg["direction_sets"][1] = {"name": "push3", "mode": "push", "angles": [60, 90, 100]}

@@ -1,7 +1,8 @@
 """A cell's summary: ebcs-synthesize itself ranks the cell's directions.
 
-The stage files the workflow made (samples, complex, and per direction the filtration and
-cages) are linked into a scratch folder under the names ebcs-synthesize uses, and
+The stage files the workflow made (samples, complex, and per direction the cages, and the
+filtration where the sweep keeps intermediates) are linked into a scratch folder under the
+names ebcs-synthesize uses, and
 ebcs-synthesize runs there with the cell's options: it finds every stage file with matching
 provenance, reuses it, and writes summary.json and cages.csv with the very code a direct
 run uses. So a cell summary equals a direct run's summary by construction; the job fails

@@ -7,7 +7,8 @@
 # workflow parameterises a stage, never something to paper over).
 #
 #   direction.sh BIN OUT_DIR SAMPLES COMPLEX ANGLE "MODES" THREADS -- SYNTHESIZE_ARGS...
-# writes OUT_DIR/filtration.h5 and OUT_DIR/cages-<mode>.h5 for each mode.
+# writes OUT_DIR/cages-<mode>.h5 for each mode, and OUT_DIR/filtration.h5 unless
+# SYNTHESIZE_ARGS has --no-filtration-files.
 set -euo pipefail
 bin=$1 out=$2 samples=$3 complex=$4 angle=$5 modes=$6 threads=$7
 shift 7
@@ -34,5 +35,6 @@ for mode in $modes; do
   done
   mv "$scratch/cages-0.h5" "$out/cages-$mode.h5"
 done
-mv "$scratch/filtration-0.h5" "$out/filtration.h5"
+# Absent when the sweep keeps no intermediates (--no-filtration-files): no job reads it.
+if [ -e "$scratch/filtration-0.h5" ]; then mv "$scratch/filtration-0.h5" "$out/filtration.h5"; fi
 rm -rf "$scratch"
