@@ -35,10 +35,10 @@ STAGE_OF_OPTION = {
     "min-energy": "persistence",
     "top": "summary",
 }
-# Adaptive refinement (ebcs-synthesize --refine N): the refined samples depend on the
-# directions they were refined for, so a refined sweep samples and triangulates once per cell
-# (rule `refined`: one ebcs-synthesize run) instead of once per (part, gripper, samples, seed).
-REFINE_OPTIONS = ("refine", "refine-first-fraction")
+# Adaptive refinement (options `refine`, `refine-first-fraction`; Plan.refine): refined samples
+# depend on the directions they were refined for, so a refined sweep samples and triangulates
+# once per cell (rule `refined`: one ebcs-synthesize run) instead of once per (part, gripper,
+# samples, seed).
 # Options that the sweep's own keys decide; naming them under `options:` is an error.
 SWEEP_OWNED = {
     "part": "parts", "gripper": "grippers", "out": "the --out of ebcs-sweep",
@@ -185,11 +185,6 @@ class Plan:
         if self.refine and self.refine_first_fraction is not None:
             a += ["--refine-first-fraction", self.refine_first_fraction]
         return a
-
-    @staticmethod
-    def refined_dir(part, gripper, dset, samples, seed, threads) -> str:
-        """A refined cell's stage files (rule `refined`)."""
-        return f"{Plan.run_dir(part, gripper, samples, seed, threads)}/refined/{dset}/out"
 
     def gripper_path(self, name: str) -> str:
         g = self.grippers[name]
