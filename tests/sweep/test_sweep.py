@@ -3,7 +3,6 @@ summaries equal to ebcs-synthesize, what a change reruns, refused configs.
 
 Run by CTest (tests/sweep/CMakeLists.txt) with Debian's python3; EBCS_BIN_DIR and
 EBCS_SOURCE_DIR come from CTest."""
-import copy
 import csv
 import glob
 import os
@@ -18,6 +17,40 @@ from sweep_support import (BIN, SAMPLES, SRC, SWEEP, TempDir, job_counts, load_j
                            result_files, run_sweep, small_config, write_config)
 
 CELLS = 8  # 2 parts x 2 grippers x 2 direction sets
+# The small config's direction sets as ebcs-synthesize flags.
+SET_FLAGS = (("down", ["--mode", "gravity", "--direction", "90"]),
+             ("push3", ["--mode", "push", "--directions", "3", "--angle-limit", "30",
+                        "--center", "90"]))
+
+
+def check_cells_equal_synthesize(test, out, part, gripper, refine):
+    """Each direction set's cell of (obj3, parallel_jaw_fig5) in sweep folder `out` against a
+    direct ebcs-synthesize run with --refine `refine`: summary.json field for field (timings,
+    reuse flags and input paths aside) and cages.csv byte for byte. Returns the cell folders."""
+    cell_dirs = []
+    for dset, flags in SET_FLAGS:
+        with TempDir() as d:
+            cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", part, "--gripper", gripper,
+                   "--samples", str(SAMPLES), "--seed", "1", *flags, "--min-energy", "0.5",
+                   "--refine", str(refine), "--out", d, "--quiet"]
+            r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            test.assertEqual(r.returncode, 0, r.stdout)
+            direct = load_json(os.path.join(d, "summary.json"))
+            cell_dir = os.path.join(out, "cells", "obj3", "parallel_jaw_fig5", dset,
+                                    f"s{SAMPLES}-seed1-t1")
+            cell = load_json(os.path.join(cell_dir, "summary.json"))
+            for summary in (direct, cell):
+                summary.pop("timings_s", None)
+                summary.pop("reused", None)
+                summary["parameters"].pop("part")
+                summary["parameters"].pop("gripper")
+            test.assertEqual(cell, direct, dset)
+            test.assertTrue(direct["directions"], dset)
+            test.assertEqual("refinement" in cell, refine > 0, dset)
+            test.assertEqual(read_bytes(os.path.join(cell_dir, "cages.csv")),
+                             read_bytes(os.path.join(d, "cages.csv")), dset)
+            cell_dirs.append(cell_dir)
+    return cell_dirs
 
 
 class Sweep(unittest.TestCase):
@@ -94,30 +127,10 @@ class Sweep(unittest.TestCase):
 
     def test_cell_summary_equals_ebcs_synthesize(self):
         cfg = small_config()
-        for dset, flags in (("down", ["--mode", "gravity", "--direction", "90"]),
-                            ("push3", ["--mode", "push", "--directions", "3", "--angle-limit", "30",
-                                       "--center", "90"])):
-            with TempDir() as d:
-                cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", cfg["parts"][1],
-                       "--gripper", cfg["grippers"][0], "--samples", str(SAMPLES), "--seed", "1",
-                       *flags, "--min-energy", "0.5", "--refine", "0", "--out", d, "--quiet"]
-                r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-                self.assertEqual(r.returncode, 0, r.stdout)
-                direct = load_json(os.path.join(d, "summary.json"))
-                cell_dir = os.path.join(self.a, "cells", "obj3", "parallel_jaw_fig5", dset,
-                                        f"s{SAMPLES}-seed1-t1")
-                cell = load_json(os.path.join(cell_dir, "summary.json"))
-                for s in (direct, cell):
-                    s.pop("timings_s", None)
-                    s.pop("reused", None)
-                    s["parameters"].pop("part")
-                    s["parameters"].pop("gripper")
-                self.assertEqual(cell, direct, dset)
-                self.assertTrue(direct["directions"], dset)
-                self.assertEqual(read_bytes(os.path.join(cell_dir, "cages.csv")),
-                                 read_bytes(os.path.join(d, "cages.csv")), dset)
-                timings = load_json(os.path.join(cell_dir, "timings.json"))
-                self.assertTrue(all(timings["reused"].values()))
+        for cell_dir in check_cells_equal_synthesize(self, self.a, cfg["parts"][1],
+                                                     cfg["grippers"][0], refine=0):
+            timings = load_json(os.path.join(cell_dir, "timings.json"))
+            self.assertTrue(all(timings["reused"].values()))
 
     def test_killed_sweep_resumes_to_identical_results(self):
         b = os.path.join(self.root, "b")
@@ -236,29 +249,7 @@ class RefinedSweep(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stdout[-4000:])
             with open(os.path.join(out, "timings.csv")) as f:
                 self.assertEqual({t["stage"] for t in csv.DictReader(f)}, {"refined", "summary"})
-            for dset, flags in (("down", ["--mode", "gravity", "--direction", "90"]),
-                                ("push3", ["--mode", "push", "--directions", "3", "--angle-limit",
-                                           "30", "--center", "90"])):
-                with TempDir() as d:
-                    cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", cfg["parts"][0],
-                           "--gripper", cfg["grippers"][0], "--samples", str(SAMPLES), "--seed",
-                           "1", *flags, "--min-energy", "0.5", "--refine", "1", "--out", d,
-                           "--quiet"]
-                    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-                    self.assertEqual(r.returncode, 0, r.stdout)
-                    direct = load_json(os.path.join(d, "summary.json"))
-                    cell_dir = os.path.join(out, "cells", "obj3", "parallel_jaw_fig5", dset,
-                                            f"s{SAMPLES}-seed1-t1")
-                    cell = load_json(os.path.join(cell_dir, "summary.json"))
-                    for s in (direct, cell):
-                        s.pop("timings_s", None)
-                        s.pop("reused", None)
-                        s["parameters"].pop("part")
-                        s["parameters"].pop("gripper")
-                    self.assertIn("refinement", cell, dset)
-                    self.assertEqual(cell, direct, dset)
-                    self.assertEqual(read_bytes(os.path.join(cell_dir, "cages.csv")),
-                                     read_bytes(os.path.join(d, "cages.csv")), dset)
+            check_cells_equal_synthesize(self, out, cfg["parts"][0], cfg["grippers"][0], refine=1)
             # The scaling table times the refined jobs (there are no stage jobs to time).
             sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
             from ebcs_sweep import scaling
