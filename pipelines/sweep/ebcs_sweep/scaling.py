@@ -21,6 +21,7 @@ STAGES = ["sample", "triangulate", "direction", "summary"]
 # A refined sweep (options.refine >= 1) runs one `refined` job per cell in place of the first
 # three.
 REFINED_STAGES = ["refined", "summary"]
+ALL_STAGES = STAGES[:-1] + REFINED_STAGES  # the columns of scaling.csv
 
 
 def stages_in(rows):
@@ -74,7 +75,7 @@ def build_table(out):
     for s, th in groups:
         row = {"samples": s, "threads": th}
         total = 0.0
-        for stage in STAGES + REFINED_STAGES[:1]:
+        for stage in ALL_STAGES:
             m, sd = mean_spread(stage_times.get((s, th, stage), []))
             row[f"{stage}_s"], row[f"{stage}_s_sd"] = m, sd
             total += m or 0.0
