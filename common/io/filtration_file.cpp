@@ -18,7 +18,9 @@ const char* kDimName[4] = {"vertex_value", "edge_value", "triangle_value", "tetr
 
 std::string filtration_content_sha256(const std::string& complex_hash,
                                       const std::vector<double>& angles, double force) {
-  std::string text = complex_hash + "\nforce=" + exact_text(force);
+  // The value rule is part of what the values are computed from: a change of rule must not
+  // reuse a file of the old one.
+  std::string text = complex_hash + "\nforce=" + exact_text(force) + "\nvalues=" + kFiltrationValueRule;
   for (double a : angles) text += "\nangle=" + exact_text(a);
   return sha256_hex(text);
 }
@@ -31,8 +33,8 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       {"complex_content_sha256", ff.complex_content_sha256},
       {"force", exact_text(force)},
       // The value rule (common/persistence/filtration.h): ebcs-filtration always uses the
-      // ball-aware bound.
-      {"values", "ball-aware"},
+      // default, kCoveredTriangles.
+      {"values", kFiltrationValueRule},
       {"filtration_content_sha256",
        filtration_content_sha256(ff.complex_content_sha256, angles, force)}};
   write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration", ff.threads,

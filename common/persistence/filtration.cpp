@@ -1,5 +1,7 @@
 #include "common/persistence/filtration.h"
 
+#include "common/persistence/triangle_cover.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -153,6 +155,46 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
     throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
 }
 
+// kCoveredTriangles: each triangle's b(sigma) raised to covered_triangle_bound where that can
+// matter, i.e. below the lowest of its edges' values (which the triangle's value is lowered to
+// afterwards) and its highest vertex potential. Edge values must be final (lowered).
+void raise_covered_triangles(const Complex& complex, const std::vector<double>& potential,
+                             const std::vector<double>& radius, const std::array<double, 2>& g,
+                             Filtration& f) {
+  const double gn = std::hypot(g[0], g[1]);
+  const size_t num_edges = f.value[1].size();
+  std::atomic<bool> bad{false};
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, complex.num_triangles(), 1024),
+      [&](const tbb::blocked_range<size_t>& r) {
+        std::array<double, 3> lifted[3];
+        double pot[3], rad[3];
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          double& value = f.value[2][i];
+          if (value == kInf) continue;
+          double stop_at = kInf, highest = -kInf;
+          for (size_t k = 0; k < 3; ++k) {
+            const int32_t e = complex.triangle_edges[i][k];
+            if (e < 0 || size_t(e) >= num_edges) {
+              bad = true;
+              continue;
+            }
+            stop_at = std::min(stop_at, f.value[1][size_t(e)]);
+            const size_t u = size_t(complex.triangles[i][k]);  // checked by fill_dimension
+            pot[k] = potential[u];
+            rad[k] = radius[u];
+            lifted[k] = complex.vertex_position[u];
+            lifted[k][2] += double(complex.triangle_shift[i][k]) * complex.period;
+            highest = std::max(highest, pot[k]);
+          }
+          stop_at = std::min(stop_at, highest);
+          if (!(value < stop_at)) continue;
+          value = std::max(value, covered_triangle_bound(lifted, pot, rad, gn, stop_at));
+        }
+      });
+  if (bad) throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+}
+
 // value[i] = min(value[i], value of its faces), faces given by index into face_value.
 template <size_t K>
 void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces,
@@ -295,7 +337,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   check_alpha_size(complex.tetrahedron_in_alpha, complex.num_tetrahedra(), "tetrahedron_in_alpha");
   if (nv >= size_t(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("make_filtration: too many vertices");
-  const bool ball_aware = values == FiltrationValues::kBallAware;
+  const bool covered_triangles = values == FiltrationValues::kCoveredTriangles;
+  const bool ball_aware = values == FiltrationValues::kBallAware || covered_triangles;
   if (!ball_aware && values != FiltrationValues::kMinVertex)
     throw std::invalid_argument("make_filtration: unknown value rule");
 
@@ -349,6 +392,7 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
     lower_to_faces(complex.edges, f.value[0], f.value[1], "edges");
+    if (covered_triangles) raise_covered_triangles(complex, potential, radius, g, f);
     lower_to_faces(complex.triangle_edges, f.value[1], f.value[2], "triangle_edges");
     lower_to_faces(complex.tetrahedron_triangles, f.value[2], f.value[3], "tetrahedron_triangles");
   }

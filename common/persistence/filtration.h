@@ -3,12 +3,12 @@
 //
 // Simplices enter in *decreasing* value, faces before cofaces on ties (lower dimension
 // first), then by their canonical index within the dimension: a total order that depends on
-// nothing but the complex and the direction. Two value rules (FiltrationValues):
+// nothing but the complex and the direction. Three value rules (FiltrationValues):
 //
 // kMinVertex (the paper's rule): f(sigma) = +inf for sigma in A, else min over its vertices
 //   of P, P(x, y) = F d.(x, y).
 //
-// kBallAware (the default): vertices as above; a simplex sigma not in A gets
+// kBallAware: vertices as above; a simplex sigma not in A gets
 //   f(sigma) = min( b(sigma), min over the faces tau of sigma of f(tau) ),
 //   b(sigma) = max( P(v0), min( min_{k != 0} P(v_k), P(v0) + r0 * m - margin ) ),
 //   computed bottom-up (edges, triangles, tetrahedra); v0 is the lowest vertex of sigma (first
@@ -33,6 +33,17 @@
 //   |g|, plus 1e-12 relative; a simplex whose lower bound of m is not positive, or whose
 //   edges are too short for their coordinates (direction error above 1e-6), keeps P(v0).
 //   With every radius 0, kBallAware equals kMinVertex exactly.
+//
+// kCoveredTriangles (the default): kBallAware, except that a triangle's b(sigma) is
+//   max(b(sigma), covered_triangle_bound(sigma)) (common/persistence/triangle_cover.h: a
+//   certified lower bound of P over the triangle minus its three vertex balls), computed
+//   where it can change the result: b(sigma) below both its edges' values and its highest
+//   vertex potential. Sound for the same reason (a lower bound of P over sigma's free part;
+//   the max of two lower bounds is one), and then lowered to the faces as above. This is what
+//   makes a narrow passage count: there the free part of a triangle is the gap that its three
+//   balls leave in its middle. Tetrahedra keep b(sigma): a tetrahedron is never above its
+//   faces, so an escape level is always a triangle's (or an edge's) value.
+//   With every radius 0 it equals kMinVertex exactly too.
 #include <array>
 #include <cstddef>  // complex.h uses size_t without including it
 #include <cstdint>
@@ -69,7 +80,7 @@ struct Filtration {
 // along an axis ties every vertex of a grid row exactly.
 std::array<double, 2> potential_gradient(double angle_deg, double force);
 
-enum class FiltrationValues { kMinVertex, kBallAware };
+enum class FiltrationValues { kMinVertex, kBallAware, kCoveredTriangles };
 
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3
 // and `order` (decreasing value; ties: lower dim first, then lower index), sorted with
@@ -80,7 +91,7 @@ enum class FiltrationValues { kMinVertex, kBallAware };
 // kBallAware also on radii, samples, shifts or boundary relations of the wrong size or range,
 // a negative or non-finite radius, or a non-finite period.
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
-                           FiltrationValues values = FiltrationValues::kBallAware);
+                           FiltrationValues values = FiltrationValues::kCoveredTriangles);
 
 // b(sigma) of kBallAware for one simplex of 1 to 4 vertices (before the min with its faces):
 // lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),

@@ -82,14 +82,22 @@ TEST(Verify, CompleteCageHasNoEscapePathAndNoCageStaysEmpty) {
   const auto r = verify(dir, "--time-limit 5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Json j = Json::parse(test::read_file(dir + "/verify.json"));
-  int cages = 0;
+  // The complete cage (the part spinning inside the fingers) has no escape path. A finite cage
+  // may be found too: the part resting in the notch on top of the two upper fingers, which
+  // must climb over a finger's corner to leave (about 2.95 - 2.25 = 0.7); its path must then
+  // bound it from above.
+  int complete = 0;
   for (const Json& d : j["directions"])
     for (const Json& c : d["cages"]) {
-      ++cages;
-      EXPECT_EQ(c["escape_energy"], "inf");
-      EXPECT_EQ(c["escape_energy_upper"], "none");
+      if (c["escape_energy"] == "inf") {
+        ++complete;
+        EXPECT_EQ(c["escape_energy_upper"], "none");
+      } else {
+        EXPECT_GT(number(c["y"]), 1.95) << "a finite cage must be on top of the fingers";
+        EXPECT_LE(number(c["escape_energy"]), number(c["escape_energy_upper"]));
+      }
     }
-  EXPECT_GT(cages, 0);
+  EXPECT_GT(complete, 0);
   // rrtstar cannot find one either (a found path would be a broken bound, exit 4).
   EXPECT_EQ(verify(dir, "--time-limit 2 --planner rrtstar").exit_code, 0);
 
