@@ -7,10 +7,10 @@
 #   collision  collision checker, depth backends         -> geometry
 #   complex    padded / periodic complex                 -> geometry lift util
 #   persistence filtration, union-find, PHAT             -> complex
-#   cages      cages from voids                          -> collision complex lift persistence
+#   verify     checked motions, descent, escape planners -> collision geometry util
+#   cages      cages from voids                          -> collision complex lift persistence verify
 #   io         stage files, HDF5, SHA-256, provenance    -> cages complex geometry persistence util
 #   sampling   the sampling kernel                       -> io collision lift geometry util
-#   verify     checked motions, escape-path planners     -> collision geometry util
 #
 # cli (common/util/cli.*, CLI11) is its own target, ebcs_cli, linked by the executables and the
 # tests that include it, never by a library. ebcs_common is an INTERFACE target linking every
@@ -50,7 +50,7 @@ function(ebcs_add_layer name)
   set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_${name})
 endfunction()
 
-set(EBCS_LAYERS util geometry lift collision complex persistence cages io verify)
+set(EBCS_LAYERS util geometry lift collision complex persistence verify cages io)
 ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads)
 ebcs_add_layer(geometry DEPS util PRIVATE_LIBS CGAL::CGAL)
 ebcs_add_layer(lift DEPS geometry)
@@ -58,11 +58,11 @@ ebcs_add_layer(collision DEPS geometry PRIVATE_LIBS CGAL::CGAL PkgConfig::CCD)
 ebcs_add_layer(complex DEPS geometry lift util PRIVATE_LIBS CGAL::CGAL TBB::tbb)
 ebcs_add_layer(persistence DEPS complex PRIVATE_LIBS TBB::tbb)
 target_include_directories(ebcs_persistence PRIVATE ${PHAT_INCLUDE_DIR})
-ebcs_add_layer(cages DEPS collision complex lift persistence PRIVATE_LIBS TBB::tbb)
+ebcs_add_layer(verify DEPS collision geometry util)
+ebcs_add_layer(cages DEPS collision complex lift persistence verify PRIVATE_LIBS TBB::tbb)
 ebcs_add_layer(io DEPS cages complex geometry persistence util PRIVATE_LIBS OpenSSL::Crypto)
 target_include_directories(ebcs_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(ebcs_io PRIVATE ${HDF5_C_LIBRARIES})
-ebcs_add_layer(verify DEPS collision geometry util)
 
 # The sampling kernel (colliding poses with sound radii) produces the samples file's SampleSet.
 ebcs_add_layer(sampling DEPS io collision lift geometry util PRIVATE_LIBS TBB::tbb)

@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "common/lift/lift.h"
+#include "common/verify/checked_motion.h"
+#include "common/verify/descent.h"
 
 namespace ebcs {
 
@@ -105,6 +107,75 @@ FreePose lowest_free_pose(const Complex& c, const std::vector<std::pair<double, 
     }
   }
   return best;
+}
+}  // namespace
+
+// The listed cages' poses moved down by certified descent (common/verify/descent.h): each
+// pose's component of the free poses below its escape level is the same at the end of the
+// path, so escape_level - P stays a lower bound and only rises. The paper energy moves with
+// the pose. Pushing: a reachable cage keeps a pose whose corridor is free (the lowest such
+// pose of the path among those tried, else its own). Then ranked again.
+namespace {
+// Steps of the descent as fractions of the pose box's larger side: the first try, and the
+// smallest step (and free ball) before it stops.
+// Every pose keeps a free ball of kDescentClearance: 4 times ebcs-verify's smallest ball, so
+// that its planners can leave the cage pose.
+// Segments may pass closer (balls down to kDescentMinBall): the pose the descent starts from
+// is often near a contact.
+constexpr double kDescentFirstStep = 0.01;
+constexpr double kDescentMinStep = 1e-6;
+constexpr double kDescentClearance = 4e-5;
+constexpr double kDescentMinBall = 1e-8;
+
+void descend_cages(const Complex& c, const CollisionChecker& checker,
+                   const std::array<double, 2>& g, double angle_deg, const CageOptions& o,
+                   std::vector<Cage>& cages) {
+  if (cages.empty()) return;
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  for (const auto& p : c.vertex_position) {
+    xmin = std::min(xmin, p[0]), xmax = std::max(xmax, p[0]);
+    ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
+  }
+  const double side = std::max(xmax - xmin, ymax - ymin);
+  if (!(side > 0) || !std::isfinite(side)) return;
+  MotionOptions mo;
+  mo.min_step = kDescentMinBall * side;
+  mo.max_evaluations = 200;
+  DescentOptions d;
+  d.first_step = kDescentFirstStep * side;
+  d.min_step = kDescentMinStep * side;
+  d.min_clearance = kDescentClearance * side;
+  const double a = angle_deg * M_PI / 180.0;
+  const Vec2 push{std::cos(a), std::sin(a)};
+  tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
+    Cage& cg = cages[k];
+    if (!std::isfinite(cg.escape_level)) return;  // a complete cage: nothing to gain
+    const MotionChecker motion(checker, c.theta_scale, mo);
+    const std::vector<Pose> path = certified_descent(motion, cg.pose, g, d);
+    if (path.size() < 2) return;
+    size_t pick = path.size() - 1;
+    if (o.push_reachability && cg.reachable) {
+      // The corridor is checked exactly; try up to 8 poses from the end back to the start.
+      const size_t n = path.size() - 1, tries = std::min<size_t>(8, n);
+      pick = 0;
+      for (size_t t = 0; t < tries; ++t) {
+        const size_t i = n - t * n / tries;
+        if (checker.corridor_free(path[i], push)) {
+          pick = i;
+          break;
+        }
+      }
+      if (pick == 0) return;
+    }
+    const Pose q = path[pick];
+    const double potential = g[0] * q.x + g[1] * q.y;
+    if (!(potential < cg.potential)) return;
+    cg.paper_energy += cg.potential - potential;
+    cg.pose = q;
+    cg.potential = potential;
+    cg.escape_energy = cg.escape_level - potential;
+  });
+  std::sort(cages.begin(), cages.end(), cage_ranks_before);
 }
 }  // namespace
 
@@ -275,6 +346,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
     event_used[ev] = 1;
     out.cages.push_back(cg);
   }
+  if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.cages);
   return out;
 }
 

@@ -13,6 +13,9 @@
 // component joins the outside (the same triangle of the sweep; for complete cages, the same
 // component of the free complement) are one way to cage the part, so only the best of them
 // is ranked (the others get kSameEscape). Grouping only drops listed rows; no value changes.
+//
+// Then each listed cage's pose is moved lower by certified descent (CageOptions::descend):
+// its escape level stays, its energy rises, and the list is ranked again.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,7 +43,7 @@ const char* pair_status_name(PairStatus s);
 
 struct Cage {
   int32_t pair = -1;         // index into the direction's pairs
-  int32_t tetrahedron = -1;  // whose centroid is the pose
+  int32_t tetrahedron = -1;  // of the void, where the pose was found (before the descent)
   // The escape event: the triangle at which the pose's component joins the outside (>= 0),
   // or for a complete cage (escape_level +inf) -1 - the oldest tetrahedron of its component
   // of the free complement (VoidStructure::caged_component). Equal events: the same cage.
@@ -84,6 +87,9 @@ constexpr double kDefaultMinEnergy = 0.5;
 struct CageOptions {
   double min_energy = kDefaultMinEnergy;  // u_t, the paper's pruning threshold
   bool push_reachability = false;         // check the straight corridor from far ahead (pushing)
+  // Move each listed cage's pose down along a certified free path (common/verify/descent.h)
+  // before the final ranking: a lower pose in the same component, a larger lower bound.
+  bool descend = true;
 };
 
 // The pose at the centroid of a tetrahedron of the periodic complex.

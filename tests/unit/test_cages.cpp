@@ -79,6 +79,9 @@ SceneRun run(const Complex& c, double angle, const CollisionChecker& checker, bo
   r.persistence = make_persistence_engine("union-find")->compute(c, f);
   CageOptions o;
   o.push_reachability = push;
+  // These scenes' walls live in A only (the checker sees no gripper near them), so a descent
+  // checked against the checker would walk through them: the poses stay where the voids are.
+  o.descend = false;
   r.cages = extract_cages(c, f, r.persistence, checker, o);
   return r;
 }

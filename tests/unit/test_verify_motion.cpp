@@ -1,6 +1,7 @@
-// Checked motions and the lattice planner (common/verify): the separation distance against a
-// brute-force one, free balls and accepted segments against the exact overlap test, segments
-// through the gripper rejected, and lattice escape paths on the analytic scenes.
+// Checked motions, certified descent and the lattice planner (common/verify): the separation
+// distance against a brute-force one, free balls and accepted segments against the exact
+// overlap test, segments through the gripper rejected, descent to the cup's floor along
+// checked segments, and lattice escape paths on the analytic scenes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "common/geometry/shape_io.h"
 #include "common/verify/checked_motion.h"
+#include "common/verify/descent.h"
 #include "common/verify/lattice_planner.h"
 #include "support/test_support.h"
 #include "unit/collision_test_util.h"
@@ -185,6 +187,39 @@ TEST(VerifyLattice, SpinningRingHasNoEscapePath) {
   o.time_limit = 10;
   EscapePath path = plan_lattice(mc, pb, o);
   EXPECT_FALSE(path.found) << path.detail;
+}
+
+TEST(VerifyDescent, ReachesTheCupFloorAlongCheckedDescendingSegments) {
+  const Scene s = load_scene("cup");
+  const double side = std::max(s.box.xmax - s.box.xmin, s.box.ymax - s.box.ymin);
+  MotionOptions mo;
+  mo.min_step = 1e-8 * side;
+  const MotionChecker mc(*s.checker, 1.0, mo);
+  DescentOptions d;
+  d.first_step = 0.01 * side;
+  d.min_step = 1e-6 * side;
+  d.min_clearance = 4e-5 * side;
+  const std::array<double, 2> g{0, 1};  // P = y
+  const Pose start{1.0, 0.0, 0.3};
+  ASSERT_FALSE(s.checker->in_collision(start));
+  const std::vector<Pose> path = certified_descent(mc, start, g, d);
+  ASSERT_GE(path.size(), 3u);
+  EXPECT_EQ(path.front().y, start.y);
+  for (size_t i = 1; i < path.size(); ++i) {
+    EXPECT_LT(path[i].y, path[i - 1].y) << i;  // every step lowers P
+    EXPECT_TRUE(mc.segment_free(path[i - 1], path[i])) << i;
+    EXPECT_FALSE(s.checker->in_collision(path[i])) << i;
+    EXPECT_GE(mc.free_radius(path[i], 1.0), d.min_clearance) << i;
+  }
+  // The floor is at y = -2.5, the part a 32-gon of circumradius 1: its centre can sink to
+  // -2.5 + cos(pi / 32) = -1.5048 with an edge flat on the floor.
+  EXPECT_LT(path.back().y, -1.45);
+  EXPECT_GT(path.back().y, -2.5 + std::cos(M_PI / 32));
+  // Deterministic, and a pose in collision does not move.
+  const std::vector<Pose> again = certified_descent(mc, start, g, d);
+  ASSERT_EQ(again.size(), path.size());
+  EXPECT_EQ(again.back().y, path.back().y);
+  EXPECT_EQ(certified_descent(mc, {0, -2.5, 0}, g, d).size(), 1u);
 }
 
 }  // namespace
