@@ -33,7 +33,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       {"complex_content_sha256", ff.complex_content_sha256},
       {"force", exact_text(force)},
       // The value rule (common/persistence/filtration.h): ebcs-filtration always uses the
-      // default, kCoveredTriangles.
+      // default, kCovered.
       {"values", kFiltrationValueRule},
       {"filtration_content_sha256",
        filtration_content_sha256(ff.complex_content_sha256, angles, force)}};

@@ -11,9 +11,9 @@ namespace ebcs {
 
 constexpr const char* kFiltrationFormat = "ebcs-filtration";
 constexpr int64_t kFiltrationFormatVersion = 1;
-// The value rule every filtration file holds (FiltrationValues::kCoveredTriangles), recorded in
-// its parameters and its content hash.
-constexpr const char* kFiltrationValueRule = "covered-triangles";
+// The value rule every filtration file holds (FiltrationValues::kCovered), recorded in its
+// parameters and its content hash.
+constexpr const char* kFiltrationValueRule = "covered";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;

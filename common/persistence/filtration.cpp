@@ -1,6 +1,6 @@
 #include "common/persistence/filtration.h"
 
-#include "common/persistence/triangle_cover.h"
+#include "common/persistence/cover_bounds.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -155,44 +155,138 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
     throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
 }
 
-// kCoveredTriangles: each triangle's b(sigma) raised to covered_triangle_bound where that can
-// matter, i.e. below the lowest of its edges' values (which the triangle's value is lowered to
-// afterwards) and its highest vertex potential. Edge values must be final (lowered).
+// The lifted position of vertex k of simplex (vertices, shifts) in the frame of a face whose
+// vertices and shifts are (fv, fs): the simplex's shifts are relative to its first vertex,
+// the face's to its own, so they differ by one offset, found from the face's vertices. False
+// if they do not agree (a vertex twice in one simplex, which a valid complex never has).
+template <size_t K, size_t F>
+bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_t, K>& shifts,
+                  const std::array<int32_t, F>& fv, const std::array<int8_t, F>& fs, int& offset) {
+  bool have = false;
+  for (size_t j = 0; j < F; ++j) {
+    int found = 0, o = 0;
+    for (size_t k = 0; k < K; ++k)
+      if (vertices[k] == fv[j]) ++found, o = int(fs[j]) - int(shifts[k]);
+    if (found != 1) return false;
+    if (have && o != offset) return false;
+    offset = o, have = true;
+  }
+  return have;
+}
+
+std::array<double, 3> shifted_position(const Complex& complex, int32_t v, int shift) {
+  std::array<double, 3> p = complex.vertex_position[size_t(v)];
+  p[2] += double(shift) * complex.period;
+  return p;
+}
+
+// kCovered, edges: each edge's value raised to covered_edge_bound with the balls of its two
+// vertices and of every vertex of a triangle on it, where that can matter (below its
+// vertices' values, which it is lowered to afterwards, and its higher vertex's potential).
+void raise_covered_edges(const Complex& complex, const std::vector<double>& potential,
+                         const std::vector<double>& radius, const std::array<double, 2>& g,
+                         Filtration& f) {
+  const double gn = std::hypot(g[0], g[1]);
+  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
+  // The triangles on each edge (CSR).
+  std::vector<int64_t> start(ne + 1, 0);
+  for (size_t t = 0; t < nt; ++t)
+    for (const int32_t e : complex.triangle_edges[t]) {
+      if (e < 0 || size_t(e) >= ne)
+        throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+      ++start[size_t(e) + 1];
+    }
+  for (size_t e = 0; e < ne; ++e) start[e + 1] += start[e];
+  std::vector<int32_t> on_edge(static_cast<size_t>(start[ne]));
+  {
+    std::vector<int64_t> cursor(start.begin(), start.end() - 1);
+    for (size_t t = 0; t < nt; ++t)
+      for (const int32_t e : complex.triangle_edges[t]) on_edge[size_t(cursor[size_t(e)]++)] = int32_t(t);
+  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, ne, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t e = r.begin(); e != r.end(); ++e) {
+      double& value = f.value[1][e];
+      if (value == kInf) continue;
+      const auto& ev = complex.edges[e];
+      const auto& es = complex.edge_shift[e];
+      const double pot[2] = {potential[size_t(ev[0])], potential[size_t(ev[1])]};
+      const double stop_at = std::min({f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])],
+                                       std::max(pot[0], pot[1])});
+      if (!(value < stop_at)) continue;
+      const std::array<double, 3> lifted[2] = {shifted_position(complex, ev[0], es[0]),
+                                               shifted_position(complex, ev[1], es[1])};
+      CoverBalls balls;
+      balls.add(lifted[0], radius[size_t(ev[0])]);
+      balls.add(lifted[1], radius[size_t(ev[1])]);
+      for (int64_t j = start[e]; j < start[e + 1]; ++j) {
+        const size_t t = size_t(on_edge[size_t(j)]);
+        int offset = 0;
+        if (!shift_offset(complex.triangles[t], complex.triangle_shift[t], ev, es, offset)) continue;
+        for (size_t k = 0; k < 3; ++k) {
+          const int32_t u = complex.triangles[t][k];
+          if (u == ev[0] || u == ev[1]) continue;
+          balls.add(shifted_position(complex, u, int(complex.triangle_shift[t][k]) + offset),
+                    radius[size_t(u)]);
+        }
+      }
+      value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
+    }
+  });
+}
+
+// kCovered, triangles: each triangle's value raised to covered_triangle_bound with the balls
+// of its three vertices and of the tetrahedra's fourth vertices on either side, where that can
+// matter (below its edges' values, which it is lowered to afterwards, and its highest vertex
+// potential). Edge values must be final (lowered).
 void raise_covered_triangles(const Complex& complex, const std::vector<double>& potential,
                              const std::vector<double>& radius, const std::array<double, 2>& g,
                              Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
-  const size_t num_edges = f.value[1].size();
+  const size_t nt3 = complex.num_tetrahedra();
   std::atomic<bool> bad{false};
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, complex.num_triangles(), 1024),
       [&](const tbb::blocked_range<size_t>& r) {
         std::array<double, 3> lifted[3];
-        double pot[3], rad[3];
+        double pot[3];
         for (size_t i = r.begin(); i != r.end(); ++i) {
           double& value = f.value[2][i];
           if (value == kInf) continue;
           double stop_at = kInf, highest = -kInf;
           for (size_t k = 0; k < 3; ++k) {
-            const int32_t e = complex.triangle_edges[i][k];
-            if (e < 0 || size_t(e) >= num_edges) {
-              bad = true;
-              continue;
-            }
-            stop_at = std::min(stop_at, f.value[1][size_t(e)]);
-            const size_t u = size_t(complex.triangles[i][k]);  // checked by fill_dimension
-            pot[k] = potential[u];
-            rad[k] = radius[u];
-            lifted[k] = complex.vertex_position[u];
-            lifted[k][2] += double(complex.triangle_shift[i][k]) * complex.period;
+            // Indices checked by fill_dimension and raise_covered_edges.
+            stop_at = std::min(stop_at, f.value[1][size_t(complex.triangle_edges[i][k])]);
+            const int32_t u = complex.triangles[i][k];
+            pot[k] = potential[size_t(u)];
+            lifted[k] = shifted_position(complex, u, complex.triangle_shift[i][k]);
             highest = std::max(highest, pot[k]);
           }
           stop_at = std::min(stop_at, highest);
           if (!(value < stop_at)) continue;
-          value = std::max(value, covered_triangle_bound(lifted, pot, rad, gn, stop_at));
+          CoverBalls balls;
+          for (size_t k = 0; k < 3; ++k) balls.add(lifted[k], radius[size_t(complex.triangles[i][k])]);
+          for (const int32_t t : complex.triangle_cofaces[i]) {
+            if (t == kOutside) continue;
+            if (t < 0 || size_t(t) >= nt3) {
+              bad = true;
+              continue;
+            }
+            int offset = 0;
+            const auto& tv = complex.tetrahedra[size_t(t)];
+            const auto& ts = complex.tetrahedron_shift[size_t(t)];
+            if (!shift_offset(tv, ts, complex.triangles[i], complex.triangle_shift[i], offset)) continue;
+            for (size_t k = 0; k < 4; ++k) {
+              const int32_t u = tv[k];
+              if (u == complex.triangles[i][0] || u == complex.triangles[i][1] ||
+                  u == complex.triangles[i][2])
+                continue;
+              balls.add(shifted_position(complex, u, int(ts[k]) + offset), radius[size_t(u)]);
+            }
+          }
+          value = std::max(value, covered_triangle_bound(lifted, pot, balls, gn, stop_at));
         }
       });
-  if (bad) throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+  if (bad) throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");
 }
 
 // value[i] = min(value[i], value of its faces), faces given by index into face_value.
@@ -337,8 +431,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   check_alpha_size(complex.tetrahedron_in_alpha, complex.num_tetrahedra(), "tetrahedron_in_alpha");
   if (nv >= size_t(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("make_filtration: too many vertices");
-  const bool covered_triangles = values == FiltrationValues::kCoveredTriangles;
-  const bool ball_aware = values == FiltrationValues::kBallAware || covered_triangles;
+  const bool covered = values == FiltrationValues::kCovered;
+  const bool ball_aware = values == FiltrationValues::kBallAware || covered;
   if (!ball_aware && values != FiltrationValues::kMinVertex)
     throw std::invalid_argument("make_filtration: unknown value rule");
 
@@ -364,6 +458,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     check_size(complex.triangle_shift.size(), complex.num_triangles(), "triangle_shift");
     check_size(complex.tetrahedron_shift.size(), complex.num_tetrahedra(), "tetrahedron_shift");
     check_size(complex.triangle_edges.size(), complex.num_triangles(), "triangle_edges");
+    if (covered)
+      check_size(complex.triangle_cofaces.size(), complex.num_triangles(), "triangle_cofaces");
     check_size(complex.tetrahedron_triangles.size(), complex.num_tetrahedra(),
                "tetrahedron_triangles");
     if (!std::isfinite(complex.period))
@@ -391,8 +487,9 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
                  complex.tetrahedron_in_alpha, potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
+    if (covered) raise_covered_edges(complex, potential, radius, g, f);
     lower_to_faces(complex.edges, f.value[0], f.value[1], "edges");
-    if (covered_triangles) raise_covered_triangles(complex, potential, radius, g, f);
+    if (covered) raise_covered_triangles(complex, potential, radius, g, f);
     lower_to_faces(complex.triangle_edges, f.value[1], f.value[2], "triangle_edges");
     lower_to_faces(complex.tetrahedron_triangles, f.value[2], f.value[3], "tetrahedron_triangles");
   }

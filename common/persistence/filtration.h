@@ -34,15 +34,21 @@
 //   edges are too short for their coordinates (direction error above 1e-6), keeps P(v0).
 //   With every radius 0, kBallAware equals kMinVertex exactly.
 //
-// kCoveredTriangles (the default): kBallAware, except that a triangle's b(sigma) is
-//   max(b(sigma), covered_triangle_bound(sigma)) (common/persistence/triangle_cover.h: a
-//   certified lower bound of P over the triangle minus its three vertex balls), computed
-//   where it can change the result: b(sigma) below both its edges' values and its highest
-//   vertex potential. Sound for the same reason (a lower bound of P over sigma's free part;
-//   the max of two lower bounds is one), and then lowered to the faces as above. This is what
-//   makes a narrow passage count: there the free part of a triangle is the gap that its three
-//   balls leave in its middle. Tetrahedra keep b(sigma): a tetrahedron is never above its
-//   faces, so an escape level is always a triangle's (or an edge's) value.
+// kCovered (the default): kBallAware, except that edges and triangles get a certified lower
+//   bound of P over the simplex minus nearby balls (common/persistence/cover_bounds.h), where
+//   it can change the result (b(sigma) below its faces' values and its highest vertex
+//   potential): an edge is
+//     max(b(sigma), covered_edge_bound(sigma, balls of its vertices and of every vertex of a
+//     triangle on it)),
+//   then lowered to its vertices; a triangle is
+//     max(b(sigma), covered_triangle_bound(sigma, balls of its vertices and of the fourth
+//     vertices of the tetrahedra on either side)),
+//   then lowered to its edges. Sound for the same reason: every ball used lies in the
+//   collision space, so each is a lower bound of P over sigma's free part, and so is the max
+//   of two. This is what makes a narrow passage count: there the free part of a triangle is
+//   the gap that its balls leave in its middle, and the stretch of an edge between its two
+//   balls is often covered by the balls around it. Tetrahedra keep b(sigma): a tetrahedron is
+//   never above its faces, so an escape level is always a triangle's or an edge's value.
 //   With every radius 0 it equals kMinVertex exactly too.
 #include <array>
 #include <cstddef>  // complex.h uses size_t without including it
@@ -80,7 +86,7 @@ struct Filtration {
 // along an axis ties every vertex of a grid row exactly.
 std::array<double, 2> potential_gradient(double angle_deg, double force);
 
-enum class FiltrationValues { kMinVertex, kBallAware, kCoveredTriangles };
+enum class FiltrationValues { kMinVertex, kBallAware, kCovered };
 
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3
 // and `order` (decreasing value; ties: lower dim first, then lower index), sorted with
@@ -91,7 +97,7 @@ enum class FiltrationValues { kMinVertex, kBallAware, kCoveredTriangles };
 // kBallAware also on radii, samples, shifts or boundary relations of the wrong size or range,
 // a negative or non-finite radius, or a non-finite period.
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
-                           FiltrationValues values = FiltrationValues::kCoveredTriangles);
+                           FiltrationValues values = FiltrationValues::kCovered);
 
 // b(sigma) of kBallAware for one simplex of 1 to 4 vertices (before the min with its faces):
 // lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),

@@ -200,6 +200,45 @@ inline bool alpha_is_closed(const Complex& c) {
   return true;
 }
 
+// A Delaunay complex of n points in [0,1) x [0,1) x [0, 3) stored the periodic way: period 1,
+// stored z = z - floor(z), and per simplex the shifts that bring its vertices back together
+// (shift_k = floor(z_k) - floor(z_0)), so geometry is only right when shifts are applied.
+// Radii uniform in [0, max_radius] (a quarter of them 0), a few frame vertices (radius 0,
+// sample -1), and A the closure of random simplices with many vertices in A.
+inline Complex shifted_complex(size_t n, uint64_t seed, double max_radius, double vertex_alpha = 0.6) {
+  std::vector<Point3> pts = random_points(n, seed);
+  for (auto& p : pts) p[2] *= 3.0;
+  Complex c = complex_from_points(pts);
+  c.theta_scale = 1.0 / (2 * 3.14159265358979323846);
+  c.period = 1.0;
+  std::vector<int> floor_z(n);
+  for (size_t v = 0; v < n; ++v) {
+    floor_z[v] = int(std::floor(pts[v][2]));
+    c.vertex_position[v][2] = pts[v][2] - floor_z[v];
+  }
+  auto shifts = [&](const auto& simplices, auto& shift) {
+    for (size_t i = 0; i < simplices.size(); ++i)
+      for (size_t k = 0; k < simplices[i].size(); ++k)
+        shift[i][k] = int8_t(floor_z[size_t(simplices[i][k])] - floor_z[size_t(simplices[i][0])]);
+  };
+  shifts(c.edges, c.edge_shift);
+  shifts(c.triangles, c.triangle_shift);
+  shifts(c.tetrahedra, c.tetrahedron_shift);
+  std::mt19937_64 rng(seed * 7 + 3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t v = 0; v < n; ++v) {
+    const double x = u(rng);
+    if (x < 0.05) {
+      c.vertex_sample[v] = -1;
+      c.vertex_radius[v] = 0;
+    } else {
+      c.vertex_radius[v] = x < 0.25 ? 0.0 : max_radius * u(rng);
+    }
+  }
+  set_alpha_random_closure(c, seed + 11, {vertex_alpha, 0.02, 0.02, 0.02});
+  return c;
+}
+
 // Rounds x and y of every vertex to `levels` values over [lo, hi] (after triangulating): the
 // combinatorics stay, the potentials tie massively.
 inline void quantize_xy(Complex& c, int levels, double lo = 0.0, double hi = 1.0) {

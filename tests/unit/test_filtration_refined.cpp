@@ -30,45 +30,6 @@ double dist(const P3& a, const P3& b) {
                    (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-// A Delaunay complex of n points in [0,1) x [0,1) x [0, 3) stored the periodic way: period 1,
-// stored z = z - floor(z), and per simplex the shifts that bring its vertices back together
-// (shift_k = floor(z_k) - floor(z_0)), so geometry is only right when shifts are applied.
-// Radii uniform in [0, max_radius] (a quarter of them 0), a few frame vertices (radius 0,
-// sample -1), and A the closure of random simplices with many vertices in A.
-Complex shifted_complex(size_t n, uint64_t seed, double max_radius, double vertex_alpha = 0.6) {
-  std::vector<P3> pts = test::random_points(n, seed);
-  for (auto& p : pts) p[2] *= 3.0;
-  Complex c = test::complex_from_points(pts);
-  c.theta_scale = 1.0 / (2 * 3.14159265358979323846);
-  c.period = 1.0;
-  std::vector<int> floor_z(n);
-  for (size_t v = 0; v < n; ++v) {
-    floor_z[v] = int(std::floor(pts[v][2]));
-    c.vertex_position[v][2] = pts[v][2] - floor_z[v];
-  }
-  auto shifts = [&](const auto& simplices, auto& shift) {
-    for (size_t i = 0; i < simplices.size(); ++i)
-      for (size_t k = 0; k < simplices[i].size(); ++k)
-        shift[i][k] = int8_t(floor_z[size_t(simplices[i][k])] - floor_z[size_t(simplices[i][0])]);
-  };
-  shifts(c.edges, c.edge_shift);
-  shifts(c.triangles, c.triangle_shift);
-  shifts(c.tetrahedra, c.tetrahedron_shift);
-  std::mt19937_64 rng(seed * 7 + 3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (size_t v = 0; v < n; ++v) {
-    const double x = u(rng);
-    if (x < 0.05) {
-      c.vertex_sample[v] = -1;
-      c.vertex_radius[v] = 0;
-    } else {
-      c.vertex_radius[v] = x < 0.25 ? 0.0 : max_radius * u(rng);
-    }
-  }
-  test::set_alpha_random_closure(c, seed + 11, {vertex_alpha, 0.02, 0.02, 0.02});
-  return c;
-}
-
 template <size_t K>
 std::array<P3, K> lifted_vertices(const Complex& c, const std::array<int32_t, K>& s,
                                   const std::array<int8_t, K>& sh) {
@@ -159,12 +120,14 @@ TEST(BallAwareFiltration, FreePointsAreNeverBelowTheValue) {
   std::mt19937_64 rng(99);
   size_t checked = 0;
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    const Complex c = shifted_complex(250, seed, seed == 3 ? 0.3 : 0.08);
+    const Complex c = test::shifted_complex(250, seed, seed == 3 ? 0.3 : 0.08);
     size_t shifted = 0;
     for (const auto& s : c.tetrahedron_shift) shifted += s[1] != 0 || s[2] != 0 || s[3] != 0;
     ASSERT_GT(shifted, 50u);  // the shifts matter
     for (const double angle : {90.0, 17.0, 200.0, 301.5}) {
-      const Filtration f = make_filtration(c, angle, 1.3);
+      // Free here means outside the simplex's own vertex balls, which is what kBallAware
+      // uses (kCovered uses more balls: test_cover_bounds checks it against all of them).
+      const Filtration f = make_filtration(c, angle, 1.3, FiltrationValues::kBallAware);
       const auto g = potential_gradient(angle, 1.3);
       checked += check_dimension(c, c.edges, c.edge_shift, c.edge_in_alpha, f.value[1], g, rng, 24);
       checked += check_dimension(c, c.triangles, c.triangle_shift, c.triangle_in_alpha, f.value[2],
@@ -179,7 +142,7 @@ TEST(BallAwareFiltration, FreePointsAreNeverBelowTheValue) {
 
 TEST(BallAwareFiltration, FacesNeverBelowCofacesAndOrderIsTheDefinition) {
   for (uint64_t seed = 4; seed <= 6; ++seed) {
-    const Complex c = shifted_complex(400, seed, 0.1);
+    const Complex c = test::shifted_complex(400, seed, 0.1);
     for (const double angle : {0.0, 90.0, 135.0, 333.0}) {
       const Filtration f = make_filtration(c, angle, 1.0);
       for (size_t e = 0; e < c.num_edges(); ++e)
@@ -201,7 +164,7 @@ TEST(BallAwareFiltration, FacesNeverBelowCofacesAndOrderIsTheDefinition) {
 TEST(BallAwareFiltration, NeverBelowMinVertexAndOftenAbove) {
   size_t finite = 0, above = 0;
   for (uint64_t seed = 7; seed <= 9; ++seed) {
-    const Complex c = shifted_complex(400, seed, 0.12, 0.9);
+    const Complex c = test::shifted_complex(400, seed, 0.12, 0.9);
     for (const double angle : {90.0, 45.0, 250.0}) {
       const Filtration ball = make_filtration(c, angle, 2.0);
       const Filtration plain = make_filtration(c, angle, 2.0, FiltrationValues::kMinVertex);
@@ -224,7 +187,7 @@ TEST(BallAwareFiltration, NeverBelowMinVertexAndOftenAbove) {
 }
 
 TEST(BallAwareFiltration, IdenticalForOneAndTwoThreads) {
-  const Complex c = shifted_complex(3000, 21, 0.05);
+  const Complex c = test::shifted_complex(3000, 21, 0.05);
   Filtration one, two, again;
   {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
@@ -244,7 +207,7 @@ TEST(BallAwareFiltration, IdenticalForOneAndTwoThreads) {
 
 TEST(BallAwareFiltration, ZeroRadiiGiveTheMinVertexRuleExactly) {
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    Complex c = shifted_complex(300, seed, 0.0);
+    Complex c = test::shifted_complex(300, seed, 0.0);
     for (const bool quantize : {false, true}) {
       if (quantize) test::quantize_xy(c, 4);
       for (const double angle : {0.0, 90.0, 77.7}) {
@@ -256,7 +219,7 @@ TEST(BallAwareFiltration, ZeroRadiiGiveTheMinVertexRuleExactly) {
     }
   }
   // Frame vertices are free: a radius stored on one is ignored.
-  Complex c = shifted_complex(300, 5, 0.0);
+  Complex c = test::shifted_complex(300, 5, 0.0);
   Complex framed = c;
   for (size_t v = 0; v < c.num_vertices(); ++v)
     if (c.vertex_sample[v] < 0) framed.vertex_radius[v] = 0.5;
@@ -286,7 +249,7 @@ TEST(BallAwareFiltration, SignedZeroTiesAndMassiveTies) {
 }
 
 TEST(BallAwareFiltration, RejectsBadInput) {
-  const Complex c = shifted_complex(100, 3, 0.05);
+  const Complex c = test::shifted_complex(100, 3, 0.05);
   Complex bad = c;
   bad.vertex_radius[4] = -1;
   EXPECT_THROW(make_filtration(bad, 0, 1), std::invalid_argument);

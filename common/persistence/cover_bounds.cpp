@@ -1,0 +1,206 @@
+#include "common/persistence/cover_bounds.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace ebcs {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The point-in-ball test both bounds share (see the header's "Rounding"): per ball, the
+// squared radius a computed point must be within (negative: the ball holds nothing).
+struct InnerBalls {
+  double inner2[CoverBalls::kMax];
+  bool any = false;
+  InnerBalls(const CoverBalls& balls, double mag) {
+    const double position_error = 64 * kEps * mag;
+    for (int k = 0; k < balls.count; ++k) {
+      const double r = balls.radius[k] * (1 - 1e-12) - position_error;
+      inner2[k] = r > 0 && std::isfinite(r) ? r * r : -1;
+      any = any || inner2[k] >= 0;
+    }
+  }
+  bool holds(const CoverBalls& balls, int k, const double* p) const {
+    if (inner2[k] < 0) return false;
+    double d2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double d = p[c] - balls.centre[k][size_t(c)];
+      d2 += d * d;
+    }
+    return d2 <= inner2[k];
+  }
+};
+
+// The largest coordinate magnitude of the simplex's vertices and of the balls' centres.
+double magnitude(const std::array<double, 3>* v, int n, const CoverBalls& balls) {
+  double mag = 0;
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) mag = std::max(mag, std::fabs(v[k][size_t(c)]));
+  for (int k = 0; k < balls.count; ++k)
+    for (int c = 0; c < 3; ++c) mag = std::max(mag, std::fabs(balls.centre[k][size_t(c)]));
+  return mag;
+}
+
+// Relative terms only, so that a scene scaled by k gets k times the bound.
+double potential_margin(const double* pot, int n, double gradient_norm, double mag) {
+  double pmag = 0;
+  for (int k = 0; k < n; ++k) pmag = std::max(pmag, std::fabs(pot[k]));
+  return (32 * kEps + 1e-12) * pmag + 4 * kEps * gradient_norm * mag;
+}
+
+// A corner of a sub-triangle: its dyadic barycentric coordinates (along v1 - v0, v2 - v0),
+// its interpolated potential, and which balls hold it (bit k: ball k).
+struct Corner {
+  double l1, l2, potential;
+  unsigned balls;
+};
+
+// A sub-triangle: its corners (indices into the corner pool) and lowest corner potential.
+struct Piece {
+  double bound;
+  int32_t c[3];
+  int32_t depth;
+};
+
+struct HigherBound {
+  bool operator()(const Piece& a, const Piece& b) const { return a.bound > b.bound; }
+};
+
+}  // namespace
+
+double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
+                              const CoverBalls& balls, double gradient_norm, double stop_at,
+                              const TriangleCoverBudget& budget) {
+  const double mag = magnitude(v, 3, balls);
+  const double margin = potential_margin(pot, 3, gradient_norm, mag);
+  const double lowest = std::min({pot[0], pot[1], pot[2]});
+  const double pmax = std::max({pot[0], pot[1], pot[2]});
+  const InnerBalls inner(balls, mag);
+  if (!inner.any) return lowest - margin;
+
+  double e1[3], e2[3];
+  for (int c = 0; c < 3; ++c) {
+    e1[c] = v[1][size_t(c)] - v[0][size_t(c)];
+    e2[c] = v[2][size_t(c)] - v[0][size_t(c)];
+  }
+  const double dp1 = pot[1] - pot[0], dp2 = pot[2] - pot[0];
+  auto corner = [&](double l1, double l2) {
+    Corner q{l1, l2, pot[0] + l1 * dp1 + l2 * dp2, 0};
+    double p[3];
+    for (int c = 0; c < 3; ++c) p[c] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
+    for (int k = 0; k < balls.count; ++k)
+      if (inner.holds(balls, k, p)) q.balls |= 1u << k;
+    return q;
+  };
+  thread_local std::vector<Corner> pool;
+  thread_local std::vector<Piece> heap;
+  pool.clear();
+  heap.clear();
+  auto add_corner = [&](double l1, double l2) {
+    pool.push_back(corner(l1, l2));
+    return int32_t(pool.size() - 1);
+  };
+  auto midpoint = [&](int32_t a, int32_t b) {  // dyadic: exact
+    return add_corner(0.5 * (pool[size_t(a)].l1 + pool[size_t(b)].l1),
+                      0.5 * (pool[size_t(a)].l2 + pool[size_t(b)].l2));
+  };
+  const HigherBound higher;
+  auto push = [&](int32_t a, int32_t b, int32_t c, int32_t depth) {
+    const Corner &x = pool[size_t(a)], &y = pool[size_t(b)], &z = pool[size_t(c)];
+    if (x.balls & y.balls & z.balls) return;  // inside one ball: no free pose
+    heap.push_back({std::min({x.potential, y.potential, z.potential}), {a, b, c}, depth});
+    std::push_heap(heap.begin(), heap.end(), higher);
+  };
+  push(add_corner(0, 0), add_corner(1, 0), add_corner(0, 1), 0);
+  size_t splits = 0;
+  double bound = pmax;  // every piece dropped: no free pose in the triangle
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), higher);
+    const Piece f = heap.back();
+    heap.pop_back();
+    // Every piece left is at least as high as f: f's bound holds for the whole triangle.
+    if (f.bound >= stop_at || f.depth >= budget.max_depth || splits >= budget.max_splits) {
+      bound = f.bound;
+      break;
+    }
+    ++splits;
+    const int32_t m01 = midpoint(f.c[0], f.c[1]), m12 = midpoint(f.c[1], f.c[2]),
+                  m20 = midpoint(f.c[2], f.c[0]);
+    push(f.c[0], m01, m20, f.depth + 1);
+    push(m01, f.c[1], m12, f.depth + 1);
+    push(m20, m12, f.c[2], f.depth + 1);
+    push(m01, m12, m20, f.depth + 1);
+  }
+  return std::min(bound, pmax) - margin;
+}
+
+double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
+                          const CoverBalls& balls, double gradient_norm) {
+  const double mag = magnitude(v, 2, balls);
+  const double margin = potential_margin(pot, 2, gradient_norm, mag);
+  const double lowest = std::min(pot[0], pot[1]), highest = std::max(pot[0], pot[1]);
+  const InnerBalls inner(balls, mag);
+  if (!inner.any) return lowest - margin;
+  // Walk from the lower end: s = 0 there, s = 1 at the other.
+  const bool flip = pot[1] < pot[0];
+  const std::array<double, 3>& a = v[flip ? 1 : 0];
+  const std::array<double, 3>& b = v[flip ? 0 : 1];
+  const double pa = pot[flip ? 1 : 0], pb = pot[flip ? 0 : 1];
+  double d[3];
+  for (int c = 0; c < 3; ++c) d[c] = b[size_t(c)] - a[size_t(c)];
+  const double len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  if (!(len2 > 0) || !std::isfinite(len2)) return lowest - margin;
+  auto point = [&](double s, double* p) {
+    for (int c = 0; c < 3; ++c) p[c] = s == 1 ? b[size_t(c)] : a[size_t(c)] + s * d[c];
+  };
+  // Covered intervals, each with both (computed) end points inside its ball.
+  std::pair<double, double> covered[CoverBalls::kMax];
+  int n = 0;
+  for (int k = 0; k < balls.count; ++k) {
+    if (inner.inner2[k] < 0) continue;
+    const std::array<double, 3>& centre = balls.centre[k];
+    double w[3];
+    for (int c = 0; c < 3; ++c) w[c] = centre[size_t(c)] - a[size_t(c)];
+    const double along = (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / len2;
+    const double cx = w[1] * d[2] - w[2] * d[1], cy = w[2] * d[0] - w[0] * d[2],
+                 cz = w[0] * d[1] - w[1] * d[0];
+    const double h2 = (cx * cx + cy * cy + cz * cz) / len2;  // squared distance to the line
+    if (!(inner.inner2[k] > h2)) continue;
+    const double half = std::sqrt((inner.inner2[k] - h2) / len2);
+    double s1 = std::max(0.0, along - half), s2 = std::min(1.0, along + half);
+    bool ok = false;
+    for (int attempt = 0; attempt < 4 && s1 < s2; ++attempt) {
+      double p1[3], p2[3];
+      point(s1, p1);
+      point(s2, p2);
+      if (inner.holds(balls, k, p1) && inner.holds(balls, k, p2)) {
+        ok = true;
+        break;
+      }
+      const double shrink = (s2 - s1) * 1e-12 * std::pow(1e3, attempt);  // 1e-12 .. 1e-3
+      if (s1 > 0) s1 += shrink;
+      if (s2 < 1) s2 -= shrink;
+    }
+    if (ok) covered[n++] = {s1, s2};
+  }
+  for (int i = 1; i < n; ++i)  // insertion sort: a handful of intervals
+    for (int j = i; j > 0 && covered[j] < covered[j - 1]; --j) std::swap(covered[j], covered[j - 1]);
+  // The covered run from s = 0: every free point of the edge has s >= reach, and P rises
+  // with s.
+  double reach = 0;
+  for (int i = 0; i < n; ++i) {
+    if (covered[i].first > reach) break;
+    reach = std::max(reach, covered[i].second);
+  }
+  if (reach >= 1) return highest - margin;  // no free point on the edge
+  return std::min(highest, pa + reach * (pb - pa)) - margin;
+}
+
+}  // namespace ebcs

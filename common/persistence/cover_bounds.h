@@ -1,0 +1,73 @@
+#pragma once
+// Certified lower bounds of the potential over the free part of one edge or triangle: the
+// simplex minus closed balls known to lie in the collision space (its vertices' balls and
+// those of nearby vertices). Used by FiltrationValues::kCovered.
+//
+// Why edges and triangles: a free path from a void to the outside crosses tetrahedra through
+// triangles, and a tetrahedron's value is never above its faces', so the escape level of a
+// cage is the value of some triangle or, through the lowering to faces, of some edge. The
+// cone bound of ball_aware_simplex_bound only uses the lowest vertex's ball; at a narrow
+// passage the free part of a triangle is the small gap its balls leave in its middle, and
+// the part of an edge between its two balls is often covered by the balls of the vertices
+// around it.
+//
+// Triangles (branch and bound, exact in its tiling): the triangle is split into four by its
+// edge midpoints, recursively, in barycentric coordinates that are dyadic and therefore exact
+// in double, so the sub-triangles tile the triangle exactly. A sub-triangle whose three
+// corners lie in one ball lies in it (a ball is convex): it holds no free pose and is dropped.
+// The potential is linear, so over a sub-triangle it is at least its lowest corner's. The
+// lowest sub-triangle that is not dropped is split next (best first); the bound is the lowest
+// corner value of the lowest sub-triangle left when that one is `max_depth` splits deep, the
+// work budget is spent, or it reaches `stop_at` (no higher bound is needed).
+//
+// Edges (exact intervals): each ball covers an interval [t1, t2] of the edge's parameter,
+// computed in double and kept only when both end points pass the same point-in-ball test as
+// the triangles' corners (so the true segment between them is in the ball); the bound is the
+// potential at the end of the covered run that starts at the edge's lower vertex.
+//
+// Either: if nothing is left free the bound is the highest vertex potential (any value would
+// be sound; this one keeps the filtration finite).
+//
+// Rounding: a point counts as inside a ball only when its computed distance is below the
+// radius by a margin that covers the error of the computed point and centre (each lifted
+// coordinate rounded a few times at magnitude M: 64 eps M in all, far above it) plus 1e-12 of
+// the radius for the distance itself; so the true point is in the true closed ball. Potentials
+// are interpolated from the vertex potentials as computed (as every value rule takes them),
+// and the result is lowered by 32 eps + 1e-12 of their magnitude for the interpolation's
+// rounding (a few eps of it), and by 4 eps |g| M like ball_aware_simplex_bound; no absolute
+// term, so a scene scaled by k gets k times the bound.
+#include <array>
+#include <cstddef>
+
+namespace ebcs {
+
+// Closed balls that lie in the collision space; radius 0 holds nothing. Balls beyond kMax are
+// left out (fewer balls: a lower, still sound bound).
+struct CoverBalls {
+  static constexpr int kMax = 16;
+  std::array<double, 3> centre[kMax];
+  double radius[kMax];
+  int count = 0;
+  void add(const std::array<double, 3>& c, double r) {
+    if (count < kMax) centre[count] = c, radius[count++] = r;
+  }
+};
+
+struct TriangleCoverBudget {
+  int max_depth = 7;         // splits; the sub-triangles' edges are 1/128 of the triangle's
+  size_t max_splits = 2000;  // sub-triangles split before the bound is taken as it stands
+};
+
+// lifted[k]: vertex k's lifted position (period shift applied); potential[k] = P(vertex k);
+// gradient_norm = |g|. Returns a value <= the minimum of P over the triangle minus the balls,
+// and never below min_k potential[k] by more than the rounding margin (callers take the max
+// with their other bounds).
+double covered_triangle_bound(const std::array<double, 3>* lifted, const double* potential,
+                              const CoverBalls& balls, double gradient_norm, double stop_at,
+                              const TriangleCoverBudget& budget = {});
+
+// The same for the edge lifted[0] -> lifted[1].
+double covered_edge_bound(const std::array<double, 3>* lifted, const double* potential,
+                          const CoverBalls& balls, double gradient_norm);
+
+}  // namespace ebcs
