@@ -129,7 +129,7 @@ constexpr double kDescentMinBall = 1e-8;
 
 void descend_cages(const Complex& c, const CollisionChecker& checker,
                    const std::array<double, 2>& g, double angle_deg, const CageOptions& o,
-                   std::vector<Cage>& cages) {
+                   const std::vector<PersistencePair>& pairs, std::vector<Cage>& cages) {
   if (cages.empty()) return;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   for (const auto& p : c.vertex_position) {
@@ -170,7 +170,7 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
     const Pose q = path[pick];
     const double potential = g[0] * q.x + g[1] * q.y;
     if (!(potential < cg.potential)) return;
-    cg.paper_energy += cg.potential - potential;
+    cg.paper_energy = pairs[size_t(cg.pair)].birth - potential;  // as extract_cages has it
     cg.pose = q;
     cg.potential = potential;
     cg.escape_energy = cg.escape_level - potential;
@@ -346,7 +346,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
     event_used[ev] = 1;
     out.cages.push_back(cg);
   }
-  if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.cages);
+  if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.pairs, out.cages);
   return out;
 }
 

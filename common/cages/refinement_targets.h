@@ -26,11 +26,14 @@ struct RefinementTarget {
 
 // Defaults measured with scripts/bench-tightness.sh (docs/design.md, "Adaptive refinement"):
 // many cages with a few passages each beat a few cages with many, because at the uniform pass
-// the best final cage is often not yet the best one (its passage still leaks low).
+// the best final cage is often not yet the best one (its passage still leaks low). Bottoms
+// get no samples by default: the certified descent (common/verify/descent.h) lowers the pose
+// without them, and their share does more at the passages (8 reference pairs, 2 seeds, 200k:
+// mean 0.944 -> 0.949 of the reference, lowest 0.885 -> 0.897).
 struct RefinementTargetOptions {
   int cages = 32;             // best cages of the direction that get targets
-  int passages = 16;          // boundary triangles per cage, lowest value first
-  int bottoms = 4;            // lowest free void tetrahedra per cage
+  int passages = 24;          // boundary triangles per cage, lowest value first
+  int bottoms = 0;            // lowest free void tetrahedra per cage
   double level_window = 1.0;  // passages up to level + window * escape energy
   double scale = 3.0;         // cube half-width = scale * the simplex's centroid-to-vertex radius
 };

@@ -1,7 +1,7 @@
 #pragma once
 // Adaptive refinement (docs/design.md, "Adaptive refinement"; issue 10): a uniform pass with
-// part of the sample budget, then rounds that draw the rest near the escape passages and void
-// bottoms of every direction's best cages (common/cages/refinement_targets.h), rebuilding the
+// part of the sample budget, then rounds that draw the rest near the escape passages (and, if
+// asked, void bottoms) of every direction's best cages (common/cages/refinement_targets.h), rebuilding the
 // complex in memory between rounds. The result is one sample set for all directions, which
 // the driver then triangulates and sorts as usual, so every soundness argument of a uniform
 // run applies to it unchanged. What the rounds did is in the result's `refinement`.
