@@ -12,7 +12,6 @@ namespace ebcs {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The point-in-ball test both bounds share (see the header's "Rounding"): per ball, the
 // squared radius a computed point must be within (negative: the ball holds nothing).

@@ -102,6 +102,13 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 
 namespace {
 
+// Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
+std::array<double, 3> shifted_position(const Complex& complex, int32_t v, int shift) {
+  std::array<double, 3> p = complex.vertex_position[size_t(v)];
+  p[2] += double(shift) * complex.period;
+  return p;
+}
+
 // b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
 // vertices; +inf in A. Vertex indices are checked.
 template <size_t K>
@@ -141,10 +148,9 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
                         for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
                         if (radius) {
                           for (size_t k = 0; k < K; ++k) {
-                            const size_t u = size_t(simplices[i][k]);
-                            lifted[k] = complex.vertex_position[u];
-                            lifted[k][2] += double((*shifts)[i][k]) * complex.period;
-                            rad[k] = (*radius)[u];
+                            const int32_t u = simplices[i][k];
+                            lifted[k] = shifted_position(complex, u, (*shifts)[i][k]);
+                            rad[k] = (*radius)[size_t(u)];
                           }
                           v = ball_aware_simplex_bound(lifted, pot, rad, int(K), g);
                         }
@@ -155,10 +161,10 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
     throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
 }
 
-// The lifted position of vertex k of simplex (vertices, shifts) in the frame of a face whose
-// vertices and shifts are (fv, fs): the simplex's shifts are relative to its first vertex,
-// the face's to its own, so they differ by one offset, found from the face's vertices. False
-// if they do not agree (a vertex twice in one simplex, which a valid complex never has).
+// `offset` such that shifts[k] + offset places vertex k of a simplex (vertices, shifts) in the
+// frame of its face (fv, fs): the simplex's shifts are relative to its first vertex, the
+// face's to its own, so they differ by one offset, found from the face's vertices. False if
+// they do not agree (a vertex twice in one simplex, which a valid complex never has).
 template <size_t K, size_t F>
 bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_t, K>& shifts,
                   const std::array<int32_t, F>& fv, const std::array<int8_t, F>& fs, int& offset) {
@@ -172,12 +178,6 @@ bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_
     offset = o, have = true;
   }
   return have;
-}
-
-std::array<double, 3> shifted_position(const Complex& complex, int32_t v, int shift) {
-  std::array<double, 3> p = complex.vertex_position[size_t(v)];
-  p[2] += double(shift) * complex.period;
-  return p;
 }
 
 // kCovered, edges: each edge's value raised to covered_edge_bound with the balls of its two
