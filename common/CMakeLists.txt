@@ -4,7 +4,7 @@
 #   util       errors, timers, progress, huge pages      (no ebcs dependency)
 #   geometry   shapes, readers, convex pieces            -> util
 #   lift       lifting and radius bounds (header-only)   -> geometry
-#   collision  collision checker, depth backends         -> geometry
+#   collision  collision checker, depth backends, radii -> geometry lift
 #   complex    padded / periodic complex                 -> geometry lift util
 #   persistence filtration, union-find, PHAT             -> complex
 #   verify     checked motions, descent, escape planners -> collision geometry util
@@ -54,7 +54,7 @@ set(EBCS_LAYERS util geometry lift collision complex persistence verify cages io
 ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads)
 ebcs_add_layer(geometry DEPS util PRIVATE_LIBS CGAL::CGAL)
 ebcs_add_layer(lift DEPS geometry)
-ebcs_add_layer(collision DEPS geometry PRIVATE_LIBS CGAL::CGAL PkgConfig::CCD)
+ebcs_add_layer(collision DEPS geometry lift PRIVATE_LIBS CGAL::CGAL PkgConfig::CCD)
 ebcs_add_layer(complex DEPS geometry lift util PRIVATE_LIBS CGAL::CGAL TBB::tbb)
 ebcs_add_layer(persistence DEPS complex PRIVATE_LIBS TBB::tbb)
 target_include_directories(ebcs_persistence PRIVATE ${PHAT_INCLUDE_DIR})

@@ -2,7 +2,8 @@
 # Tightness benchmark (issue 10; prints, never asserts): for every row of
 # data/reference-energies.csv, ebcs-synthesize's best escape energy as a ratio of the reference
 # value, uniform (--refine 0) and refined (--refine R), at each sample count, with the wall
-# time of each run side by side. Usage:
+# time of each run side by side; and refined without escape carving (--carve-cages 0), to show
+# what carving adds and costs. Usage:
 #   scripts/bench-tightness.sh [--samples "50000 200000 400000"] [--refine 2] [--rows REGEX] [--seed 1]
 # Environment: EBCS_BIN (default build/release/bin).
 set -euo pipefail
@@ -27,17 +28,18 @@ trap 'rm -rf "$work"' EXIT
 best() {  # summary.json -> best escape energy (0 when none)
   /usr/bin/python3 -c 'import json,sys; b=json.load(open(sys.argv[1]))["best"]; print(b["escape_energy"] if b else 0)' "$1"
 }
-run() {  # part gripper direction samples refine -> "energy seconds"
+run() {  # part gripper direction samples refine [more options] -> "energy seconds"
   local out="$work/run"
   rm -rf "$out"
   local t0 t1
   t0=$(date +%s.%N)
   "$bin/ebcs-synthesize" --part "$1" --gripper "$2" --direction "$3" --samples "$4" \
-    --refine "$5" --seed "$seed" --min-energy 0 --out "$out" --quiet >/dev/null
+    --refine "$5" --seed "$seed" --min-energy 0 --out "$out" --quiet "${@:6}" >/dev/null
   t1=$(date +%s.%N)
   echo "$(best "$out/summary.json") $(awk -v a="$t0" -v b="$t1" 'BEGIN{print b - a}')"
 }
-printf '%-44s %8s %9s | %-22s | %-22s | %6s\n' pair samples reference "uniform ratio (s)" "refined ratio (s)" "t r/u"
+printf '%-44s %8s %9s | %-22s | %-22s | %6s | %-22s\n' pair samples reference "uniform ratio (s)" \
+  "refined ratio (s)" "t r/u" "refined, no carving"
 grep -v '^#' data/reference-energies.csv | tail -n +2 | grep -E -- "$rows" |
 while IFS=, read -r part gripper dir ref source; do
   name="$(basename "$(dirname "$part")")/$(basename "$part" .wkt) in $(basename "$gripper" .wkt)"
@@ -45,8 +47,10 @@ while IFS=, read -r part gripper dir ref source; do
   for n in $samples; do
     read -r eu tu < <(run "$part" "$gripper" "$dir" "$n" 0)
     read -r er tr < <(run "$part" "$gripper" "$dir" "$n" "$refine")
+    read -r en tn < <(run "$part" "$gripper" "$dir" "$n" "$refine" --carve-cages 0)
     awk -v name="$name" -v n="$n" -v ref="$ref" -v eu="$eu" -v tu="$tu" -v er="$er" -v tr="$tr" \
-      'BEGIN{printf "%-44s %8s %9s | %8.3f %5.3f (%5.1f) | %8.3f %5.3f (%5.1f) | %6.2f\n",
-             name, n, ref, eu, eu / ref, tu, er, er / ref, tr, tr / tu}'
+      -v en="$en" -v tn="$tn" \
+      'BEGIN{printf "%-44s %8s %9s | %8.3f %5.3f (%5.1f) | %8.3f %5.3f (%5.1f) | %6.2f | %8.3f %5.3f (%5.1f)\n",
+             name, n, ref, eu, eu / ref, tu, er, er / ref, tr, tr / tu, en, en / ref, tn}'
   done
 done

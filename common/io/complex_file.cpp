@@ -1,6 +1,7 @@
 #include "common/io/complex_file.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 #include "common/io/hdf5_file.h"
@@ -16,6 +17,35 @@ std::array<int64_t, 4> complex_rows(const ComplexFile& c) {
   const Complex& cx = c.complex;
   return {int64_t(cx.num_vertices()), int64_t(cx.num_edges()), int64_t(cx.num_triangles()),
           int64_t(cx.num_tetrahedra())};
+}
+
+RadiusRule complex_radius_rule(const ComplexFile& c) {
+  auto number = [&](const char* key) {
+    const auto it = c.parameters.find(key);
+    if (it == c.parameters.end())
+      throw InputError(std::string("the complex records no sampling parameter '") + key +
+                       "' (needed to certify balls of its own; --carve-cages 0 does without)");
+    char* end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (it->second.empty() || *end != '\0')
+      throw InputError(std::string("the complex's sampling parameter '") + key + "' is not a number");
+    return v;
+  };
+  RadiusRule r;
+  r.theta_scale = c.complex.theta_scale;
+  r.nu = number("nu");
+  r.eps = number("eps");
+  r.rho = c.geometry.rho;
+  const auto it = c.parameters.find("radius_bound");
+  r.per_piece = radius_rule_per_piece(it == c.parameters.end() ? "support" : it->second);
+  if (!(r.theta_scale > 0) || !(r.nu > 0 && r.nu <= 1) || !(r.eps >= 0))
+    throw InputError("the complex's sampling parameters are out of range (theta scale, nu, eps)");
+  return r;
+}
+
+std::string complex_depth_backend(const ComplexFile& c) {
+  const auto it = c.parameters.find("depth_backend");
+  return it == c.parameters.end() ? std::string(kDefaultDepthBackend) : it->second;
 }
 
 std::string complex_content_sha256(const ComplexFile& c) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "common/collision/certified_radius.h"
 #include "common/complex/complex.h"
 #include "common/io/embedded_geometry.h"
 
@@ -42,6 +43,13 @@ std::array<int64_t, 4> complex_rows(const ComplexFile& c);
 // A hash of what a complex depends on, independent of file timestamps: the content hash of
 // the samples and the triangulation parameters. Later stages compare it to decide reuse.
 std::string complex_content_sha256(const ComplexFile& c);
+
+// The radius rule the complex's samples were given (its recorded nu, eps, radius bound and
+// theta scale, and the embedded part's rho), and their depth backend: what escape carving
+// needs to certify balls of its own exactly as the samples' were. Throws InputError naming
+// the missing parameter.
+RadiusRule complex_radius_rule(const ComplexFile& c);
+std::string complex_depth_backend(const ComplexFile& c);
 
 void write_complex(const std::string& path, const ComplexFile& c);
 ComplexFile read_complex(const std::string& path);

@@ -1,8 +1,10 @@
 #pragma once
 // The part and gripper as every stage file carries them (group "geometry"), so a later stage
 // can test poses against the exact shapes without the original input files.
+#include <memory>
 #include <string>
 
+#include "common/collision/collision_checker.h"
 #include "common/geometry/shape.h"
 
 namespace ebcs {
@@ -23,5 +25,10 @@ struct EmbeddedGeometry {
 
 void write_geometry(const h5::Group& parent, const EmbeddedGeometry& g);
 EmbeddedGeometry read_geometry(const h5::Group& parent);
+
+// A checker for the embedded part (already in its rotation frame) and gripper, prepared
+// exactly as sampling prepared them.
+std::unique_ptr<CollisionChecker> make_scene_checker(
+    const EmbeddedGeometry& geometry, const std::string& depth_backend = kDefaultDepthBackend);
 
 }  // namespace ebcs

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "common/util/text.h"
@@ -17,10 +18,13 @@ const char* kDimName[4] = {"vertex_value", "edge_value", "triangle_value", "tetr
 }  // namespace
 
 std::string filtration_content_sha256(const std::string& complex_hash,
-                                      const std::vector<double>& angles, double force) {
+                                      const std::vector<double>& angles, double force,
+                                      int carve_cages) {
   // The value rule is part of what the values are computed from: a change of rule must not
-  // reuse a file of the old one.
+  // reuse a file of the old one. Without carving the text is what it was before carving
+  // existed (the values are the same).
   std::string text = complex_hash + "\nforce=" + exact_text(force) + "\nvalues=" + kFiltrationValueRule;
+  if (carve_cages != 0) text += "\ncarve_cages=" + std::to_string(carve_cages);
   for (double a : angles) text += "\nangle=" + exact_text(a);
   return sha256_hex(text);
 }
@@ -35,8 +39,11 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       // The value rule (common/persistence/filtration.h): ebcs-filtration always uses the
       // default, kCovered.
       {"values", kFiltrationValueRule},
+      {"carve_cages", std::to_string(ff.carve_cages)},
       {"filtration_content_sha256",
-       filtration_content_sha256(ff.complex_content_sha256, angles, force)}};
+       filtration_content_sha256(ff.complex_content_sha256, angles, force, ff.carve_cages)}};
+  if (!ff.carved.empty() && ff.carved.size() != ff.directions.size())
+    throw std::invalid_argument("write_filtration: one carving report per direction, or none");
   write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration", ff.threads,
                    params, ff.timings, [&](h5::File& f) {
                      f.set_attr("num_directions", int64_t(ff.directions.size()));
@@ -45,6 +52,13 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
                        h5::Group g = f.create_group("directions/" + std::to_string(k));
                        g.set_attr("angle_deg", d.angle_deg);
                        g.set_attr("force", d.force);
+                       if (!ff.carved.empty()) {
+                         const CarveReport& r = ff.carved[k];
+                         g.set_attr("carved_cages", r.cages);
+                         g.set_attr("carved_simplices", r.simplices);
+                         g.set_attr("carved_balls", r.balls);
+                         g.set_attr("carve_evaluations", r.evaluations);
+                       }
                        for (int dim = 0; dim < 4; ++dim) g.write(kDimName[dim], d.value[dim]);
                        g.write("order", d.order);
                      }
@@ -96,6 +110,19 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
   ValueCheck(path).attr("num_directions", n, rule::count, ">= 0");
   Provenance p = read_provenance(f);
   ff.complex_content_sha256 = p.parameters["complex_content_sha256"];
+  {
+    // Files from before carving have no record: they were not carved.
+    const auto it = p.parameters.find("carve_cages");
+    ff.carve_cages = 0;
+    if (it != p.parameters.end()) {
+      char* end = nullptr;
+      const long v = std::strtol(it->second.c_str(), &end, 10);
+      if (it->second.empty() || *end != '\0' || v < 0 || v > 1000000)
+        throw InvalidValueError(path + ": provenance/parameters/carve_cages is '" + it->second +
+                                "', not a count");
+      ff.carve_cages = int(v);
+    }
+  }
   ff.threads = p.threads;
   ff.ebcs_version = p.version;
   ff.timings = read_timings(f);
@@ -106,6 +133,14 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
     Filtration d;
     d.angle_deg = g.attr_double("angle_deg");
     d.force = g.attr_double("force");
+    if (g.has_attr("carved_simplices")) {
+      CarveReport r;
+      r.cages = g.attr_int("carved_cages");
+      r.simplices = g.attr_int("carved_simplices");
+      r.balls = g.attr_int("carved_balls");
+      r.evaluations = g.attr_int("carve_evaluations");
+      ff.carved.push_back(r);
+    }
     if (!header_only && (only < 0 || only == k)) {
       for (int dim = 0; dim < 4; ++dim) d.value[dim] = g.read_double(kDimName[dim]);
       d.order = g.read_int64("order");

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cages/escape_carving.h"
 #include "common/persistence/filtration.h"
 
 namespace ebcs {
@@ -17,15 +18,21 @@ constexpr const char* kFiltrationValueRule = "covered";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;
+  // Escape carving (common/cages/escape_carving.h): the cages per direction it was asked for
+  // (0: none; part of the content hash) and what it did in each direction (empty when 0).
+  int carve_cages = kDefaultCarveCages;
+  std::vector<CarveReport> carved;
   std::string complex_content_sha256;  // the complex these orders index
   int64_t threads = 0;
   std::string ebcs_version;  // the ebcs that wrote the file (provenance)
   std::map<std::string, double> timings;
 };
 
-// Identity of a filtration: the complex's content hash, the directions and the force.
+// Identity of a filtration: the complex's content hash, the directions, the force and the
+// escape carving asked for.
 std::string filtration_content_sha256(const std::string& complex_content_sha256,
-                                      const std::vector<double>& angles_deg, double force);
+                                      const std::vector<double>& angles_deg, double force,
+                                      int carve_cages);
 
 void write_filtration(const std::string& path, const FiltrationFile& f);
 // Reads every direction, or only direction `only` (index) when only >= 0 (the others are

@@ -58,7 +58,7 @@ double potential_margin(const double* pot, int n, double gradient_norm, double m
 // its interpolated potential, and which balls hold it (bit k: ball k).
 struct Corner {
   double l1, l2, potential;
-  unsigned balls;
+  uint64_t balls;
 };
 
 // A sub-triangle: its corners (indices into the corner pool) and lowest corner potential.
@@ -76,13 +76,21 @@ struct HigherBound {
 
 double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
-                              const TriangleCoverBudget& budget) {
+                              const TriangleCoverBudget& budget, CoverPoint* argmin) {
+  static_assert(CoverBalls::kMax <= 64, "Corner::balls is a 64-bit set");
+  if (argmin) argmin->found = false;
   const double mag = magnitude(v, 3, balls);
   const double margin = potential_margin(pot, 3, gradient_norm, mag);
   const double lowest = std::min({pot[0], pot[1], pot[2]});
   const double pmax = std::max({pot[0], pot[1], pot[2]});
   const InnerBalls inner(balls, mag);
-  if (!inner.any) return lowest - margin;
+  if (!inner.any) {
+    if (argmin) {
+      const int i = pot[0] <= pot[1] && pot[0] <= pot[2] ? 0 : (pot[1] <= pot[2] ? 1 : 2);
+      *argmin = {v[i], true};
+    }
+    return lowest - margin;
+  }
 
   double e1[3], e2[3];
   for (int c = 0; c < 3; ++c) {
@@ -95,7 +103,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     double p[3];
     for (int c = 0; c < 3; ++c) p[c] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
     for (int k = 0; k < balls.count; ++k)
-      if (inner.holds(balls, k, p)) q.balls |= 1u << k;
+      if (inner.holds(balls, k, p)) q.balls |= uint64_t(1) << k;
     return q;
   };
   thread_local std::vector<Corner> pool;
@@ -127,6 +135,21 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     // Every piece left is at least as high as f: f's bound holds for the whole triangle.
     if (f.bound >= stop_at || f.depth >= budget.max_depth || splits >= budget.max_splits) {
       bound = f.bound;
+      if (argmin) {
+        int pick = -1;
+        for (int k = 0; k < 3; ++k) {
+          const Corner& q = pool[size_t(f.c[k])];
+          if (!q.balls && (pick < 0 || q.potential < pool[size_t(f.c[pick])].potential)) pick = k;
+        }
+        double l1 = 0, l2 = 0;
+        if (pick >= 0) {
+          l1 = pool[size_t(f.c[pick])].l1, l2 = pool[size_t(f.c[pick])].l2;
+        } else {
+          for (int k = 0; k < 3; ++k) l1 += pool[size_t(f.c[k])].l1 / 3, l2 += pool[size_t(f.c[k])].l2 / 3;
+        }
+        for (int c = 0; c < 3; ++c) argmin->lifted[size_t(c)] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
+        argmin->found = true;
+      }
       break;
     }
     ++splits;
@@ -141,12 +164,16 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
 }
 
 double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
-                          const CoverBalls& balls, double gradient_norm) {
+                          const CoverBalls& balls, double gradient_norm, CoverPoint* argmin) {
+  if (argmin) argmin->found = false;
   const double mag = magnitude(v, 2, balls);
   const double margin = potential_margin(pot, 2, gradient_norm, mag);
   const double lowest = std::min(pot[0], pot[1]), highest = std::max(pot[0], pot[1]);
   const InnerBalls inner(balls, mag);
-  if (!inner.any) return lowest - margin;
+  if (!inner.any) {
+    if (argmin) *argmin = {v[pot[1] < pot[0] ? 1 : 0], true};
+    return lowest - margin;
+  }
   // Walk from the lower end: s = 0 there, s = 1 at the other.
   const bool flip = pot[1] < pot[0];
   const std::array<double, 3>& a = v[flip ? 1 : 0];
@@ -199,6 +226,10 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
     reach = std::max(reach, covered[i].second);
   }
   if (reach >= 1) return highest - margin;  // no free point on the edge
+  if (argmin) {
+    point(std::min(1.0, reach + 1e-9), argmin->lifted.data());
+    argmin->found = true;
+  }
   return std::min(highest, pa + reach * (pb - pa)) - margin;
 }
 

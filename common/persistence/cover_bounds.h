@@ -42,9 +42,10 @@
 namespace ebcs {
 
 // Closed balls that lie in the collision space; radius 0 holds nothing. Balls beyond kMax are
-// left out (fewer balls: a lower, still sound bound).
+// left out (fewer balls: a lower, still sound bound). kMax leaves room for the balls that
+// escape carving adds (common/cages/escape_carving.h) beside the 5 or so of a simplex.
 struct CoverBalls {
-  static constexpr int kMax = 16;
+  static constexpr int kMax = 64;
   std::array<double, 3> centre[kMax];
   double radius[kMax];
   int count = 0;
@@ -58,16 +59,28 @@ struct TriangleCoverBudget {
   size_t max_splits = 2000;  // sub-triangles split before the bound is taken as it stands
 };
 
+// Where the bound was decided: a point of the simplex (lifted, in the simplex's frame) at or
+// near the lowest free spot left, outside every ball as far as the bound could tell (for a
+// triangle the lowest corner of the lowest piece that no ball holds, else that piece's
+// centroid; for an edge the first point past the covered run). Escape carving tests the pose
+// there and, if it is in collision, adds its certified ball. `found` is false when nothing
+// is left free.
+struct CoverPoint {
+  std::array<double, 3> lifted{};
+  bool found = false;
+};
+
 // lifted[k]: vertex k's lifted position (period shift applied); potential[k] = P(vertex k);
 // gradient_norm = |g|. Returns a value <= the minimum of P over the triangle minus the balls,
 // and never below min_k potential[k] by more than the rounding margin (callers take the max
 // with their other bounds).
 double covered_triangle_bound(const std::array<double, 3>* lifted, const double* potential,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
-                              const TriangleCoverBudget& budget = {});
+                              const TriangleCoverBudget& budget = {}, CoverPoint* argmin = nullptr);
 
 // The same for the edge lifted[0] -> lifted[1].
 double covered_edge_bound(const std::array<double, 3>* lifted, const double* potential,
-                          const CoverBalls& balls, double gradient_norm);
+                          const CoverBalls& balls, double gradient_norm,
+                          CoverPoint* argmin = nullptr);
 
 }  // namespace ebcs

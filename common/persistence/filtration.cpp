@@ -102,11 +102,8 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 
 namespace {
 
-// Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
 std::array<double, 3> shifted_position(const Complex& complex, int32_t v, int shift) {
-  std::array<double, 3> p = complex.vertex_position[size_t(v)];
-  p[2] += double(shift) * complex.period;
-  return p;
+  return shifted_vertex_position(complex, v, shift);
 }
 
 // b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
@@ -180,29 +177,15 @@ bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_
   return have;
 }
 
-// kCovered, edges: each edge's value raised to covered_edge_bound with the balls of its two
-// vertices and of every vertex of a triangle on it, where that can matter (below its
-// vertices' values, which it is lowered to afterwards, and its higher vertex's potential).
+// kCovered, edges: each edge's value raised to covered_edge_bound with its cover balls
+// (edge_cover_balls), where that can matter (below its vertices' values, which it is lowered
+// to afterwards, and its higher vertex's potential).
 void raise_covered_edges(const Complex& complex, const std::vector<double>& potential,
                          const std::vector<double>& radius, const std::array<double, 2>& g,
                          Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
-  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
-  // The triangles on each edge (CSR).
-  std::vector<int64_t> start(ne + 1, 0);
-  for (size_t t = 0; t < nt; ++t)
-    for (const int32_t e : complex.triangle_edges[t]) {
-      if (e < 0 || size_t(e) >= ne)
-        throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
-      ++start[size_t(e) + 1];
-    }
-  for (size_t e = 0; e < ne; ++e) start[e + 1] += start[e];
-  std::vector<int32_t> on_edge(static_cast<size_t>(start[ne]));
-  {
-    std::vector<int64_t> cursor(start.begin(), start.end() - 1);
-    for (size_t t = 0; t < nt; ++t)
-      for (const int32_t e : complex.triangle_edges[t]) on_edge[size_t(cursor[size_t(e)]++)] = int32_t(t);
-  }
+  const size_t ne = complex.num_edges();
+  const EdgeTriangles on_edge = edge_triangles(complex);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, ne, 2048), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t e = r.begin(); e != r.end(); ++e) {
       double& value = f.value[1][e];
@@ -216,19 +199,7 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
       const std::array<double, 3> lifted[2] = {shifted_position(complex, ev[0], es[0]),
                                                shifted_position(complex, ev[1], es[1])};
       CoverBalls balls;
-      balls.add(lifted[0], radius[size_t(ev[0])]);
-      balls.add(lifted[1], radius[size_t(ev[1])]);
-      for (int64_t j = start[e]; j < start[e + 1]; ++j) {
-        const size_t t = size_t(on_edge[size_t(j)]);
-        int offset = 0;
-        if (!shift_offset(complex.triangles[t], complex.triangle_shift[t], ev, es, offset)) continue;
-        for (size_t k = 0; k < 3; ++k) {
-          const int32_t u = complex.triangles[t][k];
-          if (u == ev[0] || u == ev[1]) continue;
-          balls.add(shifted_position(complex, u, int(complex.triangle_shift[t][k]) + offset),
-                    radius[size_t(u)]);
-        }
-      }
+      edge_cover_balls(complex, radius, on_edge, e, balls);
       value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
     }
   });
@@ -242,7 +213,6 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
                              const std::vector<double>& radius, const std::array<double, 2>& g,
                              Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
-  const size_t nt3 = complex.num_tetrahedra();
   std::atomic<bool> bad{false};
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, complex.num_triangles(), 1024),
@@ -264,25 +234,7 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
           stop_at = std::min(stop_at, highest);
           if (!(value < stop_at)) continue;
           CoverBalls balls;
-          for (size_t k = 0; k < 3; ++k) balls.add(lifted[k], radius[size_t(complex.triangles[i][k])]);
-          for (const int32_t t : complex.triangle_cofaces[i]) {
-            if (t == kOutside) continue;
-            if (t < 0 || size_t(t) >= nt3) {
-              bad = true;
-              continue;
-            }
-            int offset = 0;
-            const auto& tv = complex.tetrahedra[size_t(t)];
-            const auto& ts = complex.tetrahedron_shift[size_t(t)];
-            if (!shift_offset(tv, ts, complex.triangles[i], complex.triangle_shift[i], offset)) continue;
-            for (size_t k = 0; k < 4; ++k) {
-              const int32_t u = tv[k];
-              if (u == complex.triangles[i][0] || u == complex.triangles[i][1] ||
-                  u == complex.triangles[i][2])
-                continue;
-              balls.add(shifted_position(complex, u, int(ts[k]) + offset), radius[size_t(u)]);
-            }
-          }
+          if (!triangle_cover_balls(complex, radius, i, balls)) bad = true;
           value = std::max(value, covered_triangle_bound(lifted, pot, balls, gn, stop_at));
         }
       });
@@ -399,6 +351,123 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
 
 }  // namespace
 
+std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift) {
+  std::array<double, 3> p = complex.vertex_position[size_t(v)];
+  p[2] += double(shift) * complex.period;
+  return p;
+}
+
+EdgeTriangles edge_triangles(const Complex& complex) {
+  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
+  EdgeTriangles out;
+  out.start.assign(ne + 1, 0);
+  for (size_t t = 0; t < nt; ++t)
+    for (const int32_t e : complex.triangle_edges[t]) {
+      if (e < 0 || size_t(e) >= ne)
+        throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+      ++out.start[size_t(e) + 1];
+    }
+  for (size_t e = 0; e < ne; ++e) out.start[e + 1] += out.start[e];
+  out.triangle.resize(static_cast<size_t>(out.start[ne]));
+  std::vector<int64_t> cursor(out.start.begin(), out.start.end() - 1);
+  for (size_t t = 0; t < nt; ++t)
+    for (const int32_t e : complex.triangle_edges[t])
+      out.triangle[size_t(cursor[size_t(e)]++)] = int32_t(t);
+  return out;
+}
+
+void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
+                      const EdgeTriangles& on_edge, size_t e, CoverBalls& balls) {
+  const auto& ev = complex.edges[e];
+  const auto& es = complex.edge_shift[e];
+  balls.add(shifted_position(complex, ev[0], es[0]), radius[size_t(ev[0])]);
+  balls.add(shifted_position(complex, ev[1], es[1]), radius[size_t(ev[1])]);
+  for (int64_t j = on_edge.start[e]; j < on_edge.start[e + 1]; ++j) {
+    const size_t t = size_t(on_edge.triangle[size_t(j)]);
+    int offset = 0;
+    if (!shift_offset(complex.triangles[t], complex.triangle_shift[t], ev, es, offset)) continue;
+    for (size_t k = 0; k < 3; ++k) {
+      const int32_t u = complex.triangles[t][k];
+      if (u == ev[0] || u == ev[1]) continue;
+      balls.add(shifted_position(complex, u, int(complex.triangle_shift[t][k]) + offset),
+                radius[size_t(u)]);
+    }
+  }
+}
+
+bool triangle_cover_balls(const Complex& complex, const std::vector<double>& radius, size_t i,
+                          CoverBalls& balls) {
+  const size_t nt3 = complex.num_tetrahedra();
+  const auto& tri = complex.triangles[i];
+  const auto& tsh = complex.triangle_shift[i];
+  for (size_t k = 0; k < 3; ++k)
+    balls.add(shifted_position(complex, tri[k], tsh[k]), radius[size_t(tri[k])]);
+  bool ok = true;
+  for (const int32_t t : complex.triangle_cofaces[i]) {
+    if (t == kOutside) continue;
+    if (t < 0 || size_t(t) >= nt3) {
+      ok = false;
+      continue;
+    }
+    int offset = 0;
+    const auto& tv = complex.tetrahedra[size_t(t)];
+    const auto& ts = complex.tetrahedron_shift[size_t(t)];
+    if (!shift_offset(tv, ts, tri, tsh, offset)) continue;
+    for (size_t k = 0; k < 4; ++k) {
+      const int32_t u = tv[k];
+      if (u == tri[0] || u == tri[1] || u == tri[2]) continue;
+      balls.add(shifted_position(complex, u, int(ts[k]) + offset), radius[size_t(u)]);
+    }
+  }
+  return ok;
+}
+
+void sort_filtration(Filtration& f) { f.order = filtration_order(f.value); }
+
+void reorder_changed(Filtration& f, std::vector<int64_t> changed) {
+  auto value_of = [&](int64_t id) {
+    return f.value[size_t(SimplexId::dim(id))][size_t(SimplexId::index(id))];
+  };
+  auto item = [&](int64_t id) { return OrderItem{decreasing_key(value_of(id)), id}; };
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  if (changed.empty()) return;
+  if (changed.size() > f.order.size() / 64) return sort_filtration(f);  // many: sort them all
+  std::vector<OrderItem> moved;
+  moved.reserve(changed.size());
+  for (const int64_t id : changed) moved.push_back(item(id));
+  std::sort(moved.begin(), moved.end());
+  // The others keep their values, so without the changed ones the order is still sorted.
+  std::vector<uint8_t> is_changed[4];
+  for (int d = 0; d < 4; ++d) is_changed[d].assign(f.value[d].size(), 0);
+  for (const int64_t id : changed) {
+    const int d = SimplexId::dim(id);
+    if (d < 0 || d > 3 || size_t(SimplexId::index(id)) >= is_changed[d].size())
+      throw std::invalid_argument("reorder_changed: a simplex out of range");
+    is_changed[d][size_t(SimplexId::index(id))] = 1;
+  }
+  std::vector<int64_t> rest;
+  rest.reserve(f.order.size());
+  for (const int64_t id : f.order)
+    if (!is_changed[SimplexId::dim(id)][size_t(SimplexId::index(id))]) rest.push_back(id);
+  if (rest.size() + changed.size() != f.order.size())
+    throw std::invalid_argument("reorder_changed: a changed simplex is not in the order");
+  std::vector<int64_t> out;
+  out.reserve(f.order.size());
+  size_t from = 0;
+  for (const OrderItem& m : moved) {
+    // The first of the rest that comes after m.
+    const auto at = std::upper_bound(rest.begin() + std::ptrdiff_t(from), rest.end(), m,
+                                     [&](const OrderItem& a, int64_t id) { return a < item(id); });
+    const size_t to = size_t(at - rest.begin());
+    out.insert(out.end(), rest.begin() + std::ptrdiff_t(from), rest.begin() + std::ptrdiff_t(to));
+    out.push_back(m.id);
+    from = to;
+  }
+  out.insert(out.end(), rest.begin() + std::ptrdiff_t(from), rest.end());
+  f.order = std::move(out);
+}
+
 std::array<double, 2> potential_gradient(double angle_deg, double force) {
   if (!std::isfinite(angle_deg) || !std::isfinite(force))
     throw std::invalid_argument("potential_gradient: angle and force must be finite");
@@ -419,6 +488,20 @@ std::array<double, 2> potential_gradient(double angle_deg, double force) {
     s = std::sin(rad);
   }
   return {force * c, force * s};
+}
+
+std::vector<double> cover_radii(const Complex& complex) {
+  const size_t nv = complex.num_vertices();
+  check_size(complex.vertex_radius.size(), nv, "vertex_radius");
+  check_size(complex.vertex_sample.size(), nv, "vertex_sample");
+  std::vector<double> radius(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const double r = complex.vertex_radius[v];
+    if (!(r >= 0) || !std::isfinite(r))
+      throw std::invalid_argument("make_filtration: bad ball radius at vertex " + std::to_string(v));
+    radius[v] = complex.vertex_sample[v] < 0 ? 0.0 : r;
+  }
+  return radius;
 }
 
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
@@ -464,14 +547,7 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
                "tetrahedron_triangles");
     if (!std::isfinite(complex.period))
       throw std::invalid_argument("make_filtration: non-finite period");
-    radius.resize(nv);
-    for (size_t v = 0; v < nv; ++v) {
-      const double r = complex.vertex_radius[v];
-      if (!(r >= 0) || !std::isfinite(r))
-        throw std::invalid_argument("make_filtration: bad ball radius at vertex " +
-                                    std::to_string(v));
-      radius[v] = complex.vertex_sample[v] < 0 ? 0.0 : r;
-    }
+    radius = cover_radii(complex);
   }
   const std::vector<double>* rad = ball_aware ? &radius : nullptr;
 

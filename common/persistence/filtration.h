@@ -56,6 +56,7 @@
 #include <vector>
 
 #include "common/complex/complex.h"
+#include "common/persistence/cover_bounds.h"
 
 namespace ebcs {
 
@@ -105,6 +106,34 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
 double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const double* potential,
                                 const double* radius, int num_vertices,
                                 const std::array<double, 2>& g);
+
+// Sets `order` from `value` (the order make_filtration gives): after a caller raised values
+// (escape carving, common/cages/escape_carving.h).
+void sort_filtration(Filtration& filtration);
+// The same when only the simplices in `changed` (SimplexIds) changed value since `order` was
+// made: they are moved to their places, the rest keep theirs (O(n), no sort of the whole).
+void reorder_changed(Filtration& filtration, std::vector<int64_t> changed);
+
+// ---- kCovered's parts, shared with escape carving -------------------------------------------
+// Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
+std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift);
+// The ball radius of every vertex as the value rules use it: 0 for frame vertices (free).
+// Throws std::invalid_argument on a negative or non-finite radius or wrong sizes.
+std::vector<double> cover_radii(const Complex& complex);
+// The triangles on each edge (CSR: edge e's are triangle[start[e] .. start[e + 1])).
+struct EdgeTriangles {
+  std::vector<int64_t> start;
+  std::vector<int32_t> triangle;
+};
+EdgeTriangles edge_triangles(const Complex& complex);
+// The balls kCovered subtracts from edge e (its vertices' and those of every vertex of a
+// triangle on it) and from triangle t (its vertices' and the fourth vertices of the
+// tetrahedra on either side), placed in the simplex's frame, appended to `balls`. The
+// triangle's returns false on a coface index out of range.
+void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
+                      const EdgeTriangles& on_edge, size_t e, CoverBalls& balls);
+bool triangle_cover_balls(const Complex& complex, const std::vector<double>& radius, size_t t,
+                          CoverBalls& balls);
 
 // position[dim][index]: where simplex (dim, index) stands in filtration.order.
 using FiltrationPositions = std::array<std::vector<int64_t>, 4>;

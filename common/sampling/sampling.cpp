@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
 #include "common/io/sha256.h"
 #include "common/lift/lift.h"
@@ -85,9 +86,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   const BBox box = s.box;
   const double w = box.xmax - box.xmin, h = box.ymax - box.ymin;
   const double rho = part.rho, ts = s.params.theta_scale, nu = o.nu, eps = s.params.eps;
-  if (o.radius_bound != "support" && o.radius_bound != "rho")
-    throw std::invalid_argument("--radius-bound must be support or rho");
-  const bool per_piece = o.radius_bound == "support";
+  const RadiusRule rule{ts, nu, eps, rho, radius_rule_per_piece(o.radius_bound)};
 
   const size_t n = size_t(o.samples);
   s.x.reserve(n);
@@ -119,16 +118,8 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
                           const uint64_t a = base + k;
                           Pose q{box.xmin + w * rng.uniform(a, 0), box.ymin + h * rng.uniform(a, 1),
                                  kTwoPi * rng.uniform(a, 2)};
-                          double d, r;
-                          if (per_piece) {
-                            auto dc = checker.depth_and_clearance(q, ts, eps, true);
-                            d = dc.depth;
-                            r = nu * dc.clearance;
-                          } else {
-                            d = checker.penetration_depth(q);
-                            r = ball_radius(d, rho, ts, nu, eps);
-                          }
-                          block[k] = {q.x, q.y, q.theta, d, r, r > 0};
+                          const CertifiedBall b = certified_ball(checker, q, rule);
+                          block[k] = {q.x, q.y, q.theta, b.depth, b.radius, b.radius > 0};
                         }
                       });
     size_t kept_in_block = 0;

@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
                     ->capture_default_str(),
                 NumberRange::above(0));
+  number_option(app.add_option("--carve-cages", o.carve_cages,
+                               "Cages per direction whose escape passages get certified balls "
+                               "of their own (escape carving; 0: none)")
+                    ->capture_default_str(),
+                NumberRange::between(0, 1000).integer());
   number_option(
       app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
           ->capture_default_str(),

@@ -139,10 +139,10 @@ bool complex_reusable(const ComplexFile& file, const SampleSet& samples,
 }
 
 bool filtration_reusable(const FiltrationFile& file, const std::string& complex_hash, double angle,
-                         double force) {
+                         double force, int carve_cages) {
   return same_version(file.ebcs_version) && file.complex_content_sha256 == complex_hash &&
          file.directions.size() == 1 && file.directions[0].angle_deg == angle &&
-         file.directions[0].force == force;
+         file.directions[0].force == force && file.carve_cages == carve_cages;
 }
 
 bool cages_reusable(const CagesFile& file, const std::string& filtration_hash,
@@ -247,7 +247,7 @@ bool reusable_cages(const SynthesizeOptions& o, size_t k, double angle,
                     const std::string& complex_hash, CagesFile& cages) {
   const std::string fpath = o.out_dir + "/" + direction_file("filtration", k),
                     cpath = o.out_dir + "/" + direction_file("cages", k);
-  const std::string fhash = filtration_content_sha256(complex_hash, {angle}, o.force_bound);
+  const std::string fhash = filtration_content_sha256(complex_hash, {angle}, o.force_bound, o.carve_cages);
   return try_reuse(o.force, cpath, [&] {
     cages = read_cages(cpath);
     return cages_reusable(cages, fhash, persistence_parameter_text(persistence_options(o)), fpath,
@@ -341,7 +341,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
     run.cages_file = direction_file("cages", k);
     const std::string fpath = o.out_dir + "/" + run.filtration_file,
                       cpath = o.out_dir + "/" + run.cages_file;
-    const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound);
+    const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound, o.carve_cages);
     CagesFile cages;
     if (checked.empty()) {
       run.persistence_reused = reusable_cages(o, k, angles[k], complex_hash, cages);
@@ -360,7 +360,8 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       FiltrationFile ff;
       run.filtration_reused = try_reuse(o.force, fpath, [&] {
         ff = read_filtration(fpath);
-        if (!filtration_reusable(ff, complex_hash, angles[k], o.force_bound)) return false;
+        if (!filtration_reusable(ff, complex_hash, angles[k], o.force_bound, o.carve_cages))
+          return false;
         check_filtration_matches(fpath, 0, ff.directions[0], complex.complex);
         return true;
       });
@@ -371,6 +372,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
         FiltrationStageOptions fo;
         fo.angles_deg = {angles[k]};
         fo.force = o.force_bound;
+        fo.carve_cages = o.carve_cages;
         ff = run_filtration_stage(complex, fo);
         if (complex_written.valid()) complex_written.get();  // rethrows its error
         guard.before_change();
@@ -511,6 +513,7 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["u_t"] = json_number(o.min_energy);
   p["mode"] = o.mode;
   p["force_bound"] = json_number(o.force_bound);
+  p["carve_cages"] = o.carve_cages;
   p["engine"] = o.engine;
   p["depth_backend"] = o.depth_backend;
   p["radius_bound"] = o.radius_bound;

@@ -49,6 +49,8 @@ struct SynthesizeOptions {
   double angle_limit = kDefaultPushAngleLimit, center = kDefaultPushCenter;
   std::vector<double> angles;
   double force_bound = kDefaultForceBound;
+  // Escape carving of each direction's best cages (common/cages/escape_carving.h); 0: none.
+  int carve_cages = kDefaultCarveCages;
   // Persistence and cages.
   std::string engine = kDefaultPersistenceEngine;
   double min_energy = kDefaultMinEnergy;

@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 
+#include <memory>
 #include <stdexcept>
 
 #include "common/util/errors.h"
@@ -17,8 +18,19 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   out.complex_content_sha256 = complex_content_sha256(c);
   out.threads =
       int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (o.carve_cages < 0) throw std::invalid_argument("--carve-cages must be >= 0");
+  out.carve_cages = o.carve_cages;
   Timer t;
+  std::unique_ptr<CollisionChecker> checker;
+  RadiusRule rule;
+  if (o.carve_cages > 0) {
+    rule = complex_radius_rule(c);
+    checker = make_scene_checker(c.geometry, complex_depth_backend(c));
+  }
+  CarveOptions co;
+  co.cages = o.carve_cages;
   const size_t m = o.angles_deg.size();
+  double carving = 0;
   for (size_t k = 0; k < m; ++k) {
     // One line per direction (a direction is one sort of every simplex: seconds to minutes).
     const std::string which = "direction " + std::to_string(k + 1) + "/" + std::to_string(m);
@@ -29,9 +41,16 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
                           " simplices",
                       which);
     out.directions.push_back(make_filtration(c.complex, o.angles_deg[k], o.force));
+    if (checker) {
+      Timer tc;
+      const CarveReport r = carve_escape_passages(c.complex, out.directions.back(), *checker, rule, co);
+      out.carved.push_back(r);
+      carving += tc.seconds();
+    }
     step.done();
   }
   out.timings["filtration"] = t.seconds();
+  if (checker) out.timings["carving"] = carving;
   return out;
 }
 

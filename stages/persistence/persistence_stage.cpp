@@ -21,10 +21,7 @@ std::map<std::string, std::string> persistence_parameter_text(const PersistenceS
 }
 
 std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& g) {
-  // The embedded part is already in its rotation frame; prepare both exactly as sampling did.
-  PreparedShape part = prepare_shape(parse_wkt(g.part_wkt, "embedded part"));
-  PreparedShape gripper = prepare_shape(parse_wkt(g.gripper_wkt, "embedded gripper"));
-  return std::make_unique<CollisionChecker>(part.pieces, gripper.pieces);
+  return make_scene_checker(g);
 }
 
 DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration& f,
@@ -69,7 +66,8 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
   for (const auto& d : header.directions) angles.push_back(d.angle_deg);
   out.filtration_content_sha256 =
       filtration_content_sha256(header.complex_content_sha256, angles,
-                                header.directions.empty() ? 1.0 : header.directions[0].force);
+                                header.directions.empty() ? 1.0 : header.directions[0].force,
+                                header.carve_cages);
   out.parameters = persistence_parameter_text(o);
   out.threads =
       int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));

@@ -318,6 +318,62 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
   EXPECT_EQ(su.params.refine_rounds, 0);
 }
 
+// Escape carving (--carve-cages): recorded in the filtration file and summary.json; another
+// count redoes the filtration (not the samples: refinement rounds target the uncarved
+// passages), the same count reuses everything; 0 turns it off and never gives a higher energy.
+TEST(Synthesize, CarvingIsRecordedAndDecidesReuse) {
+  test::TempDir dir;
+  const std::string a = dir.file("carved"), z = dir.file("plain");
+  const int64_t n = 20000;
+  auto r = synthesize(obj1_jaw_args(a, n, 5));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const FiltrationFile fa = read_filtration_header(a + "/filtration-0.h5");
+  EXPECT_EQ(fa.carve_cages, kDefaultCarveCages);
+  ASSERT_EQ(fa.carved.size(), 1u);
+  EXPECT_GT(fa.carved[0].simplices, 0);
+  const auto sj = nlohmann::json::parse(test::read_file(a + "/summary.json"));
+  EXPECT_EQ(sj.at("parameters").at("carve_cages").get<int>(), kDefaultCarveCages);
+  EXPECT_GT(sj.at("timings_s").at("filtration").get<double>(), 0);
+
+  r = synthesize(obj1_jaw_args(a, n, 5) + " --carve-cages 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(true));
+  r = synthesize(obj1_jaw_args(a, n, 5) + " --carve-cages 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto one = nlohmann::json::parse(test::read_file(a + "/summary.json")).at("reused");
+  EXPECT_TRUE(one.at("samples").get<bool>());
+  EXPECT_TRUE(one.at("complex").get<bool>());
+  EXPECT_FALSE(one.at("filtration").get<bool>());
+  EXPECT_FALSE(one.at("persistence").get<bool>());
+  EXPECT_EQ(read_filtration_header(a + "/filtration-0.h5").carve_cages, 1);
+
+  r = synthesize(obj1_jaw_args(z, n, 5) + " --carve-cages 0 --refine 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const FiltrationFile fz = read_filtration_header(z + "/filtration-0.h5");
+  EXPECT_EQ(fz.carve_cages, 0);
+  EXPECT_TRUE(fz.carved.empty());
+  // Carving only raises values: on the same uniform samples the carved best is never lower.
+  const std::string zc = dir.file("plain-carved");
+  r = synthesize(obj1_jaw_args(zc, n, 5) + " --refine 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto best = [&](const std::string& d) {
+    return nlohmann::json::parse(test::read_file(d + "/summary.json"))
+        .at("best")
+        .at("escape_energy")
+        .get<double>();
+  };
+  EXPECT_GE(best(zc), best(z));
+  EXPECT_EQ(samples_content_sha256(read_samples(z + "/samples.h5")),
+            samples_content_sha256(read_samples(zc + "/samples.h5")));
+
+  // Out of range: refused before any work, nothing written.
+  const std::string bad = dir.file("bad");
+  r = synthesize(obj1_jaw_args(bad, n, 5) + " --carve-cages -1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--carve-cages"), std::string::npos) << r.output;
+  EXPECT_FALSE(test::file_exists(bad));
+}
+
 // ---------------------------------------------------------------------------------------
 // Reuse.
 

@@ -1,0 +1,227 @@
+#include "common/cages/escape_carving.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "common/cages/cages.h"
+#include "common/lift/lift.h"
+#include "common/persistence/persistence_engine.h"
+
+namespace ebcs {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// What carving added to one simplex: its balls, its raised bound (before the min with its
+// faces), how often it was carved, and whether a free pose was found where its bound is
+// decided (then nothing more can be gained there).
+struct Carved {
+  std::vector<std::array<double, 3>> centre;
+  std::vector<double> radius;
+  double raw = -kInf;
+  double original = 0;  // the simplex's value before carving
+  int carves = 0;
+  bool settled = false;
+};
+
+class Carver {
+ public:
+  Carver(const Complex& c, Filtration& f, const CollisionChecker& checker, const RadiusRule& rule,
+         const CarveOptions& o, CarveReport& report)
+      : c_(c), f_(f), checker_(checker), rule_(rule), o_(o), report_(report),
+        radius_(cover_radii(c)), on_edge_(edge_triangles(c)) {
+    const auto g = potential_gradient(f.angle_deg, f.force);
+    gn_ = std::hypot(g[0], g[1]);
+    potential_.resize(c.num_vertices());
+    // Exactly as make_filtration computes the vertex potentials.
+    for (size_t v = 0; v < potential_.size(); ++v)
+      potential_[v] = g[0] * c.vertex_position[v][0] + g[1] * c.vertex_position[v][1];
+  }
+
+  // Carves triangle t and the edges that cap its value; true if its value rose.
+  bool carve_triangle_and_edges(size_t t) {
+    const double before = f_.value[2][t];
+    // Edges first: the triangle's bound need not go above its edges' values (its value is
+    // their min), which is where its branch and bound then stops.
+    for (const int32_t e : c_.triangle_edges[t])
+      if (f_.value[1][size_t(e)] <= before && carve(1, size_t(e))) raise_edge(size_t(e));
+    carve(2, t);
+    f_.value[2][t] = triangle_value(t);
+    return f_.value[2][t] > before;
+  }
+
+ private:
+  double triangle_value(size_t t) const {
+    const auto it = carved_.find(SimplexId::make(2, int64_t(t)));
+    double v = it == carved_.end() ? f_.value[2][t] : it->second.raw;
+    for (const int32_t e : c_.triangle_edges[t]) v = std::min(v, f_.value[1][size_t(e)]);
+    return v;
+  }
+
+  // Edge e's raw bound rose: its value and those of the carved triangles on it follow.
+  void raise_edge(size_t e) {
+    double v = carved_.at(SimplexId::make(1, int64_t(e))).raw;
+    for (const int32_t u : c_.edges[e]) v = std::min(v, f_.value[0][size_t(u)]);
+    f_.value[1][e] = std::max(f_.value[1][e], v);
+    for (int64_t j = on_edge_.start[e]; j < on_edge_.start[e + 1]; ++j) {
+      const size_t t = size_t(on_edge_.triangle[size_t(j)]);
+      if (carved_.count(SimplexId::make(2, int64_t(t)))) f_.value[2][t] = triangle_value(t);
+    }
+  }
+
+  // One carve of simplex (dim, i), dim 1 or 2: up to balls_per_carve certified balls where its
+  // bound is decided; true if its raw bound rose.
+  bool carve(int dim, size_t i) {
+    Carved& s = carved_[SimplexId::make(dim, int64_t(i))];
+    if (s.carves == 0)  // its filtration value: at most its own bound, so a sound start
+      s.raw = s.original = f_.value[size_t(dim)][i];
+    if (s.settled || s.carves >= o_.carves_per_simplex) return false;
+    // A triangle's value is the min of its bound and its edges' values: no need to go higher.
+    double stop_at = kInf;
+    if (dim == 2)
+      for (const int32_t e : c_.triangle_edges[i]) stop_at = std::min(stop_at, f_.value[1][size_t(e)]);
+    if (!(s.raw < stop_at)) return false;
+    ++s.carves;
+    const double before = s.raw;
+    std::array<double, 3> lifted[3];
+    double pot[3];
+    CoverBalls balls;
+    if (dim == 1) {
+      for (int k = 0; k < 2; ++k) {
+        const int32_t u = c_.edges[i][size_t(k)];
+        lifted[k] = shifted_vertex_position(c_, u, c_.edge_shift[i][size_t(k)]);
+        pot[k] = potential_[size_t(u)];
+      }
+      edge_cover_balls(c_, radius_, on_edge_, i, balls);
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t u = c_.triangles[i][size_t(k)];
+        lifted[k] = shifted_vertex_position(c_, u, c_.triangle_shift[i][size_t(k)]);
+        pot[k] = potential_[size_t(u)];
+      }
+      triangle_cover_balls(c_, radius_, i, balls);
+    }
+    for (size_t k = 0; k < s.radius.size(); ++k) balls.add(s.centre[k], s.radius[k]);
+    auto bound = [&](CoverPoint* at) {
+      return dim == 1 ? covered_edge_bound(lifted, pot, balls, gn_, at)
+                      : covered_triangle_bound(lifted, pot, balls, gn_, stop_at, o_.budget, at);
+    };
+    for (int b = 0; b < o_.balls_per_carve && balls.count < CoverBalls::kMax; ++b) {
+      CoverPoint at;
+      s.raw = std::max(s.raw, bound(&at));
+      if (!at.found || !(s.raw < stop_at)) break;
+      const CertifiedBall ball = certified_ball(checker_, unlift(at.lifted, c_.theta_scale), rule_);
+      ++report_.evaluations;
+      if (!(ball.radius > 0)) {
+        s.settled = true;  // a free pose decides the bound: nothing to subtract there
+        break;
+      }
+      // The ball is centred on the lifted point itself (in the simplex's frame); the pose
+      // tested is its unlifted image, the same point up to the period and a few ulps, which
+      // the cover bounds' position margin covers.
+      balls.add(at.lifted, ball.radius);
+      s.centre.push_back(at.lifted);
+      s.radius.push_back(ball.radius);
+      ++report_.balls;
+    }
+    if (s.raw < stop_at) s.raw = std::max(s.raw, bound(nullptr));
+    return s.raw > before;
+  }
+
+
+ public:
+  // The simplices whose value changed.
+  std::vector<int64_t> changed() const {
+    std::vector<int64_t> out;
+    for (const auto& [id, s] : carved_)
+      if (f_.value[size_t(SimplexId::dim(id))][size_t(SimplexId::index(id))] != s.original)
+        out.push_back(id);
+    return out;
+  }
+
+ private:
+  const Complex& c_;
+  Filtration& f_;
+  const CollisionChecker& checker_;
+  const RadiusRule rule_;
+  const CarveOptions& o_;
+  CarveReport& report_;
+  const std::vector<double> radius_;
+  const EdgeTriangles on_edge_;
+  std::vector<double> potential_;
+  double gn_ = 0;
+  std::unordered_map<int64_t, Carved> carved_;
+};
+
+}  // namespace
+
+CarveReport carve_escape_passages(const Complex& c, Filtration& f, const CollisionChecker& checker,
+                                  const RadiusRule& rule, const CarveOptions& o) {
+  CarveReport report;
+  if (o.cages <= 0) return report;
+  const PersistenceResult pr = make_persistence_engine("union-find")->compute(c, f);
+  CageOptions co;
+  co.min_energy = -kInf;  // carving may lift a cage above the threshold
+  co.descend = false;
+  const DirectionCages found = extract_cages(c, f, pr, checker, co);
+  const std::vector<double>& escape = pr.voids.escape_level;
+
+  Carver carver(c, f, checker, rule, o, report);
+  std::vector<uint8_t> visited(c.num_tetrahedra(), 0);
+  std::vector<int32_t> visited_list;
+  using Entry = std::pair<double, int32_t>;  // (value, triangle); ties by index
+  for (const Cage& cage : found.cages) {
+    if (report.cages >= o.cages) break;
+    if (!std::isfinite(cage.escape_level) || cage.tetrahedron < 0) continue;
+    ++report.cages;
+    const double level = cage.escape_level;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    auto visit = [&](int32_t t) {
+      visited[size_t(t)] = 1;
+      visited_list.push_back(t);
+      for (const int32_t tr : c.tetrahedron_triangles[size_t(t)])
+        queue.push({f.value[2][size_t(tr)], tr});
+    };
+    visit(cage.tetrahedron);
+    int64_t carves = 0;
+    while (!queue.empty()) {
+      const auto [v, tr] = queue.top();
+      queue.pop();
+      const double now = f.value[2][size_t(tr)];
+      if (v != now) {  // raised since it was queued (values only rise)
+        queue.push({now, tr});
+        continue;
+      }
+      const int32_t a = c.triangle_cofaces[size_t(tr)][0], b = c.triangle_cofaces[size_t(tr)][1];
+      const bool in_a = a != kOutside && visited[size_t(a)];
+      const bool in_b = b != kOutside && visited[size_t(b)];
+      if (in_a && in_b) continue;
+      if (v >= level && v != kInf && carves < o.carves_per_cage) {
+        ++carves;
+        if (carver.carve_triangle_and_edges(size_t(tr))) {
+          queue.push({f.value[2][size_t(tr)], tr});
+          continue;
+        }
+      }
+      const int32_t next = in_a ? b : a;
+      if (next == kOutside || escape[size_t(next)] < level) break;  // joined the outside
+      if (v == kInf || visited_list.size() >= size_t(o.tetrahedra_per_cage)) break;
+      visit(next);
+    }
+    for (const int32_t t : visited_list) visited[size_t(t)] = 0;
+    visited_list.clear();
+  }
+  const std::vector<int64_t> changed = carver.changed();
+  report.simplices = int64_t(changed.size());
+  reorder_changed(f, changed);
+  return report;
+}
+
+}  // namespace ebcs

@@ -1,0 +1,65 @@
+#pragma once
+// Escape carving (docs/design.md, "Escape carving"; docs/soundness.md): raise the values of
+// the edges and triangles a cage escapes through, with balls certified on demand where the
+// samples' balls leave a gap.
+//
+// An edge's or triangle's value (kCovered) is a lower bound of the potential over the simplex
+// minus the balls of nearby samples; at an escape passage it is decided by one spot that no
+// ball covers (CoverPoint). If the pose there is in collision, its certified ball (the rule
+// every sample's ball follows, common/collision/certified_radius.h) is subtracted too, and the
+// bound is taken again: a higher lower bound of the same quantity, sound for the same reason
+// as the samples' balls are. If the pose there is free, the value is already that of a free
+// pose of the simplex, and the simplex is left as it is.
+//
+// Which simplices: those a cage's component could leave through. From each of the best cages
+// of the filtration (union-find, one cage per escape event) a bottleneck search walks the
+// dual graph (tetrahedra joined by triangles) in increasing triangle value, starting at the
+// cage's tetrahedron. Before it crosses a triangle at or above the cage's escape level, the
+// triangle (and any of its edges that decide its value) is carved; if its value rose, it
+// goes back into the queue. The search ends when it crosses into the outside cell, or into a
+// tetrahedron that joined the outside below the cage's escape level (its escape path then
+// uses none of the carved simplices, whose values were all at or above that level, so it is
+// still there), or when its work limits are reached.
+//
+// Values only rise, and only to certified bounds, so every escape level stays a lower bound;
+// faces stay at or above their cofaces (a raised triangle is the min of its carved bound and
+// its edges', and a tetrahedron is untouched). The search is sequential and every step
+// depends only on the complex, the filtration and the checker, so the result does not depend
+// on the number of threads. `order` is rebuilt at the end.
+#include <cstdint>
+
+#include "common/collision/certified_radius.h"
+#include "common/collision/collision_checker.h"
+#include "common/complex/complex.h"
+#include "common/persistence/cover_bounds.h"
+#include "common/persistence/filtration.h"
+
+namespace ebcs {
+
+// Cages per direction whose escape passages are carved by default (0: none).
+constexpr int kDefaultCarveCages = 3;
+
+struct CarveOptions {
+  int cages = kDefaultCarveCages;  // the best cages (by escape energy, one per escape event)
+  int balls_per_carve = 8;         // certified balls added to a simplex in one carve
+  int carves_per_simplex = 8;      // carves of one simplex (each after its value rose)
+  int64_t carves_per_cage = 20000;        // work limit of one cage's search
+  int64_t tetrahedra_per_cage = 300000;   // tetrahedra one search may visit
+  TriangleCoverBudget budget{9, 6000};    // finer than make_filtration's: few simplices
+};
+
+struct CarveReport {
+  int64_t cages = 0;        // cages whose passages were searched
+  int64_t simplices = 0;    // edges and triangles whose value rose
+  int64_t balls = 0;        // certified balls added
+  int64_t evaluations = 0;  // poses whose depth was computed
+};
+
+// Carves `filtration` (values raised, order rebuilt) for the complex it was made from, with
+// kCovered values (make_filtration's default). `checker` is the scene's (as sampled: the
+// embedded part and gripper), `rule` the samples' radius rule.
+CarveReport carve_escape_passages(const Complex& complex, Filtration& filtration,
+                                  const CollisionChecker& checker, const RadiusRule& rule,
+                                  const CarveOptions& options = {});
+
+}  // namespace ebcs

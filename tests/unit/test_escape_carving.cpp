@@ -1,0 +1,206 @@
+// Escape carving (common/cages/escape_carving.h) on real scenes: every raised value stays at or
+// below the potential of every collision-free pose of its simplex (dense points, each tested
+// with the exact checker), the order stays a filtration, the best cage's escape energy rises
+// and is the same for one and two threads, no carving leaves the filtration as it was, and
+// the filtration file records what carving did (and its content hash depends on it).
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/cages/cages.h"
+#include "common/cages/escape_carving.h"
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+#include "common/lift/lift.h"
+#include "common/persistence/persistence_engine.h"
+#include "stages/filtration/filtration_stage.h"
+#include "stages/persistence/persistence_stage.h"
+#include "stages/sample/sample_stage.h"
+#include "stages/triangulate/triangulate_stage.h"
+#include "support/test_support.h"
+
+namespace ebcs {
+namespace {
+
+using P3 = std::array<double, 3>;
+
+struct Scene {
+  ComplexFile complex;
+  std::unique_ptr<CollisionChecker> checker;
+  RadiusRule rule;
+};
+
+Scene make_scene(const char* part, const char* gripper, int64_t samples) {
+  SampleStageOptions so;
+  so.part_file = test::data_path(part);
+  so.gripper_file = test::data_path(gripper);
+  so.samples = samples;
+  so.seed = 3;
+  Scene s;
+  s.complex = run_triangulate_stage(run_sample_stage(so), TriangulateStageOptions());
+  s.checker = make_scene_checker(s.complex.geometry, complex_depth_backend(s.complex));
+  s.rule = complex_radius_rule(s.complex);
+  return s;
+}
+
+// obj2 in the parallel jaw at 6000 samples: its best cage's passage is carved (measured).
+const Scene& jaw_scene() {
+  static const Scene s = make_scene("parts/obj2.wkt", "grippers/parallel_jaw_fig5.wkt", 6000);
+  return s;
+}
+
+double best_energy(const Scene& s, const Filtration& f) {
+  const PersistenceResult r = make_persistence_engine("union-find")->compute(s.complex.complex, f);
+  CageOptions co;
+  co.descend = false;
+  const DirectionCages d = extract_cages(s.complex.complex, f, r, *s.checker, co);
+  return d.cages.empty() ? -std::numeric_limits<double>::infinity() : d.cages[0].escape_energy;
+}
+
+P3 vertex(const Complex& c, int32_t v, int shift) { return shifted_vertex_position(c, v, shift); }
+
+// Points of the simplex (barycentric grid, n steps per side) that are collision-free: each
+// must have a potential at or above the simplex's value.
+void expect_free_points_not_below(const Scene& s, const std::array<double, 2>& g, int dim,
+                                  size_t i, double value, int n, int& free_points) {
+  const Complex& c = s.complex.complex;
+  // Corners: an edge's third corner is its first, so one formula serves both.
+  P3 v0, v1, v2;
+  if (dim == 1) {
+    v0 = vertex(c, c.edges[i][0], c.edge_shift[i][0]);
+    v1 = vertex(c, c.edges[i][1], c.edge_shift[i][1]);
+    v2 = v0;
+  } else {
+    v0 = vertex(c, c.triangles[i][0], c.triangle_shift[i][0]);
+    v1 = vertex(c, c.triangles[i][1], c.triangle_shift[i][1]);
+    v2 = vertex(c, c.triangles[i][2], c.triangle_shift[i][2]);
+  }
+  const int bmax = dim == 2 ? n : 0;
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; b <= bmax - (dim == 2 ? a : 0); ++b) {
+      const double l1 = double(a) / n, l2 = double(b) / n;
+      const P3 p = {v0[0] + l1 * (v1[0] - v0[0]) + l2 * (v2[0] - v0[0]),
+                    v0[1] + l1 * (v1[1] - v0[1]) + l2 * (v2[1] - v0[1]),
+                    v0[2] + l1 * (v1[2] - v0[2]) + l2 * (v2[2] - v0[2])};
+      if (s.checker->in_collision(unlift(p, c.theta_scale))) continue;
+      ++free_points;
+      const double pot = g[0] * p[0] + g[1] * p[1];
+      EXPECT_LE(value, pot + 1e-9 * (1 + std::fabs(pot)))
+          << (dim == 1 ? "edge " : "triangle ") << i << " at (" << l1 << ", " << l2 << ")";
+    }
+}
+
+TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
+  const Scene& s = jaw_scene();
+  const Complex& c = s.complex.complex;
+  for (const double angle : {90.0, 60.0}) {
+    const Filtration before = make_filtration(c, angle, 1.0);
+    Filtration after = before;
+    const CarveReport r = carve_escape_passages(c, after, *s.checker, s.rule);
+    EXPECT_GT(r.cages, 0);
+    EXPECT_GT(r.simplices, 0) << "nothing was carved at " << angle << " deg";
+    EXPECT_GT(r.balls, 0);
+    EXPECT_GE(r.evaluations, r.balls);
+    const auto g = potential_gradient(angle, 1.0);
+    int raised = 0, free_points = 0;
+    for (int dim = 0; dim < 4; ++dim)
+      for (size_t i = 0; i < before.value[dim].size(); ++i) {
+        const double was = before.value[dim][i], now = after.value[dim][i];
+        ASSERT_GE(now, was) << "carving lowered simplex " << dim << "/" << i;
+        if (now == was) continue;
+        ASSERT_TRUE(dim == 1 || dim == 2) << "carving raised a vertex or tetrahedron";
+        ++raised;
+        expect_free_points_not_below(s, g, dim, i, now, dim == 1 ? 400 : 40, free_points);
+      }
+    EXPECT_EQ(raised > 0, r.simplices > 0);
+    EXPECT_GT(free_points, 0) << "no free pose tested: the check proves nothing";
+    // Still a filtration of this complex: values non-increasing along the order, faces first.
+    EXPECT_NO_THROW(check_filtration_matches("carved", 0, after, c));
+    Filtration resorted = after;
+    sort_filtration(resorted);
+    EXPECT_EQ(resorted.order, after.order);
+  }
+}
+
+TEST(EscapeCarving, RaisesTheBestEscapeEnergyTheSameForOneAndTwoThreads) {
+  const Scene& s = jaw_scene();
+  const Complex& c = s.complex.complex;
+  const Filtration plain = make_filtration(c, 90, 1.0);
+  Filtration one = plain, two = plain;
+  CarveReport r1, r2;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    r1 = carve_escape_passages(c, one, *s.checker, s.rule);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    r2 = carve_escape_passages(c, two, *s.checker, s.rule);
+  }
+  for (int dim = 0; dim < 4; ++dim) EXPECT_EQ(one.value[dim], two.value[dim]);
+  EXPECT_EQ(one.order, two.order);
+  EXPECT_EQ(r1.balls, r2.balls);
+  EXPECT_EQ(r1.evaluations, r2.evaluations);
+  const double e0 = best_energy(s, plain), e1 = best_energy(s, one);
+  EXPECT_GT(e1, e0) << "carving did not raise the best cage's escape energy";
+}
+
+TEST(EscapeCarving, NoCagesAskedLeavesTheFiltrationAsItWas) {
+  const Scene& s = jaw_scene();
+  const Filtration plain = make_filtration(s.complex.complex, 90, 1.0);
+  Filtration f = plain;
+  CarveOptions o;
+  o.cages = 0;
+  const CarveReport r = carve_escape_passages(s.complex.complex, f, *s.checker, s.rule, o);
+  EXPECT_EQ(r.cages, 0);
+  for (int dim = 0; dim < 4; ++dim) EXPECT_EQ(f.value[dim], plain.value[dim]);
+  EXPECT_EQ(f.order, plain.order);
+}
+
+TEST(EscapeCarving, TheFiltrationFileRecordsItAndItsHashDependsOnIt) {
+  const Scene& s = jaw_scene();
+  test::TempDir dir;
+  FiltrationStageOptions o;
+  const FiltrationFile carved = run_filtration_stage(s.complex, o);
+  ASSERT_EQ(carved.carved.size(), 1u);
+  EXPECT_EQ(carved.carve_cages, kDefaultCarveCages);
+  EXPECT_GT(carved.carved[0].simplices, 0);
+  o.carve_cages = 0;
+  const FiltrationFile plain = run_filtration_stage(s.complex, o);
+  EXPECT_TRUE(plain.carved.empty());
+  EXPECT_NE(plain.directions[0].value[2], carved.directions[0].value[2]);
+
+  const std::string p = dir.path() + "/carved.h5", q = dir.path() + "/plain.h5";
+  write_filtration(p, carved);
+  write_filtration(q, plain);
+  const FiltrationFile rp = read_filtration(p), rq = read_filtration(q);
+  EXPECT_EQ(rp.carve_cages, kDefaultCarveCages);
+  ASSERT_EQ(rp.carved.size(), 1u);
+  EXPECT_EQ(rp.carved[0].simplices, carved.carved[0].simplices);
+  EXPECT_EQ(rp.carved[0].balls, carved.carved[0].balls);
+  EXPECT_EQ(rp.carved[0].evaluations, carved.carved[0].evaluations);
+  EXPECT_EQ(rq.carve_cages, 0);
+  EXPECT_TRUE(rq.carved.empty());
+  const std::string h = complex_content_sha256(s.complex);
+  EXPECT_NE(filtration_content_sha256(h, {90}, 1.0, 0), filtration_content_sha256(h, {90}, 1.0, 3));
+  EXPECT_NE(filtration_content_sha256(h, {90}, 1.0, 1), filtration_content_sha256(h, {90}, 1.0, 3));
+
+  // The persistence stage's cages name the carved filtration's hash.
+  const CagesFile cages = run_persistence_stage(s.complex, p, {});
+  EXPECT_EQ(cages.filtration_content_sha256,
+            filtration_content_sha256(h, {90}, 1.0, kDefaultCarveCages));
+}
+
+TEST(EscapeCarving, RefusesANegativeCount) {
+  const Scene& s = jaw_scene();
+  FiltrationStageOptions o;
+  o.carve_cages = -1;
+  EXPECT_THROW(run_filtration_stage(s.complex, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ebcs
