@@ -7,7 +7,8 @@
 //   (c) persistence: union-find vs PHAT twist on the same filtration (target >= 10x);
 //   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x);
 //   (e) `ebcs-synthesize` as a cold process (the executable, one direction, every file
-//       written) vs bare CGAL regular triangulation of the same samples, obj1 (target <= 2.5x).
+//       written) vs bare CGAL regular triangulation of the same samples, obj1 (target <= 2.5x);
+//       also without escape carving (--carve-cages 0) and with the default refinement.
 // Usage: bench_pipeline [samples=200000] [parts=obj1,...,obj7] [sections=abcde]
 #include <sys/resource.h>
 #include <tbb/global_control.h>
@@ -255,7 +256,15 @@ int main(int argc, char** argv) {
     std::printf(
         "\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
         (long long)n);
-    for (const char* refine : {"0", "1"}) {
+    // Also uniform without escape carving (--carve-cages 0), to show what carving costs.
+    struct Variant {
+      const char* refine;
+      const char* extra;
+    };
+    for (const Variant& variant : {Variant{"0", ""}, Variant{"0", " --carve-cages 0"},
+                                   Variant{"1", ""}}) {
+      const char* refine = variant.refine;
+      const bool plain = *variant.extra != 0;
       double t_cold = 1e300;
       int rc = 0;
       uintmax_t bytes = 0;
@@ -263,7 +272,7 @@ int main(int argc, char** argv) {
         TempDir dir;
         const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" +
                                 jaw_path() + "' --samples " + std::to_string(n) + " --refine " +
-                                refine + " --out '" + dir.path + "/out' >/dev/null";
+                                refine + variant.extra + " --out '" + dir.path + "/out' >/dev/null";
         const auto t0 = Clock::now();
         rc = std::system(cmd.c_str());
         const double t = since(t0);
@@ -279,10 +288,12 @@ int main(int argc, char** argv) {
                     exe.c_str());
         continue;
       }
-      std::printf("    ebcs-synthesize --refine %s  %6.2f s   best of 3 (%.0f MB written)%s\n",
-                  refine, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
+      std::printf("    ebcs-synthesize --refine %s%s  %6.2f s   best of 3 (%.0f MB written)%s\n",
+                  refine, variant.extra, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
       std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
-                  uniform ? "(target <= 2.5x)" : "(refined: two triangulations)");
+                  !uniform ? "(refined: two triangulations)"
+                  : plain  ? "(no escape carving)"
+                           : "(target <= 2.5x)");
     }
     std::printf("    bare CGAL regular     %8.2f s   best of 3\n", obj1_bare);
   }
