@@ -224,6 +224,12 @@ class Sweep(unittest.TestCase):
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout),
                          {"direction": 12, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
+        # A filtration option (escape carving): the same jobs, no sampling or triangulation.
+        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.5, "carve-cages": 1})
+        changed = write_config(self.root, cfg, "keep.yaml")
+        r = run_sweep(changed, c, "--dry-run", "--quiet")
+        self.assertEqual(job_counts(r.stdout),
+                         {"direction": 12, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
         # A summary option: the summaries only.
         cfg = small_config(keep_intermediates=True, options={"min-energy": 0.5, "top": 3})
         changed = write_config(self.root, cfg, "keep.yaml")

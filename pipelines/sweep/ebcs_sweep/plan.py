@@ -31,6 +31,7 @@ STAGE_OF_OPTION = {
     "radius-bound": "sample",
     "rotation-center": "sample",
     "force-bound": "filtration",
+    "carve-cages": "filtration",
     "engine": "persistence",
     "min-energy": "persistence",
     "top": "summary",
