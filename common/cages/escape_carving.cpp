@@ -39,10 +39,7 @@ class Carver {
         radius_(cover_radii(c)), on_edge_(edge_triangles(c)) {
     const auto g = potential_gradient(f.angle_deg, f.force);
     gn_ = std::hypot(g[0], g[1]);
-    potential_.resize(c.num_vertices());
-    // Exactly as make_filtration computes the vertex potentials.
-    for (size_t v = 0; v < potential_.size(); ++v)
-      potential_[v] = g[0] * c.vertex_position[v][0] + g[1] * c.vertex_position[v][1];
+    potential_ = vertex_potentials(c, g);  // as make_filtration has them
   }
 
   // Carves triangle t and the edges that cap its value; true if its value rose.

@@ -102,10 +102,6 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 
 namespace {
 
-std::array<double, 3> shifted_position(const Complex& complex, int32_t v, int shift) {
-  return shifted_vertex_position(complex, v, shift);
-}
-
 // b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
 // vertices; +inf in A. Vertex indices are checked.
 template <size_t K>
@@ -146,7 +142,7 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
                         if (radius) {
                           for (size_t k = 0; k < K; ++k) {
                             const int32_t u = simplices[i][k];
-                            lifted[k] = shifted_position(complex, u, (*shifts)[i][k]);
+                            lifted[k] = shifted_vertex_position(complex, u, (*shifts)[i][k]);
                             rad[k] = (*radius)[size_t(u)];
                           }
                           v = ball_aware_simplex_bound(lifted, pot, rad, int(K), g);
@@ -196,8 +192,8 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
       const double stop_at = std::min({f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])],
                                        std::max(pot[0], pot[1])});
       if (!(value < stop_at)) continue;
-      const std::array<double, 3> lifted[2] = {shifted_position(complex, ev[0], es[0]),
-                                               shifted_position(complex, ev[1], es[1])};
+      const std::array<double, 3> lifted[2] = {shifted_vertex_position(complex, ev[0], es[0]),
+                                               shifted_vertex_position(complex, ev[1], es[1])};
       CoverBalls balls;
       edge_cover_balls(complex, radius, on_edge, e, balls);
       value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
@@ -228,7 +224,7 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
             stop_at = std::min(stop_at, f.value[1][size_t(complex.triangle_edges[i][k])]);
             const int32_t u = complex.triangles[i][k];
             pot[k] = potential[size_t(u)];
-            lifted[k] = shifted_position(complex, u, complex.triangle_shift[i][k]);
+            lifted[k] = shifted_vertex_position(complex, u, complex.triangle_shift[i][k]);
             highest = std::max(highest, pot[k]);
           }
           stop_at = std::min(stop_at, highest);
@@ -380,8 +376,8 @@ void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
                       const EdgeTriangles& on_edge, size_t e, CoverBalls& balls) {
   const auto& ev = complex.edges[e];
   const auto& es = complex.edge_shift[e];
-  balls.add(shifted_position(complex, ev[0], es[0]), radius[size_t(ev[0])]);
-  balls.add(shifted_position(complex, ev[1], es[1]), radius[size_t(ev[1])]);
+  balls.add(shifted_vertex_position(complex, ev[0], es[0]), radius[size_t(ev[0])]);
+  balls.add(shifted_vertex_position(complex, ev[1], es[1]), radius[size_t(ev[1])]);
   for (int64_t j = on_edge.start[e]; j < on_edge.start[e + 1]; ++j) {
     const size_t t = size_t(on_edge.triangle[size_t(j)]);
     int offset = 0;
@@ -389,7 +385,7 @@ void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
     for (size_t k = 0; k < 3; ++k) {
       const int32_t u = complex.triangles[t][k];
       if (u == ev[0] || u == ev[1]) continue;
-      balls.add(shifted_position(complex, u, int(complex.triangle_shift[t][k]) + offset),
+      balls.add(shifted_vertex_position(complex, u, int(complex.triangle_shift[t][k]) + offset),
                 radius[size_t(u)]);
     }
   }
@@ -401,7 +397,7 @@ bool triangle_cover_balls(const Complex& complex, const std::vector<double>& rad
   const auto& tri = complex.triangles[i];
   const auto& tsh = complex.triangle_shift[i];
   for (size_t k = 0; k < 3; ++k)
-    balls.add(shifted_position(complex, tri[k], tsh[k]), radius[size_t(tri[k])]);
+    balls.add(shifted_vertex_position(complex, tri[k], tsh[k]), radius[size_t(tri[k])]);
   bool ok = true;
   for (const int32_t t : complex.triangle_cofaces[i]) {
     if (t == kOutside) continue;
@@ -416,7 +412,7 @@ bool triangle_cover_balls(const Complex& complex, const std::vector<double>& rad
     for (size_t k = 0; k < 4; ++k) {
       const int32_t u = tv[k];
       if (u == tri[0] || u == tri[1] || u == tri[2]) continue;
-      balls.add(shifted_position(complex, u, int(ts[k]) + offset), radius[size_t(u)]);
+      balls.add(shifted_vertex_position(complex, u, int(ts[k]) + offset), radius[size_t(u)]);
     }
   }
   return ok;
@@ -490,6 +486,14 @@ std::array<double, 2> potential_gradient(double angle_deg, double force) {
   return {force * c, force * s};
 }
 
+std::vector<double> vertex_potentials(const Complex& complex, const std::array<double, 2>& g) {
+  std::vector<double> potential(complex.num_vertices());
+  tbb::parallel_for(size_t(0), potential.size(), [&](size_t v) {
+    potential[v] = g[0] * complex.vertex_position[v][0] + g[1] * complex.vertex_position[v][1];
+  });
+  return potential;
+}
+
 std::vector<double> cover_radii(const Complex& complex) {
   const size_t nv = complex.num_vertices();
   check_size(complex.vertex_radius.size(), nv, "vertex_radius");
@@ -523,10 +527,7 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   f.angle_deg = angle_deg;
   f.force = force;
 
-  std::vector<double> potential(nv);
-  tbb::parallel_for(size_t(0), nv, [&](size_t v) {
-    potential[v] = g[0] * complex.vertex_position[v][0] + g[1] * complex.vertex_position[v][1];
-  });
+  const std::vector<double> potential = vertex_potentials(complex, g);
   for (size_t v = 0; v < nv; ++v)
     if (!std::isfinite(potential[v]))
       throw std::invalid_argument("make_filtration: non-finite potential at vertex " +

@@ -117,6 +117,9 @@ void reorder_changed(Filtration& filtration, std::vector<int64_t> changed);
 // ---- kCovered's parts, shared with escape carving -------------------------------------------
 // Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
 std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift);
+// P at every vertex, P(x, y) = g[0] x + g[1] y (g from potential_gradient): the potentials
+// every value rule and escape carving interpolate.
+std::vector<double> vertex_potentials(const Complex& complex, const std::array<double, 2>& g);
 // The ball radius of every vertex as the value rules use it: 0 for frame vertices (free).
 // Throws std::invalid_argument on a negative or non-finite radius or wrong sizes.
 std::vector<double> cover_radii(const Complex& complex);
