@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -40,6 +41,7 @@ class Carver {
     const auto g = potential_gradient(f.angle_deg, f.force);
     gn_ = std::hypot(g[0], g[1]);
     potential_ = vertex_potentials(c, g);  // as make_filtration has them
+    tol_ = rounding_tolerance(f);
   }
 
   // Carves triangle t and the edges that cap its value; true if its value rose.
@@ -48,10 +50,10 @@ class Carver {
     // Edges first: the triangle's bound need not go above its edges' values (its value is
     // their min), which is where its branch and bound then stops.
     for (const int32_t e : c_.triangle_edges[t])
-      if (f_.value[1][size_t(e)] <= before && carve(1, size_t(e))) raise_edge(size_t(e));
+      if (f_.value[1][size_t(e)] <= before + tol_ && carve(1, size_t(e))) raise_edge(size_t(e));
     carve(2, t);
     f_.value[2][t] = triangle_value(t);
-    return f_.value[2][t] > before;
+    return f_.value[2][t] > before + tol_;
   }
 
  private:
@@ -84,7 +86,7 @@ class Carver {
     double stop_at = kInf;
     if (dim == 2)
       for (const int32_t e : c_.triangle_edges[i]) stop_at = std::min(stop_at, f_.value[1][size_t(e)]);
-    if (!(s.raw < stop_at)) return false;
+    if (!(s.raw < stop_at - tol_)) return false;
     ++s.carves;
     const double before = s.raw;
     std::array<double, 3> lifted[3];
@@ -113,7 +115,7 @@ class Carver {
     for (int b = 0; b < o_.balls_per_carve && balls.count < CoverBalls::kMax; ++b) {
       CoverPoint at;
       s.raw = std::max(s.raw, bound(&at));
-      if (!at.found || !(s.raw < stop_at)) break;
+      if (!at.found || !(s.raw < stop_at - tol_)) break;
       const CertifiedBall ball = certified_ball(checker_, unlift(at.lifted, c_.theta_scale), rule_);
       ++report_.evaluations;
       if (!(ball.radius > 0)) {
@@ -134,6 +136,11 @@ class Carver {
 
 
  public:
+  // rounding_tolerance of the filtration: comparisons of values within it are near-ties that
+  // rounding decides (which a scaled scene decides otherwise), so they are taken the way that
+  // carves more or, in the queue, by index.
+  double tolerance() const { return tol_; }
+
   // The simplices whose value changed.
   std::vector<int64_t> changed() const {
     std::vector<int64_t> out;
@@ -154,6 +161,7 @@ class Carver {
   const EdgeTriangles on_edge_;
   std::vector<double> potential_;
   double gn_ = 0;
+  double tol_ = 0;
   std::unordered_map<int64_t, Carved> carved_;
 };
 
@@ -173,10 +181,20 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
   Carver carver(c, f, checker, rule, o, report);
   std::vector<uint8_t> visited(c.num_tetrahedra(), 0);
   std::vector<int32_t> visited_list;
-  using Entry = std::pair<double, int32_t>;  // (value, triangle); ties by index
+  // (value quantized to the tolerance, triangle, value): values that differ by rounding only
+  // are popped by index.
+  using Entry = std::tuple<double, int32_t, double>;
+  const double q = carver.tolerance();
+  auto entry = [q](double v, int32_t tr) {
+    return Entry{q > 0 && std::isfinite(v) ? std::floor(v / q) : v, tr, v};
+  };
   for (const Cage& cage : found.cages) {
     if (report.cages >= o.cages) break;
     if (!std::isfinite(cage.escape_level) || cage.tetrahedron < 0) continue;
+    // A pocket whose bottom is no lower than its rim (energy <= 0, up to rounding) is sampling
+    // noise, and there are many of nearly equal energy: carving them would spend the search
+    // on whichever the rounding ranks first.
+    if (!(cage.escape_energy > carver.tolerance())) continue;
     ++report.cages;
     const double level = cage.escape_level;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
@@ -184,31 +202,32 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
       visited[size_t(t)] = 1;
       visited_list.push_back(t);
       for (const int32_t tr : c.tetrahedron_triangles[size_t(t)])
-        queue.push({f.value[2][size_t(tr)], tr});
+        queue.push(entry(f.value[2][size_t(tr)], tr));
     };
     visit(cage.tetrahedron);
     int64_t carves = 0;
     while (!queue.empty()) {
-      const auto [v, tr] = queue.top();
+      const auto [key, tr, v] = queue.top();
       queue.pop();
       const double now = f.value[2][size_t(tr)];
       if (v != now) {  // raised since it was queued (values only rise)
-        queue.push({now, tr});
+        queue.push(entry(now, tr));
         continue;
       }
       const int32_t a = c.triangle_cofaces[size_t(tr)][0], b = c.triangle_cofaces[size_t(tr)][1];
       const bool in_a = a != kOutside && visited[size_t(a)];
       const bool in_b = b != kOutside && visited[size_t(b)];
       if (in_a && in_b) continue;
-      if (v >= level && v != kInf && carves < o.carves_per_cage) {
+      if (v >= level - carver.tolerance() && v != kInf && carves < o.carves_per_cage) {
         ++carves;
         if (carver.carve_triangle_and_edges(size_t(tr))) {
-          queue.push({f.value[2][size_t(tr)], tr});
+          queue.push(entry(f.value[2][size_t(tr)], tr));
           continue;
         }
       }
       const int32_t next = in_a ? b : a;
-      if (next == kOutside || escape[size_t(next)] < level) break;  // joined the outside
+      // Joined the outside (below the level by more than rounding).
+      if (next == kOutside || escape[size_t(next)] < level - carver.tolerance()) break;
       if (v == kInf || visited_list.size() >= size_t(o.tetrahedra_per_cage)) break;
       visit(next);
     }

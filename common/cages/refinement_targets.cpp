@@ -39,6 +39,7 @@ std::vector<RefinementTarget> refinement_targets(const Complex& c, const Filtrat
   const size_t nt = c.num_tetrahedra();
   if (voids.escape_triangle.size() != nt || voids.caged_component.size() != nt) return out;
   std::vector<uint8_t> pocket(nt);
+  const double quantum = rounding_tolerance(f);
   int done = 0;
   for (const Cage& cage : cages.cages) {
     if (done++ >= o.cages) break;
@@ -49,7 +50,8 @@ std::vector<RefinementTarget> refinement_targets(const Complex& c, const Filtrat
           (cage.escape_event >= 0 ? voids.escape_triangle[t] == cage.escape_event
                                   : voids.caged_component[t] == int32_t(-1 - cage.escape_event));
     if (cage.escape_event >= 0 && std::isfinite(cage.escape_level)) {
-      // Passages: boundary triangles of the component, from its escape level up.
+      // Passages: boundary triangles of the component, from its escape level up (within
+      // rounding: a triangle capped by the same edge as the escape triangle is a passage too).
       const double lo = cage.escape_level,
                    hi = cage.escape_level + o.level_window * std::max(cage.escape_energy, 0.0);
       std::vector<std::pair<double, int32_t>> cand;
@@ -60,9 +62,12 @@ std::vector<RefinementTarget> refinement_targets(const Complex& c, const Filtrat
           const int32_t other = cof[0] == int32_t(t) ? cof[1] : cof[0];
           if (other != kOutside && pocket[size_t(other)]) continue;
           const double v = f.value[2][size_t(tr)];
-          if (v >= lo && v <= hi) cand.push_back({v, tr});
+          if (v >= lo - quantum && v <= hi + quantum) cand.push_back({v, tr});
         }
       }
+      // Values equal up to rounding are ordered by index: the targets must not depend on the
+      // scene's scale (a different rounding of the same values).
+      for (auto& x : cand) x.first = quantum > 0 ? std::floor(x.first / quantum) : x.first;
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
       for (size_t i = 0; i < cand.size() && int(i) < o.passages; ++i) {

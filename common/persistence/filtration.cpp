@@ -420,6 +420,13 @@ bool triangle_cover_balls(const Complex& complex, const std::vector<double>& rad
 
 void sort_filtration(Filtration& f) { f.order = filtration_order(f.value); }
 
+double rounding_tolerance(const Filtration& f) {
+  double m = 0;
+  for (const double v : f.value[0])
+    if (std::isfinite(v)) m = std::max(m, std::fabs(v));
+  return 1e-9 * m;
+}
+
 void reorder_changed(Filtration& f, std::vector<int64_t> changed) {
   auto value_of = [&](int64_t id) {
     return f.value[size_t(SimplexId::dim(id))][size_t(SimplexId::index(id))];

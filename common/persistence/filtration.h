@@ -114,6 +114,12 @@ void sort_filtration(Filtration& filtration);
 // made: they are moved to their places, the rest keep theirs (O(n), no sort of the whole).
 void reorder_changed(Filtration& filtration, std::vector<int64_t> changed);
 
+// Values of `filtration` closer than this are equal up to rounding: 1e-9 of the largest vertex
+// value (a potential, so it scales with the scene). Escape carving and refinement targets
+// break such near-ties by index, so that their discrete choices do not flip with the scene's
+// scale (tests/integration/test_scale_invariance.cpp); 0 if no vertex value is finite.
+double rounding_tolerance(const Filtration& filtration);
+
 // ---- kCovered's parts, shared with escape carving -------------------------------------------
 // Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
 std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift);

@@ -98,7 +98,7 @@ void expect_free_points_not_below(const Scene& s, const std::array<double, 2>& g
 TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
   const Scene& s = jaw_scene();
   const Complex& c = s.complex.complex;
-  for (const double angle : {90.0, 60.0}) {
+  for (const double angle : {90.0, 75.0}) {
     const Filtration before = make_filtration(c, angle, 1.0);
     Filtration after = before;
     const CarveReport r = carve_escape_passages(c, after, *s.checker, s.rule);
