@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Tightness benchmark (issue 10; prints, never asserts): for every row of
 # data/reference-energies.csv, ebcs-synthesize's best escape energy as a ratio of the reference
-# value, uniform (--refine 0) and refined (--refine R), at each sample count, with the wall
+# value, uniform (--refine 0) and refined (--refine R; default: ebcs-synthesize's own default,
+# which depends on the sample count), at each sample count, with the wall
 # time of each run side by side; and refined without escape carving (--carve-cages 0), to show
 # what carving adds and costs. Usage:
-#   scripts/bench-tightness.sh [--samples "50000 200000 400000"] [--refine 2] [--rows REGEX] [--seed 1]
+#   scripts/bench-tightness.sh [--samples "50000 200000 400000"] [--refine default|R] [--rows REGEX] [--seed 1]
 # Environment: EBCS_BIN (default build/release/bin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${EBCS_BIN:-build/release/bin}
 samples="50000 200000 400000"
-refine=2
+refine=default
 rows="."
 seed=1
 while [ $# -gt 0 ]; do
@@ -33,8 +34,10 @@ run() {  # part gripper direction samples refine [more options] -> "energy secon
   rm -rf "$out"
   local t0 t1
   t0=$(date +%s.%N)
+  local rounds=(--refine "$5")
+  [ "$5" = default ] && rounds=()
   "$bin/ebcs-synthesize" --part "$1" --gripper "$2" --direction "$3" --samples "$4" \
-    --refine "$5" --seed "$seed" --min-energy 0 --out "$out" --quiet "${@:6}" >/dev/null
+    "${rounds[@]}" --seed "$seed" --min-energy 0 --out "$out" --quiet "${@:6}" >/dev/null
   t1=$(date +%s.%N)
   echo "$(best "$out/summary.json") $(awk -v a="$t0" -v b="$t1" 'BEGIN{print b - a}')"
 }

@@ -64,8 +64,8 @@ int main(int argc, char** argv) {
       app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
       NumberRange::at_least(1).integer());
   number_option(app.add_option("--refine", o.refine,
-                               "Adaptive refinement rounds after a uniform pass (0: uniform)")
-                    ->capture_default_str(),
+                               "Adaptive refinement rounds after a uniform pass (0: uniform; "
+                               "default 3 under 75,000 --samples, 2 under 150,000, else 1)"),
                 NumberRange::between(0, 64).integer());
   number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
                                "With --refine: share of --samples in the uniform pass")

@@ -14,6 +14,12 @@
 
 namespace ebcs {
 
+int default_refine_rounds(int64_t samples) {
+  if (samples < 75000) return 3;
+  if (samples < 150000) return 2;
+  return 1;
+}
+
 SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
                          const SamplingOptions& so, const std::vector<double>& angles, double force,
                          const PersistenceStageOptions& po, const RefineOptions& o) {

@@ -16,11 +16,19 @@
 
 namespace ebcs {
 
-constexpr int kDefaultRefineRounds = 1;
+// Rounds when none are asked for (--refine not given): default_refine_rounds(samples).
+constexpr int kAutoRefineRounds = -1;
+// Fewer samples get more rounds: 3 under 75,000 samples, 2 under 150,000, else 1. A round
+// costs one analysis (triangulation, filtration, persistence) of the samples drawn so far, so
+// at 200,000 and more one round keeps a refined run within 1.5x a uniform one; with few
+// samples the passages are coarse after one round and the analyses are cheap (docs/design.md,
+// "Adaptive refinement": 8 reference pairs, 6 seeds, 50,000 samples: mean 0.93 of the
+// reference with one round, 0.96 with three).
+int default_refine_rounds(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 
 struct RefineOptions {
-  int rounds = kDefaultRefineRounds;                    // 0: the paper's uniform sampling
+  int rounds = 1;                                      // 0: the paper's uniform sampling
   double first_fraction = kDefaultRefineFirstFraction;  // of the samples, in the uniform pass
   double time_budget = 0;  // seconds for the rounds (0: none); a round that would start past
                            // it is skipped and its samples drawn uniformly instead

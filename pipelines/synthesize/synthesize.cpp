@@ -513,6 +513,7 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["u_t"] = json_number(o.min_energy);
   p["mode"] = o.mode;
   p["force_bound"] = json_number(o.force_bound);
+  p["refine"] = o.refine;
   p["carve_cages"] = o.carve_cages;
   p["engine"] = o.engine;
   p["depth_backend"] = o.depth_backend;
@@ -666,6 +667,7 @@ void validate_options(const SynthesizeOptions& o) {
                      std::to_string(o.directions) +
                      " times; give --directions 1 or a positive --angle-limit");
   check_number("--samples", double(o.samples), R::at_least(1).integer());
+  if (o.refine != kAutoRefineRounds) check_number("--refine", o.refine, R::between(0, 64).integer());
   check_number("--nu", o.nu, R::between(0, 1, false, true));
   if (o.eps != kDefaultEps) check_number("--eps", o.eps, R::at_least(0));  // else relative
   check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
@@ -694,8 +696,15 @@ std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
   return a;
 }
 
-SynthesizeResult run_synthesis(const SynthesizeOptions& o) {
-  validate_options(o);  // before anything is read or written
+SynthesizeOptions resolved_options(const SynthesizeOptions& given) {
+  SynthesizeOptions o = given;
+  if (o.refine == kAutoRefineRounds) o.refine = default_refine_rounds(o.samples);
+  return o;
+}
+
+SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
+  validate_options(given);  // before anything is read or written
+  const SynthesizeOptions o = resolved_options(given);
   {
     // The output folder and the files the run writes there: refused now (exit 2), not after
     // the whole computation.

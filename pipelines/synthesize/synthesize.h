@@ -36,9 +36,10 @@ struct SynthesizeOptions {
          theta_scale = 0;
   std::string depth_backend = kDefaultDepthBackend;
   std::string radius_bound = kDefaultRadiusBound;
-  // Adaptive refinement (pipelines/synthesize/refine.h): rounds (0 = uniform sampling), the
+  // Adaptive refinement (pipelines/synthesize/refine.h): rounds (0 = uniform sampling;
+  // kAutoRefineRounds = default_refine_rounds(samples), resolved by run_synthesis), the
   // share of --samples in the uniform pass, and a time budget for the rounds (0 = none).
-  int refine = kDefaultRefineRounds;
+  int refine = kAutoRefineRounds;
   double refine_first_fraction = kDefaultRefineFirstFraction;
   double time_budget = 0;
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
@@ -80,6 +81,10 @@ struct SynthesizeOptions {
 // direction twice, and numbers out of range. run_synthesis calls it before it reads or
 // writes anything.
 void validate_options(const SynthesizeOptions& o);
+
+// `o` with the defaults that depend on other options filled in (--refine not given: rounds
+// by --samples, default_refine_rounds), as run_synthesis uses and records them.
+SynthesizeOptions resolved_options(const SynthesizeOptions& o);
 
 // The directions a run will use, in order.
 std::vector<double> synthesis_angles(const SynthesizeOptions& o);

@@ -366,7 +366,7 @@ struct Case {
   double angle;
   int64_t samples;
   bool scene = false;                 // part and gripper of data/scenes/<part>
-  int refine = kDefaultRefineRounds;  // adaptive refinement rounds (default on; 0: uniform)
+  int refine = kAutoRefineRounds;  // adaptive refinement rounds (default by samples; 0: uniform)
 };
 
 int check_case(const Case& k) {
@@ -385,8 +385,9 @@ int check_case(const Case& k) {
   o.refine = k.refine;
   const SynthesizeResult r = run_synthesis(o);
   EXPECT_EQ(r.cages.directions.size(), 1u);
-  if (k.refine > 0) {  // the refined samples were drawn: refinement did run here
-    EXPECT_EQ(r.refinement.samples_per_round.size(), size_t(k.refine) + 1);
+  const int rounds = resolved_options(o).refine;
+  if (rounds > 0) {  // the refined samples were drawn: refinement did run here
+    EXPECT_EQ(r.refinement.samples_per_round.size(), size_t(rounds) + 1);
   }
   const DirectionCages& d = r.cages.directions[0];
   const ComplexFile cf = read_complex(dir.file("complex.h5"));

@@ -24,6 +24,7 @@
 #include "common/io/filtration_file.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/samples_file.h"
+#include "common/util/errors.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "support/complex_compare.h"
 #include "support/test_support.h"
@@ -321,6 +322,48 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
 // Escape carving (--carve-cages): recorded in the filtration file and summary.json; another
 // count redoes the filtration (not the samples: refinement rounds target the uncarved
 // passages), the same count reuses everything; 0 turns it off and never gives a higher energy.
+// --refine not given: the rounds follow the sample count (default_refine_rounds), are
+// recorded as given explicitly would be, and an explicit --refine is taken as given.
+TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
+  EXPECT_EQ(default_refine_rounds(1), 3);
+  EXPECT_EQ(default_refine_rounds(74999), 3);
+  EXPECT_EQ(default_refine_rounds(75000), 2);
+  EXPECT_EQ(default_refine_rounds(149999), 2);
+  EXPECT_EQ(default_refine_rounds(150000), 1);
+  EXPECT_EQ(default_refine_rounds(2000000), 1);
+  SynthesizeOptions o;
+  EXPECT_EQ(o.refine, kAutoRefineRounds);
+  o.samples = 100000;
+  EXPECT_EQ(resolved_options(o).refine, 2);
+  for (const int given : {0, 1, 5}) {
+    o.refine = given;
+    EXPECT_EQ(resolved_options(o).refine, given);
+  }
+  o.part_file = o.gripper_file = o.out_dir = "x";
+  o.refine = -2;
+  EXPECT_THROW(validate_options(o), UsageError);
+
+  test::TempDir dir;
+  const std::string a = dir.file("auto");
+  auto r = synthesize(obj1_jaw_args(a, 6000, 5));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = nlohmann::json::parse(test::read_file(a + "/summary.json"));
+  EXPECT_EQ(s.at("parameters").at("refine").get<int>(), 3);
+  EXPECT_EQ(s.at("refinement").at("rounds").get<int>(), 3);
+  EXPECT_EQ(s.at("refinement").at("samples_per_round").size(), 4u);
+  EXPECT_EQ(read_samples(a + "/samples.h5").params.refine_rounds, 3);
+  // The same run asked for explicitly: everything is reused.
+  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(reused_of(a), all_reused(true));
+  // An explicit other count is other samples.
+  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto one = nlohmann::json::parse(test::read_file(a + "/summary.json"));
+  EXPECT_EQ(one.at("parameters").at("refine").get<int>(), 1);
+  EXPECT_FALSE(one.at("reused").at("samples").get<bool>());
+}
+
 TEST(Synthesize, CarvingIsRecordedAndDecidesReuse) {
   test::TempDir dir;
   const std::string a = dir.file("carved"), z = dir.file("plain");
