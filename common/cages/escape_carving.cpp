@@ -116,6 +116,10 @@ class Carver {
       CoverPoint at;
       s.raw = std::max(s.raw, bound(&at));
       if (!at.found || !(s.raw < stop_at - tol_)) break;
+      // The spot already has its ball: the bound is decided by a piece at the subdivision's
+      // depth limit whose corners lie in different balls (the spot is its centroid), which
+      // another ball there does not change.
+      if (std::find(s.centre.begin(), s.centre.end(), at.lifted) != s.centre.end()) break;
       const CertifiedBall ball = certified_ball(checker_, unlift(at.lifted, c_.theta_scale), rule_);
       ++report_.evaluations;
       if (!(ball.radius > 0)) {
