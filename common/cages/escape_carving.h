@@ -12,8 +12,8 @@
 // pose of the simplex, and the simplex is left as it is.
 //
 // Which simplices: those a cage's component could leave through. From each of the best cages
-// of the filtration (union-find, one cage per escape event) a bottleneck search walks the
-// dual graph (tetrahedra joined by triangles) in increasing triangle value, starting at the
+// of the filtration (union-find, one cage per escape event, energy > 0) a bottleneck search
+// walks the dual graph (tetrahedra joined by triangles) in increasing triangle value, from the
 // cage's tetrahedron. Before it crosses a triangle at or above the cage's escape level, the
 // triangle (and any of its edges that decide its value) is carved; if its value rose, it
 // goes back into the queue. The search ends when it crosses into the outside cell, or into a
