@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
       const char* extra;
     };
     for (const Variant& variant : {Variant{"0", ""}, Variant{"0", " --carve-cages 0"},
-                                   Variant{"1", ""}}) {
+                                   Variant{"", ""}}) {  // "": the default rounds
       const char* refine = variant.refine;
       const bool plain = *variant.extra != 0;
       double t_cold = 1e300;
@@ -271,8 +271,9 @@ int main(int argc, char** argv) {
       for (int rep = 0; rep < 3; ++rep) {
         TempDir dir;
         const std::string cmd = "'" + exe + "' -q --part '" + part_path("obj1") + "' --gripper '" +
-                                jaw_path() + "' --samples " + std::to_string(n) + " --refine " +
-                                refine + variant.extra + " --out '" + dir.path + "/out' >/dev/null";
+                                jaw_path() + "' --samples " + std::to_string(n) +
+                                (*refine ? std::string(" --refine ") + refine : std::string()) +
+                                variant.extra + " --out '" + dir.path + "/out' >/dev/null";
         const auto t0 = Clock::now();
         rc = std::system(cmd.c_str());
         const double t = since(t0);
@@ -284,14 +285,15 @@ int main(int argc, char** argv) {
       }
       const bool uniform = std::string(refine) == "0";
       if (rc != 0) {
-        std::printf("    ebcs-synthesize --refine %s failed (status %d): %s\n", refine, rc,
-                    exe.c_str());
+        std::printf("    ebcs-synthesize --refine %s failed (status %d): %s\n",
+                    *refine ? refine : "(default)", rc, exe.c_str());
         continue;
       }
       std::printf("    ebcs-synthesize --refine %s%s  %6.2f s   best of 3 (%.0f MB written)%s\n",
-                  refine, variant.extra, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
+                  uniform ? refine : std::to_string(default_refine_rounds(n)).c_str(),
+                  variant.extra, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
       std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
-                  !uniform ? "(refined: two triangulations)"
+                  !uniform ? "(refined: one more triangulation per round)"
                   : plain  ? "(no escape carving)"
                            : "(target <= 2.5x)");
     }
