@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "common/util/cli.h"
@@ -65,7 +66,9 @@ int main(int argc, char** argv) {
       NumberRange::at_least(1).integer());
   number_option(app.add_option("--refine", o.refine,
                                "Adaptive refinement rounds after a uniform pass (0: uniform; "
-                               "default 3 under 75,000 --samples, 2 under 150,000, else 1)"),
+                               "default 3 under " + std::to_string(ebcs::kThreeRoundsBelow) +
+                                   " --samples, 2 under " +
+                                   std::to_string(ebcs::kTwoRoundsBelow) + ", else 1)"),
                 NumberRange::between(0, 64).integer());
   number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
                                "With --refine: share of --samples in the uniform pass")

@@ -15,8 +15,8 @@
 namespace ebcs {
 
 int default_refine_rounds(int64_t samples) {
-  if (samples < 75000) return 3;
-  if (samples < 150000) return 2;
+  if (samples < kThreeRoundsBelow) return 3;
+  if (samples < kTwoRoundsBelow) return 2;
   return 1;
 }
 

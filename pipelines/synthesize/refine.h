@@ -24,6 +24,7 @@ constexpr int kAutoRefineRounds = -1;
 // samples the passages are coarse after one round and the analyses are cheap (docs/design.md,
 // "Adaptive refinement": 8 reference pairs, 6 seeds, 50,000 samples: mean 0.93 of the
 // reference with one round, 0.96 with three).
+constexpr int64_t kThreeRoundsBelow = 75000, kTwoRoundsBelow = 150000;
 int default_refine_rounds(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 
