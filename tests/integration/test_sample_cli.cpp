@@ -295,7 +295,13 @@ TEST(SampleCli, SigkillWhileWritingLeavesNoReadableOutput) {
     }
     if (temp_seen) std::this_thread::sleep_for(std::chrono::microseconds(extra_us));
     const bool killed = kill_and_reap(pid);
-    if (killed && temp_seen) {
+    if (killed && temp_seen && test::file_exists(out)) {
+      // The rename happened before the kill landed (the process was still exiting): then
+      // the file there is the whole one, and no temporary file is left readable.
+      EXPECT_EQ(read_samples(out).size(), 250000u);
+      for (const std::string& f : folder_entries(dir.path()))
+        if (f != out) EXPECT_THROW(read_samples(f), InputError) << f;
+    } else if (killed && temp_seen) {
       ++caught_writing;
       expect_nothing_readable(dir.path(), out);
     } else if (!killed) {
