@@ -186,8 +186,11 @@ void check_filtration_matches(const std::string& path, size_t k, const Filtratio
                               std::to_string(in_alpha[dim]->size()) + " " + what[dim]);
     const std::vector<uint8_t>& a = *in_alpha[dim];
     const std::vector<double>& v = d.value[dim];
+    // Edges and triangles outside A are +inf too where their balls cover them whole
+    // (cover_bounds.h, kFullyCovered); vertices and tetrahedra outside A never are.
+    const bool may_be_covered = dim == 1 || dim == 2;
     for (size_t i = 0; i < v.size(); ++i)
-      if ((v[i] == INFINITY) != (a[i] != 0))
+      if (a[i] ? v[i] != INFINITY : (v[i] == INFINITY && !may_be_covered))
         check.fail(kDimName[dim], i, 1, format_number(v[i]),
                    a[i] ? "+inf: the simplex is in A" : "finite: the simplex is not in A");
   }

@@ -13,8 +13,10 @@ namespace ebcs {
 constexpr const char* kFiltrationFormat = "ebcs-filtration";
 constexpr int64_t kFiltrationFormatVersion = 1;
 // The value rule every filtration file holds (FiltrationValues::kCovered), recorded in its
-// parameters and its content hash.
-constexpr const char* kFiltrationValueRule = "covered";
+// parameters and its content hash. "covered-inf": an edge or triangle that its balls cover
+// whole is +inf (cover_bounds.h, kFullyCovered); files that say "covered" gave it its highest
+// vertex potential, and are not reused (another rule, another content hash).
+constexpr const char* kFiltrationValueRule = "covered-inf";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;

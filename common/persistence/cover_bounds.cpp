@@ -127,14 +127,12 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
   };
   push(add_corner(0, 0), add_corner(1, 0), add_corner(0, 1), 0);
   size_t splits = 0;
-  double bound = pmax;  // every piece dropped: no free pose in the triangle
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), higher);
     const Piece f = heap.back();
     heap.pop_back();
     // Every piece left is at least as high as f: f's bound holds for the whole triangle.
     if (f.bound >= stop_at || f.depth >= budget.max_depth || splits >= budget.max_splits) {
-      bound = f.bound;
       if (argmin) {
         int pick = -1;
         for (int k = 0; k < 3; ++k) {
@@ -150,7 +148,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
         for (int c = 0; c < 3; ++c) argmin->lifted[size_t(c)] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
         argmin->found = true;
       }
-      break;
+      return std::min(f.bound, pmax) - margin;
     }
     ++splits;
     const int32_t m01 = midpoint(f.c[0], f.c[1]), m12 = midpoint(f.c[1], f.c[2]),
@@ -160,7 +158,9 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     push(m20, m12, f.c[2], f.depth + 1);
     push(m01, m12, m20, f.depth + 1);
   }
-  return std::min(bound, pmax) - margin;
+  // Every piece dropped: the closed triangle holds no free pose (cover_bounds.h, "Fully
+  // covered").
+  return kFullyCovered;
 }
 
 double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
@@ -225,7 +225,7 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
     if (covered[i].first > reach) break;
     reach = std::max(reach, covered[i].second);
   }
-  if (reach >= 1) return highest - margin;  // no free point on the edge
+  if (reach >= 1) return kFullyCovered;  // no free point on the edge
   if (argmin) {
     point(std::min(1.0, reach + 1e-9), argmin->lifted.data());
     argmin->found = true;

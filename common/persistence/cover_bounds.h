@@ -25,8 +25,13 @@
 // the triangles' corners (so the true segment between them is in the ball); the bound is the
 // potential at the end of the covered run that starts at the edge's lower vertex.
 //
-// Either: if nothing is left free the bound is the highest vertex potential (any value would
-// be sound; this one keeps the filtration finite).
+// Fully covered: if nothing is left free the bound is kFullyCovered (+inf). The minimum of P
+// over an empty free part is +inf, so it is the exact value, and it is what a simplex of A
+// gets: no free path crosses it. (It used to be the highest vertex potential, which is sound
+// too but let a cage's component leave through a triangle that lies wholly in the collision
+// space: on obj7 in the Zymark gripper at 50,000 samples, the best cage's escape triangle was
+// one such.) The filtration lowers the value to the simplex's faces as for every other value,
+// so a covered triangle with a free edge still enters with that edge.
 //
 // Rounding: a point counts as inside a ball only when its computed distance is below the
 // radius by a margin that covers the error of the computed point and centre (each lifted
@@ -38,8 +43,13 @@
 // term, so a scene scaled by k gets k times the bound.
 #include <array>
 #include <cstddef>
+#include <limits>
 
 namespace ebcs {
+
+// The bound of an edge or triangle that the balls cover whole (no free pose in the closed
+// simplex).
+constexpr double kFullyCovered = std::numeric_limits<double>::infinity();
 
 // Closed balls that lie in the collision space; radius 0 holds nothing. Balls beyond kMax are
 // left out (fewer balls: a lower, still sound bound). kMax leaves room for the balls that

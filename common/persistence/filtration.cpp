@@ -175,7 +175,7 @@ bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_
 
 // kCovered, edges: each edge's value raised to covered_edge_bound with its cover balls
 // (edge_cover_balls), where that can matter (below its vertices' values, which it is lowered
-// to afterwards, and its higher vertex's potential).
+// to afterwards).
 void raise_covered_edges(const Complex& complex, const std::vector<double>& potential,
                          const std::vector<double>& radius, const std::array<double, 2>& g,
                          Filtration& f) {
@@ -189,8 +189,9 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
       const auto& ev = complex.edges[e];
       const auto& es = complex.edge_shift[e];
       const double pot[2] = {potential[size_t(ev[0])], potential[size_t(ev[1])]};
-      const double stop_at = std::min({f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])],
-                                       std::max(pot[0], pot[1])});
+      // Above its vertices' values the bound is lowered back to them (a fully covered edge,
+      // kFullyCovered, can rise above its higher vertex's potential).
+      const double stop_at = std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
       if (!(value < stop_at)) continue;
       const std::array<double, 3> lifted[2] = {shifted_vertex_position(complex, ev[0], es[0]),
                                                shifted_vertex_position(complex, ev[1], es[1])};
@@ -203,8 +204,8 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
 
 // kCovered, triangles: each triangle's value raised to covered_triangle_bound with the balls
 // of its three vertices and of the tetrahedra's fourth vertices on either side, where that can
-// matter (below its edges' values, which it is lowered to afterwards, and its highest vertex
-// potential). Edge values must be final (lowered).
+// matter (below its edges' values, which it is lowered to afterwards). Edge values must be
+// final (lowered).
 void raise_covered_triangles(const Complex& complex, const std::vector<double>& potential,
                              const std::vector<double>& radius, const std::array<double, 2>& g,
                              Filtration& f) {
@@ -218,16 +219,16 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
         for (size_t i = r.begin(); i != r.end(); ++i) {
           double& value = f.value[2][i];
           if (value == kInf) continue;
-          double stop_at = kInf, highest = -kInf;
+          // Above its edges' values the bound is lowered back to them (a fully covered
+          // triangle, kFullyCovered, can rise above its highest vertex's potential).
+          double stop_at = kInf;
           for (size_t k = 0; k < 3; ++k) {
             // Indices checked by fill_dimension and raise_covered_edges.
             stop_at = std::min(stop_at, f.value[1][size_t(complex.triangle_edges[i][k])]);
             const int32_t u = complex.triangles[i][k];
             pot[k] = potential[size_t(u)];
             lifted[k] = shifted_vertex_position(complex, u, complex.triangle_shift[i][k]);
-            highest = std::max(highest, pot[k]);
           }
-          stop_at = std::min(stop_at, highest);
           if (!(value < stop_at)) continue;
           CoverBalls balls;
           if (!triangle_cover_balls(complex, radius, i, balls)) bad = true;

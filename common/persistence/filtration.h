@@ -36,8 +36,8 @@
 //
 // kCovered (the default): kBallAware, except that edges and triangles get a certified lower
 //   bound of P over the simplex minus nearby balls (common/persistence/cover_bounds.h), where
-//   it can change the result (b(sigma) below its faces' values and its highest vertex
-//   potential): an edge is
+//   it can change the result (b(sigma) below its faces' values; a simplex the balls cover
+//   whole gets +inf, like a simplex of A, before the lowering): an edge is
 //     max(b(sigma), covered_edge_bound(sigma, balls of its vertices and of every vertex of a
 //     triangle on it)),
 //   then lowered to its vertices; a triangle is

@@ -204,7 +204,7 @@ Triangle random_triangle(std::mt19937_64& rng, int kind, std::array<double, 2>& 
 
 TEST(CoveredTriangleBound, NeverAboveAFreePointAndCloseToTheMinimum) {
   std::mt19937_64 rng(4242);
-  size_t cases = 0, close = 0, raised = 0, covered = 0;
+  size_t cases = 0, close = 0, raised = 0, covered = 0, certified_covered = 0;
   for (int kind = 0; kind <= 4; ++kind)
     for (int trial = 0; trial < 300; ++trial) {
       std::array<double, 2> g;
@@ -215,7 +215,14 @@ TEST(CoveredTriangleBound, NeverAboveAFreePointAndCloseToTheMinimum) {
       const double pmax = std::max({t.pot[0], t.pot[1], t.pot[2]});
       const double span = pmax - pmin;
       ASSERT_GE(b, pmin - 1e-9 * (1 + std::fabs(pmin))) << kind << " " << trial;
-      ASSERT_LE(b, pmax) << kind << " " << trial;
+      // Either a value of the triangle or kFullyCovered, and that only with no free point.
+      if (b == kFullyCovered) {
+        ASSERT_EQ(lowest, kInf) << "covered whole, but a free point: kind " << kind << " trial "
+                                << trial;
+        ++certified_covered;
+      } else {
+        ASSERT_LE(b, pmax) << kind << " " << trial;
+      }
       if (lowest == kInf) {
         ++covered;
         continue;
@@ -231,6 +238,9 @@ TEST(CoveredTriangleBound, NeverAboveAFreePointAndCloseToTheMinimum) {
   EXPECT_GT(close, cases * 9 / 10) << close << " of " << cases;
   EXPECT_GT(raised, cases / 4) << raised << " of " << cases;
   EXPECT_GT(covered, 0u);
+  // Most triangles without a sampled free point are proved covered (the rest stop at the
+  // depth limit on a sliver left between balls).
+  EXPECT_GT(certified_covered, covered / 2) << certified_covered << " of " << covered;
 }
 
 TEST(CoveredTriangleBound, TheGapOfAnEquilateralTriangle) {
@@ -247,10 +257,11 @@ TEST(CoveredTriangleBound, TheGapOfAnEquilateralTriangle) {
   // stop_at: no work above it, and the result is at least stop_at when the truth is.
   EXPECT_GE(bound_of(t, g, 0.2), 0.2);
   EXPECT_LE(bound_of(t, g, 0.2), truth);
-  // Radii above the circumradius cover the triangle: the highest vertex potential.
+  // Radii above the circumradius cover the triangle: no free pose, +inf (kFullyCovered), also
+  // with a stop_at below the highest vertex (nothing is left to stop at).
   const Triangle full = make_triangle(t.v[0], t.v[1], t.v[2], {1.2, 1.2, 1.2}, g);
-  EXPECT_NEAR(bound_of(full, g), std::sqrt(3.0), 1e-9);
-  EXPECT_LE(bound_of(full, g), std::sqrt(3.0));
+  EXPECT_EQ(bound_of(full, g), kFullyCovered);
+  EXPECT_EQ(bound_of(full, g, 1.0), kFullyCovered);
   // No balls: the lowest vertex.
   const Triangle bare = make_triangle(t.v[0], t.v[1], t.v[2], {0, 0, 0}, g);
   EXPECT_LE(bound_of(bare, g), 0.0);
@@ -274,7 +285,10 @@ TEST(CoveredTriangleBound, ScaledTrianglesGiveScaledBounds) {
         s.pot[i] *= k;
         s.rad[i] *= k;
       }
-      EXPECT_NEAR(bound_of(s, g) / k, b, 1e-9 * (std::fabs(b) + 1)) << trial << " k " << k;
+      if (b == kFullyCovered)
+        EXPECT_EQ(bound_of(s, g), kFullyCovered) << trial << " k " << k;
+      else
+        EXPECT_NEAR(bound_of(s, g) / k, b, 1e-9 * (std::fabs(b) + 1)) << trial << " k " << k;
     }
   }
 }
@@ -318,7 +332,7 @@ TEST(CoveredEdgeBound, NeverAboveAFreePointAndExact) {
   std::mt19937_64 rng(991);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  size_t cases = 0, exact = 0, raised = 0, covered = 0;
+  size_t cases = 0, exact = 0, raised = 0, covered = 0, covered_exact = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     const P3 a{n(rng), n(rng), n(rng)}, b{n(rng), n(rng), n(rng)};
     const double len = dist(a, b);
@@ -335,9 +349,13 @@ TEST(CoveredEdgeBound, NeverAboveAFreePointAndExact) {
     const double lowest = sampled_free_minimum(a, b, balls, g);
     const double pa = potential(g, a), pb = potential(g, b);
     ASSERT_GE(bound, std::min(pa, pb) - 1e-9) << trial;
-    ASSERT_LE(bound, std::max(pa, pb)) << trial;
+    if (bound == kFullyCovered)
+      ASSERT_EQ(lowest, kInf) << "covered whole, but a free point: trial " << trial;
+    else
+      ASSERT_LE(bound, std::max(pa, pb)) << trial;
     if (lowest == kInf) {
       ++covered;
+      covered_exact += bound == kFullyCovered;
       continue;
     }
     ASSERT_LE(bound, lowest + 1e-12 * (1 + std::fabs(lowest))) << "bound above a free point, trial " << trial;
@@ -349,6 +367,8 @@ TEST(CoveredEdgeBound, NeverAboveAFreePointAndExact) {
   EXPECT_GT(exact, cases * 99 / 100) << exact << " of " << cases;
   EXPECT_GT(raised, cases / 2);
   EXPECT_GT(covered, 10u);
+  // Covered whole is exact too (the covered run reaches the far end): +inf.
+  EXPECT_GT(covered_exact, covered * 99 / 100) << covered_exact << " of " << covered;
 }
 
 TEST(CoveredEdgeBound, ClosedFormCases) {
@@ -363,8 +383,8 @@ TEST(CoveredEdgeBound, ClosedFormCases) {
   EXPECT_NEAR(edge_bound_of(a, b, {{a, 0.5}, {{0, 0.9, 0}, 0.3}}, g), 0.5, 1e-9);
   // Off the line by 0.3, radius 0.5: covers y in 0.8 +- 0.4.
   EXPECT_NEAR(edge_bound_of(a, b, {{a, 0.5}, {{0.3, 0.8, 0}, 0.5}}, g), 1.2, 1e-9);
-  // Everything covered: the higher end's potential; no ball: the lower end's.
-  EXPECT_NEAR(edge_bound_of(a, b, {{a, 1.1}, {b, 1.1}}, g), 2.0, 1e-9);
+  // Everything covered: no free pose, +inf (kFullyCovered); no ball: the lower end's.
+  EXPECT_EQ(edge_bound_of(a, b, {{a, 1.1}, {b, 1.1}}, g), kFullyCovered);
   EXPECT_NEAR(edge_bound_of(a, b, {}, g), 0.0, 1e-11);
   // The walk starts at the lower end whichever way the edge points.
   EXPECT_NEAR(edge_bound_of(b, a, {{a, 0.5}}, g), 0.5, 1e-9);
@@ -406,6 +426,7 @@ std::array<P3, K> placed(const Complex& c, const std::array<int32_t, K>& s, cons
 TEST(CoveredFiltration, NeverAboveAPointOutsideEveryBallOfAPeriodicComplex) {
   std::mt19937_64 rng(5);
   size_t raised_edges = 0, raised_triangles = 0, finite_edges = 0, finite_triangles = 0;
+  size_t covered_edges = 0, covered_triangles = 0;
   for (uint64_t seed = 1; seed <= 2; ++seed) {
     const double angle = seed == 1 ? 90.0 : 200.0;
     // Balls about half the typical edge (periodic shifts matter: see shifted_complex), and A
@@ -429,29 +450,41 @@ TEST(CoveredFiltration, NeverAboveAPointOutsideEveryBallOfAPeriodicComplex) {
       for (int d = 0; d < 4; ++d)
         for (size_t i = 0; i < cov.value[d].size(); ++i)
           ASSERT_GE(cov.value[d][i], ball.value[d][i]) << d << " " << i;
+      // Outside A, +inf (covered whole) only where no free point is found either.
       for (size_t e = 0; e < c.num_edges(); ++e) {
-        if (cov.value[1][e] == kInf) continue;
-        ++finite_edges;
-        raised_edges += cov.value[1][e] > ball.value[1][e];
+        if (c.edge_in_alpha[e]) continue;
         const auto p = placed(c, c.edges[e], c.edge_shift[e]);
         const auto balls = balls_near(c, p[0], dist(p[0], p[1]));
         const double lowest = sampled_free_minimum(p[0], p[1], balls, g, 1000);
         ASSERT_LE(cov.value[1][e], lowest + 1e-12 * (1 + std::fabs(lowest))) << "edge " << e;
+        if (cov.value[1][e] == kInf) {
+          ++covered_edges;
+          continue;
+        }
+        ++finite_edges;
+        raised_edges += cov.value[1][e] > ball.value[1][e];
       }
       for (size_t t = 0; t < c.num_triangles(); ++t) {
-        if (cov.value[2][t] == kInf) continue;
-        ++finite_triangles;
-        raised_triangles += cov.value[2][t] > ball.value[2][t];
+        if (c.triangle_in_alpha[t]) continue;
         const auto p = placed(c, c.triangles[t], c.triangle_shift[t]);
         Triangle tri = make_triangle(p[0], p[1], p[2], {0, 0, 0}, g);
         const double reach = std::max(dist(p[0], p[1]), dist(p[0], p[2]));
         const double lowest = sampled_free_minimum(tri, balls_near(c, p[0], reach), g, rng, 100);
         ASSERT_LE(cov.value[2][t], lowest + 1e-12 * (1 + std::fabs(lowest))) << "triangle " << t;
+        if (cov.value[2][t] == kInf) {
+          ++covered_triangles;
+          continue;
+        }
+        ++finite_triangles;
+        raised_triangles += cov.value[2][t] > ball.value[2][t];
       }
     }
   }
   EXPECT_GT(raised_edges, finite_edges / 10) << raised_edges << " of " << finite_edges;
   EXPECT_GT(raised_triangles, finite_triangles / 10) << raised_triangles << " of " << finite_triangles;
+  // Some simplices outside A are covered whole by their balls, and get +inf.
+  EXPECT_GT(covered_edges, 0u);
+  EXPECT_GT(covered_triangles, 0u);
 }
 
 TEST(CoveredFiltration, PeriodShiftsPlaceTheNearbyBalls) {

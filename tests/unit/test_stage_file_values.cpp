@@ -361,7 +361,8 @@ TEST_F(StageFileValues, Filtration) {
              [&](const std::string& p) { run_persistence_stage(c, p, {}); });
 }
 
-// What only the complex can tell: as many values as simplices, +inf exactly in A, faces first.
+// What only the complex can tell: as many values as simplices, +inf in A (and finite outside
+// it, but for wholly covered edges and triangles), faces first.
 TEST_F(StageFileValues, FiltrationAgainstItsComplex) {
   const std::string path = file("filtration.h5");
   const Complex& c = complex_->complex;
@@ -380,12 +381,20 @@ TEST_F(StageFileValues, FiltrationAgainstItsComplex) {
   Filtration fewer = f;
   fewer.value[3].pop_back();
   expect_refused(fewer, "tetrahedron_value");
-  // A simplex outside A with +inf, one inside with a finite value.
+  // A tetrahedron outside A with +inf, one inside with a finite value. (An edge or triangle
+  // outside A may be +inf: its balls cover it whole.)
+  for (size_t i = 0; i < c.num_tetrahedra(); ++i)
+    if (!c.tetrahedron_in_alpha[i]) {
+      Filtration inf = f;
+      inf.value[3][i] = kInf;
+      expect_refused(inf, "tetrahedron_value");
+      break;
+    }
   for (size_t i = 0; i < c.num_edges(); ++i)
     if (!c.edge_in_alpha[i]) {
-      Filtration inf = f;
-      inf.value[1][i] = kInf;
-      expect_refused(inf, "edge_value");
+      Filtration covered = f;
+      covered.value[1][i] = kInf;
+      EXPECT_NO_THROW(check_filtration_matches(path, 0, covered, c));
       break;
     }
   for (size_t i = 0; i < c.num_tetrahedra(); ++i)
