@@ -4,8 +4,11 @@
 # value, uniform (--refine 0) and refined (--refine R; default: ebcs-synthesize's own default,
 # which depends on the sample count), at each sample count, with the wall
 # time of each run side by side; and refined without escape carving (--carve-cages 0), to show
-# what carving adds and costs. Usage:
-#   scripts/bench-tightness.sh [--samples "50000 200000 400000"] [--refine default|R] [--rows REGEX] [--seed 1]
+# what carving adds and costs. With --verify (the default), ebcs-verify then proves an upper
+# bound u+ on the refined run's best cage (lattice planner, 10 s): its true energy lies in
+# [u-, u+], so u-/u+ is how tight that cage's bound is whatever the reference's error (the
+# references are grid estimates, good to a few percent, and on some rows above u+). Usage:
+#   scripts/bench-tightness.sh [--samples "50000 200000 400000"] [--refine default|R] [--rows REGEX] [--seed 1] [--verify 1|0]
 # Environment: EBCS_BIN (default build/release/bin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,12 +17,14 @@ samples="50000 200000 400000"
 refine=default
 rows="."
 seed=1
+verify=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --samples) samples=$2; shift 2 ;;
     --refine) refine=$2; shift 2 ;;
     --rows) rows=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
+    --verify) verify=$2; shift 2 ;;
     *) echo "bench-tightness: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -28,6 +33,13 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 best() {  # summary.json -> best escape energy (0 when none)
   /usr/bin/python3 -c 'import json,sys; b=json.load(open(sys.argv[1]))["best"]; print(b["escape_energy"] if b else 0)' "$1"
+}
+upper() {  # run folder -> the certified upper bound u+ of its best cage ("-" when none)
+  [ "$verify" = 1 ] || { echo -; return; }
+  "$bin/ebcs-verify" "$1" --cages 1 --time-limit 10 --quiet >/dev/null 2>&1 || { echo -; return; }
+  /usr/bin/python3 -c 'import json,sys
+c=[c for d in json.load(open(sys.argv[1]))["directions"] for c in d["cages"] if c["cage_rank"] == 1]
+print(c[0]["escape_energy_upper"] if c else "-")' "$1/verify.json"
 }
 run() {  # part gripper direction samples refine [more options] -> "energy seconds"
   local out="$work/run"
@@ -41,8 +53,8 @@ run() {  # part gripper direction samples refine [more options] -> "energy secon
   t1=$(date +%s.%N)
   echo "$(best "$out/summary.json") $(awk -v a="$t0" -v b="$t1" 'BEGIN{print b - a}')"
 }
-printf '%-44s %8s %9s | %-22s | %-22s | %6s | %-22s\n' pair samples reference "uniform ratio (s)" \
-  "refined ratio (s)" "t r/u" "refined, no carving"
+printf '%-44s %8s %9s | %-22s | %-22s | %6s | %-22s | %-15s\n' pair samples reference "uniform ratio (s)" \
+  "refined ratio (s)" "t r/u" "refined, no carving" "refined: u+ u-/u+"
 grep -v '^#' data/reference-energies.csv | tail -n +2 | grep -E -- "$rows" |
 while IFS=, read -r part gripper dir ref source; do
   name="$(basename "$(dirname "$part")")/$(basename "$part" .wkt) in $(basename "$gripper" .wkt)"
@@ -50,10 +62,12 @@ while IFS=, read -r part gripper dir ref source; do
   for n in $samples; do
     read -r eu tu < <(run "$part" "$gripper" "$dir" "$n" 0)
     read -r er tr < <(run "$part" "$gripper" "$dir" "$n" "$refine")
+    up=$(upper "$work/run")
     read -r en tn < <(run "$part" "$gripper" "$dir" "$n" "$refine" --carve-cages 0)
     awk -v name="$name" -v n="$n" -v ref="$ref" -v eu="$eu" -v tu="$tu" -v er="$er" -v tr="$tr" \
-      -v en="$en" -v tn="$tn" \
-      'BEGIN{printf "%-44s %8s %9s | %8.3f %5.3f (%5.1f) | %8.3f %5.3f (%5.1f) | %6.2f | %8.3f %5.3f (%5.1f)\n",
-             name, n, ref, eu, eu / ref, tu, er, er / ref, tr, tr / tu, en, en / ref, tn}'
+      -v en="$en" -v tn="$tn" -v up="$up" \
+      'BEGIN{printf "%-44s %8s %9s | %8.3f %5.3f (%5.1f) | %8.3f %5.3f (%5.1f) | %6.2f | %8.3f %5.3f (%5.1f) | ",
+             name, n, ref, eu, eu / ref, tu, er, er / ref, tr, tr / tu, en, en / ref, tn;
+             if (up == "-" || up + 0 <= 0) printf "%15s\n", "-"; else printf "%8.3f %6.3f\n", up, er / up}'
   done
 done
