@@ -189,9 +189,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
   // are popped by index.
   using Entry = std::tuple<double, int32_t, double>;
   const double q = carver.tolerance();
-  auto entry = [q](double v, int32_t tr) {
-    return Entry{q > 0 && std::isfinite(v) ? std::floor(v / q) : v, tr, v};
-  };
+  auto entry = [q](double v, int32_t tr) { return Entry{near_tie_key(v, q), tr, v}; };
   for (const Cage& cage : found.cages) {
     if (report.cages >= o.cages) break;
     if (!std::isfinite(cage.escape_level) || cage.tetrahedron < 0) continue;

@@ -67,7 +67,7 @@ std::vector<RefinementTarget> refinement_targets(const Complex& c, const Filtrat
       }
       // Values equal up to rounding are ordered by index: the targets must not depend on the
       // scene's scale (a different rounding of the same values).
-      for (auto& x : cand) x.first = quantum > 0 ? std::floor(x.first / quantum) : x.first;
+      for (auto& x : cand) x.first = near_tie_key(x.first, quantum);
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
       for (size_t i = 0; i < cand.size() && int(i) < o.passages; ++i) {

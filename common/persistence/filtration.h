@@ -51,6 +51,7 @@
 //   never above its faces, so an escape level is always a triangle's or an edge's value.
 //   With every radius 0 it equals kMinVertex exactly too.
 #include <array>
+#include <cmath>
 #include <cstddef>  // complex.h uses size_t without including it
 #include <cstdint>
 #include <vector>
@@ -119,6 +120,12 @@ void reorder_changed(Filtration& filtration, std::vector<int64_t> changed);
 // break such near-ties by index, so that their discrete choices do not flip with the scene's
 // scale (tests/integration/test_scale_invariance.cpp); 0 if no vertex value is finite.
 double rounding_tolerance(const Filtration& filtration);
+// The key that orders values with near-ties merged: v quantized to `tolerance` (v itself when
+// the tolerance is 0 or v is not finite). Sorting by (key, index) orders values that differ
+// by rounding only by index.
+inline double near_tie_key(double v, double tolerance) {
+  return tolerance > 0 && std::isfinite(v) ? std::floor(v / tolerance) : v;
+}
 
 // ---- kCovered's parts, shared with escape carving -------------------------------------------
 // Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
