@@ -32,12 +32,73 @@ struct Carved {
   bool settled = false;
 };
 
+// The cover bounds' certifier on the simplex certificate: corners' pair depths, kept for one
+// bound.
+class PairCertifier final : public CoverCertifier {
+ public:
+  PairCertifier(const CollisionChecker& checker, const RadiusRule& rule, int64_t& evaluations)
+      : certificate_(checker, rule.theta_scale, rule.eps), evaluations_(evaluations) {}
+  void begin() override { used_ = 0; }
+  int32_t evaluate(const std::array<double, 3>& lifted) override {
+    if (used_ == depths_.size()) depths_.emplace_back();
+    certificate_.evaluate(lifted, depths_[used_]);
+    ++evaluations_;
+    return int32_t(used_++);
+  }
+  bool certifies(const int32_t* handles, const std::array<double, 3>* corners, int n,
+                 double position_error) override {
+    const SimplexCertificate::Depths* d[3];
+    for (int k = 0; k < n; ++k) d[k] = &depths_[size_t(handles[k])];
+    return certificate_.certifies(corners, d, n, position_error);
+  }
+
+ private:
+  SimplexCertificate certificate_;
+  std::vector<SimplexCertificate::Depths> depths_;
+  size_t used_ = 0;
+  int64_t& evaluations_;
+};
+
+// The triangles of a shortest way (fewest tetrahedra) from tetrahedron `from` to the outside
+// cell through triangles of value below `below`, in order; empty if there is none (then
+// `reached` gets every tetrahedron reachable that way); {-1} if the search visited `limit`
+// tetrahedra first.
+std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from, double below,
+                             size_t limit, std::vector<int32_t>& reached) {
+  std::unordered_map<int32_t, std::pair<int32_t, int32_t>> came;  // tet -> (previous, via)
+  std::vector<int32_t> frontier{from}, next_frontier;
+  came[from] = {kOutside, -1};
+  while (!frontier.empty()) {
+    for (const int32_t t : frontier) {
+      for (const int32_t tr : c.tetrahedron_triangles[size_t(t)]) {
+        if (!(f.value[2][size_t(tr)] < below)) continue;
+        const auto& cf = c.triangle_cofaces[size_t(tr)];
+        const int32_t o = cf[0] == t ? cf[1] : cf[0];
+        if (o == kOutside) {
+          std::vector<int32_t> path{tr};
+          for (int32_t u = t; came[u].second >= 0; u = came[u].first) path.push_back(came[u].second);
+          std::reverse(path.begin(), path.end());
+          return path;
+        }
+        if (came.emplace(o, std::pair<int32_t, int32_t>{t, tr}).second) next_frontier.push_back(o);
+      }
+    }
+    if (came.size() >= limit) return {-1};
+    frontier.swap(next_frontier);
+    next_frontier.clear();
+  }
+  reached.clear();
+  for (const auto& [t, unused] : came) reached.push_back(t);
+  return {};
+}
+
 class Carver {
  public:
   Carver(const Complex& c, Filtration& f, const CollisionChecker& checker, const RadiusRule& rule,
          const CarveOptions& o, CarveReport& report)
       : c_(c), f_(f), checker_(checker), rule_(rule), o_(o), report_(report),
-        radius_(cover_radii(c)), on_edge_(edge_triangles(c)) {
+        radius_(cover_radii(c)), on_edge_(edge_triangles(c)),
+        certifier_(checker, rule, report.certificate_evaluations) {
     const auto g = potential_gradient(f.angle_deg, f.force);
     gn_ = std::hypot(g[0], g[1]);
     potential_ = vertex_potentials(c, g);  // as make_filtration has them
@@ -108,9 +169,10 @@ class Carver {
       triangle_cover_balls(c_, radius_, i, balls);
     }
     for (size_t k = 0; k < s.radius.size(); ++k) balls.add(s.centre[k], s.radius[k]);
+    CoverCertifier* cert = o_.certify ? &certifier_ : nullptr;
     auto bound = [&](CoverPoint* at) {
-      return dim == 1 ? covered_edge_bound(lifted, pot, balls, gn_, at)
-                      : covered_triangle_bound(lifted, pot, balls, gn_, stop_at, o_.budget, at);
+      return dim == 1 ? covered_edge_bound(lifted, pot, balls, gn_, at, cert)
+                      : covered_triangle_bound(lifted, pot, balls, gn_, stop_at, o_.budget, at, cert);
     };
     for (int b = 0; b < o_.balls_per_carve && balls.count < CoverBalls::kMax; ++b) {
       CoverPoint at;
@@ -167,6 +229,7 @@ class Carver {
   double gn_ = 0;
   double tol_ = 0;
   std::unordered_map<int64_t, Carved> carved_;
+  PairCertifier certifier_;
 };
 
 }  // namespace
@@ -184,7 +247,9 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
 
   Carver carver(c, f, checker, rule, o, report);
   std::vector<uint8_t> visited(c.num_tetrahedra(), 0);
-  std::vector<int32_t> visited_list;
+  // closed[t]: t has no way out through triangles below this (-inf: not known).
+  std::vector<double> closed(c.num_tetrahedra(), -kInf);
+  std::vector<int32_t> visited_list, closed_list, reached;
   // (value quantized to the tolerance, triangle, value): values that differ by rounding only
   // are popped by index.
   using Entry = std::tuple<double, int32_t, double>;
@@ -208,6 +273,39 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
     };
     visit(cage.tetrahedron);
     int64_t carves = 0;
+    // A region the search entered that joined the outside below the level, before carving:
+    // the shortest way from `from` to the outside through triangles below the level (a
+    // breadth-first search of the dual graph) is carved, triangle by triangle; if that lifts
+    // one of them to the level the way is cut, and the next is tried. Walls of Z that the
+    // samples' balls do not seal are crossed by such ways, below the level, where the
+    // bottleneck search alone never carves (the simplex certificate can seal them). Returns
+    // true if no way below the level is left (the region is closed below the level).
+    auto cut_ways_out = [&](int32_t from, double lvl, int64_t& used) {
+      for (int way = 0; way < o.ways_per_region; ++way) {
+        const std::vector<int32_t> path = way_out(c, f, from, lvl - carver.tolerance(),
+                                                  size_t(o.tetrahedra_per_cage), reached);
+        if (path.empty()) {  // none below the level: the region is closed, and stays so
+          for (const int32_t t : reached) closed[size_t(t)] = lvl, closed_list.push_back(t);
+          return true;
+        }
+        if (path[0] < 0) return false;  // the search's limit: take it as open
+        bool cut = false;
+        for (const int32_t tr : path) {
+          if (used >= o.carves_per_cage) return false;
+          ++used;
+          // Again while it rises: each carve lifts the edges that cap it then.
+          while (carver.carve_triangle_and_edges(size_t(tr)) &&
+                 f.value[2][size_t(tr)] < lvl - carver.tolerance()) {
+          }
+          if (f.value[2][size_t(tr)] >= lvl - carver.tolerance()) {
+            cut = true;
+            break;
+          }
+        }
+        if (!cut) return false;  // a way out below the level that carving keeps
+      }
+      return false;
+    };
     while (!queue.empty()) {
       const auto [key, tr, v] = queue.top();
       queue.pop();
@@ -228,13 +326,21 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
         }
       }
       const int32_t next = in_a ? b : a;
-      // Joined the outside (below the level by more than rounding).
-      if (next == kOutside || escape[size_t(next)] < level - carver.tolerance()) break;
+      if (next == kOutside) break;
+      // Joined the outside below the level (by more than rounding), before carving: cut its
+      // ways out below the level where carving can (the level of this crossing, if higher: a
+      // way below that one leaves the cage's escape at it); if none is left, go on through it.
+      const double crossing = std::max(level, v);
+      if (escape[size_t(next)] < level - carver.tolerance() && closed[size_t(next)] < crossing &&
+          !cut_ways_out(next, crossing, carves))
+        break;
       if (v == kInf || visited_list.size() >= size_t(o.tetrahedra_per_cage)) break;
       visit(next);
     }
     for (const int32_t t : visited_list) visited[size_t(t)] = 0;
     visited_list.clear();
+    for (const int32_t t : closed_list) closed[size_t(t)] = -kInf;
+    closed_list.clear();
   }
   const std::vector<int64_t> changed = carver.changed();
   report.simplices = int64_t(changed.size());

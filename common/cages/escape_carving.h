@@ -17,9 +17,15 @@
 // cage's tetrahedron. Before it crosses a triangle at or above the cage's escape level, the
 // triangle (and any of its edges that decide its value) is carved; if its value rose, it
 // goes back into the queue. The search ends when it crosses into the outside cell, or into a
-// tetrahedron that joined the outside below the cage's escape level (its escape path then
-// uses none of the carved simplices, whose values were all at or above that level, so it is
-// still there), or when its work limits are reached.
+// tetrahedron that joined the outside below the cage's escape level and whose ways out below
+// it carving cannot cut (the shortest, breadth first, is carved triangle by triangle; one
+// lifted to the level cuts it, and the next is tried: walls of Z the balls leave open are
+// crossed there, below the level), or when its work limits are reached. A region without a
+// way out below the level is closed, and the search goes on through it.
+//
+// Thin walls: the bounds also drop the parts of a simplex that the simplex certificate
+// (common/collision/simplex_certificate.h) shows to lie wholly in the collision space, from
+// the pair depths at their corners.
 //
 // Values only rise, and only to certified bounds, so every escape level stays a lower bound;
 // faces stay at or above their cofaces (a raised triangle is the min of its carved bound and
@@ -30,6 +36,7 @@
 
 #include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
+#include "common/collision/simplex_certificate.h"
 #include "common/complex/complex.h"
 #include "common/persistence/cover_bounds.h"
 #include "common/persistence/filtration.h"
@@ -45,14 +52,19 @@ struct CarveOptions {
   int carves_per_simplex = 8;      // carves of one simplex (each after its value rose)
   int64_t carves_per_cage = 20000;        // work limit of one cage's search
   int64_t tetrahedra_per_cage = 300000;   // tetrahedra one search may visit
+  int ways_per_region = 64;  // ways out cut from one region that joined the outside below
   TriangleCoverBudget budget{9, 6000};    // finer than make_filtration's: few simplices
+  // Also drop the pieces of a simplex that the simplex certificate puts wholly in the
+  // collision space (common/collision/simplex_certificate.h): thin walls of Z.
+  bool certify = true;
 };
 
 struct CarveReport {
   int64_t cages = 0;        // cages whose passages were searched
   int64_t simplices = 0;    // edges and triangles whose value rose
   int64_t balls = 0;        // certified balls added
-  int64_t evaluations = 0;  // poses whose depth was computed
+  int64_t evaluations = 0;  // poses whose depth was computed for a ball
+  int64_t certificate_evaluations = 0;  // poses whose pair depths the certificate computed
 };
 
 // Carves `filtration` (values raised, order rebuilt) for the complex it was made from, with

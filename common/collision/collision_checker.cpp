@@ -114,7 +114,7 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<Co
 
 CollisionChecker::~CollisionChecker() = default;
 
-// Calls visit(placed_part_piece, gripper_piece, i) for each pair whose interiors overlap,
+// Calls visit(placed_part_piece, gripper_piece, i, j) for each pair whose interiors overlap,
 // with the pieces the depth is computed on (the inscribed stand-ins of large pieces), until
 // visit returns true (then returns true).
 //
@@ -154,7 +154,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box)) continue;
         if (!convex_interiors_overlap(p, g)) continue;
-        if (visit(p, g, i)) return true;
+        if (visit(p, g, i, j)) return true;
         continue;
       }
       const ConvexPiece* p_out = nullptr;
@@ -178,7 +178,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box) || !convex_interiors_overlap(p, g)) continue;
       }
-      if (visit(*p_in, g_in, i)) return true;
+      if (visit(*p_in, g_in, i, j)) return true;
     }
   }
   return false;
@@ -186,13 +186,13 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
 
 bool CollisionChecker::in_collision(const Pose& q) const {
   return for_each_overlapping_pair(
-      q, [](const ConvexPiece&, const ConvexPiece&, size_t) { return true; });
+      q, [](const ConvexPiece&, const ConvexPiece&, size_t, size_t) { return true; });
 }
 
 double CollisionChecker::penetration_depth(const Pose& q) const {
   double best = 0;
   const PairDepthBackend& backend = *backend_;
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t) {
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t, size_t) {
     best = std::max(best, backend.depth(a, b));
     return false;
   });
@@ -205,7 +205,7 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
   const PairDepthBackend& backend = *backend_;
   const double inv_s2 = 1.0 / (theta_scale * theta_scale);
   const double rho_factor = 1.0 / std::sqrt(1.0 + part_radius_ * part_radius_ * inv_s2);
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i) {
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i, size_t) {
     const double d = backend.depth(a, b);
     out.depth = std::max(out.depth, d);
     const double lam = rotation_lipschitz_[i];
@@ -215,6 +215,15 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
     return false;
   });
   return out;
+}
+
+void CollisionChecker::pair_depths(const Pose& q, std::vector<PairDepth>& out) const {
+  out.clear();
+  const PairDepthBackend& backend = *backend_;
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i, size_t j) {
+    out.push_back({int32_t(i), int32_t(j), backend.depth(a, b)});
+    return false;
+  });
 }
 
 }  // namespace ebcs

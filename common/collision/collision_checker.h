@@ -2,6 +2,7 @@
 // The one collision and penetration-depth service (OMPL's validity checker, in spirit):
 // sampling, cage extraction, reachability and verification all ask it and never reach into
 // geometry libraries themselves. Immutable after construction, so it is thread-safe.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +70,15 @@ class CollisionChecker {
   // cones are wider (a fine circle centred on the origin has lambda about R pi / n, its 64-gon
   // about R pi / 64), and the bound must hold for the polygon whose depth is used.
   const std::vector<double>& rotation_lipschitz() const { return rotation_lipschitz_; }
+  // Every overlapping pair at q (part piece, gripper piece) with its depth as
+  // penetration_depth takes it (on the depth pieces), in the order the pairs are visited
+  // (part piece, then gripper piece, ascending). The simplex certificate's input
+  // (common/collision/simplex_certificate.h).
+  struct PairDepth {
+    int32_t part = 0, gripper = 0;
+    double depth = 0;
+  };
+  void pair_depths(const Pose& q, std::vector<PairDepth>& out) const;
   double part_radius() const { return part_radius_; }
 
   // Pushing reachability: is the straight corridor q + t d, t >= 0 (fixed theta) free, i.e.

@@ -24,7 +24,8 @@ std::string filtration_content_sha256(const std::string& complex_hash,
   // reuse a file of the old one. Without carving the text is what it was before carving
   // existed (the values are the same).
   std::string text = complex_hash + "\nforce=" + exact_text(force) + "\nvalues=" + kFiltrationValueRule;
-  if (carve_cages != 0) text += "\ncarve_cages=" + std::to_string(carve_cages);
+  if (carve_cages != 0)
+    text += "\ncarve_cages=" + std::to_string(carve_cages) + "\ncarving=" + kCarvingRule;
   for (double a : angles) text += "\nangle=" + exact_text(a);
   return sha256_hex(text);
 }
@@ -33,7 +34,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
   std::vector<double> angles;
   for (const Filtration& d : ff.directions) angles.push_back(d.angle_deg);
   const double force = ff.directions.empty() ? 1.0 : ff.directions[0].force;
-  const std::map<std::string, std::string> params = {
+  std::map<std::string, std::string> params = {
       {"complex_content_sha256", ff.complex_content_sha256},
       {"force", exact_text(force)},
       // The value rule (common/persistence/filtration.h): ebcs-filtration always uses the
@@ -42,6 +43,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
       {"carve_cages", std::to_string(ff.carve_cages)},
       {"filtration_content_sha256",
        filtration_content_sha256(ff.complex_content_sha256, angles, force, ff.carve_cages)}};
+  if (ff.carve_cages != 0) params["carving"] = kCarvingRule;
   if (!ff.carved.empty() && ff.carved.size() != ff.directions.size())
     throw std::invalid_argument("write_filtration: one carving report per direction, or none");
   write_stage_file(path, kFiltrationFormat, kFiltrationFormatVersion, "ebcs-filtration", ff.threads,
@@ -58,6 +60,7 @@ void write_filtration(const std::string& path, const FiltrationFile& ff) {
                          g.set_attr("carved_simplices", r.simplices);
                          g.set_attr("carved_balls", r.balls);
                          g.set_attr("carve_evaluations", r.evaluations);
+                         g.set_attr("certificate_evaluations", r.certificate_evaluations);
                        }
                        for (int dim = 0; dim < 4; ++dim) g.write(kDimName[dim], d.value[dim]);
                        g.write("order", d.order);
@@ -139,6 +142,8 @@ static FiltrationFile read_impl(const std::string& path, int only, bool header_o
       r.simplices = g.attr_int("carved_simplices");
       r.balls = g.attr_int("carved_balls");
       r.evaluations = g.attr_int("carve_evaluations");
+      if (g.has_attr("certificate_evaluations"))
+        r.certificate_evaluations = g.attr_int("certificate_evaluations");
       ff.carved.push_back(r);
     }
     if (!header_only && (only < 0 || only == k)) {

@@ -17,6 +17,12 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // whole is +inf (cover_bounds.h, kFullyCovered); files that say "covered" gave it its highest
 // vertex potential, and are not reused (another rule, another content hash).
 constexpr const char* kFiltrationValueRule = "covered-inf";
+// What escape carving does, recorded (and hashed) with carve_cages when carving is on:
+// "certified-ways": it also drops the parts of a simplex that the simplex certificate puts
+// wholly in the collision space, and cuts the ways out below the level of the regions its
+// search enters (common/cages/escape_carving.h). Files without it were carved with balls
+// only, and are not reused.
+constexpr const char* kCarvingRule = "certified-ways";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;

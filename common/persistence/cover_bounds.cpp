@@ -59,6 +59,7 @@ double potential_margin(const double* pot, int n, double gradient_norm, double m
 struct Corner {
   double l1, l2, potential;
   uint64_t balls;
+  int32_t cert;  // the certifier's handle (-1: not evaluated)
 };
 
 // A sub-triangle: its corners (indices into the corner pool) and lowest corner potential.
@@ -76,7 +77,8 @@ struct HigherBound {
 
 double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
-                              const TriangleCoverBudget& budget, CoverPoint* argmin) {
+                              const TriangleCoverBudget& budget, CoverPoint* argmin,
+                              CoverCertifier* certifier) {
   static_assert(CoverBalls::kMax <= 64, "Corner::balls is a 64-bit set");
   if (argmin) argmin->found = false;
   const double mag = magnitude(v, 3, balls);
@@ -84,7 +86,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
   const double lowest = std::min({pot[0], pot[1], pot[2]});
   const double pmax = std::max({pot[0], pot[1], pot[2]});
   const InnerBalls inner(balls, mag);
-  if (!inner.any) {
+  if (!inner.any && !certifier) {
     if (argmin) {
       const int i = pot[0] <= pot[1] && pot[0] <= pot[2] ? 0 : (pot[1] <= pot[2] ? 1 : 2);
       *argmin = {v[i], true};
@@ -99,7 +101,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
   }
   const double dp1 = pot[1] - pot[0], dp2 = pot[2] - pot[0];
   auto corner = [&](double l1, double l2) {
-    Corner q{l1, l2, pot[0] + l1 * dp1 + l2 * dp2, 0};
+    Corner q{l1, l2, pot[0] + l1 * dp1 + l2 * dp2, 0, -1};
     double p[3];
     for (int c = 0; c < 3; ++c) p[c] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
     for (int k = 0; k < balls.count; ++k)
@@ -125,12 +127,29 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     heap.push_back({std::min({x.potential, y.potential, z.potential}), {a, b, c}, depth});
     std::push_heap(heap.begin(), heap.end(), higher);
   };
+  // The certifier's test of a piece (its corners evaluated once each, when first needed).
+  const double position_error = 64 * kEps * mag;
+  auto certified = [&](const Piece& f) {
+    std::array<double, 3> at[3];
+    int32_t handle[3];
+    for (int k = 0; k < 3; ++k) {
+      Corner& q = pool[size_t(f.c[k])];
+      for (int c = 0; c < 3; ++c)
+        at[k][size_t(c)] = v[0][size_t(c)] + q.l1 * e1[c] + q.l2 * e2[c];
+      if (q.cert < 0) q.cert = certifier->evaluate(at[k]);
+      handle[k] = q.cert;
+    }
+    return certifier->certifies(handle, at, 3, position_error);
+  };
+  if (certifier) certifier->begin();
   push(add_corner(0, 0), add_corner(1, 0), add_corner(0, 1), 0);
   size_t splits = 0;
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), higher);
     const Piece f = heap.back();
     heap.pop_back();
+    // Wholly in the collision space: no free pose, like a piece inside a ball.
+    if (certifier && f.bound < stop_at && certified(f)) continue;
     // Every piece left is at least as high as f: f's bound holds for the whole triangle.
     if (f.bound >= stop_at || f.depth >= budget.max_depth || splits >= budget.max_splits) {
       if (argmin) {
@@ -164,13 +183,14 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
 }
 
 double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
-                          const CoverBalls& balls, double gradient_norm, CoverPoint* argmin) {
+                          const CoverBalls& balls, double gradient_norm, CoverPoint* argmin,
+                          CoverCertifier* certifier) {
   if (argmin) argmin->found = false;
   const double mag = magnitude(v, 2, balls);
   const double margin = potential_margin(pot, 2, gradient_norm, mag);
   const double lowest = std::min(pot[0], pot[1]), highest = std::max(pot[0], pot[1]);
   const InnerBalls inner(balls, mag);
-  if (!inner.any) {
+  if (!inner.any && !certifier) {
     if (argmin) *argmin = {v[pot[1] < pot[0] ? 1 : 0], true};
     return lowest - margin;
   }
@@ -221,9 +241,41 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
   // The covered run from s = 0: every free point of the edge has s >= reach, and P rises
   // with s.
   double reach = 0;
-  for (int i = 0; i < n; ++i) {
-    if (covered[i].first > reach) break;
-    reach = std::max(reach, covered[i].second);
+  int next = 0;  // the first interval not yet merged into the run
+  auto extend = [&] {
+    for (; next < n && covered[next].first <= reach; ++next)
+      reach = std::max(reach, covered[next].second);
+  };
+  extend();
+  if (certifier && reach < 1) {
+    // Certified segments extend the run too: from its end, the longest dyadic step (the rest
+    // of the edge, halved down to 1/4096 of it) that the certifier takes, then the balls
+    // again. Each step's corners are the run's end and the step's end.
+    certifier->begin();
+    const double position_error = 64 * kEps * mag;
+    auto corner = [&](double s) {
+      std::array<double, 3> p;
+      point(s, p.data());
+      return std::pair<std::array<double, 3>, int32_t>(p, certifier->evaluate(p));
+    };
+    auto from = corner(reach);
+    for (int steps = 0; steps < 64 && reach < 1; ++steps) {
+      bool moved = false;
+      for (double h = 1 - reach; h >= 1.0 / 4096; h *= 0.5) {
+        const double s2 = h == 1 - reach ? 1.0 : reach + h;
+        const auto to = corner(s2);
+        const std::array<double, 3> at[2] = {from.first, to.first};
+        const int32_t handle[2] = {from.second, to.second};
+        if (certifier->certifies(handle, at, 2, position_error)) {
+          reach = s2, from = to, moved = true;
+          break;
+        }
+      }
+      if (!moved) break;
+      const double before = reach;
+      extend();
+      if (reach > before && reach < 1) from = corner(reach);
+    }
   }
   if (reach >= 1) return kFullyCovered;  // no free point on the edge
   if (argmin) {

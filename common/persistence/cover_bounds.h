@@ -25,6 +25,10 @@
 // the triangles' corners (so the true segment between them is in the ball); the bound is the
 // potential at the end of the covered run that starts at the edge's lower vertex.
 //
+// With a certifier (escape carving's), a sub-triangle the certifier vouches for is dropped
+// too (tested as it is popped, its corners evaluated once each), and an edge's covered run
+// also grows by certified dyadic steps from its end.
+//
 // Fully covered: if nothing is left free the bound is kFullyCovered (+inf). The minimum of P
 // over an empty free part is +inf, so it is the exact value, and it is what a simplex of A
 // gets: no free path crosses it. (It used to be the highest vertex potential, which is sound
@@ -43,6 +47,7 @@
 // term, so a scene scaled by k gets k times the bound.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 namespace ebcs {
@@ -80,17 +85,35 @@ struct CoverPoint {
   bool found = false;
 };
 
+// A test that may certify a whole sub-simplex (edge segment or sub-triangle) of the simplex
+// as lying in the collision space, from its corners (escape carving's, built on
+// common/collision/simplex_certificate.h). A certified piece holds no free pose and is dropped
+// like one inside a ball. Corners are points of the simplex in its lifted frame, as the bound
+// computes them; position_error bounds their distance from the true corners.
+class CoverCertifier {
+ public:
+  virtual ~CoverCertifier() = default;
+  // Forget the corners of the previous bound (called as each bound starts).
+  virtual void begin() = 0;
+  // Evaluate a corner once; the handle names it in certifies() until the next begin().
+  virtual int32_t evaluate(const std::array<double, 3>& lifted) = 0;
+  // True only if every point of the simplex with these corners is in the collision space.
+  virtual bool certifies(const int32_t* handles, const std::array<double, 3>* corners, int n,
+                         double position_error) = 0;
+};
+
 // lifted[k]: vertex k's lifted position (period shift applied); potential[k] = P(vertex k);
 // gradient_norm = |g|. Returns a value <= the minimum of P over the triangle minus the balls,
 // and never below min_k potential[k] by more than the rounding margin (callers take the max
 // with their other bounds).
 double covered_triangle_bound(const std::array<double, 3>* lifted, const double* potential,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
-                              const TriangleCoverBudget& budget = {}, CoverPoint* argmin = nullptr);
+                              const TriangleCoverBudget& budget = {}, CoverPoint* argmin = nullptr,
+                              CoverCertifier* certifier = nullptr);
 
 // The same for the edge lifted[0] -> lifted[1].
 double covered_edge_bound(const std::array<double, 3>* lifted, const double* potential,
                           const CoverBalls& balls, double gradient_norm,
-                          CoverPoint* argmin = nullptr);
+                          CoverPoint* argmin = nullptr, CoverCertifier* certifier = nullptr);
 
 }  // namespace ebcs

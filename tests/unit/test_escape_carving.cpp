@@ -2,7 +2,9 @@
 // below the potential of every collision-free pose of its simplex (dense points, each tested
 // with the exact checker), the order stays a filtration, the best cage's escape energy rises
 // and is the same for one and two threads, no carving leaves the filtration as it was, and
-// the filtration file records what carving did (and its content hash depends on it).
+// the filtration file records what carving did (and its content hash depends on it). On a
+// scene with unsealed walls of Z, the simplex certificate and the cutting of ways out make
+// simplices +inf that balls alone do not, raise the best energy, and hide no free pose.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -95,13 +97,20 @@ void expect_free_points_not_below(const Scene& s, const std::array<double, 2>& g
     }
 }
 
-TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
-  const Scene& s = jaw_scene();
+// obj4 in the Barrett hand at 20,000 samples: walls of Z that the samples' balls do not seal;
+// the simplex certificate and the cutting of ways out do (measured: the best energy rises by
+// 9%, 3.29 -> 3.59).
+const Scene& thin_wall_scene() {
+  static const Scene s = make_scene("parts/obj4.wkt", "grippers/barrett_fig5.wkt", 20000);
+  return s;
+}
+
+void expect_raised_values_below_free_poses(const Scene& s, const CarveOptions& o) {
   const Complex& c = s.complex.complex;
   for (const double angle : {90.0, 75.0}) {
     const Filtration before = make_filtration(c, angle, 1.0);
     Filtration after = before;
-    const CarveReport r = carve_escape_passages(c, after, *s.checker, s.rule);
+    const CarveReport r = carve_escape_passages(c, after, *s.checker, s.rule, o);
     EXPECT_GT(r.cages, 0);
     EXPECT_GT(r.simplices, 0) << "nothing was carved at " << angle << " deg";
     EXPECT_GT(r.balls, 0);
@@ -125,6 +134,31 @@ TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
     sort_filtration(resorted);
     EXPECT_EQ(resorted.order, after.order);
   }
+}
+
+TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
+  expect_raised_values_below_free_poses(jaw_scene(), CarveOptions());
+}
+
+TEST(EscapeCarving, CertifiedWallsNeverHideAFreePose) {
+  const Scene& s = thin_wall_scene();
+  expect_raised_values_below_free_poses(s, CarveOptions());
+  const Complex& c = s.complex.complex;
+  const Filtration plain = make_filtration(c, 90, 1.0);
+  CarveOptions balls_only;
+  balls_only.certify = false;
+  balls_only.ways_per_region = 0;
+  Filtration with = plain, without = plain;
+  const CarveReport r = carve_escape_passages(c, with, *s.checker, s.rule);
+  carve_escape_passages(c, without, *s.checker, s.rule, balls_only);
+  EXPECT_GT(r.certificate_evaluations, 0);
+  int64_t certified = 0;  // edges and triangles that only the certificate made +inf
+  for (int dim = 1; dim <= 2; ++dim)
+    for (size_t i = 0; i < with.value[dim].size(); ++i)
+      certified += with.value[dim][i] == kFullyCovered && without.value[dim][i] != kFullyCovered;
+  EXPECT_GT(certified, 0);
+  const double e0 = best_energy(s, without), e1 = best_energy(s, with);
+  EXPECT_GT(e1, 1.03 * e0) << "the certificate and the ways out did not raise the best energy";
 }
 
 TEST(EscapeCarving, RaisesTheBestEscapeEnergyTheSameForOneAndTwoThreads) {
@@ -183,6 +217,7 @@ TEST(EscapeCarving, TheFiltrationFileRecordsItAndItsHashDependsOnIt) {
   EXPECT_EQ(rp.carved[0].simplices, carved.carved[0].simplices);
   EXPECT_EQ(rp.carved[0].balls, carved.carved[0].balls);
   EXPECT_EQ(rp.carved[0].evaluations, carved.carved[0].evaluations);
+  EXPECT_EQ(rp.carved[0].certificate_evaluations, carved.carved[0].certificate_evaluations);
   EXPECT_EQ(rq.carve_cages, 0);
   EXPECT_TRUE(rq.carved.empty());
   const std::string h = complex_content_sha256(s.complex);
