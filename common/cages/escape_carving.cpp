@@ -32,19 +32,26 @@ struct Carved {
   bool settled = false;
 };
 
-// The cover bounds' certifier on the simplex certificate: corners' pair depths, kept for one
-// bound.
+// The cover bounds' certifier on the simplex certificate: corners' pair depths, kept while
+// one simplex is carved (its bounds are taken again after each ball, and meet the same
+// corners: dyadic points computed by one formula, bit for bit the same).
 class PairCertifier final : public CoverCertifier {
  public:
   PairCertifier(const CollisionChecker& checker, const RadiusRule& rule, int64_t& evaluations)
       : certificate_(checker, rule.theta_scale, rule.eps), evaluations_(evaluations) {}
-  void begin() override { used_ = 0; }
+  void forget() {
+    used_ = 0;
+    known_.clear();
+  }
   int32_t evaluate(const std::array<double, 3>& lifted) override {
+    const auto [it, fresh] = known_.emplace(lifted, int32_t(used_));
+    if (!fresh) return it->second;
     if (used_ == depths_.size()) depths_.emplace_back();
     certificate_.evaluate(lifted, depths_[used_]);
     ++evaluations_;
     return int32_t(used_++);
   }
+  bool free(int32_t handle) const override { return depths_[size_t(handle)].empty(); }
   bool certifies(const int32_t* handles, const std::array<double, 3>* corners, int n,
                  double position_error) override {
     const SimplexCertificate::Depths* d[3];
@@ -53,9 +60,17 @@ class PairCertifier final : public CoverCertifier {
   }
 
  private:
+  struct PointHash {
+    size_t operator()(const std::array<double, 3>& p) const {
+      size_t h = 0;
+      for (const double x : p) h = h * 1000003u ^ std::hash<double>()(x);
+      return h;
+    }
+  };
   SimplexCertificate certificate_;
   std::vector<SimplexCertificate::Depths> depths_;
   size_t used_ = 0;
+  std::unordered_map<std::array<double, 3>, int32_t, PointHash> known_;
   int64_t& evaluations_;
 };
 
@@ -170,6 +185,7 @@ class Carver {
     }
     for (size_t k = 0; k < s.radius.size(); ++k) balls.add(s.centre[k], s.radius[k]);
     CoverCertifier* cert = o_.certify ? &certifier_ : nullptr;
+    certifier_.forget();
     auto bound = [&](CoverPoint* at) {
       return dim == 1 ? covered_edge_bound(lifted, pot, balls, gn_, at, cert)
                       : covered_triangle_bound(lifted, pot, balls, gn_, stop_at, o_.budget, at, cert);

@@ -127,21 +127,23 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     heap.push_back({std::min({x.potential, y.potential, z.potential}), {a, b, c}, depth});
     std::push_heap(heap.begin(), heap.end(), higher);
   };
-  // The certifier's test of a piece (its corners evaluated once each, when first needed).
+  // The certifier's test of a piece (its corners evaluated once each, when first needed). A
+  // free corner lowers stop_at to its potential: the free part's minimum is no higher.
   const double position_error = 64 * kEps * mag;
   auto certified = [&](const Piece& f) {
     std::array<double, 3> at[3];
     int32_t handle[3];
+    bool any_free = false;
     for (int k = 0; k < 3; ++k) {
       Corner& q = pool[size_t(f.c[k])];
       for (int c = 0; c < 3; ++c)
         at[k][size_t(c)] = v[0][size_t(c)] + q.l1 * e1[c] + q.l2 * e2[c];
       if (q.cert < 0) q.cert = certifier->evaluate(at[k]);
       handle[k] = q.cert;
+      if (certifier->free(q.cert)) any_free = true, stop_at = std::min(stop_at, q.potential);
     }
-    return certifier->certifies(handle, at, 3, position_error);
+    return !any_free && certifier->certifies(handle, at, 3, position_error);
   };
-  if (certifier) certifier->begin();
   push(add_corner(0, 0), add_corner(1, 0), add_corner(0, 1), 0);
   size_t splits = 0;
   while (!heap.empty()) {
@@ -251,7 +253,6 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
     // Certified segments extend the run too: from its end, the longest dyadic step (the rest
     // of the edge, halved down to 1/4096 of it) that the certifier takes, then the balls
     // again. Each step's corners are the run's end and the step's end.
-    certifier->begin();
     const double position_error = 64 * kEps * mag;
     auto corner = [&](double s) {
       std::array<double, 3> p;
@@ -259,7 +260,8 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
       return std::pair<std::array<double, 3>, int32_t>(p, certifier->evaluate(p));
     };
     auto from = corner(reach);
-    for (int steps = 0; steps < 64 && reach < 1; ++steps) {
+    // A free run end: the free part's minimum is there.
+    for (int steps = 0; steps < 64 && reach < 1 && !certifier->free(from.second); ++steps) {
       bool moved = false;
       for (double h = 1 - reach; h >= 1.0 / 4096; h *= 0.5) {
         const double s2 = h == 1 - reach ? 1.0 : reach + h;

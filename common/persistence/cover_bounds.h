@@ -27,7 +27,8 @@
 //
 // With a certifier (escape carving's), a sub-triangle the certifier vouches for is dropped
 // too (tested as it is popped, its corners evaluated once each), and an edge's covered run
-// also grows by certified dyadic steps from its end.
+// also grows by certified dyadic steps from its end. A corner the certifier finds free caps
+// the search: the bound needs to go no higher than its potential.
 //
 // Fully covered: if nothing is left free the bound is kFullyCovered (+inf). The minimum of P
 // over an empty free part is +inf, so it is the exact value, and it is what a simplex of A
@@ -93,13 +94,16 @@ struct CoverPoint {
 class CoverCertifier {
  public:
   virtual ~CoverCertifier() = default;
-  // Forget the corners of the previous bound (called as each bound starts).
-  virtual void begin() = 0;
-  // Evaluate a corner once; the handle names it in certifies() until the next begin().
+  // Evaluate a corner once; the handle names it in certifies() and free() for as long as the
+  // certifier's owner keeps it (escape carving: while it carves one simplex).
   virtual int32_t evaluate(const std::array<double, 3>& lifted) = 0;
   // True only if every point of the simplex with these corners is in the collision space.
   virtual bool certifies(const int32_t* handles, const std::array<double, 3>* corners, int n,
                          double position_error) = 0;
+  // The corner is a collision-free pose. Only a hint: the bounds stop once they reach the
+  // potential of a free corner (the free part's minimum is no higher), which is sound at any
+  // stopping point.
+  virtual bool free(int32_t handle) const = 0;
 };
 
 // lifted[k]: vertex k's lifted position (period shift applied); potential[k] = P(vertex k);

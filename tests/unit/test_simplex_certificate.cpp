@@ -174,7 +174,7 @@ TEST(SimplexCertificate, DifferentPairsAtTheCornersAreNotEnough) {
 class HalfSpace final : public CoverCertifier {
  public:
   explicit HalfSpace(double x0) : x0_(x0) {}
-  void begin() override { xs_.clear(); }
+  bool free(int32_t) const override { return false; }
   int32_t evaluate(const P3& p) override {
     xs_.push_back(p[0]);
     return int32_t(xs_.size() - 1);
