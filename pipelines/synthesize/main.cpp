@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
                 NumberRange::above(0));
   number_option(app.add_option("--carve-cages", o.carve_cages,
                                "Cages per direction whose escape passages get certified balls "
-                               "of their own (escape carving; 0: none)")
+                               "of their own and certified walls (escape carving; 0: none)")
                     ->capture_default_str(),
                 NumberRange::between(0, 1000).integer());
   number_option(

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
                       ebcs::NumberRange::above(0));
   ebcs::number_option(app.add_option("--carve-cages", o.carve_cages,
                                      "Cages per direction whose escape passages get certified "
-                                     "balls of their own (escape carving; 0: none)")
+                                     "balls of their own and certified walls (escape carving; "
+                                     "0: none)")
                           ->capture_default_str(),
                       ebcs::NumberRange::between(0, 1000).integer());
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output filtration file (.h5)"))
