@@ -77,9 +77,9 @@ class PairCertifier final : public CoverCertifier {
 // The triangles of a shortest way (fewest tetrahedra) from tetrahedron `from` to the outside
 // cell through triangles of value below `below`, in order; empty if there is none (then
 // `reached` gets every tetrahedron reachable that way); {-1} if the search visited `limit`
-// tetrahedra first.
+// tetrahedra first. `visited` gets the number of tetrahedra it visited.
 std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from, double below,
-                             size_t limit, std::vector<int32_t>& reached) {
+                             size_t limit, std::vector<int32_t>& reached, size_t& visited) {
   std::unordered_map<int32_t, std::pair<int32_t, int32_t>> came;  // tet -> (previous, via)
   std::vector<int32_t> frontier{from}, next_frontier;
   came[from] = {kOutside, -1};
@@ -90,18 +90,24 @@ std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from
         const auto& cf = c.triangle_cofaces[size_t(tr)];
         const int32_t o = cf[0] == t ? cf[1] : cf[0];
         if (o == kOutside) {
+          visited = came.size();
           std::vector<int32_t> path{tr};
           for (int32_t u = t; came[u].second >= 0; u = came[u].first) path.push_back(came[u].second);
           std::reverse(path.begin(), path.end());
           return path;
         }
-        if (came.emplace(o, std::pair<int32_t, int32_t>{t, tr}).second) next_frontier.push_back(o);
+        if (!came.emplace(o, std::pair<int32_t, int32_t>{t, tr}).second) continue;
+        if (came.size() >= limit) {
+          visited = came.size();
+          return {-1};
+        }
+        next_frontier.push_back(o);
       }
     }
-    if (came.size() >= limit) return {-1};
     frontier.swap(next_frontier);
     next_frontier.clear();
   }
+  visited = came.size();
   reached.clear();
   for (const auto& [t, unused] : came) reached.push_back(t);
   return {};
@@ -296,10 +302,18 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
     // samples' balls do not seal are crossed by such ways, below the level, where the
     // bottleneck search alone never carves (the simplex certificate can seal them). Returns
     // true if no way below the level is left (the region is closed below the level).
+    // The searches for ways share one budget of visited tetrahedra per cage, so that their
+    // cost stays bounded whatever the complex (a search past it counts as a way that stands).
+    int64_t way_budget = o.way_tetrahedra_per_cage;
     auto cut_ways_out = [&](int32_t from, double lvl, int64_t& used) {
       for (int way = 0; way < o.ways_per_region; ++way) {
+        const int64_t limit = std::min(o.tetrahedra_per_cage, way_budget);
+        if (limit <= 0) return false;
+        size_t visited = 0;
         const std::vector<int32_t> path = way_out(c, f, from, lvl - carver.tolerance(),
-                                                  size_t(o.tetrahedra_per_cage), reached);
+                                                  size_t(limit), reached, visited);
+        way_budget -= int64_t(visited);
+        report.way_tetrahedra += int64_t(visited);
         if (path.empty()) {  // none below the level: the region is closed, and stays so
           for (const int32_t t : reached) closed[size_t(t)] = lvl, closed_list.push_back(t);
           return true;

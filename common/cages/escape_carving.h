@@ -53,6 +53,7 @@ struct CarveOptions {
   int64_t carves_per_cage = 20000;        // work limit of one cage's search
   int64_t tetrahedra_per_cage = 300000;   // tetrahedra one search may visit
   int ways_per_region = 64;  // ways out cut from one region that joined the outside below
+  int64_t way_tetrahedra_per_cage = 3000000;  // tetrahedra all of one cage's way searches visit
   TriangleCoverBudget budget{9, 6000};    // finer than make_filtration's: few simplices
   // Also drop the pieces of a simplex that the simplex certificate puts wholly in the
   // collision space (common/collision/simplex_certificate.h): thin walls of Z.
@@ -65,6 +66,7 @@ struct CarveReport {
   int64_t balls = 0;        // certified balls added
   int64_t evaluations = 0;  // poses whose depth was computed for a ball
   int64_t certificate_evaluations = 0;  // poses whose pair depths the certificate computed
+  int64_t way_tetrahedra = 0;  // tetrahedra the searches for ways out visited (not in files)
 };
 
 // Carves `filtration` (values raised, order rebuilt) for the complex it was made from, with

@@ -230,6 +230,28 @@ TEST(EscapeCarving, TheFiltrationFileRecordsItAndItsHashDependsOnIt) {
             filtration_content_sha256(h, {90}, 1.0, kDefaultCarveCages));
 }
 
+TEST(EscapeCarving, WaySearchesStayWithinTheirBudget) {
+  const Scene& s = thin_wall_scene();
+  const Complex& c = s.complex.complex;
+  const Filtration plain = make_filtration(c, 90, 1.0);
+  Filtration full = plain, capped = plain, none = plain;
+  const CarveReport rf = carve_escape_passages(c, full, *s.checker, s.rule);
+  EXPECT_GT(rf.way_tetrahedra, 2000) << "the scene no longer searches for ways: pick another";
+  CarveOptions o;
+  o.way_tetrahedra_per_cage = 500;
+  const CarveReport rc = carve_escape_passages(c, capped, *s.checker, s.rule, o);
+  EXPECT_LE(rc.way_tetrahedra, rc.cages * o.way_tetrahedra_per_cage);
+  // No budget at all: as if no way were cut.
+  o.way_tetrahedra_per_cage = 0;
+  CarveOptions no_ways;
+  no_ways.ways_per_region = 0;
+  Filtration zero = plain;
+  const CarveReport rz = carve_escape_passages(c, zero, *s.checker, s.rule, o);
+  carve_escape_passages(c, none, *s.checker, s.rule, no_ways);
+  EXPECT_EQ(rz.way_tetrahedra, 0);
+  for (int dim = 0; dim < 4; ++dim) EXPECT_EQ(zero.value[dim], none.value[dim]);
+}
+
 TEST(EscapeCarving, RefusesANegativeCount) {
   const Scene& s = jaw_scene();
   FiltrationStageOptions o;
