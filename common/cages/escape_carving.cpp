@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/cages/cages.h"
+#include "common/collision/simplex_certificate.h"
 #include "common/lift/lift.h"
 #include "common/persistence/persistence_engine.h"
 

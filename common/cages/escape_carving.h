@@ -36,7 +36,6 @@
 
 #include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
-#include "common/collision/simplex_certificate.h"
 #include "common/complex/complex.h"
 #include "common/persistence/cover_bounds.h"
 #include "common/persistence/filtration.h"

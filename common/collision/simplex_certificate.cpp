@@ -48,7 +48,7 @@ bool SimplexCertificate::certifies(const std::array<double, 3>* corners,
   const double spread = (zmax - zmin + 2 * position_error) / theta_scale_ * (1 + 1e-9);
   if (!std::isfinite(spread)) return false;
   // Pairs are listed in ascending (part, gripper) order at every corner (pair_depths).
-  for (const CollisionChecker::PairDepth& first : depths[0][0]) {
+  for (const CollisionChecker::PairDepth& first : *depths[0]) {
     const size_t i = size_t(first.part);
     const double lambda = lambda_origin_[i];
     const double need = rotation_error(i, spread) * (1 + 1e-9) + eps_ +

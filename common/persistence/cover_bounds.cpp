@@ -100,12 +100,18 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     e2[c] = v[2][size_t(c)] - v[0][size_t(c)];
   }
   const double dp1 = pot[1] - pot[0], dp2 = pot[2] - pot[0];
+  // The lifted point at barycentric (l1, l2): one formula for the ball tests, the certifier
+  // and the argmin, so a corner is the same point, bit for bit, wherever it is used.
+  auto point_at = [&](double l1, double l2) {
+    std::array<double, 3> p;
+    for (int c = 0; c < 3; ++c) p[size_t(c)] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
+    return p;
+  };
   auto corner = [&](double l1, double l2) {
     Corner q{l1, l2, pot[0] + l1 * dp1 + l2 * dp2, 0, -1};
-    double p[3];
-    for (int c = 0; c < 3; ++c) p[c] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
+    const std::array<double, 3> p = point_at(l1, l2);
     for (int k = 0; k < balls.count; ++k)
-      if (inner.holds(balls, k, p)) q.balls |= uint64_t(1) << k;
+      if (inner.holds(balls, k, p.data())) q.balls |= uint64_t(1) << k;
     return q;
   };
   thread_local std::vector<Corner> pool;
@@ -136,8 +142,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     bool any_free = false;
     for (int k = 0; k < 3; ++k) {
       Corner& q = pool[size_t(f.c[k])];
-      for (int c = 0; c < 3; ++c)
-        at[k][size_t(c)] = v[0][size_t(c)] + q.l1 * e1[c] + q.l2 * e2[c];
+      at[k] = point_at(q.l1, q.l2);
       if (q.cert < 0) q.cert = certifier->evaluate(at[k]);
       handle[k] = q.cert;
       if (certifier->free(q.cert)) any_free = true, stop_at = std::min(stop_at, q.potential);
@@ -166,7 +171,7 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
         } else {
           for (int k = 0; k < 3; ++k) l1 += pool[size_t(f.c[k])].l1 / 3, l2 += pool[size_t(f.c[k])].l2 / 3;
         }
-        for (int c = 0; c < 3; ++c) argmin->lifted[size_t(c)] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
+        argmin->lifted = point_at(l1, l2);
         argmin->found = true;
       }
       return std::min(f.bound, pmax) - margin;
