@@ -75,12 +75,15 @@ class PairCertifier final : public CoverCertifier {
   int64_t& evaluations_;
 };
 
-// The triangles of a shortest way (fewest tetrahedra) from tetrahedron `from` to the outside
-// cell through triangles of value below `below`, in order; empty if there is none (then
-// `reached` gets every tetrahedron reachable that way); {-1} if the search visited `limit`
-// tetrahedra first. `visited` gets the number of tetrahedra it visited.
-std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from, double below,
-                             size_t limit, std::vector<int32_t>& reached, size_t& visited) {
+// The triangles of a shortest way (fewest tetrahedra) from tetrahedron `from` to `goal` (the
+// outside cell, or a tetrahedron: then the way does not pass through the outside) through
+// triangles of value below `below`, in order; empty if there is none (then `reached` gets
+// every tetrahedron reachable that way); {-1} if the search visited `limit` tetrahedra first.
+// `visited` gets the number of tetrahedra it visited. With `within`, only tetrahedra t with
+// (*within)[t] set are entered.
+std::vector<int32_t> way_to(const Complex& c, const Filtration& f, int32_t from, int32_t goal,
+                            double below, size_t limit, std::vector<int32_t>& reached,
+                            size_t& visited, const std::vector<uint8_t>* within = nullptr) {
   std::unordered_map<int32_t, std::pair<int32_t, int32_t>> came;  // tet -> (previous, via)
   std::vector<int32_t> frontier{from}, next_frontier;
   came[from] = {kOutside, -1};
@@ -90,14 +93,16 @@ std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from
         if (!(f.value[2][size_t(tr)] < below)) continue;
         const auto& cf = c.triangle_cofaces[size_t(tr)];
         const int32_t o = cf[0] == t ? cf[1] : cf[0];
-        if (o == kOutside) {
+        if (o == goal) {
           visited = came.size();
           std::vector<int32_t> path{tr};
           for (int32_t u = t; came[u].second >= 0; u = came[u].first) path.push_back(came[u].second);
           std::reverse(path.begin(), path.end());
           return path;
         }
-        if (!came.emplace(o, std::pair<int32_t, int32_t>{t, tr}).second) continue;
+        if (o == kOutside || (within && !(*within)[size_t(o)]) ||
+            !came.emplace(o, std::pair<int32_t, int32_t>{t, tr}).second)
+          continue;
         if (came.size() >= limit) {
           visited = came.size();
           return {-1};
@@ -114,6 +119,10 @@ std::vector<int32_t> way_out(const Complex& c, const Filtration& f, int32_t from
   return {};
 }
 
+// Free probes of a triangle (Carver::free_probe): a barycentric grid of step 1/6, 28 points.
+// (At 200k samples, 1/3 or 1/2 leaves 15-30% more carves on ways carving cannot cut.)
+constexpr int kProbeSteps = 6;
+
 class Carver {
  public:
   Carver(const Complex& c, Filtration& f, const CollisionChecker& checker, const RadiusRule& rule,
@@ -125,6 +134,40 @@ class Carver {
     gn_ = std::hypot(g[0], g[1]);
     potential_ = vertex_potentials(c, g);  // as make_filtration has them
     tol_ = rounding_tolerance(f);
+  }
+
+  // The lowest potential of the collision-free poses among a barycentric grid of triangle t
+  // (kProbeSteps; corners included), +inf if none is free. No lower bound of the potential
+  // over its free part, carved or not, can exceed it: it tells where carving is bound to
+  // fail (a way it cannot cut there) for the price of a few collision tests, and changes no
+  // value. Tested once per triangle.
+  double free_probe(size_t t) {
+    const auto found = probe_.find(int32_t(t));
+    if (found != probe_.end()) return found->second;
+    std::array<double, 3> lifted[3];
+    double pot[3];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t u = c_.triangles[t][size_t(k)];
+      lifted[k] = shifted_vertex_position(c_, u, c_.triangle_shift[t][size_t(k)]);
+      pot[k] = potential_[size_t(u)];
+    }
+    const int n = kProbeSteps;
+    double lowest = kInf;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double w[3] = {double(i) / n, double(j) / n, double(n - i - j) / n};
+        const double p = w[0] * pot[0] + w[1] * pot[1] + w[2] * pot[2];
+        if (!(p < lowest)) continue;
+        std::array<double, 3> x;
+        for (int d = 0; d < 3; ++d)
+          x[size_t(d)] = w[0] * lifted[0][size_t(d)] + w[1] * lifted[1][size_t(d)] +
+                         w[2] * lifted[2][size_t(d)];
+        if (!checker_.in_collision(unlift(x, c_.theta_scale))) lowest = p;
+      }
+    // The probe's potential is that of a point of the triangle up to rounding: a margin.
+    if (lowest != kInf) lowest += tol_;
+    probe_.emplace(int32_t(t), lowest);
+    return lowest;
   }
 
   // Carves triangle t and the edges that cap its value; true if its value rose.
@@ -252,6 +295,7 @@ class Carver {
   double gn_ = 0;
   double tol_ = 0;
   std::unordered_map<int64_t, Carved> carved_;
+  std::unordered_map<int32_t, double> probe_;
   PairCertifier certifier_;
 };
 
@@ -270,6 +314,9 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
 
   Carver carver(c, f, checker, rule, o, report);
   std::vector<uint8_t> visited(c.num_tetrahedra(), 0);
+  // reach[t]: for a visited t, the highest triangle value on the search's way to it from the
+  // cage (the level at which that way lets the cage's component reach t).
+  std::vector<double> reach(c.num_tetrahedra(), -kInf);
   // closed[t]: t has no way out through triangles below this (-inf: not known).
   std::vector<double> closed(c.num_tetrahedra(), -kInf);
   std::vector<int32_t> visited_list, closed_list, reached;
@@ -288,55 +335,61 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
     ++report.cages;
     const double level = cage.escape_level;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-    auto visit = [&](int32_t t) {
+    auto visit = [&](int32_t t, double at) {
       visited[size_t(t)] = 1;
+      reach[size_t(t)] = at;
       visited_list.push_back(t);
       for (const int32_t tr : c.tetrahedron_triangles[size_t(t)])
         queue.push(entry(f.value[2][size_t(tr)], tr));
     };
-    visit(cage.tetrahedron);
+    auto restart = [&] {
+      for (const int32_t t : visited_list) visited[size_t(t)] = 0, reach[size_t(t)] = -kInf;
+      visited_list.clear();
+      queue = decltype(queue)();
+      visit(cage.tetrahedron, -kInf);
+    };
+    restart();
     int64_t carves = 0;
-    // A region the search entered that joined the outside below the level, before carving:
-    // the shortest way from `from` to the outside through triangles below the level (a
-    // breadth-first search of the dual graph) is carved, triangle by triangle; if that lifts
-    // one of them to the level the way is cut, and the next is tried. Walls of Z that the
-    // samples' balls do not seal are crossed by such ways, below the level, where the
-    // bottleneck search alone never carves (the simplex certificate can seal them). Returns
-    // true if no way below the level is left (the region is closed below the level).
-    // The searches for ways share one budget of visited tetrahedra per cage, so that their
-    // cost stays bounded whatever the complex (a search past it counts as a way that stands).
+    // Cutting ways: the shortest way from tetrahedron `from` to `goal` through triangles of
+    // value below `below` (a breadth-first search of the dual graph) is carved, triangle by
+    // triangle; if that lifts one of them to `below` or more the way is cut, and the next is
+    // tried. Returns true if no such way is left. Walls of Z that the samples' balls do not
+    // seal are crossed by such ways below the level, where the bottleneck search alone never
+    // carves (the simplex certificate can seal them). The searches for ways share one budget
+    // of visited tetrahedra per cage, so that their cost stays bounded whatever the complex
+    // (a search past it counts as a way that stands); `reached` gets the tetrahedra reachable
+    // from `from` when none is left.
     int64_t way_budget = o.way_tetrahedra_per_cage;
-    auto cut_ways_out = [&](int32_t from, double lvl, int64_t& used) {
-      for (int way = 0; way < o.ways_per_region; ++way) {
+    auto cut_ways = [&](int32_t from, int32_t goal, double below, int ways, int64_t& used,
+                        const std::vector<uint8_t>* within = nullptr) {
+      for (int way = 0; way < ways; ++way) {
         const int64_t limit = std::min(o.tetrahedra_per_cage, way_budget);
         if (limit <= 0) return false;
-        size_t visited = 0;
-        const std::vector<int32_t> path = way_out(c, f, from, lvl - carver.tolerance(),
-                                                  size_t(limit), reached, visited);
-        way_budget -= int64_t(visited);
-        report.way_tetrahedra += int64_t(visited);
-        if (path.empty()) {  // none below the level: the region is closed, and stays so
-          for (const int32_t t : reached) closed[size_t(t)] = lvl, closed_list.push_back(t);
-          return true;
-        }
+        size_t seen = 0;
+        const std::vector<int32_t> path =
+            way_to(c, f, from, goal, below, size_t(limit), reached, seen, within);
+        way_budget -= int64_t(seen);
+        report.way_tetrahedra += int64_t(seen);
+        if (path.empty()) return true;
         if (path[0] < 0) return false;  // the search's limit: take it as open
         bool cut = false;
         for (const int32_t tr : path) {
+          if (carver.free_probe(size_t(tr)) < below) continue;  // carving cannot cut it here
           if (used >= o.carves_per_cage) return false;
           ++used;
           // Again while it rises: each carve lifts the edges that cap it then.
-          while (carver.carve_triangle_and_edges(size_t(tr)) &&
-                 f.value[2][size_t(tr)] < lvl - carver.tolerance()) {
+          while (carver.carve_triangle_and_edges(size_t(tr)) && f.value[2][size_t(tr)] < below) {
           }
-          if (f.value[2][size_t(tr)] >= lvl - carver.tolerance()) {
+          if (f.value[2][size_t(tr)] >= below) {
             cut = true;
             break;
           }
         }
-        if (!cut) return false;  // a way out below the level that carving keeps
+        if (!cut) return false;  // a way that carving keeps
       }
       return false;
     };
+    int restarts = 0;
     while (!queue.empty()) {
       const auto [key, tr, v] = queue.top();
       queue.pop();
@@ -356,19 +409,41 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
           continue;
         }
       }
-      const int32_t next = in_a ? b : a;
-      if (next == kOutside) break;
-      // Joined the outside below the level (by more than rounding), before carving: cut its
-      // ways out below the level where carving can (the level of this crossing, if higher: a
-      // way below that one leaves the cage's escape at it); if none is left, go on through it.
+      const int32_t next = in_a ? b : a, here = in_a ? a : b;
       const double crossing = std::max(level, v);
-      if (escape[size_t(next)] < level - carver.tolerance() && closed[size_t(next)] < crossing &&
-          !cut_ways_out(next, crossing, carves))
+      // Where the search ends: the outside, or a region that joined the outside below the
+      // level (by more than rounding), before carving, whose ways out below the level of this
+      // crossing (a way below that one leaves the cage's escape at it) carving cannot all
+      // cut. (If it cuts them all, the region is closed, and the search goes on through it.)
+      bool end = next == kOutside;
+      if (!end && escape[size_t(next)] < level - carver.tolerance() &&
+          closed[size_t(next)] < crossing) {
+        if (cut_ways(next, kOutside, crossing - carver.tolerance(), o.ways_per_region, carves)) {
+          for (const int32_t t : reached) closed[size_t(t)] = crossing, closed_list.push_back(t);
+        } else {
+          end = true;
+        }
+      }
+      // Ways in: the cage's component reaches `here` (the tetrahedron this side of the
+      // crossing) at `route`, through the triangles on the search's way to it or any other
+      // way below that. Walls of Z may separate the two inside the component as well: if
+      // carving cuts every way in below the route's level, this crossing no longer bounds the
+      // escape there, and the search starts again from the cage (with the raised values).
+      if (end) {
+        const double route = std::max(reach[size_t(here)], v);
+        if (restarts < o.restarts_per_cage && here != cage.tetrahedron && route != kInf &&
+            cut_ways(here, cage.tetrahedron, route + carver.tolerance(), o.ways_in_per_restart,
+                     carves, &visited)) {
+          ++restarts;
+          restart();
+          continue;
+        }
         break;
+      }
       if (v == kInf || visited_list.size() >= size_t(o.tetrahedra_per_cage)) break;
-      visit(next);
+      visit(next, std::max(reach[size_t(here)], v));
     }
-    for (const int32_t t : visited_list) visited[size_t(t)] = 0;
+    for (const int32_t t : visited_list) visited[size_t(t)] = 0, reach[size_t(t)] = -kInf;
     visited_list.clear();
     for (const int32_t t : closed_list) closed[size_t(t)] = -kInf;
     closed_list.clear();

@@ -21,7 +21,11 @@
 // it carving cannot cut (the shortest, breadth first, is carved triangle by triangle; one
 // lifted to the level cuts it, and the next is tried: walls of Z the balls leave open are
 // crossed there, below the level), or when its work limits are reached. A region without a
-// way out below the level is closed, and the search goes on through it.
+// way out below the level is closed, and the search goes on through it. Where the search
+// ends, the ways in (from the tetrahedron this side of the last crossing back to the cage,
+// below the level at which the search reached it) are cut the same way: walls inside the
+// cage's component glue it to free space that truly leads out. If all are cut, the search
+// starts again from the cage.
 //
 // Thin walls: the bounds also drop the parts of a simplex that the simplex certificate
 // (common/collision/simplex_certificate.h) shows to lie wholly in the collision space, from
@@ -52,6 +56,10 @@ struct CarveOptions {
   int64_t carves_per_cage = 20000;        // work limit of one cage's search
   int64_t tetrahedra_per_cage = 300000;   // tetrahedra one search may visit
   int ways_per_region = 64;  // ways out cut from one region that joined the outside below
+  // Ways in: where the search ends, the ways from the cage to the crossing below its level
+  // are cut (up to this many each time), and the search starts again (up to this many times).
+  int ways_in_per_restart = 64;
+  int restarts_per_cage = 16;
   int64_t way_tetrahedra_per_cage = 3000000;  // tetrahedra all of one cage's way searches visit
   TriangleCoverBudget budget{9, 6000};    // finer than make_filtration's: few simplices
   // Also drop the pieces of a simplex that the simplex certificate puts wholly in the

@@ -18,11 +18,12 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // vertex potential, and are not reused (another rule, another content hash).
 constexpr const char* kFiltrationValueRule = "covered-inf";
 // What escape carving does, recorded (and hashed) with carve_cages when carving is on:
-// "certified-ways": it also drops the parts of a simplex that the simplex certificate puts
-// wholly in the collision space, and cuts the ways out below the level of the regions its
-// search enters (common/cages/escape_carving.h). Files without it were carved with balls
-// only, and are not reused.
-constexpr const char* kCarvingRule = "certified-ways";
+// "certified-ways-in": it also drops the parts of a simplex that the simplex certificate puts
+// wholly in the collision space, cuts the ways out below the level of the regions its search
+// enters, and the ways in from where its search ends back to the cage
+// (common/cages/escape_carving.h). Files of other rules ("certified-ways": no ways in; none:
+// balls only) are not reused.
+constexpr const char* kCarvingRule = "certified-ways-in";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;

@@ -4,7 +4,8 @@
 // and is the same for one and two threads, no carving leaves the filtration as it was, and
 // the filtration file records what carving did (and its content hash depends on it). On a
 // scene with unsealed walls of Z, the simplex certificate and the cutting of ways out make
-// simplices +inf that balls alone do not, raise the best energy, and hide no free pose.
+// simplices +inf that balls alone do not, raise the best energy, and hide no free pose; on one
+// whose component is glued across walls, so do the ways in.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -161,6 +162,29 @@ TEST(EscapeCarving, CertifiedWallsNeverHideAFreePose) {
   EXPECT_GT(e1, 1.03 * e0) << "the certificate and the ways out did not raise the best energy";
 }
 
+// obj5 in the Zymark at 10,000 samples: the best cage's component is glued, across walls of Z
+// inside it, to free space that leads out below the true level; the ways in cut it (measured:
+// the best energy rises by 10%, 0.898 -> 0.991 of the reference).
+const Scene& glued_scene() {
+  static const Scene s = make_scene("parts/obj5.wkt", "grippers/zymark_fig5.wkt", 10000);
+  return s;
+}
+
+TEST(EscapeCarving, WaysInCutWallsInsideTheComponentAndHideNoFreePose) {
+  const Scene& s = glued_scene();
+  expect_raised_values_below_free_poses(s, CarveOptions());
+  const Complex& c = s.complex.complex;
+  const Filtration plain = make_filtration(c, 90, 1.0);
+  CarveOptions no_ways_in;
+  no_ways_in.restarts_per_cage = 0;
+  Filtration with = plain, without = plain;
+  const CarveReport r = carve_escape_passages(c, with, *s.checker, s.rule);
+  const CarveReport r0 = carve_escape_passages(c, without, *s.checker, s.rule, no_ways_in);
+  EXPECT_GT(r.way_tetrahedra, r0.way_tetrahedra);
+  const double e0 = best_energy(s, without), e1 = best_energy(s, with);
+  EXPECT_GT(e1, 1.05 * e0) << "the ways in did not raise the best energy";
+}
+
 TEST(EscapeCarving, RaisesTheBestEscapeEnergyTheSameForOneAndTwoThreads) {
   const Scene& s = jaw_scene();
   const Complex& c = s.complex.complex;
@@ -241,10 +265,11 @@ TEST(EscapeCarving, WaySearchesStayWithinTheirBudget) {
   o.way_tetrahedra_per_cage = 500;
   const CarveReport rc = carve_escape_passages(c, capped, *s.checker, s.rule, o);
   EXPECT_LE(rc.way_tetrahedra, rc.cages * o.way_tetrahedra_per_cage);
-  // No budget at all: as if no way were cut.
+  // No budget at all: as if no way (out or in) were cut.
   o.way_tetrahedra_per_cage = 0;
   CarveOptions no_ways;
   no_ways.ways_per_region = 0;
+  no_ways.ways_in_per_restart = 0;
   Filtration zero = plain;
   const CarveReport rz = carve_escape_passages(c, zero, *s.checker, s.rule, o);
   carve_escape_passages(c, none, *s.checker, s.rule, no_ways);
