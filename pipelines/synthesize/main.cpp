@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                                "Adaptive refinement rounds after a uniform pass (0: uniform; "
                                "default 3 under " + std::to_string(ebcs::kThreeRoundsBelow) +
                                    " --samples, 2 under " +
-                                   std::to_string(ebcs::kTwoRoundsBelow) + ", else 1)"),
+                                   std::to_string(ebcs::kTwoRoundsBelow) + ", else 0)"),
                 NumberRange::between(0, 64).integer());
   number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
                                "With --refine: share of --samples in the uniform pass")

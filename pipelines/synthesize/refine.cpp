@@ -17,7 +17,7 @@ namespace ebcs {
 int default_refine_rounds(int64_t samples) {
   if (samples < kThreeRoundsBelow) return 3;
   if (samples < kTwoRoundsBelow) return 2;
-  return 1;
+  return 0;
 }
 
 SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,

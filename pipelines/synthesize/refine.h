@@ -18,12 +18,13 @@ namespace ebcs {
 
 // Rounds when none are asked for (--refine not given): default_refine_rounds(samples).
 constexpr int kAutoRefineRounds = -1;
-// Fewer samples get more rounds: 3 under 75,000 samples, 2 under 150,000, else 1. A round
-// costs one analysis (triangulation, filtration, persistence) of the samples drawn so far, so
-// at 200,000 and more one round keeps a refined run within 1.5x a uniform one; with few
-// samples the passages are coarse after one round and the analyses are cheap (docs/design.md,
-// "Adaptive refinement": 8 reference pairs, 6 seeds, 50,000 samples: mean 0.93 of the
-// reference with one round, 0.96 with three).
+// Fewer samples get more rounds: 3 under 75,000 samples, 2 under 150,000, else none (the
+// uniform pass alone). A round costs one analysis (triangulation, filtration, persistence) of
+// the samples drawn so far; with few samples the passages are coarse and the analyses cheap
+// (docs/design.md, "Adaptive refinement": 8 reference pairs, 6 seeds, 50,000 samples: mean
+// 0.93 of the reference with one round, 0.96 with three). From 150,000 on, with escape
+// carving's ways in, a uniform run is as tight as a refined one of the same sample count
+// with one round (8 pairs, 150k and 200k: within 0.005 on every pair), in 0.6-0.75x its time.
 constexpr int64_t kThreeRoundsBelow = 75000, kTwoRoundsBelow = 150000;
 int default_refine_rounds(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;

@@ -8,7 +8,7 @@
 //   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x);
 //   (e) `ebcs-synthesize` as a cold process (the executable, one direction, every file
 //       written) vs bare CGAL regular triangulation of the same samples, obj1 (target <= 2.5x);
-//       also without escape carving (--carve-cages 0) and with the default refinement.
+//       also without escape carving (--carve-cages 0) and with one refinement round.
 // Usage: bench_pipeline [samples=200000] [parts=obj1,...,obj7] [sections=abcde]
 #include <sys/resource.h>
 #include <tbb/global_control.h>
@@ -250,8 +250,9 @@ int main(int argc, char** argv) {
       }
     }
     // Best of three cold processes, each into a fresh folder (nothing to reuse): uniform
-    // sampling (--refine 0, the paper's method, what the target was set for) and the default
-    // (adaptive refinement, which builds a complex of 60% of the samples first).
+    // sampling (--refine 0, the paper's method, what the target was set for; the default from
+    // 150,000 samples) and one round of adaptive refinement (which builds a complex of 60% of
+    // the samples first).
     const std::string exe = std::string(EBCS_BIN_DIR) + "/ebcs-synthesize";
     std::printf(
         "\n(e) ebcs-synthesize cold process, obj1, s = %lld, one direction, every file written\n",
@@ -262,7 +263,7 @@ int main(int argc, char** argv) {
       const char* extra;
     };
     for (const Variant& variant : {Variant{"0", ""}, Variant{"0", " --carve-cages 0"},
-                                   Variant{"", ""}}) {  // "": the default rounds
+                                   Variant{"1", ""}}) {
       const char* refine = variant.refine;
       const bool plain = *variant.extra != 0;
       double t_cold = 1e300;
@@ -289,9 +290,9 @@ int main(int argc, char** argv) {
                     *refine ? refine : "(default)", rc, exe.c_str());
         continue;
       }
+      const bool is_default = std::atoi(refine) == default_refine_rounds(n);
       std::printf("    ebcs-synthesize --refine %s%s  %6.2f s   best of 3 (%.0f MB written)%s\n",
-                  uniform ? refine : std::to_string(default_refine_rounds(n)).c_str(),
-                  variant.extra, t_cold, bytes / 1e6, uniform ? "" : " (the default)");
+                  refine, variant.extra, t_cold, bytes / 1e6, is_default ? " (the default)" : "");
       std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
                   !uniform ? "(refined: one more triangulation per round)"
                   : plain  ? "(no escape carving)"

@@ -329,8 +329,8 @@ TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
   EXPECT_EQ(default_refine_rounds(74999), 3);
   EXPECT_EQ(default_refine_rounds(75000), 2);
   EXPECT_EQ(default_refine_rounds(149999), 2);
-  EXPECT_EQ(default_refine_rounds(150000), 1);
-  EXPECT_EQ(default_refine_rounds(2000000), 1);
+  EXPECT_EQ(default_refine_rounds(150000), 0);
+  EXPECT_EQ(default_refine_rounds(2000000), 0);
   SynthesizeOptions o;
   EXPECT_EQ(o.refine, kAutoRefineRounds);
   o.samples = 100000;
