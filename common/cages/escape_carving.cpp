@@ -435,6 +435,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
             cut_ways(here, cage.tetrahedron, route + carver.tolerance(), o.ways_in_per_restart,
                      carves, &visited)) {
           ++restarts;
+          ++report.restarts;
           restart();
           continue;
         }

@@ -73,7 +73,10 @@ struct CarveReport {
   int64_t balls = 0;        // certified balls added
   int64_t evaluations = 0;  // poses whose depth was computed for a ball
   int64_t certificate_evaluations = 0;  // poses whose pair depths the certificate computed
-  int64_t way_tetrahedra = 0;  // tetrahedra the searches for ways out visited (not in files)
+  // Not in files: tetrahedra the searches for ways (out and in) visited, and searches started
+  // again after their ways in were cut.
+  int64_t way_tetrahedra = 0;
+  int64_t restarts = 0;
 };
 
 // Carves `filtration` (values raised, order rebuilt) for the complex it was made from, with

@@ -181,8 +181,17 @@ TEST(EscapeCarving, WaysInCutWallsInsideTheComponentAndHideNoFreePose) {
   const CarveReport r = carve_escape_passages(c, with, *s.checker, s.rule);
   const CarveReport r0 = carve_escape_passages(c, without, *s.checker, s.rule, no_ways_in);
   EXPECT_GT(r.way_tetrahedra, r0.way_tetrahedra);
+  EXPECT_GT(r.restarts, 0);
+  EXPECT_EQ(r0.restarts, 0);
   const double e0 = best_energy(s, without), e1 = best_energy(s, with);
   EXPECT_GT(e1, 1.05 * e0) << "the ways in did not raise the best energy";
+  // The restarts stay within their limit.
+  CarveOptions one_restart;
+  one_restart.restarts_per_cage = 1;
+  Filtration once = plain;
+  const CarveReport r1 = carve_escape_passages(c, once, *s.checker, s.rule, one_restart);
+  EXPECT_LE(r1.restarts, r1.cages);
+  EXPECT_GE(r.restarts, r1.restarts);
 }
 
 TEST(EscapeCarving, RaisesTheBestEscapeEnergyTheSameForOneAndTwoThreads) {
