@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
                     *refine ? refine : "(default)", rc, exe.c_str());
         continue;
       }
-      const bool is_default = std::atoi(refine) == default_refine_rounds(n);
+      const bool is_default = std::atoi(refine) == default_refine_rounds(n) && !plain;
       std::printf("    ebcs-synthesize --refine %s%s  %6.2f s   best of 3 (%.0f MB written)%s\n",
                   refine, variant.extra, t_cold, bytes / 1e6, is_default ? " (the default)" : "");
       std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
