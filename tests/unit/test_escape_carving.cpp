@@ -141,25 +141,39 @@ TEST(EscapeCarving, RaisedValuesNeverExceedAFreePoseOfTheSimplex) {
   expect_raised_values_below_free_poses(jaw_scene(), CarveOptions());
 }
 
-TEST(EscapeCarving, CertifiedWallsNeverHideAFreePose) {
-  const Scene& s = thin_wall_scene();
+// Carving at 90 degrees with the default options and with `without` (a step turned off), from
+// the same filtration, after checking that the defaults hide no free pose.
+struct WithAndWithout {
+  Filtration plain, with, without;
+  CarveReport r, r0;
+};
+WithAndWithout carve_with_and_without(const Scene& s, const CarveOptions& without) {
   expect_raised_values_below_free_poses(s, CarveOptions());
   const Complex& c = s.complex.complex;
-  const Filtration plain = make_filtration(c, 90, 1.0);
+  WithAndWithout w;
+  w.plain = make_filtration(c, 90, 1.0);
+  w.with = w.without = w.plain;
+  w.r = carve_escape_passages(c, w.with, *s.checker, s.rule);
+  w.r0 = carve_escape_passages(c, w.without, *s.checker, s.rule, without);
+  return w;
+}
+
+TEST(EscapeCarving, CertifiedWallsNeverHideAFreePose) {
+  const Scene& s = thin_wall_scene();
   CarveOptions balls_only;
   balls_only.certify = false;
   balls_only.ways_per_region = 0;
-  Filtration with = plain, without = plain;
-  const CarveReport r = carve_escape_passages(c, with, *s.checker, s.rule);
-  carve_escape_passages(c, without, *s.checker, s.rule, balls_only);
-  EXPECT_GT(r.certificate_evaluations, 0);
+  balls_only.ways_in_per_restart = 0;
+  const WithAndWithout w = carve_with_and_without(s, balls_only);
+  const Filtration &with = w.with, &without = w.without;
+  EXPECT_GT(w.r.certificate_evaluations, 0);
   int64_t certified = 0;  // edges and triangles that only the certificate made +inf
   for (int dim = 1; dim <= 2; ++dim)
     for (size_t i = 0; i < with.value[dim].size(); ++i)
       certified += with.value[dim][i] == kFullyCovered && without.value[dim][i] != kFullyCovered;
   EXPECT_GT(certified, 0);
   const double e0 = best_energy(s, without), e1 = best_energy(s, with);
-  EXPECT_GT(e1, 1.03 * e0) << "the certificate and the ways out did not raise the best energy";
+  EXPECT_GT(e1, 1.03 * e0) << "the certificate and the ways did not raise the best energy";
 }
 
 // obj5 in the Zymark at 10,000 samples: the best cage's component is glued, across walls of Z
@@ -172,26 +186,22 @@ const Scene& glued_scene() {
 
 TEST(EscapeCarving, WaysInCutWallsInsideTheComponentAndHideNoFreePose) {
   const Scene& s = glued_scene();
-  expect_raised_values_below_free_poses(s, CarveOptions());
-  const Complex& c = s.complex.complex;
-  const Filtration plain = make_filtration(c, 90, 1.0);
   CarveOptions no_ways_in;
   no_ways_in.restarts_per_cage = 0;
-  Filtration with = plain, without = plain;
-  const CarveReport r = carve_escape_passages(c, with, *s.checker, s.rule);
-  const CarveReport r0 = carve_escape_passages(c, without, *s.checker, s.rule, no_ways_in);
-  EXPECT_GT(r.way_tetrahedra, r0.way_tetrahedra);
-  EXPECT_GT(r.restarts, 0);
-  EXPECT_EQ(r0.restarts, 0);
-  const double e0 = best_energy(s, without), e1 = best_energy(s, with);
+  const WithAndWithout w = carve_with_and_without(s, no_ways_in);
+  EXPECT_GT(w.r.way_tetrahedra, w.r0.way_tetrahedra);
+  EXPECT_GT(w.r.restarts, 0);
+  EXPECT_EQ(w.r0.restarts, 0);
+  const double e0 = best_energy(s, w.without), e1 = best_energy(s, w.with);
   EXPECT_GT(e1, 1.05 * e0) << "the ways in did not raise the best energy";
   // The restarts stay within their limit.
   CarveOptions one_restart;
   one_restart.restarts_per_cage = 1;
-  Filtration once = plain;
-  const CarveReport r1 = carve_escape_passages(c, once, *s.checker, s.rule, one_restart);
+  Filtration once = w.plain;
+  const CarveReport r1 =
+      carve_escape_passages(s.complex.complex, once, *s.checker, s.rule, one_restart);
   EXPECT_LE(r1.restarts, r1.cages);
-  EXPECT_GE(r.restarts, r1.restarts);
+  EXPECT_GE(w.r.restarts, r1.restarts);
 }
 
 TEST(EscapeCarving, RaisesTheBestEscapeEnergyTheSameForOneAndTwoThreads) {
