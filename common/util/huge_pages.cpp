@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #include <unistd.h>
@@ -11,16 +12,34 @@
 #endif
 
 namespace ebcs {
+namespace {
+
+// Whether the colon-separated list names `key` (as "key=...").
+bool names(const char* tunables, const std::string& key) {
+  if (!tunables) return false;
+  const std::string list = std::string(":") + tunables;
+  return list.find(":" + key + "=") != std::string::npos;
+}
+
+}  // namespace
 
 std::string huge_page_tunables(const char* tunables, const char* opt_out,
                                const std::string& thp_modes) {
-  constexpr const char* kTunable = "glibc.malloc.hugetlb";
   if (opt_out && std::strcmp(opt_out, "0") == 0) return "";
-  if (tunables && std::strstr(tunables, kTunable)) return "";
-  if (thp_modes.find("[madvise]") == std::string::npos) return "";
-  const std::string value =
-      std::string(kTunable) + "=1:glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=68719476736";
-  return tunables && *tunables ? std::string(tunables) + ":" + value : value;
+  std::vector<std::string> wanted;
+  if (thp_modes.find("[madvise]") != std::string::npos) wanted.push_back("glibc.malloc.hugetlb=1");
+  wanted.push_back("glibc.malloc.mmap_max=0");
+  wanted.push_back("glibc.malloc.trim_threshold=68719476736");
+  wanted.push_back("glibc.malloc.arena_max=1");
+  // Only the keys not named yet: the user's own values stay, and the relaunched process
+  // (which has them all) does not relaunch again.
+  std::string added;
+  for (const std::string& w : wanted) {
+    if (names(tunables, w.substr(0, w.find('=')))) continue;
+    added += (added.empty() ? "" : ":") + w;
+  }
+  if (added.empty()) return "";
+  return tunables && *tunables ? std::string(tunables) + ":" + added : added;
 }
 
 void relaunch_with_huge_pages(char** argv) {
