@@ -42,6 +42,14 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// User + system CPU seconds of the children waited for so far.
+double children_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -266,7 +274,7 @@ int main(int argc, char** argv) {
                                    Variant{"1", ""}}) {
       const char* refine = variant.refine;
       const bool plain = *variant.extra != 0;
-      double t_cold = 1e300;
+      double t_cold = 1e300, cpu_cold = 0;
       int rc = 0;
       uintmax_t bytes = 0;
       for (int rep = 0; rep < 3; ++rep) {
@@ -275,11 +283,13 @@ int main(int argc, char** argv) {
                                 jaw_path() + "' --samples " + std::to_string(n) +
                                 (*refine ? std::string(" --refine ") + refine : std::string()) +
                                 variant.extra + " --out '" + dir.path + "/out' >/dev/null";
+        const double cpu0 = children_cpu_seconds();
         const auto t0 = Clock::now();
         rc = std::system(cmd.c_str());
         const double t = since(t0);
+        const double cpu = children_cpu_seconds() - cpu0;
         if (rc != 0) break;
-        t_cold = std::min(t_cold, t);
+        if (t < t_cold) t_cold = t, cpu_cold = cpu;
         bytes = 0;
         for (const auto& f : std::filesystem::recursive_directory_iterator(dir.path + "/out"))
           if (f.is_regular_file()) bytes += f.file_size();
@@ -293,6 +303,11 @@ int main(int argc, char** argv) {
       const bool is_default = std::atoi(refine) == default_refine_rounds(n) && !plain;
       std::printf("    ebcs-synthesize --refine %s%s  %6.2f s   best of 3 (%.0f MB written)%s\n",
                   refine, variant.extra, t_cold, bytes / 1e6, is_default ? " (the default)" : "");
+      // The CPU time shows what the wall time could at best become on these cores: the
+      // pipeline's work divided among them (the bare triangulation runs on one).
+      std::printf("    its CPU time          %8.2f s   user + system, all threads: at least %.2f s "
+                  "of wall time on %d cores (%.2f x bare)\n",
+                  cpu_cold, cpu_cold / threads, threads, cpu_cold / threads / obj1_bare);
       std::printf("    ratio process / bare  %8.2f x   %s\n", t_cold / obj1_bare,
                   !uniform ? "(refined: one more triangulation per round)"
                   : plain  ? "(no escape carving)"
