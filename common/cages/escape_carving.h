@@ -58,7 +58,10 @@ struct CarveOptions {
   int ways_per_region = 64;  // ways out cut from one region that joined the outside below
   // Ways in: where the search ends, the ways from the cage to the crossing below its level
   // are cut (up to this many each time), and the search starts again (up to this many times).
-  int ways_in_per_restart = 64;
+  // A refined complex, dense near the passages, can need more than a hundred ways before the
+  // first restart (obj7 in the Zymark at 50k: 129-192; 64 left it at 0.917 of the reference,
+  // 1024 gives 0.951); the cost stays bounded by way_tetrahedra_per_cage.
+  int ways_in_per_restart = 1024;
   int restarts_per_cage = 16;
   int64_t way_tetrahedra_per_cage = 3000000;  // tetrahedra all of one cage's way searches visit
   TriangleCoverBudget budget{9, 6000};    // finer than make_filtration's: few simplices

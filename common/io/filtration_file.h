@@ -18,12 +18,12 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // vertex potential, and are not reused (another rule, another content hash).
 constexpr const char* kFiltrationValueRule = "covered-inf";
 // What escape carving does, recorded (and hashed) with carve_cages when carving is on:
-// "certified-ways-in": it also drops the parts of a simplex that the simplex certificate puts
-// wholly in the collision space, cuts the ways out below the level of the regions its search
-// enters, and the ways in from where its search ends back to the cage
-// (common/cages/escape_carving.h). Files of other rules ("certified-ways": no ways in; none:
-// balls only) are not reused.
-constexpr const char* kCarvingRule = "certified-ways-in";
+// "certified-ways-in-1024": it also drops the parts of a simplex that the simplex certificate
+// puts wholly in the collision space, cuts the ways out below the level of the regions its
+// search enters, and the ways in from where its search ends back to the cage, up to 1024 each
+// time (common/cages/escape_carving.h). Files of other rules ("certified-ways-in": up to 64
+// ways in; "certified-ways": no ways in; none: balls only) are not reused.
+constexpr const char* kCarvingRule = "certified-ways-in-1024";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;
