@@ -146,11 +146,7 @@ class Carver {
     if (found != probe_.end()) return found->second;
     std::array<double, 3> lifted[3];
     double pot[3];
-    for (int k = 0; k < 3; ++k) {
-      const int32_t u = c_.triangles[t][size_t(k)];
-      lifted[k] = shifted_vertex_position(c_, u, c_.triangle_shift[t][size_t(k)]);
-      pot[k] = potential_[size_t(u)];
-    }
+    corners(2, t, lifted, pot);
     const int n = kProbeSteps;
     double lowest = kInf;
     for (int i = 0; i <= n; ++i)
@@ -183,6 +179,17 @@ class Carver {
   }
 
  private:
+  // The lifted corners (with their periodic shifts) and vertex potentials of edge (dim 1) or
+  // triangle (dim 2) i: the points its bounds and its free probe are taken over.
+  void corners(int dim, size_t i, std::array<double, 3>* lifted, double* pot) const {
+    for (int k = 0; k <= dim; ++k) {
+      const int32_t u = dim == 1 ? c_.edges[i][size_t(k)] : c_.triangles[i][size_t(k)];
+      const int shift = dim == 1 ? c_.edge_shift[i][size_t(k)] : c_.triangle_shift[i][size_t(k)];
+      lifted[k] = shifted_vertex_position(c_, u, shift);
+      pot[k] = potential_[size_t(u)];
+    }
+  }
+
   double triangle_value(size_t t) const {
     const auto it = carved_.find(SimplexId::make(2, int64_t(t)));
     double v = it == carved_.end() ? f_.value[2][t] : it->second.raw;
@@ -217,22 +224,12 @@ class Carver {
     const double before = s.raw;
     std::array<double, 3> lifted[3];
     double pot[3];
+    corners(dim, i, lifted, pot);
     CoverBalls balls;
-    if (dim == 1) {
-      for (int k = 0; k < 2; ++k) {
-        const int32_t u = c_.edges[i][size_t(k)];
-        lifted[k] = shifted_vertex_position(c_, u, c_.edge_shift[i][size_t(k)]);
-        pot[k] = potential_[size_t(u)];
-      }
+    if (dim == 1)
       edge_cover_balls(c_, radius_, on_edge_, i, balls);
-    } else {
-      for (int k = 0; k < 3; ++k) {
-        const int32_t u = c_.triangles[i][size_t(k)];
-        lifted[k] = shifted_vertex_position(c_, u, c_.triangle_shift[i][size_t(k)]);
-        pot[k] = potential_[size_t(u)];
-      }
+    else
       triangle_cover_balls(c_, radius_, i, balls);
-    }
     for (size_t k = 0; k < s.radius.size(); ++k) balls.add(s.centre[k], s.radius[k]);
     CoverCertifier* cert = o_.certify ? &certifier_ : nullptr;
     certifier_.forget();
