@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -11,7 +13,10 @@
 
 #include "common/util/cli.h"
 #include "common/util/progress.h"
+#include "pipelines/synthesize/cells.h"
 #include "pipelines/synthesize/synthesize.h"
+#include "common/util/json_number.h"
+#include "common/util/errors.h"
 #include "pipelines/verify/verify.h"
 
 extern char** environ;
@@ -39,6 +44,105 @@ void render_run(const std::string& out_dir, int top, bool quiet) {
   while (waitpid(pid, &status, 0) < 0) {}
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("--render: ebcs-render failed on " + out_dir);
+}
+
+// The options that say a run's directions: the command line's, and each cell's of --cells
+// (parsed by the same definitions, so a cell means what the same flags mean on a run).
+struct DirectionOptions {
+  CLI::Option *mode, *direction, *directions, *angle_limit, *center, *angles;
+  // Which were given (on the command line or in a config file): validate_options refuses the
+  // ones that do not fit the mode, before anything is read or written.
+  void record_given(ebcs::SynthesizeOptions& o) const {
+    o.given.direction = direction->count() > 0;
+    o.given.directions = directions->count() > 0;
+    o.given.angle_limit = angle_limit->count() > 0;
+    o.given.center = center->count() > 0;
+  }
+  bool any_given() const {
+    for (const CLI::Option* opt : {mode, direction, directions, angle_limit, center, angles})
+      if (opt->count() > 0) return true;
+    return false;
+  }
+};
+
+DirectionOptions add_direction_options(CLI::App& app, ebcs::SynthesizeOptions& o) {
+  using ebcs::number_option;
+  using ebcs::NumberRange;
+  DirectionOptions d;
+  d.mode = app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"gravity", "push"}));
+  d.direction =
+      number_option(app.add_option("--direction", o.direction,
+                                   "Gravity: uphill direction, degrees from +x (90: down)")
+                        ->capture_default_str(),
+                    NumberRange::any());
+  d.directions =
+      number_option(app.add_option("--directions", o.directions, "Push: number M of directions")
+                        ->capture_default_str(),
+                    NumberRange::at_least(1).integer());
+  d.angle_limit =
+      number_option(app.add_option("--angle-limit", o.angle_limit,
+                                   "Push: directions span center +- limit (degrees, in [0, 180))")
+                        ->capture_default_str(),
+                    NumberRange::between(0, 180, true, false));
+  d.center =
+      number_option(app.add_option("--center", o.center, "Push: centre direction (degrees)")
+                        ->capture_default_str(),
+                    NumberRange::any());
+  d.angles = number_option(app.add_option("--angles", o.angles,
+                               "Push: explicit directions, e.g. 60,90,120 (instead of "
+                               "--directions/--angle-limit/--center)")
+                    ->delimiter(','),
+                NumberRange::any());
+  return d;
+}
+
+// --cells FILE: JSON {"cells": [{"out": DIR, "args": ["--mode", "push", "--angles", "60,90"]},
+// ...]} (docs/cli.md). Each cell's args are direction options only; its folder is relative
+// to the current one.
+std::vector<ebcs::CellRun> read_cells_file(const std::string& path,
+                                           const ebcs::SynthesizeOptions& base) {
+  std::ifstream in(path);
+  if (!in) throw ebcs::InputError(path + ": cannot read the --cells file");
+  ebcs::Json doc;
+  try {
+    doc = ebcs::Json::parse(in);
+  } catch (const std::exception& e) {
+    throw ebcs::InputError(path + ": not valid JSON (--cells): " + e.what());
+  }
+  if (!doc.is_object() || !doc.contains("cells") || !doc["cells"].is_array())
+    throw ebcs::InputError(path + ": --cells file must be {\"cells\": [{\"out\": DIR, "
+                           "\"args\": [...]}, ...]}");
+  std::vector<ebcs::CellRun> cells;
+  size_t i = 0;
+  for (const ebcs::Json& c : doc["cells"]) {
+    const std::string where = path + ": cell " + std::to_string(++i);
+    if (!c.is_object() || !c.contains("out") || !c["out"].is_string() || c["out"].get<std::string>().empty())
+      throw ebcs::InputError(where + ": needs \"out\", the cell's folder");
+    std::vector<std::string> args;
+    if (c.contains("args")) {
+      if (!c["args"].is_array()) throw ebcs::InputError(where + ": \"args\" must be a list");
+      for (const ebcs::Json& a : c["args"]) {
+        if (!a.is_string()) throw ebcs::InputError(where + ": \"args\" must be strings");
+        args.push_back(a.get<std::string>());
+      }
+    }
+    ebcs::CellRun cell;
+    cell.out_dir = c["out"].get<std::string>();
+    cell.options = base;
+    CLI::App parser{"a cell of --cells", "cell"};
+    const DirectionOptions d = add_direction_options(parser, cell.options);
+    std::reverse(args.begin(), args.end());  // CLI11 parses a vector from its back
+    try {
+      parser.parse(args);
+    } catch (const CLI::ParseError& e) {
+      throw ebcs::UsageError(where + ": " + e.what());
+    }
+    d.record_given(cell.options);
+    cells.push_back(std::move(cell));
+  }
+  return cells;
 }
 
 }  // namespace
@@ -80,32 +184,7 @@ int main(int argc, char** argv) {
                 NumberRange::at_least(0));
   number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
                 NumberRange::at_least(0).integer());
-  app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"gravity", "push"}));
-  CLI::Option* direction =
-      number_option(app.add_option("--direction", o.direction,
-                                   "Gravity: uphill direction, degrees from +x (90: down)")
-                        ->capture_default_str(),
-                    NumberRange::any());
-  CLI::Option* directions =
-      number_option(app.add_option("--directions", o.directions, "Push: number M of directions")
-                        ->capture_default_str(),
-                    NumberRange::at_least(1).integer());
-  CLI::Option* angle_limit =
-      number_option(app.add_option("--angle-limit", o.angle_limit,
-                                   "Push: directions span center +- limit (degrees, in [0, 180))")
-                        ->capture_default_str(),
-                    NumberRange::between(0, 180, true, false));
-  CLI::Option* center =
-      number_option(app.add_option("--center", o.center, "Push: centre direction (degrees)")
-                        ->capture_default_str(),
-                    NumberRange::any());
-  number_option(app.add_option("--angles", o.angles,
-                               "Push: explicit directions, e.g. 60,90,120 (instead of "
-                               "--directions/--angle-limit/--center)")
-                    ->delimiter(','),
-                NumberRange::any());
+  const DirectionOptions direction_options = add_direction_options(app, o);
   number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
                     ->capture_default_str(),
                 NumberRange::above(0));
@@ -187,6 +266,13 @@ int main(int argc, char** argv) {
                                    "With --render: cages drawn per direction (-1: all)")
                         ->capture_default_str(),
                     NumberRange::at_least(-1).integer());
+  std::string cells_file;
+  ebcs::path_option(
+      app, app.add_option("--cells", cells_file,
+                          "Several direction sets from one complex: a JSON file of cells "
+                          "{\"cells\": [{\"out\": DIR, \"args\": [direction options]}]}, each "
+                          "written as its own summary.json and cages.csv (uniform sampling; "
+                          "--out holds the shared stage files and cells.json)"));
   bool broken = false;
   const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
     o.quiet = common.quiet;
@@ -205,10 +291,19 @@ int main(int argc, char** argv) {
       o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
     // Given on the command line or in the config file: validate_options refuses the ones
     // that do not fit the mode, before anything is read or written.
-    o.given.direction = direction->count() > 0;
-    o.given.directions = directions->count() > 0;
-    o.given.angle_limit = angle_limit->count() > 0;
-    o.given.center = center->count() > 0;
+    direction_options.record_given(o);
+    if (!cells_file.empty()) {
+      if (direction_options.any_given())
+        throw ebcs::UsageError(
+            "--cells gives each cell its directions; --mode, --direction, --directions, "
+            "--angle-limit, --center and --angles cannot be given with it");
+      if (verify || render)
+        throw ebcs::UsageError("--verify and --render work on one run folder, not with --cells");
+      const ebcs::CellsResult r =
+          ebcs::run_synthesis_cells(o, read_cells_file(cells_file, o));
+      std::cout << ebcs::cells_table(r);
+      return;
+    }
     ebcs::SynthesizeResult r = ebcs::run_synthesis(o);
     std::cout << ebcs::cage_table(r, o.top);  // the results: on stdout, --quiet or not
     ebcs::note(common.quiet, "results in " + o.out_dir + "/summary.json and cages.csv");

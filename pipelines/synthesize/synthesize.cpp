@@ -26,6 +26,8 @@
 #include "common/util/resources.h"
 #include "common/util/timer.h"
 #include "common/cages/ranking.h"
+#include "pipelines/synthesize/steps.h"
+#include "pipelines/synthesize/summary.h"
 #include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
@@ -50,17 +52,6 @@ bool same_direction(double a, double b) {
 // compute other values from the same inputs, and nobody should need --force after an
 // upgrade), and it is readable; anything else is redone.
 
-struct Inputs {
-  PartFrame part;
-  PreparedShape gripper;
-};
-
-Inputs read_inputs(const SynthesizeOptions& o) {
-  Shape part_shape = read_shape_file(o.part_file, "part file");
-  return {make_part_frame(part_shape, o.rotation_center),
-          prepare_shape(read_shape_file(o.gripper_file, "gripper file"))};
-}
-
 bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
 
 template <typename F>
@@ -75,32 +66,6 @@ bool try_reuse(bool force, const std::string& path, F&& check) {
   } catch (const InputError&) {
     return false;  // an unreadable or foreign file is simply redone
   }
-}
-
-SampleStageOptions sample_options(const SynthesizeOptions& o) {
-  SampleStageOptions so;
-  so.part_file = o.part_file;
-  so.gripper_file = o.gripper_file;
-  so.rotation_center = o.rotation_center;
-  so.samples = o.samples;
-  so.seed = o.seed;
-  so.nu = o.nu;
-  so.eps = o.eps;
-  so.theta_scale_factor = o.theta_scale_factor;
-  so.theta_scale = o.theta_scale;
-  so.depth_backend = o.depth_backend;
-  so.radius_bound = o.radius_bound;
-  so.quiet = o.quiet;
-  return so;
-}
-
-// The persistence stage's options of this run (refinement's rounds use them too).
-PersistenceStageOptions persistence_options(const SynthesizeOptions& o) {
-  PersistenceStageOptions po;
-  po.engine = o.engine;
-  po.min_energy = o.min_energy;
-  po.push = o.mode == "push";
-  return po;
 }
 
 // The sampling parameters this run records (sampling_parameter_text of what it would write).
@@ -467,163 +432,6 @@ void finish_timings(SynthesizeResult& res, double directions_wall, double total)
   res.timings["total"] = std::max(total, staged);
 }
 
-// ---------------------------------------------------------------------------------------
-// Step 5: output.
-
-Json cage_json(const Cage& c) {
-  Json j;
-  j["x"] = json_number(c.pose.x);
-  j["y"] = json_number(c.pose.y);
-  j["theta_deg"] = json_number(degrees(c.pose.theta));
-  j["escape_energy"] = json_number(c.escape_energy);
-  j["paper_energy"] = json_number(c.paper_energy);
-  j["void_tetrahedra"] = c.void_tetrahedra;
-  j["void_volume"] = json_number(c.void_volume);
-  j["potential"] = json_number(c.potential);
-  j["reachable"] = c.reachable;
-  return j;
-}
-
-std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
-                         const SynthesizeResult& res) {
-  const EmbeddedGeometry& g = complex.geometry;
-  Json s;
-  s["tool"] = "ebcs-synthesize";
-  s["version"] = EBCS_VERSION;
-  Json& p = s["parameters"];
-  p["part"] = o.part_file;
-  p["gripper"] = o.gripper_file;
-  p["part_file_sha256"] = g.part_file_sha256;
-  p["gripper_file_sha256"] = g.gripper_file_sha256;
-  p["part_sha256"] = g.part_sha256;
-  p["gripper_sha256"] = g.gripper_sha256;
-  p["rotation_center"] =
-      Json::array({json_number(g.rotation_center.x), json_number(g.rotation_center.y)});
-  p["rho"] = json_number(g.rho);
-  p["samples"] = o.samples;
-  p["seed"] = o.seed;
-  p["theta_scale"] = json_number(complex.complex.theta_scale);
-  p["theta_scale_factor"] = json_number(o.theta_scale_factor);
-  p["nu"] = json_number(o.nu);
-  // The eps the samples used (the relative default resolved), as samples.h5 records it.
-  const auto eps_text = complex.parameters.find("eps");
-  p["eps"] = json_number(eps_text != complex.parameters.end()
-                             ? std::strtod(eps_text->second.c_str(), nullptr)
-                             : o.eps);
-  p["u_t"] = json_number(o.min_energy);
-  p["mode"] = o.mode;
-  p["force_bound"] = json_number(o.force_bound);
-  p["refine"] = o.refine;
-  p["carve_cages"] = o.carve_cages;
-  p["engine"] = o.engine;
-  p["depth_backend"] = o.depth_backend;
-  p["radius_bound"] = o.radius_bound;
-  Json& c = s["complex"];
-  const std::array<int64_t, 4> rows = complex_rows(complex);
-  c["vertices"] = rows[0];
-  c["edges"] = rows[1];
-  c["triangles"] = rows[2];
-  c["tetrahedra"] = rows[3];
-  c["euler_characteristic"] = complex.euler_whole;
-  c["hidden_samples"] = complex.hidden_samples;
-  c["hidden_fraction"] =
-      json_number(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0);
-  s["directions"] = Json::array();
-  for (size_t r = 0; r < res.ranking.size(); ++r) {
-    const size_t k = res.ranking[r];
-    const DirectionCages& d = res.cages.directions[k];
-    Json dj;
-    dj["angle_deg"] = json_number(d.angle_deg);
-    dj["rank"] = r + 1;
-    dj["best"] = best_cage(d) ? cage_json(*best_cage(d)) : Json(nullptr);
-    dj["files"] = {{"filtration", res.runs[k].filtration_file}, {"cages", res.runs[k].cages_file}};
-    dj["cages"] = Json::array();
-    for (const Cage& cage : d.cages) dj["cages"].push_back(cage_json(cage));
-    s["directions"].push_back(std::move(dj));
-  }
-  const DirectionCages* top = res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
-  if (top && best_cage(*top)) {
-    Json b;
-    b["angle_deg"] = json_number(top->angle_deg);
-    const Json best = cage_json(*best_cage(*top));  // named: items() must not outlive it
-    for (const auto& [k, v] : best.items()) b[k] = v;
-    s["best"] = b;
-  } else {
-    s["best"] = nullptr;
-  }
-  // "reused": per stage, true when its file was reused (for every direction). With several
-  // directions, "directions" says it per direction, in angle order.
-  Json& u = s["reused"];
-  for (const auto& [k, v] : res.reused) u[k] = v;
-  if (res.runs.size() > 1) {
-    u["directions"] = Json::array();
-    for (const DirectionRun& run : res.runs)
-      u["directions"].push_back({{"angle_deg", json_number(run.angle_deg)},
-                                 {"filtration", run.filtration_reused},
-                                 {"persistence", run.persistence_reused}});
-  }
-  // "stage_files": the content hash each stage file this summary was made from records in
-  // its provenance (content_sha256 in samples.h5, complex_content_sha256 in complex.h5, ...),
-  // so a reader can check that the files beside it are those files.
-  Json& sf = s["stage_files"];
-  sf = Json::object();
-  for (const auto& [name, hash] : res.stage_hashes) sf[name] = {{"content_sha256", hash}};
-  // "refinement": what the adaptive rounds did (absent for uniform sampling and reused samples).
-  // best_energy has one value per round measured before that round's samples, then the final.
-  if (o.refine > 0 && !res.refinement.samples_per_round.empty()) {
-    const RefinementRecord& r = res.refinement;
-    Json& j = s["refinement"];
-    j["rounds"] = o.refine;
-    j["first_fraction"] = json_number(o.refine_first_fraction);
-    j["samples_per_round"] = r.samples_per_round;
-    j["attempts_per_round"] = r.attempts_per_round;
-    j["targets_per_round"] = r.targets_per_round;
-    j["best_energy"] = Json::array();
-    for (double e : r.best_energy_per_round) j["best_energy"].push_back(json_number(e));
-    const DirectionCages* top0 =
-        res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
-    const Cage* b = top0 ? best_cage(*top0) : nullptr;
-    j["best_energy"].push_back(b ? json_number(b->escape_energy) : Json(nullptr));
-  }
-  Json& t = s["timings_s"];
-  for (const auto& [k, v] : res.timings) t[k] = json_number(v);
-  return s.dump(2) + "\n";
-}
-
-std::string cages_csv(const SynthesizeResult& res) {
-  std::ostringstream csv;
-  csv << "direction_rank,angle_deg,cage_rank,x,y,theta_deg,escape_energy,paper_energy,"
-         "void_tetrahedra,void_volume,potential,reachable\n";
-  for (size_t r = 0; r < res.ranking.size(); ++r) {
-    const DirectionCages& d = res.cages.directions[res.ranking[r]];
-    for (size_t i = 0; i < d.cages.size(); ++i) {
-      const Cage& c = d.cages[i];
-      csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << ","
-          << number_text(c.pose.x) << "," << number_text(c.pose.y) << ","
-          << number_text(degrees(c.pose.theta)) << "," << number_text(c.escape_energy) << ","
-          << number_text(c.paper_energy) << "," << c.void_tetrahedra << ","
-          << number_text(c.void_volume) << "," << number_text(c.potential) << ","
-          << (c.reachable ? 1 : 0) << "\n";
-    }
-  }
-  return csv.str();
-}
-
-// Warnings that help before the run: a part that cannot fit in the gripper at all.
-void check_sizes(const SynthesizeOptions& o, const Inputs& in, SynthesizeResult& res) {
-  const BBox& b = in.gripper.box;
-  const double w = b.xmax - b.xmin, h = b.ymax - b.ymin, diagonal = std::hypot(w, h);
-  const double diameter = 2 * in.part.rho;
-  // Much larger: a part somewhat larger than the gripper's box is often caged (obj1 in the
-  // parallel jaw is); three times its diagonal is more like mixed-up units.
-  if (diameter > 3 * diagonal)
-    res.warnings.push_back(
-        "the part (bounding circle diameter " + format_number(diameter) +
-        " about its rotation centre) is much larger than the whole gripper (bounding box " +
-        format_number(w) + " x " + format_number(h) +
-        "): it can hardly be caged; check the files and their units");
-}
-
 }  // namespace
 
 void validate_options(const SynthesizeOptions& o) {
@@ -718,6 +526,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   }
   Timer total;
   SynthesizeResult res;
+  res.out_dir = o.out_dir;
   const std::vector<double> angles = synthesis_angles(o);
   // The memory a run of this size needs, told before anything is read or written (exit 2, or a
   // warning under --force). Directions run in parallel, up to the threads.
@@ -756,10 +565,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
 
   if (std::none_of(res.cages.directions.begin(), res.cages.directions.end(),
                    [](const DirectionCages& d) { return !d.cages.empty(); }))
-    res.warnings.push_back("no cage found with escape energy >= " + format_number(o.min_energy) +
-                           " in any direction; more samples (--samples, now " +
-                           std::to_string(o.samples) +
-                           ") resolve narrower voids, and a lower --min-energy keeps weaker cages");
+    res.warnings.push_back(no_cage_warning(o));
   for (size_t i = early_warnings; i < res.warnings.size(); ++i) warn(o.quiet, res.warnings[i]);
 
   if (complex_write.valid()) complex_write.get();  // written (or its error) before the summary

@@ -100,6 +100,7 @@ struct DirectionRun {
 };
 
 struct SynthesizeResult {
+  std::string out_dir;          // the folder its summary.json and cages.csv went to
   CagesFile cages;              // all directions
   std::vector<size_t> ranking;  // direction indices, best first
   std::map<std::string, double> timings;
