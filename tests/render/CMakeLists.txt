@@ -9,3 +9,8 @@ add_test(NAME render.Browser COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_r
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(render.Browser PROPERTIES LABELS "render;browser" ENVIRONMENT "${render_env}"
   TIMEOUT 900)
+# The sweep's report at 10,000 cells, on a synthetic sweep folder (no executable runs).
+add_test(NAME render.SweepReport COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_sweep_report
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(render.SweepReport PROPERTIES LABELS render ENVIRONMENT "${render_env}"
+  TIMEOUT 300)

@@ -2,7 +2,8 @@
 the npm registry (installed into the build folder on first use). For the report of a run and
 of a small sweep: no console or page errors, no network request at all, a click on a column
 header sorts the table (then a second click reverses it), and a screenshot is kept as a test
-artefact in <build>/test-artefacts/."""
+artefact in <build>/test-artefacts/. For a synthetic sweep of 300 cells: the cell table
+pages, filters and sorts over every row, not only the page shown."""
 import json
 import math
 import os
@@ -16,6 +17,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "sweep"))
 from sweep_support import run_sweep, small_config, write_config  # noqa: E402
 from test_render import render, synthesize  # noqa: E402
+import test_sweep_report as synthetic  # noqa: E402
 
 BIN = os.environ.get("EBCS_BIN_DIR", "")
 BUILD = os.path.dirname(BIN.rstrip("/")) if BIN else tempfile.gettempdir()
@@ -105,6 +107,54 @@ class Browser(unittest.TestCase):
         # Cells by best escape energy (column 7), empty cells (no cage) last.
         self.check(os.path.join(out, "report.html"), "cells", 7,
                    os.path.join(ARTEFACTS, "sweep-report.png"))
+
+    def test_sweep_report_paging(self):
+        """300 cells (a few failed, pictures for cells 0, 1 and 120): pages of 100 rows, the
+        filter and the sort apply to all rows, the inlined pictures follow their rows."""
+        out = os.path.join(self.tmp, "paging")
+        failed = {7, 150, 299}
+        rows = synthetic.synthetic_rows(parts=3, grippers=5, seeds=4, failed=failed)
+        synthetic.write_sweep(out, rows, pictures=(0, 1, 120))
+        report = os.path.join(out, "report.html")
+        synthetic.render_sweep(out)
+        with open(report) as f:
+            data = synthetic.embedded_data(f.read())
+        env = dict(os.environ, NODE_PATH=os.path.join(NODE_DIR, "node_modules"))
+        r = sh(["node", os.path.join(HERE, "browser_paging.js"), report,
+                os.path.join(ARTEFACTS, "sweep-report-paging.png"), "failed"],
+               env=env, timeout=180)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        res = json.loads(r.stdout.strip().splitlines()[-1])
+        self.assertEqual(res["consoleErrors"], [])
+        self.assertEqual(res["pageErrors"], [])
+        self.assertEqual(res["requests"], [], "the report asked the network for something")
+        st = res["steps"]
+        n, page = len(rows), synthetic.sweep_report.PAGE_ROWS
+        self.assertEqual(st["first"]["rows"], list(range(page)))
+        self.assertEqual(st["first"]["svgs"], 2)
+        self.assertIn(f"of {n} cells", st["first"]["info"])
+        self.assertEqual(st["next"]["rows"], list(range(page, 2 * page)))
+        self.assertEqual(st["next"]["svgs"], 0)  # cell 120's picture is linked, not inlined
+        self.assertEqual(st["next"]["links"], [
+            f"{synthetic.cell_dir(rows[page])}/best.svg", f"{synthetic.cell_dir(rows[page])}/report.html"])
+        self.assertEqual(st["last"]["rows"], list(range((n - 1) // page * page, n)))
+        self.assertEqual(st["back"]["rows"], list(range(page)))
+        self.assertEqual(st["back"]["svgs"], 2)
+        # The filter finds the failed cells on every page.
+        self.assertEqual(st["filtered"]["rows"], sorted(failed))
+        self.assertIn(f"{len(failed)} matching (of {n} cells)", st["filtered"]["info"])
+        self.assertEqual(st["filtered"]["links"], [rows[7]["status"].split("log: ")[1].rstrip(")")])
+        # The sort orders all rows, empty cells last either way; ties keep config order.
+        e = data["columns"].index("best_escape_energy")
+        keys = [key(r[e]) for r in data["rows"]]
+        asc = sorted(range(n), key=lambda i: (keys[i][0] == 2, keys[i], i))
+        desc = sorted((i for i in range(n) if keys[i][0] != 2),
+                      key=lambda i: (tuple(-v if isinstance(v, (int, float)) else v
+                                           for v in keys[i]), i)) + \
+            [i for i in range(n) if keys[i][0] == 2]
+        self.assertEqual(st["ascending"]["rows"], asc[:page])
+        self.assertEqual(st["descending"]["rows"], desc[:page])
+        self.assertEqual(st["descendingNext"]["rows"], desc[page:2 * page])
 
 
 if __name__ == "__main__":

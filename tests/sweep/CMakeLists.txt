@@ -16,3 +16,9 @@ add_test(NAME sweep.Slurm
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(sweep.Slurm PROPERTIES LABELS "sweep;slurm" ENVIRONMENT "${sweep_env}"
   TIMEOUT 1200 RUN_SERIAL TRUE)
+# The sweep's progress line (ebcs_sweep.progress): standard library only, no executable.
+add_test(NAME sweep.Progress
+  COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_progress
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(sweep.Progress PROPERTIES LABELS sweep
+  ENVIRONMENT "${sweep_env};PYTHONPATH=${PROJECT_SOURCE_DIR}/pipelines/sweep" TIMEOUT 300)

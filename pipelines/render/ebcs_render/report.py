@@ -64,9 +64,10 @@ def num(v, digits=5):
         return str(v)
 
 
-def page(title, body):
+def page(title, body, style=""):
+    """A self-contained page: PAGE_STYLE (and style) in its head, PAGE_SCRIPT after body."""
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            f"<title>{esc(title)}</title><style>{PAGE_STYLE}</style></head><body>"
+            f"<title>{esc(title)}</title><style>{PAGE_STYLE}{style}</style></head><body>"
             f"{body}<script>{PAGE_SCRIPT}</script></body></html>\n")
 
 
@@ -160,44 +161,15 @@ def render_run(folder, top=3, slices=True, timings=True, out=None):
 
 
 def render_sweep(out_dir):
-    """OUT/report.html: a row per cell, sortable and filterable, with its best cage picture
-    and a link to the cell's own report."""
+    """OUT/report.html: the counts, the best escape energies (parts x grippers, and per
+    direction set), the failed cells, and every cell in a paged table (sortable and
+    filterable over all rows) that links to the cell's picture and report; the first cells
+    show their best cage inline (ebcs_render.sweep_report)."""
+    from .sweep_report import SWEEP_STYLE, sweep_body
     with open(os.path.join(out_dir, "aggregate.csv")) as f:
         rows = list(csv.DictReader(f))
-    times = {}
-    tpath = os.path.join(out_dir, "timings.csv")
-    if os.path.exists(tpath):
-        with open(tpath) as f:
-            for t in csv.DictReader(f):
-                k = (t["part"], t["gripper"], t["samples"], t["seed"], t["threads"])
-                times[k] = times.get(k, 0.0) + float(t["seconds"] or 0)
-    cols = ["part", "gripper", "direction_set", "mode", "samples", "seed", "threads",
-            "best_escape_energy", "best_angle_deg", "cages", "reachable_cages"]
-    head = "".join(f'<th class="{"text" if c in ("part", "gripper", "direction_set", "mode") else ""}">'
-                   f"{esc(c)}</th>" for c in cols) + "<th>time (s)</th><th class=\"text\">best cage</th>"
-    body_rows = []
-    for r in rows:
-        cell = os.path.join("cells", r["part"], r["gripper"], r["direction_set"],
-                            f"s{r['samples']}-seed{r['seed']}-t{r['threads']}")
-        pic = os.path.join(out_dir, cell, "best.svg")
-        thumb = ""
-        if os.path.exists(pic):
-            with open(pic) as f:
-                thumb = f.read()
-        link = f'<a href="{esc(cell)}/report.html">report</a>' if os.path.exists(
-            os.path.join(out_dir, cell, "report.html")) else ""
-        tds = "".join(f'<td class="{"text" if c in ("part", "gripper", "direction_set", "mode") else ""}">'
-                      f"{esc(r[c])}</td>" for c in cols)
-        t = times.get((r["part"], r["gripper"], r["samples"], r["seed"], r["threads"]))
-        body_rows.append(f"<tr>{tds}<td>{num(t, 4) if t is not None else ''}</td>"
-                         f'<td class="text thumb">{thumb}<br>{link}</td></tr>')
     name = os.path.basename(os.path.abspath(out_dir))
-    body = (f"<h1>ebcs sweep: {esc(name)}</h1><p>{len(rows)} cells. Click a column to sort; type "
-            "to filter. Energies are certified lower bounds; time is the sum of the cell's stage "
-            "jobs (shared sampling and triangulation counted for each of its direction sets).</p>"
-            '<input class="filter" data-table="cells" placeholder="filter rows">'
-            f'<table class="sortable" id="cells"><thead><tr>{head}</tr></thead>'
-            f"<tbody>{''.join(body_rows)}</tbody></table>")
+    body, _ = sweep_body(out_dir, name, rows)
     if len({r["samples"] for r in rows}) > 1:
         # A scaling study: the paper's Fig. 7 from the sweep's own table.
         import sys
@@ -207,9 +179,9 @@ def render_sweep(out_dir):
         from .charts import scaling_charts
         rows = build_table(out_dir)
         charts = scaling_charts(rows, stages_in(rows))
-        body += ('<h2>Scaling (the paper\'s Fig. 7)</h2><div class="pics">' +
+        body += ('<h2 id="scaling">Scaling (the paper\'s Fig. 7)</h2><div class="pics">' +
                  "".join(f'<div class="pic">{c}</div>' for c in charts if c) + "</div>")
-    write(os.path.join(out_dir, "report.html"), page(f"ebcs sweep {name}", body))
+    write(os.path.join(out_dir, "report.html"), page(f"ebcs sweep {name}", body, SWEEP_STYLE))
 
 
 def render_cell(folder, best_out, top=1):

@@ -11,6 +11,7 @@ import io
 import json
 import os
 
+from .failures import read_records
 from .plan import Plan
 
 AGGREGATE_COLUMNS = [
@@ -18,7 +19,12 @@ AGGREGATE_COLUMNS = [
     "best_escape_energy", "best_angle_deg", "best_x", "best_y", "best_theta_deg",
     "best_reachable", "cages", "reachable_cages", "directions", "hidden_fraction",
     "complex_vertices", "bytes_kept", "best_escape_energy_upper",
+    # "ok", or "failed: <what happened>" with the log's path (failures.py); a failed cell
+    # has no results.
+    "status",
 ]
+FAILURE_COLUMNS = ["part", "gripper", "direction_set", "mode", "samples",
+                                        "seed", "threads", "status", "log", "cell"]
 TIMING_COLUMNS = ["stage", "part", "gripper", "samples", "seed", "threads", "direction",
                   "mode", "direction_set", "seconds", "cpu_s", "max_rss_mb"]
 CELL_KEYS = ["part", "gripper", "direction_set", "samples", "seed", "threads"]
@@ -80,7 +86,25 @@ def cell_row(plan: Plan, cell, summary: dict, out_dir: str) -> dict:
         # With verify: the proved upper bound of the best cage (a number, "none" when no
         # escape path was found); empty when not verified.
         "best_escape_energy_upper": None if best is None else best.get("escape_energy_upper"),
+        "status": "ok",
     }
+
+
+def failed_row(plan: Plan, cell, record) -> dict:
+    part, gripper, dset, samples, seed, threads = cell
+    row = {c: None for c in AGGREGATE_COLUMNS}
+    row.update({"part": part, "gripper": gripper, "direction_set": dset,
+                "mode": plan.sets[dset].mode, "samples": samples, "seed": seed,
+                "threads": threads})
+    if record is None:
+        row["status"] = "failed: no result (its job did not finish: killed, or not run yet)"
+        row["log"] = ""
+    else:
+        log = record.get("log") or ""
+        row["status"] = record["status"] + (f" (log: {log})" if log else "")
+        row["log"] = log
+    row["cell"] = Plan.cell_dir(*cell)
+    return row
 
 
 def read_benchmark(path: str):
@@ -114,6 +138,9 @@ def timing_rows(plan: Plan, out_dir: str):
 
     for (p, g, n, seed, t) in plan.runs():
         rd = Plan.run_dir(p, g, n, seed, t)
+        if plan.run_sized(n):  # one job for the whole run: all its cells
+            add("run", f"benchmarks/{rd}/run.tsv", p, g, n, seed, t)
+            continue
         if plan.refine:  # one ebcs-synthesize job per cell, then its summary
             for dset in plan.sets_of(p, g):
                 mode = plan.sets[dset].mode
@@ -149,13 +176,25 @@ def write_csv(path: str, columns, rows):
     os.replace(tmp, path)
 
 
-def write_aggregate(plan: Plan, out_dir: str):
-    rows, cage_rows = [], []
+def write_aggregate(plan: Plan, out_dir: str) -> list:
+    """Writes aggregate.csv, aggregate.json, cages.csv, timings.csv and failures.csv (the
+    failed cells; header only when none failed). A cell without summary.json is a failed
+    one. Returns the failed cells' rows."""
+    rows, cage_rows, failed = [], [], []
+    records = None
     cells = sorted(plan.cells(), key=lambda c: (c[0], c[1], c[2], c[3], c[4], c[5]))
     for cell in cells:
         cdir = os.path.join(out_dir, Plan.cell_dir(*cell))
-        with open(os.path.join(cdir, "summary.json")) as f:
-            summary = json.load(f)
+        try:
+            with open(os.path.join(cdir, "summary.json")) as f:
+                summary = json.load(f)
+        except FileNotFoundError:
+            if records is None:
+                records = read_records(out_dir)
+            row = failed_row(plan, cell, records.get(Plan.cell_dir(*cell)))
+            rows.append(row)
+            failed.append(row)
+            continue
         row = cell_row(plan, cell, summary, out_dir)
         rows.append(row)
         with open(os.path.join(cdir, "cages.csv")) as f:
@@ -175,3 +214,5 @@ def write_aggregate(plan: Plan, out_dir: str):
         "paper_energy", "void_tetrahedra", "void_volume", "potential", "reachable"])
     write_csv(os.path.join(out_dir, "cages.csv"), cage_cols, cage_rows)
     write_csv(os.path.join(out_dir, "timings.csv"), TIMING_COLUMNS, timing_rows(plan, out_dir))
+    write_csv(os.path.join(out_dir, "failures.csv"), FAILURE_COLUMNS, failed)
+    return failed

@@ -32,6 +32,70 @@ def write_atomically(path: str, text: str):
     os.replace(tmp, path)
 
 
+def finish_cell(scratch: str, cell_dir: str, bin_dir: str, threads: int, part_display: str,
+                gripper_display: str, verify=None, render_dir=None, check_reused=True) -> int:
+    """From a run folder of ebcs-synthesize (`scratch`: summary.json, cages.csv and the stage
+    files, or links to them) to the cell's folder: ebcs-verify where asked, the summary
+    without its run-dependent fields (timings.json keeps them), the pictures where asked, and
+    summary.json last. The one owner of what a cell folder holds, for a stage-wise cell and
+    for a cell of a run job alike. `verify`: (planner, time limit, cages) or None;
+    `check_reused`: the stage files must all have been reused (a stage-wise cell)."""
+    os.makedirs(cell_dir, exist_ok=True)
+    if verify:
+        vcmd = [os.path.join(bin_dir, "ebcs-verify"), scratch, "--planner", verify[0],
+                "--time-limit", verify[1], "--cages", verify[2],
+                "--threads", str(threads), "--quiet"]
+        v = subprocess.run(vcmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if v.returncode != 0:
+            sys.stderr.write(v.stdout)
+            sys.stderr.write(f"ebcs-sweep cell: ebcs-verify failed (exit {v.returncode}"
+                             f"{': a broken lower bound' if v.returncode == 4 else ''}): "
+                             f"{' '.join(vcmd)}\n")
+            return v.returncode
+    with open(os.path.join(scratch, "summary.json")) as f:
+        summary = json.load(f)
+    not_reused = [k for k, v in summary.get("reused", {}).items() if not v]
+    if check_reused and not_reused:
+        sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize recomputed {', '.join(not_reused)} "
+                         f"for {cell_dir}: the workflow's stage files do not match the cell's "
+                         "options (a bug in the sweep workflow)\n")
+        return 1
+    run = {"timings_s": summary.pop("timings_s", {}), "reused": summary.pop("reused", {}),
+           "part": summary["parameters"]["part"], "gripper": summary["parameters"]["gripper"]}
+    # Verification seconds are run-dependent like the timings: kept in timings.json.
+    vsec = []
+    for d in summary["directions"]:
+        for c in d["cages"]:
+            if "verify_seconds" in c:
+                vsec.append(c.pop("verify_seconds"))
+        if isinstance(d.get("best"), dict):
+            d["best"].pop("verify_seconds", None)
+    if vsec:
+        run["verify_seconds"] = vsec
+    summary["parameters"]["part"] = part_display
+    summary["parameters"]["gripper"] = gripper_display
+    with open(os.path.join(scratch, "cages.csv")) as f:
+        cages_csv = f.read()
+    write_atomically(os.path.join(cell_dir, "cages.csv"), cages_csv)
+    write_atomically(os.path.join(cell_dir, "timings.json"), json.dumps(run, indent=2) + "\n")
+    if render_dir:
+        # Pictures while the stage files are at hand: best.svg for the sweep's report and a
+        # light report.html (no slices, no timings: deterministic like the summary).
+        sys.path.insert(0, render_dir)
+        from ebcs_render.report import render_cell
+        with open(os.path.join(scratch, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        render_cell(scratch, os.path.join(cell_dir, "best.svg"))
+        shutil.rmtree(os.path.join(cell_dir, "render"), ignore_errors=True)
+        os.replace(os.path.join(scratch, "render"), os.path.join(cell_dir, "render"))
+        os.replace(os.path.join(scratch, "report.html"), os.path.join(cell_dir, "report.html"))
+    if os.path.exists(os.path.join(scratch, "verify.h5")):  # the escape paths (ebcs-verify)
+        os.replace(os.path.join(scratch, "verify.h5"), os.path.join(cell_dir, "verify.h5"))
+    # summary.json last: its presence means the cell is done.
+    write_atomically(os.path.join(cell_dir, "summary.json"), json.dumps(summary, indent=2) + "\n")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Write one sweep cell's summary")
     ap.add_argument("--bin", required=True)
@@ -72,60 +136,12 @@ def main(argv=None):
         sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize failed (exit {r.returncode}): "
                          f"{' '.join(cmd)}\n")
         return r.returncode
-    if a.verify_planner:
-        vcmd = [os.path.join(a.bin, "ebcs-verify"), scratch, "--planner", a.verify_planner,
-                "--time-limit", a.verify_time_limit, "--cages", a.verify_cages,
-                "--threads", str(a.threads), "--quiet"]
-        v = subprocess.run(vcmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if v.returncode != 0:
-            sys.stderr.write(v.stdout)
-            sys.stderr.write(f"ebcs-sweep cell: ebcs-verify failed (exit {v.returncode}"
-                             f"{': a broken lower bound' if v.returncode == 4 else ''}): "
-                             f"{' '.join(vcmd)}\n")
-            return v.returncode
-    with open(os.path.join(scratch, "summary.json")) as f:
-        summary = json.load(f)
-    not_reused = [k for k, v in summary.get("reused", {}).items() if not v]
-    if not_reused:
-        sys.stderr.write(f"ebcs-sweep cell: ebcs-synthesize recomputed {', '.join(not_reused)} "
-                         f"for {a.cell_dir}: the workflow's stage files do not match the cell's "
-                         "options (a bug in the sweep workflow)\n")
-        return 1
-    run = {"timings_s": summary.pop("timings_s", {}), "reused": summary.pop("reused", {}),
-           "part": summary["parameters"]["part"], "gripper": summary["parameters"]["gripper"]}
-    # Verification seconds are run-dependent like the timings: kept in timings.json.
-    vsec = []
-    for d in summary["directions"]:
-        for c in d["cages"]:
-            if "verify_seconds" in c:
-                vsec.append(c.pop("verify_seconds"))
-        if isinstance(d.get("best"), dict):
-            d["best"].pop("verify_seconds", None)
-    if vsec:
-        run["verify_seconds"] = vsec
-    summary["parameters"]["part"] = a.part_display
-    summary["parameters"]["gripper"] = a.gripper_display
-    with open(os.path.join(scratch, "cages.csv")) as f:
-        cages_csv = f.read()
-    write_atomically(os.path.join(a.cell_dir, "cages.csv"), cages_csv)
-    write_atomically(os.path.join(a.cell_dir, "timings.json"), json.dumps(run, indent=2) + "\n")
-    if a.render_dir:
-        # Pictures while the stage files are at hand: best.svg for the sweep's report and a
-        # light report.html (no slices, no timings: deterministic like the summary).
-        sys.path.insert(0, a.render_dir)
-        from ebcs_render.report import render_cell
-        with open(os.path.join(scratch, "summary.json"), "w") as f:
-            json.dump(summary, f)
-        render_cell(scratch, os.path.join(a.cell_dir, "best.svg"))
-        shutil.rmtree(os.path.join(a.cell_dir, "render"), ignore_errors=True)
-        os.replace(os.path.join(scratch, "render"), os.path.join(a.cell_dir, "render"))
-        os.replace(os.path.join(scratch, "report.html"), os.path.join(a.cell_dir, "report.html"))
-    if os.path.exists(os.path.join(scratch, "verify.h5")):  # the escape paths (ebcs-verify)
-        os.replace(os.path.join(scratch, "verify.h5"), os.path.join(a.cell_dir, "verify.h5"))
-    # summary.json last: its presence means the cell is done.
-    write_atomically(os.path.join(a.cell_dir, "summary.json"), json.dumps(summary, indent=2) + "\n")
-    shutil.rmtree(scratch, ignore_errors=True)
-    return 0
+    verify = (a.verify_planner, a.verify_time_limit, a.verify_cages) if a.verify_planner else None
+    rc = finish_cell(scratch, a.cell_dir, a.bin, a.threads, a.part_display, a.gripper_display,
+                     verify=verify, render_dir=a.render_dir, check_reused=True)
+    if rc == 0:
+        shutil.rmtree(scratch, ignore_errors=True)
+    return rc
 
 
 if __name__ == "__main__":

@@ -56,9 +56,26 @@ GENERATOR_PARAMS = {
 }
 GRID_KEYS = ("parts", "grippers", "direction_sets")
 TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "grids", "samples", "seeds", "threads",
+            "job_size",
             "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
+# Job sizing (`job_size: auto|stage|run`). A run of fewer samples than this is one `run` job
+# (sampling, triangulation, every direction of every set and every cell summary of one part x
+# gripper x samples x seed in one ebcs-synthesize --cells process); from this count on, the
+# stage-wise DAG (a sample, a triangulate and a job per distinct direction, then the cell
+# summaries), whose direction jobs run side by side. Measured (scripts/bench-sweep.sh, 2
+# cores): below it a stage job's fixed cost (process starts, stage-file writes and reads,
+# about 0.2 s a job) is a large share of the work; above it the directions dominate and the
+# stage DAG spreads them over the cores as well as one process does.
+RUN_JOBS_BELOW = 50_000
+JOB_SIZES = ("auto", "stage", "run")
+# On a cluster, the cells one submitted job holds when the config sets no cells_per_job (whole
+# small runs are packed up to it; a large run is a job of its own).
+DEFAULT_CLUSTER_CELLS_PER_JOB = 50
+# Threads of a cell when the config gives none: small cells (run jobs) one thread each, side
+# by side on all cores; large ones DEFAULT_THREADS, their directions spread over jobs too.
+SMALL_CELL_THREADS = 1
 # Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
 # resident memory at 200k samples (obj1, parallel jaw): sample 53 MB, triangulate 347 MB,
 # filtration 237 MB, persistence 381 MB (1.9 KB per sample), summary 194 MB.
@@ -120,22 +137,49 @@ class Plan:
     # their products (one grid, the top-level keys, when the config has no `grids:`).
     grids: list = field(default_factory=list)
     refine: int = 0                              # options.refine: rounds (0: uniform)
+    job_size: str = "auto"                       # auto | stage | run (RUN_JOBS_BELOW)
+    threads_given: bool = True                   # `threads` in the config (else by size)
     refine_first_fraction: str | None = None     # options.refine-first-fraction, as text
 
     # --- the grid -------------------------------------------------------------------------
     def sets_of(self, part: str, gripper: str) -> list[str]:
         """The direction sets a (part, gripper) pair is run in, in config order."""
+        cache = self.__dict__.setdefault("_sets_of", {})
+        if (part, gripper) not in cache:
+            cache[(part, gripper)] = self._sets_of_uncached(part, gripper)
+        return cache[(part, gripper)]
+
+    def _sets_of_uncached(self, part: str, gripper: str) -> list[str]:
         wanted = set()
         for parts, grippers, sets in self.grids:
             if part in parts and gripper in grippers:
                 wanted.update(sets)
         return [s for s in self.sets if s in wanted]
 
+    def run_sized(self, samples: int) -> bool:
+        """Whether a run of this many samples is one `run` job (else stage jobs). Refined
+        sweeps have their own per-cell jobs (rule `refined`)."""
+        if self.refine:
+            return False
+        if self.job_size == "auto":
+            return samples < RUN_JOBS_BELOW
+        return self.job_size == "run"
+
+    def threads_for(self, samples: int) -> list:
+        """The thread counts of the runs of this many samples: the config's, or by size."""
+        if self.threads_given:
+            return self.threads
+        return [SMALL_CELL_THREADS if self.run_sized(samples) else DEFAULT_THREADS]
+
     def runs(self):
         """(part, gripper, samples, seed, threads): one sample + triangulate each."""
-        return [r for r in itertools.product(sorted(self.parts), sorted(self.grippers),
-                                             self.samples, self.seeds, self.threads)
-                if self.sets_of(r[0], r[1])]
+        if getattr(self, "_runs", None) is None:
+            self._runs = [(p, g, n, seed, t)
+                          for p in sorted(self.parts) for g in sorted(self.grippers)
+                          if self.sets_of(p, g)
+                          for n in self.samples for seed in self.seeds
+                          for t in self.threads_for(n)]
+        return self._runs
 
     def cells(self):
         """(part, gripper, set, samples, seed, threads): one summary each."""
@@ -449,6 +493,10 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     samples = int_list("samples", None, 1)
     seeds = int_list("seeds", [1], 0)
     threads = int_list("threads", [DEFAULT_THREADS], 1)
+    job_size = config.get("job_size", "auto")
+    if job_size not in JOB_SIZES:
+        raise ConfigError(f"{where}: job_size must be one of {', '.join(JOB_SIZES)}, not "
+                          f"{job_size!r}{_near(str(job_size), JOB_SIZES)}")
 
     options = {}
     raw = config.get("options") or {}
@@ -528,7 +576,8 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 samples=samples, seeds=seeds, threads=threads, options=options,
                 keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
                 mem_mb_per_sample=mps, grids=grids, refine=refine,
-                refine_first_fraction=first_fraction)
+                refine_first_fraction=first_fraction, job_size=job_size,
+                threads_given="threads" in config)
 
 
 def _first_index(set_name, grids):

@@ -58,6 +58,7 @@ properties:
           time_limit: {type: number, exclusiveMinimum: 0}
           cages: {type: integer, minimum: 0}
   cells_per_job: {type: integer, minimum: 1}
+  job_size: {enum: [auto, stage, run]}
   mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
   ebcs_bin: {type: string}
   config_dir: {type: string}

@@ -3,9 +3,15 @@
 # failed for one job id. squeue knows live jobs; scontrol keeps ended ones for MinJobAge
 # seconds; sacct answers where accounting exists. A job no tool knows any more is failed
 # (Snakemake then reruns it or reports it; it never counts as success by accident).
+import os
 import shutil
 import subprocess
 import sys
+
+# Where a failed job's Slurm state goes (ebcs_sweep/failures.py reads it: TIMEOUT, CANCELLED,
+# NODE_FAIL, OUT_OF_MEMORY make a failed cell's status precise). Snakemake runs this script
+# in the sweep's folder.
+FAILED_LOG = os.path.join("logs", "slurm", "failed-jobs.tsv")
 
 RUNNING = {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "SUSPENDED", "REQUEUED",
            "RESIZING", "STAGE_OUT", "SIGNALING"}
@@ -43,6 +49,11 @@ def main():
         print("success")
     else:
         print("failed")
+        try:
+            with open(FAILED_LOG, "a") as f:
+                f.write(f"{job}\t{st or 'UNKNOWN'}\n")
+        except OSError:
+            pass
 
 
 if __name__ == "__main__":

@@ -1,0 +1,49 @@
+// Loads a sweep's report.html in headless Chromium (Debian's, through playwright-core) and
+// pages, filters and sorts its cell table; reports as JSON what each step shows: the rows
+// (their data-i, the cell's index in aggregate.csv), the pager's text, the pictures in the
+// table, the links of the first row, console and page errors, and every request that is not
+// the page itself. Usage: node browser_paging.js REPORT.html SCREENSHOT.png FILTER_TEXT
+const { chromium } = require('playwright-core');
+
+(async () => {
+  const [report, shot, filterText] = process.argv.slice(2);
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const page = await browser.newPage({ viewport: { width: 1300, height: 900 } });
+  const consoleErrors = [], pageErrors = [], requests = [];
+  page.on('console', m => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', e => pageErrors.push(String(e)));
+  const url = 'file://' + report;
+  page.on('request', r => { if (r.url() !== url) requests.push(r.url()); });
+  await page.goto(url, { waitUntil: 'load' });
+  const state = async () => ({
+    rows: await page.$$eval('#cells tbody tr', rs => rs.map(r => Number(r.getAttribute('data-i')))),
+    info: await page.$eval('#cells-info', e => e.textContent),
+    svgs: await page.$$eval('#cells svg', s => s.length),
+    links: await page.$$eval('#cells tbody tr:first-child a', as => as.map(a => a.getAttribute('href'))),
+  });
+  const out = { steps: {} };
+  out.steps.first = await state();
+  await page.click('#cells-next');
+  out.steps.next = await state();
+  await page.click('#cells-last');
+  out.steps.last = await state();
+  await page.click('#cells-first');
+  out.steps.back = await state();
+  await page.fill('#cells-filter', filterText);
+  out.steps.filtered = await state();
+  await page.fill('#cells-filter', '');
+  await page.click('#cells thead th:nth-child(8)');  // best_escape_energy, ascending
+  out.steps.ascending = await state();
+  await page.click('#cells thead th:nth-child(8)');  // and descending
+  out.steps.descending = await state();
+  await page.click('#cells-next');
+  out.steps.descendingNext = await state();
+  await page.screenshot({ path: shot, fullPage: false });
+  await browser.close();
+  Object.assign(out, { consoleErrors, pageErrors, requests });
+  console.log(JSON.stringify(out));
+})().catch(e => { console.error(e); process.exit(1); });
