@@ -2,7 +2,7 @@
 # one CTest test per unittest class so that they run in parallel and report apart.
 set(EBCS_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Debian's python3 (has snakemake, h5py)")
 set(sweep_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR})
-foreach(case Sweep RefinedSweep BadConfigs Failures Version Scaling SweepVerify)
+foreach(case Sweep RunJobs RefinedSweep BadConfigs Failures Version Scaling SweepVerify)
   add_test(NAME sweep.${case}
     COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_sweep.${case}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@ EBCS_SOURCE_DIR come from CTest."""
 import csv
 import glob
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -54,11 +55,13 @@ def check_cells_equal_synthesize(test, out, part, gripper, refine):
 
 
 class Sweep(unittest.TestCase):
+    """The stage-wise DAG (job_size: stage): a job per stage and distinct direction."""
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = TempDir()
         cls.root = cls.tmp.__enter__()
-        cls.config = write_config(cls.root, small_config())
+        cls.config = write_config(cls.root, small_config(job_size="stage"))
         cls.a = os.path.join(cls.root, "a")
         r = run_sweep(cls.config, cls.a, "--jobs", "2")
         if r.returncode != 0:
@@ -126,7 +129,7 @@ class Sweep(unittest.TestCase):
         self.assertEqual(job_counts(r.stdout), {}, r.stdout)
 
     def test_cell_summary_equals_ebcs_synthesize(self):
-        cfg = small_config()
+        cfg = small_config(job_size="stage")
         for cell_dir in check_cells_equal_synthesize(self, self.a, cfg["parts"][1],
                                                      cfg["grippers"][0], refine=0):
             timings = load_json(os.path.join(cell_dir, "timings.json"))
@@ -160,9 +163,9 @@ class Sweep(unittest.TestCase):
         # Two grids in one sweep: (obj1, obj3) x the jaw file x both sets, and obj3 x the
         # generated jaw x push3. Every cell is one of the full grid's, so its files must be
         # the same bytes; the generated jaw's direction 90 is pushed only (no gravity set).
-        cfg = small_config()
+        cfg = small_config(job_size="stage")
         del cfg["parts"], cfg["grippers"], cfg["direction_sets"]
-        full = small_config()
+        full = small_config(job_size="stage")
         cfg["grids"] = [
             {"parts": full["parts"], "grippers": full["grippers"][:1],
              "direction_sets": full["direction_sets"]},
@@ -195,7 +198,7 @@ class Sweep(unittest.TestCase):
         # written at all (--no-filtration-files), with keep_intermediates it is.
         for keep in (False, True):
             with TempDir() as d:
-                cfg = write_config(d, small_config(keep_intermediates=keep))
+                cfg = write_config(d, small_config(job_size="stage", keep_intermediates=keep))
                 r = run_sweep(cfg, os.path.join(d, "out"), "--dry-run", "--", "--printshellcmds")
                 self.assertEqual(r.returncode, 0, r.stdout)
                 lines = [ln for ln in r.stdout.splitlines() if "direction.sh" in ln]
@@ -205,13 +208,13 @@ class Sweep(unittest.TestCase):
 
     def test_a_change_reruns_only_what_depends_on_it(self):
         c = os.path.join(self.root, "c")
-        keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
+        keep = write_config(self.root, small_config(job_size="stage", keep_intermediates=True), "keep.yaml")
         r = run_sweep(keep, c, "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stdout[-4000:])
         self.assertEqual(len(glob.glob(os.path.join(c, "work", "**", "filtration.h5"),
                                        recursive=True)), 12)
         # A new push set: one new direction (100) per run; 60 and 90 are kept.
-        cfg = small_config(keep_intermediates=True)
+        cfg = small_config(job_size="stage", keep_intermediates=True)
         cfg["direction_sets"][1] = {"name": "push3", "mode": "push", "angles": [60, 90, 100]}
         changed = write_config(self.root, cfg, "keep.yaml")
         r = run_sweep(changed, c, "--dry-run", "--quiet")
@@ -219,24 +222,24 @@ class Sweep(unittest.TestCase):
         self.assertEqual(job_counts(r.stdout),
                          {"direction": 4, "summary": 4, "aggregate": 1, "all": 1}, r.stdout)
         # A persistence option: every direction and summary job, no sampling or triangulation.
-        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.25})
+        cfg = small_config(job_size="stage", keep_intermediates=True, options={"min-energy": 0.25})
         changed = write_config(self.root, cfg, "keep.yaml")
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout),
                          {"direction": 12, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
         # A filtration option (escape carving): the same jobs, no sampling or triangulation.
-        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.5, "carve-cages": 1})
+        cfg = small_config(job_size="stage", keep_intermediates=True, options={"min-energy": 0.5, "carve-cages": 1})
         changed = write_config(self.root, cfg, "keep.yaml")
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout),
                          {"direction": 12, "summary": 8, "aggregate": 1, "all": 1}, r.stdout)
         # A summary option: the summaries only.
-        cfg = small_config(keep_intermediates=True, options={"min-energy": 0.5, "top": 3})
+        cfg = small_config(job_size="stage", keep_intermediates=True, options={"min-energy": 0.5, "top": 3})
         changed = write_config(self.root, cfg, "keep.yaml")
         r = run_sweep(changed, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout), {"summary": 8, "aggregate": 1, "all": 1}, r.stdout)
         # Back to the original: nothing to do.
-        keep = write_config(self.root, small_config(keep_intermediates=True), "keep.yaml")
+        keep = write_config(self.root, small_config(job_size="stage", keep_intermediates=True), "keep.yaml")
         r = run_sweep(keep, c, "--dry-run", "--quiet")
         self.assertEqual(job_counts(r.stdout), {}, r.stdout)
 
@@ -358,6 +361,9 @@ class BadConfigs(unittest.TestCase):
         cfg["direction_sets"][0] = {"name": "g", "mode": "gravity", "angles": [1, 2]}
         self.refused(cfg, "'angles' does not fit mode gravity")
 
+    def test_job_size(self):
+        self.refused(small_config(job_size="tiny"), "job_size")
+
     def test_not_yaml(self):
         self.refused(None, "not valid YAML (line 3", text="name: x\nparts: [a, b\n")
 
@@ -397,21 +403,163 @@ class SweepVerify(unittest.TestCase):
 
 
 class Failures(unittest.TestCase):
-    def test_a_failing_stage_fails_the_sweep_and_names_its_log(self):
+    """A failing cell among good ones: the sweep completes, names it, exits 1, and a rerun
+    after the fix redoes only it; a job killed outright is retried (--retries) or redone."""
+
+    def statuses(self, out):
+        with open(os.path.join(out, "aggregate.csv")) as f:
+            return {(r["part"], r["direction_set"]): r["status"] for r in csv.DictReader(f)}
+
+    def test_a_failing_cell_is_recorded_and_a_rerun_redoes_only_it(self):
+        for job_size, log_name in (("run", "run.log"), ("stage", "sample.log")):
+            with self.subTest(job_size=job_size), TempDir() as d:
+                bad = os.path.join(d, "bad.wkt")
+                with open(bad, "w") as f:
+                    f.write("POLYGON((0 0, 1 0))\n")
+                good = small_config()["parts"][1]
+                cfg = small_config(parts=[good, bad], grippers=small_config()["grippers"][:1],
+                                   job_size=job_size)
+                config = write_config(d, cfg)
+                out = os.path.join(d, "out")
+                r = run_sweep(config, out, "--jobs", "2")
+                self.assertEqual(r.returncode, 1, r.stdout[-3000:])
+                log = os.path.join("logs", "work", "bad", "parallel_jaw_fig5",
+                                   f"s{SAMPLES}-seed1-t1", log_name)
+                self.assertIn(log, r.stdout)
+                with open(os.path.join(out, log)) as f:
+                    self.assertIn("bad.wkt", f.read())
+                st = self.statuses(out)
+                self.assertEqual(st[("obj3", "down")], "ok")
+                self.assertEqual(st[("obj3", "push3")], "ok")
+                for dset in ("down", "push3"):
+                    self.assertTrue(st[("bad", dset)].startswith("failed: exit 3 (bad input)"),
+                                    st)
+                    self.assertIn(f"(log: {log})", st[("bad", dset)])
+                with open(os.path.join(out, "failures.csv")) as f:
+                    failed = list(csv.DictReader(f))
+                self.assertEqual([(x["part"], x["direction_set"], x["log"]) for x in failed],
+                                 [("bad", "down", log), ("bad", "push3", log)])
+                self.assertTrue(os.path.exists(os.path.join(out, "report.html")))
+                # The fix, then the same command: only the failed cells are computed.
+                good_summary = os.path.join(out, "cells", "obj3", "parallel_jaw_fig5", "down",
+                                            f"s{SAMPLES}-seed1-t1", "summary.json")
+                before = os.stat(good_summary).st_mtime_ns
+                shutil.copy(good, bad)
+                r = run_sweep(config, out, "--jobs", "2")
+                self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+                self.assertEqual(os.stat(good_summary).st_mtime_ns, before)
+                self.assertEqual(set(self.statuses(out).values()), {"ok"})
+                with open(os.path.join(out, "failures.csv")) as f:
+                    self.assertEqual(len(list(csv.DictReader(f))), 0)
+                self.assertEqual(os.listdir(out).count("failures"), 0)
+
+    def test_a_killed_job_is_retried_or_redone_to_the_same_results(self):
         with TempDir() as d:
-            bad = os.path.join(d, "bad.wkt")
-            with open(bad, "w") as f:
-                f.write("POLYGON((0 0, 1 0))\n")
-            cfg = small_config(parts=[bad], direction_sets=[{"name": "down", "mode": "gravity"}])
-            out = os.path.join(d, "out")
-            r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
+            cfg = small_config(grippers=small_config()["grippers"][:1])
+            config = write_config(d, cfg)
+            ref = os.path.join(d, "ref")
+            self.assertEqual(run_sweep(config, ref, "--jobs", "2").returncode, 0)
+            # Every run job's first attempt is killed (SIGKILL, no failure record).
+            env = dict(os.environ, EBCS_SWEEP_TEST_KILL_ONCE=os.path.join(d, "marks1"))
+            retried = os.path.join(d, "retried")
+            r = run_sweep(config, retried, "--jobs", "2", "--retries", "1", env=env)
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            env = dict(os.environ, EBCS_SWEEP_TEST_KILL_ONCE=os.path.join(d, "marks2"))
+            redone = os.path.join(d, "redone")
+            r = run_sweep(config, redone, "--jobs", "2", env=env)
             self.assertEqual(r.returncode, 1, r.stdout[-3000:])
-            log = os.path.join(out, "logs", "work", "bad", "parallel_jaw_fig5",
-                               f"s{SAMPLES}-seed1-t1", "sample.log")
-            self.assertIn(os.path.relpath(log, out), r.stdout)
-            with open(log) as f:
-                self.assertIn("bad.wkt", f.read())
-            self.assertFalse(os.path.exists(os.path.join(out, "aggregate.csv")))
+            self.assertTrue(all(s.startswith("failed: no result") for s in
+                                self.statuses(redone).values()), self.statuses(redone))
+            r = run_sweep(config, redone, "--jobs", "2", env=env)
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            files = result_files(ref)
+            for out in (retried, redone):
+                self.assertEqual(result_files(out), files)
+                for f in files:
+                    self.assertEqual(read_bytes(os.path.join(out, f)),
+                                     read_bytes(os.path.join(ref, f)), f)
+
+
+class RunJobs(unittest.TestCase):
+    """Small cells (job_size auto below RUN_JOBS_BELOW samples): one run job per (part,
+    gripper, samples, seed, threads), the same bytes as the stage-wise jobs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = TempDir()
+        cls.root = cls.tmp.__enter__()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.__exit__(None, None, None)
+
+    def test_run_jobs_equal_stage_jobs_byte_for_byte(self):
+        auto = write_config(self.root, small_config(), "auto.yaml")
+        r = run_sweep(auto, os.path.join(self.root, "dry"), "--dry-run", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertEqual(job_counts(r.stdout), {"gripper": 1, "run": 4, "aggregate": 1, "all": 1},
+                         r.stdout)
+        run = os.path.join(self.root, "run")
+        r = run_sweep(auto, run, "--jobs", "2", "--progress-interval", "0.2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        # Progress lines in a batch log (stdout here is no terminal).
+        lines = [ln for ln in r.stdout.splitlines() if ln.startswith("ebcs-sweep: ")
+                 and "cells done" in ln]
+        self.assertTrue(lines, r.stdout[-3000:])
+        self.assertTrue(lines[-1].startswith(f"ebcs-sweep: {CELLS}/{CELLS} cells done, 0 failed"),
+                        lines[-1])
+        stage = os.path.join(self.root, "stage")
+        r = run_sweep(write_config(self.root, small_config(job_size="stage"), "stage.yaml"),
+                      stage, "--jobs", "2", "--no-progress")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        files = result_files(stage)
+        self.assertEqual(result_files(run), files)
+        self.assertGreater(len(files), CELLS)
+        for f in files:
+            self.assertEqual(read_bytes(os.path.join(run, f)), read_bytes(os.path.join(stage, f)), f)
+        with open(os.path.join(run, "timings.csv")) as f:
+            self.assertEqual({t["stage"] for t in csv.DictReader(f)}, {"run"})
+        self.assertEqual(glob.glob(os.path.join(run, "work", "**", "*.h5"), recursive=True), [])
+        cfg = small_config()
+        for cell_dir in check_cells_equal_synthesize(self, run, cfg["parts"][1],
+                                                     cfg["grippers"][0], refine=0):
+            timings = load_json(os.path.join(cell_dir, "timings.json"))
+            self.assertFalse(any(timings["reused"][k] for k in
+                                 ("samples", "complex", "filtration", "persistence")))
+        # A finished sweep has nothing left to do; a cell removed by hand is redone alone.
+        r = run_sweep(auto, run, "--dry-run", "--quiet")
+        self.assertEqual(job_counts(r.stdout), {}, r.stdout)
+        gone = os.path.join(run, "cells", "obj1", "parallel_jaw_fig5", "push3",
+                            f"s{SAMPLES}-seed1-t1")
+        shutil.rmtree(gone)
+        r = run_sweep(auto, run, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        self.assertEqual(read_bytes(os.path.join(gone, "summary.json")),
+                         read_bytes(os.path.join(stage, os.path.relpath(gone, run), "summary.json")))
+
+    def test_kept_stage_files_lie_where_the_stage_jobs_leave_them(self):
+        out = os.path.join(self.root, "keep")
+        cfg = small_config(keep_intermediates=True, parts=small_config()["parts"][1:],
+                           grippers=small_config()["grippers"][:1], render=False)
+        r = run_sweep(write_config(self.root, cfg, "keep.yaml"), out, "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        run = os.path.join(out, "work", "obj3", "parallel_jaw_fig5", f"s{SAMPLES}-seed1-t1")
+        kept = sorted(os.path.relpath(p, run) for p in
+                      glob.glob(os.path.join(run, "**", "*.h5"), recursive=True))
+        self.assertEqual(kept, ["complex.h5", "dir/a120/out/cages-push.h5",
+                                "dir/a120/out/filtration.h5", "dir/a60/out/cages-push.h5",
+                                "dir/a60/out/filtration.h5", "dir/a90/out/cages-gravity.h5",
+                                "dir/a90/out/cages-push.h5", "dir/a90/out/filtration.h5",
+                                "samples.h5"])
+
+    def test_threads_default_to_one_for_small_cells(self):
+        cfg = small_config()
+        del cfg["threads"]
+        r = run_sweep(write_config(self.root, cfg, "nothreads.yaml"),
+                      os.path.join(self.root, "nothreads"), "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertIn(f"s{SAMPLES}-seed1-t1", r.stdout)
+        self.assertNotIn(f"s{SAMPLES}-seed1-t2", r.stdout)
 
 
 class Version(unittest.TestCase):

@@ -46,11 +46,26 @@ def keep_stage_files(work: str, run_dir: str, manifest: dict):
             os.replace(os.path.join(work, f), os.path.join(out, f"cages-{mode}.h5"))
 
 
+def test_kill_once(run_dir: str):
+    """Test-only (docs/cli.md): with EBCS_SWEEP_TEST_KILL_ONCE=DIR, the first attempt of each
+    run job kills itself with SIGKILL (as the out-of-memory killer or a lost node would end
+    it, leaving no failure record); DIR remembers which runs were killed."""
+    marks = os.environ.get("EBCS_SWEEP_TEST_KILL_ONCE")
+    if not marks:
+        return
+    os.makedirs(marks, exist_ok=True)
+    mark = os.path.join(marks, run_dir.replace("/", "_"))
+    if not os.path.exists(mark):
+        open(mark, "w").close()
+        os.kill(os.getpid(), 9)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Run one sweep run job (all its cells)")
     ap.add_argument("--spec", required=True, help="the job, as JSON")
     a = ap.parse_args(argv)
     spec = json.loads(a.spec)
+    test_kill_once(spec["run_dir"])
     run_dir, cells = spec["run_dir"], spec["cells"]
     cell_dirs = [c["dir"] for c in cells]
     record, log = spec["record"], spec["log"]
