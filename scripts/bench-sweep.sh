@@ -1,5 +1,14 @@
 #!/usr/bin/env bash
-# Sweep benchmark: the paper's Fig. 5 grid (obj1..obj7 x the parallel jaw, Barrett and Zymark
+# Sweep benchmarks, side by side in one run (prints, never asserts):
+#   (a) 1,000 small cells (10 parts x 10 jaw openings x 10 direction sets, 2,000 samples)
+#       through ebcs-sweep against a plain loop of ebcs-synthesize --refine 0 over the same
+#       cells (target <= 1.15x); (b) the same at 20,000 samples (target <= 1.1x)
+#       (scripts/bench_sweep_cells.py; EBCS_BENCH_PARTS and EBCS_BENCH_OPENINGS shrink the grid);
+#   (c) the paper's Fig. 5 grid at 200k (below; target <= 1.1x);
+#   (d) the plan time and peak memory of a 10,000-cell config (targets 30 s, 1 GB).
+# EBCS_BENCH_ONLY=a,b,c,d picks the parts (default all).
+#
+# (c): the paper's Fig. 5 grid (obj1..obj7 x the parallel jaw, Barrett and Zymark
 # grippers, push M = 5 over 90 +- 45; and obj1..obj3 in the four-finger disc gripper under
 # gravity) through the workflow (ebcs-sweep, local, all cores) against the sum of one
 # ebcs-synthesize run per cell (each on all cores), measured side by side in one run; and the
@@ -23,6 +32,14 @@ jobs=$(nproc 2>/dev/null || echo 2)
 bin=$PWD/build/release/bin
 work=$(mktemp -d "${TMPDIR:-/tmp}/ebcs-bench-sweep-XXXXXX")
 [ -n "${EBCS_BENCH_KEEP:-}" ] || trap 'rm -rf "$work"' EXIT
+
+only="${EBCS_BENCH_ONLY:-a,b,c,d}"
+want() { [[ ",$only," == *",$1,"* ]]; }
+want d && /usr/bin/python3 scripts/bench_sweep_cells.py plan 10000
+want a && /usr/bin/python3 scripts/bench_sweep_cells.py cells 2000
+want b && /usr/bin/python3 scripts/bench_sweep_cells.py cells 20000
+want c || exit 0
+echo "(c) the Fig. 5 grid"
 
 /usr/bin/python3 - "$work" "$PWD/data" "$samples" "$parts" "$grippers" <<'PY'
 import sys, yaml
@@ -103,6 +120,6 @@ kept = [int(r["bytes_kept"]) for r in rows]
 print(f"cells                     {cells} (workflow: {len(rows)})")
 print(f"workflow wall time        {t_sweep:8.1f} s   (all rounds)")
 print(f"sum of ebcs-synthesize    {t_synth:8.1f} s   (all rounds)")
-print(f"ratio workflow/synthesize {t_sweep / t_synth:8.3f}   (target <= 1.15)")
+print(f"ratio workflow/synthesize {t_sweep / t_synth:8.3f}   (target <= 1.1)")
 print(f"bytes kept per cell       max {max(kept) / 2**20:.3f} MB, mean {sum(kept) / len(kept) / 2**20:.3f} MB   (target <= 10 MB)")
 PY

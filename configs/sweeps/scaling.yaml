@@ -15,3 +15,4 @@ samples: [12500, 25000, 50000, 100000, 200000, 400000]
 threads: [1, 2]
 seeds: [1, 2, 3]
 keep_intermediates: false
+job_size: stage      # per-stage times (a small run's one job would time only the whole run)

@@ -594,7 +594,7 @@ class Scaling(unittest.TestCase):
             cfg = small_config(parts=[small_config()["parts"][1]],
                                grippers=[small_config()["grippers"][0]],
                                direction_sets=[{"name": "down", "mode": "gravity"}],
-                               samples=[3000, 6000], threads=[1, 2])
+                               samples=[3000, 6000], threads=[1, 2], job_size="stage")
             out = os.path.join(d, "out")
             r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
             self.assertEqual(r.returncode, 0, r.stdout[-3000:])
