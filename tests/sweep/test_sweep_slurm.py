@@ -6,6 +6,7 @@ writes a slurm.conf into a temporary folder (no accounting; proctrack/linuxproc 
 task/none, which work in containers without cgroups), starts munged (as the munge user,
 unless one already answers), slurmctld and slurmd, and at the end stops exactly the daemons
 it started, by the pids in their pid files."""
+import csv
 import os
 import shutil
 import signal
@@ -16,8 +17,8 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sweep_support import (TempDir, read_bytes, result_files, run_sweep, small_config,  # noqa: E402
-                           write_config)
+from sweep_support import (SWEEP, TempDir, read_bytes, result_files, run_sweep,  # noqa: E402
+                           small_config, write_config)
 
 
 def sh(cmd, **kw):
@@ -184,12 +185,14 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
 
     def test_sweep_through_the_slurm_profile_equals_a_local_run(self):
         # Two (part, gripper) runs with all their stages per Slurm job.
-        cfg = write_config(self.dir, small_config(cells_per_job=2))
+        # cells_per_job 4: two runs of two cells each per submitted job.
+        cfg = write_config(self.dir, small_config(cells_per_job=4))
         local = os.path.join(self.dir, "local")
         r = run_sweep(cfg, local, "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stdout[-4000:])
         slurm = os.path.join(self.dir, "slurm")
         r = run_sweep(cfg, slurm, "--profile", "slurm", "--jobs", "4", env=self.env, timeout=900)
+        self.__class__.local = local
         logs = os.path.join(slurm, "logs", "slurm")
         if r.returncode != 0:
             tails = ""
@@ -204,6 +207,95 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
         self.assertEqual(result_files(slurm), files)
         for f in files:
             self.assertEqual(read_bytes(os.path.join(slurm, f)), read_bytes(os.path.join(local, f)), f)
+
+
+    # --- faults: a job cancelled, a job past its time limit, slurmd lost and back ---------
+    # Each sweep has one run per submitted job (cells_per_job 2: the two sets of a run), the
+    # jobs made slow by a test hook (EBCS_SWEEP_TEST_SLEEP, ebcs_sweep/run_job.py) so that the
+    # fault lands mid-run. After a plain rerun the result files equal a local run's.
+
+    def reference(self):
+        if getattr(self.__class__, "ref", None) is None:
+            ref = os.path.join(self.dir, "ref")
+            r = run_sweep(write_config(self.dir, small_config(), "ref.yaml"), ref, "--jobs", "2")
+            self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+            self.__class__.ref = ref
+        return self.ref
+
+    def running_jobs(self):
+        out = sh(["squeue", "-h", "-o", "%i %T"], env=self.env).stdout.split("\n")
+        return [ln.split()[0] for ln in out if ln.strip().endswith("RUNNING")]
+
+    def start_sweep(self, name, sleep, **cfg):
+        config = write_config(self.dir, small_config(cells_per_job=2, **cfg), f"{name}.yaml")
+        out = os.path.join(self.dir, name)
+        env = dict(self.env, EBCS_SWEEP_TEST_SLEEP=sleep)
+        p = subprocess.Popen([SWEEP, config, "--out", out, "--profile", "slurm", "--jobs", "4",
+                              "--progress-interval", "5"], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True, env=env)
+        return config, out, p
+
+    def wait_running(self, p, timeout=120):
+        deadline = time.time() + timeout
+        while time.time() < deadline and p.poll() is None:
+            jobs = self.running_jobs()
+            if jobs:
+                return jobs
+            time.sleep(0.5)
+        self.fail("no Slurm job started running")
+
+    def finish_and_rerun(self, config, out, p, expect, timeout=600):
+        try:
+            first, _ = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            self.fail("the sweep did not end after the fault")
+        with open(os.path.join(out, "failures.csv")) as f:
+            failed = list(csv.DictReader(f))
+        if expect is not None:
+            self.assertEqual(p.returncode, 1, first[-3000:])
+            self.assertTrue(failed, first[-3000:])
+            self.assertTrue(any(expect in row["status"] for row in failed),
+                            [row["status"] for row in failed])
+            self.assertIn("cells done", first)
+        r = run_sweep(config, out, "--profile", "slurm", "--jobs", "4", env=self.env,
+                      timeout=600)
+        self.assertEqual(r.returncode, 0, r.stdout[-4000:])
+        ref = self.reference()
+        files = result_files(ref)
+        self.assertEqual(result_files(out), files)
+        for f in files:
+            self.assertEqual(read_bytes(os.path.join(out, f)), read_bytes(os.path.join(ref, f)), f)
+
+    def test_fault_a_job_cancelled_mid_run(self):
+        config, out, p = self.start_sweep("cancelled", "parallel_jaw_fig5:25")
+        job = self.wait_running(p)[0]
+        time.sleep(2)
+        sh(["scancel", job], env=self.env)
+        self.finish_and_rerun(config, out, p, "cancel")
+
+    def test_fault_a_job_past_its_time_limit(self):
+        # One minute per job; the obj1 runs sleep past it, the others do not.
+        config, out, p = self.start_sweep("timeout", "obj1/:150", time_limit_min=1)
+        self.finish_and_rerun(config, out, p, "time limit")
+
+    def test_fault_slurmd_killed_and_restarted(self):
+        config, out, p = self.start_sweep("slurmd", "s6000:20")
+        self.wait_running(p)
+        pid = read_pid(os.path.join(self.dir, "slurmd.pid"))
+        os.kill(pid, signal.SIGKILL)
+        time.sleep(5)
+        r = sh(["slurmd", "-f", os.path.join(self.dir, "slurm.conf")], env=self.env)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        new = None
+        for _ in range(100):
+            new = read_pid(os.path.join(self.dir, "slurmd.pid"))
+            if new and new != pid:
+                break
+            time.sleep(0.1)
+        self.__class__.started = [x for x in self.started if x != pid] + [new]
+        # Whatever the outage did to the running jobs, a rerun completes the sweep.
+        self.finish_and_rerun(config, out, p, None)
 
 
 if __name__ == "__main__":

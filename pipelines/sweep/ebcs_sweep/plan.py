@@ -56,7 +56,7 @@ GENERATOR_PARAMS = {
 }
 GRID_KEYS = ("parts", "grippers", "direction_sets")
 TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "grids", "samples", "seeds", "threads",
-            "job_size",
+            "job_size", "time_limit_min",
             "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
             "ebcs_bin", "config_dir"}
 DEFAULT_THREADS = 2
@@ -139,6 +139,7 @@ class Plan:
     refine: int = 0                              # options.refine: rounds (0: uniform)
     job_size: str = "auto"                       # auto | stage | run (RUN_JOBS_BELOW)
     threads_given: bool = True                   # `threads` in the config (else by size)
+    time_limit_min: int | None = None            # a job's time limit (minutes; else estimated)
     refine_first_fraction: str | None = None     # options.refine-first-fraction, as text
 
     # --- the grid -------------------------------------------------------------------------
@@ -493,6 +494,9 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     samples = int_list("samples", None, 1)
     seeds = int_list("seeds", [1], 0)
     threads = int_list("threads", [DEFAULT_THREADS], 1)
+    tlim = config.get("time_limit_min")
+    if tlim is not None and (isinstance(tlim, bool) or not isinstance(tlim, int) or tlim < 1):
+        raise ConfigError(f"{where}: time_limit_min must be a whole number of minutes >= 1")
     job_size = config.get("job_size", "auto")
     if job_size not in JOB_SIZES:
         raise ConfigError(f"{where}: job_size must be one of {', '.join(JOB_SIZES)}, not "
@@ -577,7 +581,7 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
                 mem_mb_per_sample=mps, grids=grids, refine=refine,
                 refine_first_fraction=first_fraction, job_size=job_size,
-                threads_given="threads" in config)
+                threads_given="threads" in config, time_limit_min=tlim)
 
 
 def _first_index(set_name, grids):

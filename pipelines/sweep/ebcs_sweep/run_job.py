@@ -19,6 +19,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import sys
 
 from .cell import finish_cell, write_atomically
@@ -60,12 +61,32 @@ def test_kill_once(run_dir: str):
         os.kill(os.getpid(), 9)
 
 
+def test_sleep(run_dir: str):
+    """Test-only (docs/cli.md): with EBCS_SWEEP_TEST_SLEEP=TEXT:SECONDS, a run job whose run
+    folder contains TEXT first sleeps that long (a slow job, for the Slurm fault tests)."""
+    v = os.environ.get("EBCS_SWEEP_TEST_SLEEP")
+    if not v or ":" not in v:
+        return
+    text, seconds = v.rsplit(":", 1)
+    if text in run_dir:
+        import time
+        time.sleep(float(seconds))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Run one sweep run job (all its cells)")
     ap.add_argument("--spec", required=True, help="the job, as JSON")
     a = ap.parse_args(argv)
     spec = json.loads(a.spec)
+    cell_dirs = [c["dir"] for c in spec["cells"]]
+
+    def on_term(signum, frame):  # scancel or a time limit, outside ebcs-synthesize itself
+        write_record(spec["record"], cell_dirs, -signum, spec["log"])
+        os._exit(128 + signum)
+
+    signal.signal(signal.SIGTERM, on_term)
     test_kill_once(spec["run_dir"])
+    test_sleep(spec["run_dir"])
     run_dir, cells = spec["run_dir"], spec["cells"]
     cell_dirs = [c["dir"] for c in cells]
     record, log = spec["record"], spec["log"]

@@ -59,6 +59,7 @@ properties:
           cages: {type: integer, minimum: 0}
   cells_per_job: {type: integer, minimum: 1}
   job_size: {enum: [auto, stage, run]}
+  time_limit_min: {type: integer, minimum: 1}
   mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
   ebcs_bin: {type: string}
   config_dir: {type: string}
