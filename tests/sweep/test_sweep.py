@@ -481,8 +481,8 @@ class Failures(unittest.TestCase):
 
 
 class RunJobs(unittest.TestCase):
-    """Small cells (job_size auto below RUN_JOBS_BELOW samples): one run job per (part,
-    gripper, samples, seed, threads), the same bytes as the stage-wise jobs."""
+    """job_size auto (locally at any sample count): one run job per (part, gripper, samples,
+    seed, threads), the same bytes as the stage-wise jobs."""
 
     @classmethod
     def setUpClass(cls):

@@ -154,13 +154,17 @@ SelectTypeParameters=CR_Core_Memory
 ReturnToService=2
 MpiDefault=none
 MinJobAge=600
+KillWait=2
+SlurmdTimeout=10
+MessageTimeout=5
+AuthInfo=cred_expire=10
 StateSaveLocation={d}/state
 SlurmdSpoolDir={d}/spool
 SlurmctldPidFile={d}/slurmctld.pid
 SlurmdPidFile={d}/slurmd.pid
 SlurmctldLogFile={d}/logs/slurmctld.log
 SlurmdLogFile={d}/logs/slurmd.log
-SchedulerParameters=defer_batch
+SchedulerParameters=defer_batch,bf_interval=5
 NodeName={node} NodeAddr=127.0.0.1 CPUs={cpus} RealMemory={int(mem_kb / 1024 * 0.9)} State=UNKNOWN
 PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
 """)
@@ -280,10 +284,27 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
         self.finish_and_rerun(config, out, p, "time limit")
 
     def test_fault_slurmd_killed_and_restarted(self):
+        # A node lost and back: slurmd and the running jobs' processes killed (SIGKILL),
+        # slurmd started again 5 s later. Slurm finds the jobs missing and requeues them
+        # (JobRequeue's default); whatever it does, a rerun completes the sweep.
         config, out, p = self.start_sweep("slurmd", "s6000:20")
         self.wait_running(p)
         pid = read_pid(os.path.join(self.dir, "slurmd.pid"))
         os.kill(pid, signal.SIGKILL)
+        for proc in os.listdir("/proc"):
+            if not proc.isdigit():
+                continue
+            try:
+                with open(f"/proc/{proc}/cmdline", "rb") as f:
+                    cmd = f.read().replace(b"\0", b" ")
+                cwd = os.readlink(f"/proc/{proc}/cwd")
+            except OSError:
+                continue
+            if b"ebcs_sweep.run_job" in cmd and cwd == out:
+                try:
+                    os.kill(int(proc), signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
         time.sleep(5)
         r = sh(["slurmd", "-f", os.path.join(self.dir, "slurm.conf")], env=self.env)
         self.assertEqual(r.returncode, 0, r.stdout)

@@ -58,24 +58,29 @@ GRID_KEYS = ("parts", "grippers", "direction_sets")
 TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "grids", "samples", "seeds", "threads",
             "job_size", "time_limit_min",
             "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
-            "ebcs_bin", "config_dir"}
+            "ebcs_bin", "config_dir", "cluster"}
 DEFAULT_THREADS = 2
-# Job sizing (`job_size: auto|stage|run`). A run of fewer samples than this is one `run` job
-# (sampling, triangulation, every direction of every set and every cell summary of one part x
-# gripper x samples x seed in one ebcs-synthesize --cells process); from this count on, the
-# stage-wise DAG (a sample, a triangulate and a job per distinct direction, then the cell
-# summaries), whose direction jobs run side by side. Measured (scripts/bench-sweep.sh, 2
-# cores): below it a stage job's fixed cost (process starts, stage-file writes and reads,
-# about 0.2 s a job) is a large share of the work; above it the directions dominate and the
-# stage DAG spreads them over the cores as well as one process does.
-RUN_JOBS_BELOW = 50_000
+# Job sizing (`job_size: auto|stage|run`). A `run` job computes a whole run (part x gripper x
+# samples x seed x threads: sampling, triangulation, every direction of every set, every cell
+# summary) in one ebcs-synthesize --cells process (ebcs_sweep/run_job.py); stage jobs are
+# the stage-wise DAG (a sample, a triangulate and a job per distinct direction, then the cell
+# summaries). Measured (2 cores, --jobs 2, 3 direction sets: docs/design.md, "Sweeps: jobs
+# sized to the work"), run jobs take 0.36-0.66x the stage jobs' wall time at 20k-200k samples,
+# even for a single run at 200k (its directions run side by side in the one process): the
+# stage jobs pay process starts and the complex written once and read once per direction.
+# So `auto` is run jobs everywhere, except on a cluster (ebcs-sweep --profile) from
+# CLUSTER_STAGE_JOBS_FROM samples on, where the stage DAG spreads one large run's directions
+# over several nodes. A stage DAG also redoes only new directions after a config change.
+CLUSTER_STAGE_JOBS_FROM = 200_000
 JOB_SIZES = ("auto", "stage", "run")
-# On a cluster, the cells one submitted job holds when the config sets no cells_per_job (whole
-# small runs are packed up to it; a large run is a job of its own).
+# On a cluster, the cells one submitted job holds when the config sets no cells_per_job and
+# every run is small (whole runs are packed up to it; otherwise a run is a job of its own).
 DEFAULT_CLUSTER_CELLS_PER_JOB = 50
-# Threads of a cell when the config gives none: small cells (run jobs) one thread each, side
-# by side on all cores; large ones DEFAULT_THREADS, their directions spread over jobs too.
+# Threads of a cell when the config gives none: small cells (under SMALL_CELL_SAMPLES) one
+# thread each, jobs side by side filling the cores; large ones DEFAULT_THREADS. By samples
+# only, so that a cell's folder (t<threads>) names the same cell on every machine.
 SMALL_CELL_THREADS = 1
+SMALL_CELL_SAMPLES = 50_000
 # Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
 # resident memory at 200k samples (obj1, parallel jaw): sample 53 MB, triangulate 347 MB,
 # filtration 237 MB, persistence 381 MB (1.9 KB per sample), summary 194 MB.
@@ -137,7 +142,8 @@ class Plan:
     # their products (one grid, the top-level keys, when the config has no `grids:`).
     grids: list = field(default_factory=list)
     refine: int = 0                              # options.refine: rounds (0: uniform)
-    job_size: str = "auto"                       # auto | stage | run (RUN_JOBS_BELOW)
+    job_size: str = "auto"                       # auto | stage | run (see above)
+    cluster: bool = False                        # on a cluster (ebcs-sweep --profile)
     threads_given: bool = True                   # `threads` in the config (else by size)
     time_limit_min: int | None = None            # a job's time limit (minutes; else estimated)
     refine_first_fraction: str | None = None     # options.refine-first-fraction, as text
@@ -163,14 +169,14 @@ class Plan:
         if self.refine:
             return False
         if self.job_size == "auto":
-            return samples < RUN_JOBS_BELOW
+            return not (self.cluster and samples >= CLUSTER_STAGE_JOBS_FROM)
         return self.job_size == "run"
 
     def threads_for(self, samples: int) -> list:
         """The thread counts of the runs of this many samples: the config's, or by size."""
         if self.threads_given:
             return self.threads
-        return [SMALL_CELL_THREADS if self.run_sized(samples) else DEFAULT_THREADS]
+        return [SMALL_CELL_THREADS if samples < SMALL_CELL_SAMPLES else DEFAULT_THREADS]
 
     def runs(self):
         """(part, gripper, samples, seed, threads): one sample + triangulate each."""
@@ -581,7 +587,8 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
                 mem_mb_per_sample=mps, grids=grids, refine=refine,
                 refine_first_fraction=first_fraction, job_size=job_size,
-                threads_given="threads" in config, time_limit_min=tlim)
+                threads_given="threads" in config, time_limit_min=tlim,
+                cluster=bool(config.get("cluster", False)))
 
 
 def _first_index(set_name, grids):
