@@ -165,7 +165,37 @@ def plan_bench(cells):
         jobs = re.search(r"total\s+(\d+)", p.stdout)
         print(f"    dry run of the whole DAG ({jobs.group(1) if jobs else '?'} jobs): {dt:.1f} s, "
               f"peak {int(peak) / 1024:.0f} MB (targets: 30 s, 1 GB)" if peak.isdigit() else
-              f"    dry run: {dt:.1f} s (exit {p.returncode})")
+              f"    dry run: {dt:.1f} s (exit {p.returncode})", flush=True)
+        # The aggregate and the report of that many finished cells: every cell folder holds
+        # one real cell's summary.json and cages.csv (one direct run at 2,000 samples).
+        one = os.path.join(work, "one")
+        subprocess.run([os.path.join(BIN, "ebcs-synthesize"), "--part", parts[0], "--gripper",
+                        os.path.join(ROOT, "data", "grippers", "parallel_jaw_fig5.wkt"),
+                        "--samples", "2000", "--mode", "push", "--directions", "5",
+                        "--refine", "0", "--quiet", "--out", one], check=True,
+                       stdout=subprocess.DEVNULL)
+        out = os.path.join(work, "out")
+        summary, cages = (open(os.path.join(one, f)).read() for f in ("summary.json", "cages.csv"))
+        code = ("import sys, os, time; sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[2]);"
+                "from ebcs_sweep import plan as pm; from ebcs_sweep.aggregate import write_aggregate;"
+                "from ebcs_render.report import render_sweep;"
+                "c = pm.load_yaml(sys.argv[3]); p = pm.build_plan(c, sys.argv[3]); out = sys.argv[4];"
+                "s = open(sys.argv[5]).read(); g = open(sys.argv[6]).read()\n"
+                "for cell in p.cells():\n"
+                "    d = os.path.join(out, pm.Plan.cell_dir(*cell)); os.makedirs(d, exist_ok=True)\n"
+                "    open(os.path.join(d, 'summary.json'), 'w').write(s); open(os.path.join(d, 'cages.csv'), 'w').write(g)\n"
+                "t = time.monotonic(); write_aggregate(p, out); a = time.monotonic() - t\n"
+                "t = time.monotonic(); render_sweep(out); r = time.monotonic() - t\n"
+                "print(a, r, os.path.getsize(os.path.join(out, 'report.html')))")
+        open(os.path.join(work, "summary.tmpl"), "w").write(summary)
+        open(os.path.join(work, "cages.tmpl"), "w").write(cages)
+        r = subprocess.run(["/usr/bin/python3", "-c", code, os.path.join(ROOT, "pipelines", "sweep"),
+                            os.path.join(ROOT, "pipelines", "render"), cfg, out,
+                            os.path.join(work, "summary.tmpl"), os.path.join(work, "cages.tmpl")],
+                           stdout=subprocess.PIPE, text=True, check=True)
+        agg, rep, size = r.stdout.split()
+        print(f"    aggregate of {got} finished cells {float(agg):.1f} s, sweep report "
+              f"{float(rep):.1f} s ({int(size) / 2**20:.1f} MB)", flush=True)
 
 
 if __name__ == "__main__":
