@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -796,6 +797,91 @@ TEST(Synthesize, BadInputsExit3NamingTheFile) {
   expect_bad_input(per + complex + " " + b + "/filtration-0.h5" + out, b + "/filtration-0.h5");
   // Nothing was written for any refused input.
   EXPECT_FALSE(test::file_exists(dir.file("out.h5")));
+}
+
+}  // namespace
+}  // namespace ebcs
+
+namespace ebcs {
+namespace {
+
+// ebcs-synthesize --cells: several direction sets from one complex, each cell's files those of
+// a run of its options (timings and reuse flags aside), and the refusals.
+TEST(Synthesize, CellsEqualRunsOfTheirOptions) {
+  test::TempDir dir;
+  const int64_t n = 4000;
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"down", "--mode gravity --direction 90"},
+      {"push3", "--mode push --directions 3 --angle-limit 30 --center 90"},
+      {"three", "--mode push --angles 60,90,120"},
+      {"side", "--mode gravity --direction 60"}};
+  nlohmann::json cells = nlohmann::json::object();
+  cells["cells"] = nlohmann::json::array();
+  for (const auto& [name, flags] : sets) {
+    nlohmann::json args = nlohmann::json::array();
+    std::istringstream words(flags);
+    for (std::string w; words >> w;) args.push_back(w);
+    cells["cells"].push_back({{"out", dir.file("cells/" + name)}, {"args", args}});
+  }
+  const std::string file = dir.file("cells.json");
+  test::write_file(file, cells.dump());
+  auto r = synthesize(obj1_jaw_args(dir.file("work"), n) + " --refine 0 --threads 2 --cells " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto summary = [](const std::string& d) {
+    auto s = nlohmann::json::parse(test::read_file(d + "/summary.json"));
+    s.erase("timings_s");
+    s.erase("reused");
+    return s;
+  };
+  for (const auto& [name, flags] : sets) {
+    SCOPED_TRACE(name);
+    const std::string single = dir.file("single/" + name);
+    r = synthesize(obj1_jaw_args(single, n) + " --refine 0 --threads 1 " + flags);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(test::read_file(dir.file("cells/" + name) + "/cages.csv"),
+              test::read_file(single + "/cages.csv"));
+    EXPECT_EQ(summary(dir.file("cells/" + name)), summary(single));
+  }
+  // One filtration per distinct direction (90, 60, 120), the persistence per mode asked.
+  const auto manifest = nlohmann::json::parse(test::read_file(dir.file("work/cells.json")));
+  ASSERT_EQ(manifest["directions"].size(), 3u);
+  EXPECT_EQ(manifest["directions"][0]["cages"].size(), 2u);  // 90: gravity and push
+  EXPECT_EQ(manifest["directions"][1]["cages"].size(), 2u);  // 60: push and gravity
+  EXPECT_EQ(manifest["directions"][2]["cages"].size(), 1u);  // 120: push
+  for (const auto& d : manifest["directions"]) {
+    EXPECT_TRUE(fs::exists(dir.file("work/") + d["filtration"].get<std::string>()));
+    for (const auto& [mode, f] : d["cages"].items())
+      EXPECT_TRUE(fs::exists(dir.file("work/") + f.get<std::string>())) << mode;
+  }
+  ASSERT_EQ(manifest["cells"].size(), sets.size());
+  EXPECT_EQ(manifest["cells"][1]["files"]["cages-2.h5"], "cages-push-d2.h5");
+
+  // Refusals: refined sampling, directions on the command line, two cells in one folder, a
+  // cell's bad option (usage, 2), a file that is not a cells file (bad input, 3).
+  const std::string base = obj1_jaw_args(dir.file("work2"), n) + " --cells " + file;
+  r = synthesize(base + " --refine 1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--cells needs uniform sampling"), std::string::npos) << r.output;
+  r = synthesize(base + " --refine 0 --mode push");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const std::string twice = dir.file("twice.json"), bad = dir.file("bad.json"),
+                    junk = dir.file("junk.json");
+  test::write_file(twice, "{\"cells\": [{\"out\": \"" + dir.file("x") + "\"}, {\"out\": \"" +
+                              dir.file("x") + "\"}]}");
+  test::write_file(bad, "{\"cells\": [{\"out\": \"" + dir.file("y") +
+                            "\", \"args\": [\"--mode\", \"gravity\", \"--angles\", \"60\"]}]}");
+  test::write_file(junk, "[1, 2");
+  r = synthesize(obj1_jaw_args(dir.file("work2"), n) + " --refine 0 --cells " + twice);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("two cells write into"), std::string::npos) << r.output;
+  r = synthesize(obj1_jaw_args(dir.file("work2"), n) + " --refine 0 --cells " + bad);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cell 1"), std::string::npos) << r.output;
+  r = synthesize(obj1_jaw_args(dir.file("work2"), n) + " --refine 0 --cells " + junk);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(junk), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.file("work2")));
+  EXPECT_FALSE(fs::exists(dir.file("x")));
 }
 
 }  // namespace

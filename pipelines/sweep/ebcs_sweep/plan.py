@@ -588,7 +588,8 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 mem_mb_per_sample=mps, grids=grids, refine=refine,
                 refine_first_fraction=first_fraction, job_size=job_size,
                 threads_given="threads" in config, time_limit_min=tlim,
-                cluster=bool(config.get("cluster", False)))
+                # --config cluster=true arrives as text
+                cluster=str(config.get("cluster", False)).lower() in ("1", "true", "yes"))
 
 
 def _first_index(set_name, grids):

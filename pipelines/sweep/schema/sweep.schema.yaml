@@ -63,7 +63,7 @@ properties:
   mem_mb_per_sample: {type: number, exclusiveMinimum: 0}
   ebcs_bin: {type: string}
   config_dir: {type: string}
-  cluster: {type: boolean}   # set by ebcs-sweep --profile (job sizing), not by hand
+  cluster: {type: [boolean, string, integer]}   # set by ebcs-sweep --profile (job sizing)
 definitions:
   parts:
     type: array
