@@ -552,6 +552,33 @@ class RunJobs(unittest.TestCase):
                                 "dir/a90/out/cages-push.h5", "dir/a90/out/filtration.h5",
                                 "samples.h5"])
 
+    def test_on_a_terminal_the_progress_line_is_the_display(self):
+        import pty
+        cfg = small_config(parts=small_config()["parts"][1:], grippers=small_config()["grippers"][:1],
+                           render=False)
+        out = os.path.join(self.root, "tty")
+        master, slave = pty.openpty()
+        p = subprocess.Popen([SWEEP, write_config(self.root, cfg, "tty.yaml"), "--out", out,
+                              "--jobs", "2"], stdin=slave, stdout=slave, stderr=slave)
+        os.close(slave)
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:
+                break
+            if not chunk:
+                break
+            seen += chunk
+        os.close(master)
+        self.assertEqual(p.wait(), 0, seen[-2000:])
+        text = seen.decode(errors="replace")
+        self.assertIn("\r", text)
+        self.assertIn("ebcs-sweep: 2/2 cells done, 0 failed", text)
+        self.assertNotIn("Select jobs to execute", text)  # Snakemake's lines: in the log
+        with open(os.path.join(out, "logs", "snakemake.log")) as f:
+            self.assertIn("Select jobs to execute", f.read())
+
     def test_threads_default_to_one_for_small_cells(self):
         cfg = small_config()
         del cfg["threads"]
