@@ -343,7 +343,7 @@ def sweep_body(out_dir, name, rows):
             f"samples {', '.join(samples)}; {len(seeds)} seed{'s' if len(seeds) != 1 else ''}; "
             f"threads {', '.join(threads)}.")
     if total_s:
-        grid += f" The stage jobs took {duration(total_s)} in all."
+        grid += f" The jobs took {duration(total_s)} in all."
 
     sections = []
     if parts and grippers:
@@ -412,8 +412,8 @@ def sweep_body(out_dir, name, rows):
         "match); both apply to all rows. The first "
         f"{min(n, THUMBNAILS)} cells (config order) show their best cage; every cell links to "
         "its picture and report. Energies are certified lower bounds; time is the sum of the "
-        "cell's stage jobs (shared sampling and triangulation counted for each of its direction "
-        "sets).</p>"
+        "jobs of the cell's run (its run job, or its stage jobs; the shared work is counted for "
+        "each of its direction sets).</p>"
         '<input class="cell-filter" id="cells-filter" placeholder="filter rows (all pages)" '
         'style="margin:4px 0 8px 0;padding:3px;width:320px">'
         f'<div class="pager" id="cells-pager"><noscript>The first {first} of {n} cells; '
