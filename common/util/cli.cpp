@@ -409,7 +409,9 @@ void add_common_options(CLI::App& app, CommonOptions& common) {
   app.add_flag("--quiet,-q", common.quiet,
                "No progress, notes or warnings on stderr (results still go to stdout; errors "
                "are always reported)");
-  app.footer("Exit codes: 0 ok, 1 failure, 2 usage error, 3 bad input.");
+  app.footer(
+      "Exit codes: 0 ok, 1 failure, 2 usage error, 3 bad input, 4 a broken lower bound "
+      "(ebcs-verify, ebcs-synthesize --verify).");
 }
 
 int run_cli(CLI::App& app, const CommonOptions& common, int argc, char** argv,
