@@ -650,6 +650,26 @@ class Scaling(unittest.TestCase):
             self.assertNotEqual(by[("6000", "1")], "", "no cage at 6000 samples")
             self.assertAlmostEqual(float(rows[2]["ratio_to_largest_mean"]), 1.0)
 
+    def test_a_sweep_of_run_jobs_times_each_run(self):
+        with TempDir() as d:
+            cfg = small_config(parts=[small_config()["parts"][1]],
+                               grippers=[small_config()["grippers"][0]],
+                               direction_sets=[{"name": "down", "mode": "gravity"}],
+                               samples=[3000, 6000], render=True)
+            out = os.path.join(d, "out")
+            r = run_sweep(write_config(d, cfg), out, "--jobs", "2")
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            with open(os.path.join(out, "report.html")) as f:
+                self.assertIn('id="fig7-time"', f.read())
+            script = os.path.join(SRC, "scripts", "sweep-scaling-table.py")
+            r = subprocess.run([sys.executable, script, out], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            self.assertIn("run_s", r.stdout)
+            with open(os.path.join(out, "scaling.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertTrue(all(float(r["run_s"]) > 0 for r in rows), rows)
+
     def test_bundled_sweep_configs_are_valid(self):
         sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
         from ebcs_sweep import plan as planmod

@@ -21,14 +21,20 @@ STAGES = ["sample", "triangulate", "direction", "summary"]
 # A refined sweep (options.refine >= 1) runs one `refined` job per cell in place of the first
 # three.
 REFINED_STAGES = ["refined", "summary"]
-ALL_STAGES = STAGES[:-1] + REFINED_STAGES  # the columns of scaling.csv
+# A sweep of run jobs (job_size auto or run) times each run as a whole: one `run` job per
+# (part, gripper, samples, seed, threads); configs/sweeps/scaling.yaml asks for stage jobs.
+RUN_STAGES = ["run"]
+ALL_STAGES = STAGES[:-1] + REFINED_STAGES + RUN_STAGES  # the columns of scaling.csv
 
 
 def stages_in(rows):
-    """The stages a table's rows have times for: STAGES, or REFINED_STAGES for a refined sweep."""
-    if rows and all(r.get("sample_s") is None for r in rows) and \
-            any(r.get("refined_s") is not None for r in rows):
-        return REFINED_STAGES
+    """The stages a table's rows have times for: STAGES, REFINED_STAGES for a refined sweep,
+    RUN_STAGES for a sweep of run jobs."""
+    if rows and all(r.get("sample_s") is None for r in rows):
+        if any(r.get("refined_s") is not None for r in rows):
+            return REFINED_STAGES
+        if any(r.get("run_s") is not None for r in rows):
+            return RUN_STAGES
     return STAGES
 
 
