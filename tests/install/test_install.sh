@@ -39,6 +39,26 @@ echo "$out" | grep -Eq "^samples $samples, tetrahedra [0-9]+, direction 90 deg, 
 echo "$out" | grep -Eq '^best cage: x -?[0-9.]+ y -?[0-9.]+ theta [0-9.]+ escape energy ([0-9.]+|inf)$' \
   || fail "the example printed no cage"
 
+# A consumer whose project() enables only CXX (FindHDF5 needs C: ebcsConfig.cmake enables it).
+mkdir -p "$tmp/cxxonly"
+cat >"$tmp/cxxonly/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.16)
+project(downstream CXX)
+find_package(ebcs REQUIRED)
+add_executable(tiny tiny.cpp)
+target_link_libraries(tiny PRIVATE ebcs::io)
+CMAKE
+cat >"$tmp/cxxonly/tiny.cpp" <<'CPP'
+#include <cstdio>
+#include "common/io/sha256.h"
+int main() { std::printf("%s\n", ebcs::sha256_hex("abc").c_str()); }
+CPP
+cmake -S "$tmp/cxxonly" -B "$tmp/cxxonly/build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release >"$tmp/cxxonly.log" 2>&1 || { cat "$tmp/cxxonly.log"; fail "configure a CXX-only consumer"; }
+cmake --build "$tmp/cxxonly/build" >>"$tmp/cxxonly.log" 2>&1 || { cat "$tmp/cxxonly.log"; fail "build a CXX-only consumer"; }
+[ "$("$tmp/cxxonly/build/tiny")" = "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad" ] \
+  || fail "the CXX-only consumer's program"
+
 # pkg-config: flags that compile and link a program on the library.
 export PKG_CONFIG_PATH=$prefix/lib/pkgconfig
 flags=$(pkg-config --cflags --libs ebcs) || fail "pkg-config --cflags --libs ebcs"
