@@ -13,7 +13,6 @@
 #include "common/cages/ranking.h"
 #include "common/io/atomic_output.h"
 #include "common/io/output_folder.h"
-#include "common/io/sha256.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
@@ -21,7 +20,6 @@
 #include "common/util/timer.h"
 #include "pipelines/synthesize/steps.h"
 #include "pipelines/synthesize/summary.h"
-#include "stages/filtration/filtration_stage.h"
 #include "stages/triangulate/triangulate_stage.h"
 
 namespace ebcs {
@@ -140,14 +138,10 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   // Sampling and triangulation, as a run with --refine 0 does them (samples_step).
   Timer t;
   SampleSet samples = sample_poses(in.part, in.gripper, sample_options(base));
-  samples.geometry.part_file_sha256 = sha256_file_hex(base.part_file);
-  samples.geometry.gripper_file_sha256 = sha256_file_hex(base.gripper_file);
+  record_input_files(base, samples);
   write_samples(dir + "/samples.h5", samples);
   out.timings["sampling"] = t.seconds();
-  if (int64_t(samples.size()) < base.samples)
-    out.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " +
-                           std::to_string(base.samples) +
-                           " samples asked for (the attempt limit was reached)");
+  if (auto w = kept_fewer_warning(base, samples)) out.warnings.push_back(*w);
   const std::string samples_hash = samples_content_sha256(samples);
   TriangulateStageOptions to;
   to.quiet = base.quiet;
@@ -171,11 +165,7 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   tbb::parallel_for(size_t(0), dirs.size(), [&](size_t k) {
     Direction& d = dirs[k];
     Timer tf;
-    FiltrationStageOptions fo;
-    fo.angles_deg = {d.angle_deg};
-    fo.force = base.force_bound;
-    fo.carve_cages = base.carve_cages;
-    FiltrationFile ff = run_filtration_stage(complex, fo);
+    FiltrationFile ff = direction_filtration(complex, base, d.angle_deg);
     d.filtration_hash =
         filtration_content_sha256(complex_hash, {d.angle_deg}, base.force_bound, base.carve_cages);
     complex_write.get();  // rethrows its error
@@ -186,13 +176,8 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
       if (!d.mode[m]) continue;
       SynthesizeOptions mo = base;
       mo.mode = kModes[m];
-      const PersistenceStageOptions po = persistence_options(mo);
-      CagesFile cf;
-      cf.filtration_content_sha256 = d.filtration_hash;
-      cf.parameters = persistence_parameter_text(po);
-      cf.threads = int64_t(threads);
-      cf.directions.push_back(
-          run_persistence_direction(complex, ff.directions[0], *checker, po, &cf.timings));
+      CagesFile cf = direction_cages(complex, ff.directions[0], *checker,
+                                     persistence_options(mo), d.filtration_hash);
       d.cages_hash[m] = cages_content_sha256(cf);
       write_cages(dir + "/" + d.cages_file[m], cf);
       d.cages[m] = std::move(cf.directions[0]);
@@ -204,14 +189,10 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   });
   bar.finish();
   complex_write.get();
-  // Stage times that add up to the directions' wall time (as finish_timings shares them).
   {
-    const double wall = t.seconds();
     double f = 0, p = 0;
     for (const Direction& d : dirs) f += d.timings.at("filtration"), p += d.timings.at("persistence");
-    const double scale = f + p > wall && f + p > 0 ? wall / (f + p) : 1.0;
-    out.timings["filtration"] = f * scale;
-    out.timings["persistence"] = p * scale;
+    add_direction_timings(out.timings, f, p, t.seconds());
   }
 
   // Each cell: what a run of its options into a folder of its own would write.
@@ -230,10 +211,7 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
     manifest["directions"].push_back(std::move(dj));
   }
   manifest["cells"] = Json::array();
-  double staged = 0;
-  for (const auto& [k, v] : out.timings) staged += v;
-  out.timings["other"] = std::max(0.0, total.seconds() - staged);
-  out.timings["total"] = std::max(total.seconds(), staged);
+  add_total_timings(out.timings, total.seconds());
   for (size_t i = 0; i < opts.size(); ++i) {
     const SynthesizeOptions& o = opts[i];
     const int m = mode_index(o.mode);

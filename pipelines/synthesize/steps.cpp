@@ -1,8 +1,12 @@
 #include "pipelines/synthesize/steps.h"
 
+#include <tbb/global_control.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "common/geometry/shape_io.h"
+#include "common/io/sha256.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
@@ -51,6 +55,53 @@ void check_sizes(const SynthesizeOptions& o, const Inputs& in, SynthesizeResult&
         " about its rotation centre) is much larger than the whole gripper (bounding box " +
         format_number(w) + " x " + format_number(h) +
         "): it can hardly be caged; check the files and their units");
+}
+
+void record_input_files(const SynthesizeOptions& o, SampleSet& samples) {
+  samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
+  samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
+}
+
+std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const SampleSet& samples) {
+  if (int64_t(samples.size()) >= o.samples) return std::nullopt;
+  return "kept " + std::to_string(samples.size()) + " of the " + std::to_string(o.samples) +
+         " samples asked for (the attempt limit was reached)";
+}
+
+FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
+                                    double angle_deg) {
+  FiltrationStageOptions fo;
+  fo.angles_deg = {angle_deg};
+  fo.force = o.force_bound;
+  fo.carve_cages = o.carve_cages;
+  return run_filtration_stage(complex, fo);
+}
+
+CagesFile direction_cages(const ComplexFile& complex, const Filtration& filtration,
+                          const CollisionChecker& checker, const PersistenceStageOptions& po,
+                          const std::string& filtration_hash) {
+  CagesFile out;
+  out.filtration_content_sha256 = filtration_hash;
+  out.parameters = persistence_parameter_text(po);
+  out.threads =
+      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  out.directions.push_back(run_persistence_direction(complex, filtration, checker, po, &out.timings));
+  return out;
+}
+
+void add_direction_timings(std::map<std::string, double>& timings, std::optional<double> f,
+                           std::optional<double> p, double directions_wall) {
+  const double sum = f.value_or(0) + p.value_or(0);
+  const double scale = sum > directions_wall && sum > 0 ? directions_wall / sum : 1.0;
+  if (f) timings["filtration"] = *f * scale;
+  if (p) timings["persistence"] = *p * scale;
+}
+
+void add_total_timings(std::map<std::string, double>& timings, double total) {
+  double staged = 0;
+  for (const auto& [k, v] : timings) staged += v;
+  timings["other"] = std::max(0.0, total - staged);
+  timings["total"] = std::max(total, staged);
 }
 
 }  // namespace ebcs

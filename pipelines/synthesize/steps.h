@@ -2,7 +2,12 @@
 // The steps a synthesis run shares with a multi-cell run (cells.h): its inputs, and the
 // options it hands to the stage functions. One owner, so that a cell computes exactly what a
 // run of its options computes.
+#include <map>
+#include <optional>
+#include <string>
+
 #include "pipelines/synthesize/synthesize.h"
+#include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
 
@@ -25,5 +30,29 @@ PersistenceStageOptions persistence_options(const SynthesizeOptions& o);
 // Warnings that help before the run (a part that cannot fit in the gripper at all), added to
 // res.warnings.
 void check_sizes(const SynthesizeOptions& o, const Inputs& in, SynthesizeResult& res);
+
+// What a run's samples record of its input files (their sha256), set on `samples`.
+void record_input_files(const SynthesizeOptions& o, SampleSet& samples);
+
+// The warning of a run that kept fewer samples than asked for, if it did.
+std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const SampleSet& samples);
+
+// One direction's filtration, as a run with options `o` computes it.
+FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
+                                    double angle_deg);
+
+// One direction's cages file from its filtration (`filtration_hash`: the filtration's content
+// hash, which the cages record as their provenance).
+CagesFile direction_cages(const ComplexFile& complex, const Filtration& filtration,
+                          const CollisionChecker& checker, const PersistenceStageOptions& po,
+                          const std::string& filtration_hash);
+
+// Adds "filtration" and "persistence" to `timings`: the directions' summed stage times, shared
+// in proportion when they exceed the directions' wall time (the directions run in parallel).
+void add_direction_timings(std::map<std::string, double>& timings, std::optional<double> f,
+                           std::optional<double> p, double directions_wall);
+
+// Adds "other" (the run's wall time `total` less its stage times) and "total" to `timings`.
+void add_total_timings(std::map<std::string, double>& timings, double total);
 
 }  // namespace ebcs

@@ -189,17 +189,12 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   } else {
     samples = sample_poses(in.part, in.gripper, so);
   }
-  samples.geometry.part_file_sha256 = sha256_file_hex(o.part_file);
-  samples.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
+  record_input_files(o, samples);
   guard.before_change();
   write_samples(path, samples);
   res.refinement = samples.refinement;
   res.timings["sampling"] = t.seconds();
-  if (int64_t(samples.size()) < o.samples) {
-    res.warnings.push_back("kept " + std::to_string(samples.size()) + " of the " +
-                           std::to_string(o.samples) +
-                           " samples asked for (the attempt limit was reached)");
-  }
+  if (auto w = kept_fewer_warning(o, samples)) res.warnings.push_back(*w);
   return samples;
 }
 
@@ -334,11 +329,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       std::future<void> filtration_write;
       if (!run.filtration_reused) {
         Timer t;
-        FiltrationStageOptions fo;
-        fo.angles_deg = {angles[k]};
-        fo.force = o.force_bound;
-        fo.carve_cages = o.carve_cages;
-        ff = run_filtration_stage(complex, fo);
+        ff = direction_filtration(complex, o, angles[k]);
         if (complex_written.valid()) complex_written.get();  // rethrows its error
         guard.before_change();
         if (o.filtration_files) {
@@ -356,13 +347,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
         run.timings["filtration"] = t.seconds();
       }
       Timer t;
-      CagesFile out;
-      out.filtration_content_sha256 = fhash;
-      out.parameters = persistence_parameters;
-      out.threads =
-          int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-      out.directions.push_back(
-          run_persistence_direction(complex, ff.directions[0], *checker, po, &out.timings));
+      CagesFile out = direction_cages(complex, ff.directions[0], *checker, po, fhash);
       if (filtration_write.valid()) filtration_write.get();  // its error, if any, is the run's
       ff = FiltrationFile();
       run.cages_content_sha256 = cages_content_sha256(out);
@@ -413,23 +398,13 @@ std::vector<std::string> remove_stale_direction_files(const std::string& dir, si
 // that wall time in proportion; "other" is the rest (reading inputs and reused files, reuse
 // checks, hashing, cleanup).
 void finish_timings(SynthesizeResult& res, double directions_wall, double total) {
-  double f = 0, p = 0;
-  bool any_f = false, any_p = false;
+  std::optional<double> f, p;
   for (const DirectionRun& r : res.runs) {
-    if (r.timings.count("filtration")) f += r.timings.at("filtration"), any_f = true;
-    if (r.timings.count("persistence")) p += r.timings.at("persistence"), any_p = true;
+    if (r.timings.count("filtration")) f = f.value_or(0) + r.timings.at("filtration");
+    if (r.timings.count("persistence")) p = p.value_or(0) + r.timings.at("persistence");
   }
-  if (f + p > directions_wall && f + p > 0) {
-    const double scale = directions_wall / (f + p);
-    f *= scale;
-    p *= scale;
-  }
-  if (any_f) res.timings["filtration"] = f;
-  if (any_p) res.timings["persistence"] = p;
-  double staged = 0;
-  for (const auto& [k, v] : res.timings) staged += v;
-  res.timings["other"] = std::max(0.0, total - staged);
-  res.timings["total"] = std::max(total, staged);
+  add_direction_timings(res.timings, f, p, directions_wall);
+  add_total_timings(res.timings, total);
 }
 
 }  // namespace
