@@ -2,22 +2,11 @@
 // as JSON: console errors, page errors, every request that is not the page itself, whether a
 // click on a sortable table's header sorted its rows, and a screenshot.
 // Usage: node browser_check.js REPORT.html SCREENSHOT.png TABLE_ID COLUMN_INDEX
-const { chromium } = require('playwright-core');
+const { openReport } = require('./browser_page');
 
 (async () => {
   const [report, shot, tableId, column] = process.argv.slice(2);
-  const browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-  const page = await browser.newPage({ viewport: { width: 1300, height: 900 } });
-  const consoleErrors = [], pageErrors = [], requests = [];
-  page.on('console', m => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', e => pageErrors.push(String(e)));
-  const url = 'file://' + report;
-  page.on('request', r => { if (r.url() !== url) requests.push(r.url()); });
-  await page.goto(url, { waitUntil: 'load' });
+  const { browser, page, consoleErrors, pageErrors, requests } = await openReport(report);
   const col = Number(column);
   const values = () => page.$$eval(`#${tableId} tbody tr`, (rows, c) =>
       rows.map(r => r.cells[c].textContent.trim()), col);

@@ -3,22 +3,11 @@
 // (their data-i, the cell's index in aggregate.csv), the pager's text, the pictures in the
 // table, the links of the first row, console and page errors, and every request that is not
 // the page itself. Usage: node browser_paging.js REPORT.html SCREENSHOT.png FILTER_TEXT
-const { chromium } = require('playwright-core');
+const { openReport } = require('./browser_page');
 
 (async () => {
   const [report, shot, filterText] = process.argv.slice(2);
-  const browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-  const page = await browser.newPage({ viewport: { width: 1300, height: 900 } });
-  const consoleErrors = [], pageErrors = [], requests = [];
-  page.on('console', m => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', e => pageErrors.push(String(e)));
-  const url = 'file://' + report;
-  page.on('request', r => { if (r.url() !== url) requests.push(r.url()); });
-  await page.goto(url, { waitUntil: 'load' });
+  const { browser, page, consoleErrors, pageErrors, requests } = await openReport(report);
   const state = async () => ({
     rows: await page.$$eval('#cells tbody tr', rs => rs.map(r => Number(r.getAttribute('data-i')))),
     info: await page.$eval('#cells-info', e => e.textContent),

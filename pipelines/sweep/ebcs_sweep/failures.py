@@ -19,7 +19,8 @@ import json
 import os
 import signal
 import subprocess
-import sys
+
+from .cell import write_atomically
 
 FAILURES_DIR = "failures"
 SLURM_FAILED = os.path.join("logs", "slurm", "failed-jobs.tsv")
@@ -73,13 +74,7 @@ def log_reason(log: str | None) -> str:
 
 def write_json_atomically(path: str, doc) -> None:
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    tmp = f"{path}.tmp.{os.getpid()}"
-    with open(tmp, "w") as f:
-        json.dump(doc, f, indent=1)
-        f.write("\n")
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    write_atomically(path, json.dumps(doc, indent=1) + "\n")
 
 
 def write_record(path: str, cells, code: int, log: str | None) -> dict:
@@ -111,29 +106,39 @@ def slurm_states(out_dir: str) -> dict:
     return states
 
 
-def read_records(out_dir: str) -> dict:
-    """Cell folder -> the record of the (last written) failed job that names it."""
-    root = os.path.join(out_dir, FAILURES_DIR)
+def records(out_dir: str):
+    """Every readable failure record under OUT/failures, oldest first (a record being written,
+    or a file that is not one, is skipped)."""
     found = []
-    for dirpath, _, names in os.walk(root):
+    for dirpath, _, names in os.walk(os.path.join(out_dir, FAILURES_DIR)):
         for n in names:
-            if n.endswith(".json"):
-                p = os.path.join(dirpath, n)
-                try:
-                    with open(p) as f:
-                        doc = json.load(f)
-                    found.append((os.path.getmtime(p), p, doc))
-                except (OSError, ValueError):
-                    continue
+            if not n.endswith(".json"):
+                continue
+            p = os.path.join(dirpath, n)
+            try:
+                with open(p) as f:
+                    doc = json.load(f)
+                mtime = os.path.getmtime(p)
+            except (OSError, ValueError):
+                continue
+            if isinstance(doc, dict) and isinstance(doc.get("cells"), list):
+                found.append((mtime, p, doc))
+    return [doc for _, _, doc in sorted(found, key=lambda t: (t[0], t[1]))]
+
+
+def read_records(out_dir: str) -> dict:
+    """Cell folder -> the record of the (last written) failed job that names it, its status
+    made precise by Slurm's state where the profile's status script saw one."""
+    found = records(out_dir)
     states = slurm_states(out_dir) if found else {}
     by_cell = {}
-    for _, _, doc in sorted(found, key=lambda t: (t[0], t[1])):
+    for doc in found:
         state = states.get(str(doc.get("slurm_job_id") or ""))
         if state:
             base = state.split()[0].rstrip("+")
             if base in SLURM_MEANING:
                 doc = dict(doc, status="failed: " + SLURM_MEANING[base])
-        for c in doc.get("cells", []):
+        for c in doc["cells"]:
             by_cell[c] = doc
     return by_cell
 

@@ -17,11 +17,12 @@ least every HEARTBEAT intervals. Python's standard library only.
 """
 from __future__ import annotations
 
-import json
 import os
 import sys
 import threading
 import time
+
+from .failures import records
 
 INTERVAL_ENV = "EBCS_SWEEP_PROGRESS_INTERVAL"
 DEFAULT_INTERVAL_S = 30.0
@@ -120,30 +121,17 @@ class SweepProgress:
             return len(self._done), len(self._failures), self.total
 
     def _scan_failures(self):
-        root = os.path.join(self.out_dir, "failures")
         known = set(self.cells)
         named = {}
-        if not os.path.isdir(root):
-            return named
-        for folder, _, files in os.walk(root):
-            for name in sorted(files):
-                if not name.endswith(".json"):
-                    continue
-                try:
-                    with open(os.path.join(folder, name)) as f:
-                        rec = json.load(f)
-                except (OSError, ValueError):
-                    continue  # being written, or not a record
-                if not isinstance(rec, dict) or not isinstance(rec.get("cells"), list):
-                    continue
-                status, log = str(rec.get("status", "failed")), str(rec.get("log", ""))
-                for c in rec["cells"]:
-                    c = str(c)
-                    if os.path.isabs(c):  # a cell named by its full path
-                        c = os.path.relpath(c, self.out_dir)
-                    c = _norm(c)
-                    if c in known:
-                        named[c] = (status, log)
+        for rec in records(self.out_dir):
+            status, log = str(rec.get("status", "failed")), str(rec.get("log", ""))
+            for c in rec["cells"]:
+                c = str(c)
+                if os.path.isabs(c):  # a cell named by its full path
+                    c = os.path.relpath(c, self.out_dir)
+                c = _norm(c)
+                if c in known:
+                    named[c] = (status, log)
         return named
 
     def counts(self):
