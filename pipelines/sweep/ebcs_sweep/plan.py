@@ -144,6 +144,9 @@ class Plan:
     refine: int = 0                              # options.refine: rounds (0: uniform)
     job_size: str = "auto"                       # auto | stage | run (see above)
     cluster: bool = False                        # on a cluster (ebcs-sweep --profile)
+    # Memos of sets_of and runs (a 10,000-cell plan asks them for every job).
+    _sets_memo: dict = field(default_factory=dict, repr=False, compare=False)
+    _runs_memo: list | None = field(default=None, repr=False, compare=False)
     threads_given: bool = True                   # `threads` in the config (else by size)
     time_limit_min: int | None = None            # a job's time limit (minutes; else estimated)
     refine_first_fraction: str | None = None     # options.refine-first-fraction, as text
@@ -151,10 +154,9 @@ class Plan:
     # --- the grid -------------------------------------------------------------------------
     def sets_of(self, part: str, gripper: str) -> list[str]:
         """The direction sets a (part, gripper) pair is run in, in config order."""
-        cache = self.__dict__.setdefault("_sets_of", {})
-        if (part, gripper) not in cache:
-            cache[(part, gripper)] = self._sets_of_uncached(part, gripper)
-        return cache[(part, gripper)]
+        if (part, gripper) not in self._sets_memo:
+            self._sets_memo[(part, gripper)] = self._sets_of_uncached(part, gripper)
+        return self._sets_memo[(part, gripper)]
 
     def _sets_of_uncached(self, part: str, gripper: str) -> list[str]:
         wanted = set()
@@ -180,13 +182,13 @@ class Plan:
 
     def runs(self):
         """(part, gripper, samples, seed, threads): one sample + triangulate each."""
-        if getattr(self, "_runs", None) is None:
-            self._runs = [(p, g, n, seed, t)
-                          for p in sorted(self.parts) for g in sorted(self.grippers)
-                          if self.sets_of(p, g)
-                          for n in self.samples for seed in self.seeds
-                          for t in self.threads_for(n)]
-        return self._runs
+        if self._runs_memo is None:
+            self._runs_memo = [(p, g, n, seed, t)
+                               for p in sorted(self.parts) for g in sorted(self.grippers)
+                               if self.sets_of(p, g)
+                               for n in self.samples for seed in self.seeds
+                               for t in self.threads_for(n)]
+        return self._runs_memo
 
     def cells(self):
         """(part, gripper, set, samples, seed, threads): one summary each."""

@@ -88,7 +88,6 @@ def main(argv=None):
     test_kill_once(spec["run_dir"])
     test_sleep(spec["run_dir"])
     run_dir, cells = spec["run_dir"], spec["cells"]
-    cell_dirs = [c["dir"] for c in cells]
     record, log = spec["record"], spec["log"]
     work = os.path.join(run_dir, ".run")
     shutil.rmtree(work, ignore_errors=True)
