@@ -313,6 +313,10 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   std::vector<Cage> ranked;
   for (size_t k = 0; k < live.size(); ++k) {
     const PairStatus st = out.status[k];
+    if (st == PairStatus::kBelowMinEnergy) {
+      out.best_pruned_energy = std::max(out.best_pruned_energy, found[k].escape_energy);
+      out.pruned_cages += found[k].escape_energy > 0;
+    }
     if (has[k] && (st == PairStatus::kCage || st == PairStatus::kUnreachable))
       ranked.push_back(found[k]);
   }

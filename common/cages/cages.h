@@ -17,6 +17,7 @@
 // Then each listed cage's pose is moved lower by certified descent (CageOptions::descend):
 // its escape level stays, its energy rises, and the list is ranked again.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,12 @@ struct DirectionCages {
   std::vector<PersistencePair> pairs;
   std::vector<PairStatus> status;  // per pair (never kZeroPersistence)
   int64_t zero_persistence_pairs = 0;
+  // Of the pairs pruned by u_t (kBelowMinEnergy): how many have a positive escape energy (weak
+  // cages; the others' poses escape at no cost), and the highest escape energy among them all
+  // (before the descent, which only listed cages get; -inf when none). What the hint of a run
+  // that lists no cage tells: there are cages, only weaker than --min-energy.
+  int64_t pruned_cages = 0;
+  double best_pruned_energy = -std::numeric_limits<double>::infinity();
   // Cages ranked best first: reachable before unreachable, then escape energy (inf first),
   // then paper energy, then pair index. Unreachable ones appear only for pushing. One per
   // escape event: no two share an escape triangle or a caged component.
@@ -81,11 +88,32 @@ bool cage_ranks_before(const Cage& a, const Cage& b);
 // `status` into `zero_persistence_pairs`, renumbering Cage::pair. Idempotent.
 void drop_zero_persistence_pairs(DirectionCages& d);
 
-// The default pruning threshold u_t: cages with a lower escape energy are not reported.
-constexpr double kDefaultMinEnergy = 0.5;
+// The pruning threshold u_t: cages with a lower escape energy are not reported. An energy is a
+// force times a length, so a fixed default would prune every cage of a part given in metres
+// (obj1 x 0.01: its best cage, 0.08, is under the paper's 0.5) and none of one in microns.
+// The default is relative to the scene: kRelativeMinEnergy * rho * F (rho: the part's radius
+// about its rotation centre, F: the force bound), and 0.04 keeps the paper's 0.5 for its parts
+// (rho 8.9-20.9; obj1: rho 12.2, 0.49). kDefaultMinEnergy marks "the relative default";
+// an explicit --min-energy (>= 0) is absolute. Both are recorded as the value used.
+constexpr double kDefaultMinEnergy = -1;
+constexpr double kRelativeMinEnergy = 0.04;
+inline double default_min_energy(double rho, double force) {
+  return kRelativeMinEnergy * rho * force;
+}
+// `given` itself, or the relative default where it is kDefaultMinEnergy.
+inline double resolve_min_energy(double given, double rho, double force) {
+  return given == kDefaultMinEnergy ? default_min_energy(rho, force) : given;
+}
+
+// The --min-energy help of every executable that prunes.
+constexpr const char* kMinEnergyHelp =
+    "Prune cages below this escape energy u_t, an energy: force x length (default: relative to "
+    "the scene, 0.04 rho F; rho the part's radius about its rotation centre, F --force-bound)";
 
 struct CageOptions {
-  double min_energy = kDefaultMinEnergy;  // u_t, the paper's pruning threshold
+  // u_t. The library prunes nothing unless told: the stages resolve the scene's default
+  // (resolve_min_energy) and pass it here.
+  double min_energy = 0;
   bool push_reachability = false;         // check the straight corridor from far ahead (pushing)
   // Move each listed cage's pose down along a certified free path (common/verify/descent.h)
   // before the final ranking: a lower pose in the same component, a larger lower bound.

@@ -63,6 +63,8 @@ void write_cages(const std::string& path, const CagesFile& cf) {
           p.write("death", dv);
           p.write("status", st);
           p.set_attr("zero_persistence_pairs", d.zero_persistence_pairs);
+          p.set_attr("best_pruned_energy", d.best_pruned_energy);
+          p.set_attr("pruned_cages", d.pruned_cages);
           p.set_attr("status_codes",
                      "0 cage, 2 no-free-candidate, 3 below-min-energy, "
                      "4 unreachable, 5 duplicate-pose, 6 same-escape");
@@ -120,8 +122,14 @@ CagesFile read_cages(const std::string& path) {
     RowCheck(path, dir + "diagram/", bt.size())("death_tetrahedron", dt.size())("birth", bv.size())(
         "death", dv.size())("status", st.size());
     d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
+    d.best_pruned_energy = p.attr_double("best_pruned_energy");
+    d.pruned_cages = p.attr_int("pruned_cages");
     const ValueCheck dg(path, dir + "diagram/");
     dg.attr("zero_persistence_pairs", d.zero_persistence_pairs, rule::count, ">= 0");
+    dg.attr("pruned_cages", d.pruned_cages, rule::count, ">= 0");
+    dg.attr(
+        "best_pruned_energy", d.best_pruned_energy,
+        [](double v) { return std::isfinite(v) || v == -INFINITY; }, "finite or -inf (none)");
     // Each triangle gives birth at most once, so sorted by birth triangle is increasing.
     dg.index("birth_triangle", bt, 0, INT32_MAX).increasing("birth_triangle", bt);
     dg.index("death_tetrahedron", dt, 0, INT32_MAX);

@@ -12,7 +12,7 @@ namespace ebcs {
 constexpr const char* kCagesFormat = "ebcs-cages";
 // 2: the diagram keeps zero-persistence pairs as a count (diagram attr zero_persistence_pairs),
 // status 6 same-escape, cages/escape_event.
-constexpr int64_t kCagesFormatVersion = 2;
+constexpr int64_t kCagesFormatVersion = 3;
 
 struct CagesFile {
   std::vector<DirectionCages> directions;

@@ -70,7 +70,9 @@ bool MotionChecker::segment_free(const Pose& a, const Pose& b, double ra, double
 
 bool MotionChecker::path_free(const std::vector<Pose>& path) const {
   if (path.empty()) return false;
-  if (path.size() == 1) return query_.free_radius(path[0], 1) >= options_.min_step;
+  // The cap: twice the threshold (relative to the scene, as min_step is), not a length of 1.
+  if (path.size() == 1)
+    return query_.free_radius(path[0], 2 * options_.min_step) >= options_.min_step;
   for (size_t i = 0; i + 1 < path.size(); ++i)
     if (!segment_free(path[i], path[i + 1])) return false;
   return true;

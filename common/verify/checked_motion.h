@@ -14,7 +14,9 @@ struct MotionOptions {
   // Step along the segment by this fraction of each ball's radius (< 1): every pose of the
   // segment lies strictly inside a free ball, at most `fraction` of its radius from the centre.
   double fraction = 0.9;
-  // A ball smaller than this (lifted length) rejects the segment.
+  // A ball smaller than this (lifted length) rejects the segment. A length: every caller sets
+  // it relative to its scene (ebcs-verify: 1e-5 of the pose box; the descent: of the
+  // complex's extent); the 1e-4 here only suits a unit-sized scene, such as the unit tests'.
   double min_step = 1e-4;
   // At most this many radius evaluations per segment (then it is rejected).
   int64_t max_evaluations = 100000;

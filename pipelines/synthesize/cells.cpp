@@ -62,7 +62,7 @@ int mode_index(const std::string& mode) { return mode == "push" ? 1 : 0; }
 CellsResult run_synthesis_cells(const SynthesizeOptions& given,
                                 const std::vector<CellRun>& cell_runs) {
   if (cell_runs.empty()) throw UsageError("--cells: no cell");
-  const SynthesizeOptions base = resolved_options(given);
+  SynthesizeOptions base = resolved_options(given);
   if (base.refine != 0)
     throw UsageError(
         "--cells needs uniform sampling (--refine 0): refined samples depend on a cell's own "
@@ -128,6 +128,8 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   CellsResult out;
   SynthesizeResult shared;  // the run's warnings (check_sizes)
   const Inputs in = read_inputs(base);
+  resolve_scene_defaults(base, in);
+  for (SynthesizeOptions& o : opts) resolve_scene_defaults(o, in);
   check_sizes(base, in, shared);
   for (const std::string& w : shared.warnings) warn(base.quiet, w);
   out.warnings = shared.warnings;
@@ -244,7 +246,7 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
     r.ranking = rank_directions(r.cages.directions);
     if (std::none_of(r.cages.directions.begin(), r.cages.directions.end(),
                      [](const DirectionCages& d) { return !d.cages.empty(); })) {
-      r.warnings.push_back(no_cage_warning(o));
+      r.warnings.push_back(no_cage_warning(o, r.cages.directions));
       warn(o.quiet, o.out_dir + ": " + r.warnings.back());
     }
     r.summary_json = summary_json(o, complex, r);

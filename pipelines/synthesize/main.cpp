@@ -194,8 +194,7 @@ int main(int argc, char** argv) {
                     ->capture_default_str(),
                 NumberRange::between(0, 1000).integer());
   number_option(
-      app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
-          ->capture_default_str(),
+      app.add_option("--min-energy", o.min_energy, ebcs::kMinEnergyHelp),
       NumberRange::at_least(0));
   app.add_option("--engine", o.engine, "H2 engine: union-find or phat")
       ->capture_default_str()

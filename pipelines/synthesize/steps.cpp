@@ -17,6 +17,19 @@ Inputs read_inputs(const SynthesizeOptions& o) {
           prepare_shape(read_shape_file(o.gripper_file, "gripper file"))};
 }
 
+void resolve_scene_defaults(SynthesizeOptions& o, const Inputs& in) {
+  if (o.min_energy == kDefaultMinEnergy) {
+    o.min_energy = default_min_energy(in.part.rho, o.force_bound);
+    o.relative_defaults["u_t"] = format_number(kRelativeMinEnergy) + " * rho * force_bound";
+  }
+  // Recorded beside it: the sampler resolves these itself (samples.h5 keeps the values).
+  if (o.eps == kDefaultEps)
+    o.relative_defaults["eps"] = format_number(kRelativeEps) + " * rho + " +
+                                 format_number(kRoundingEps) + " * max |pose-box coordinate|";
+  if (o.theta_scale == 0 && o.theta_scale_factor == kDefaultThetaScaleFactor)
+    o.relative_defaults["theta_scale"] = "clamp(sqrt(2) lambda_max / rho, 1, 1.5) * rho";
+}
+
 SampleStageOptions sample_options(const SynthesizeOptions& o) {
   SampleStageOptions so;
   so.part_file = o.part_file;

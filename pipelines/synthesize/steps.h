@@ -21,6 +21,10 @@ struct Inputs {
 // Both shapes, read and validated (InputError naming the file).
 Inputs read_inputs(const SynthesizeOptions& o);
 
+// `o` with the defaults that are relative to the scene resolved (u_t: default_min_energy of
+// the part's rho and --force-bound), and each such rule named in o.relative_defaults.
+void resolve_scene_defaults(SynthesizeOptions& o, const Inputs& in);
+
 // The sampling stage's options of a run.
 SampleStageOptions sample_options(const SynthesizeOptions& o);
 

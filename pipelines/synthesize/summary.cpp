@@ -1,7 +1,10 @@
 #include "pipelines/synthesize/summary.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "common/cages/ranking.h"
@@ -55,6 +58,13 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
                              ? std::strtod(eps_text->second.c_str(), nullptr)
                              : o.eps);
   p["u_t"] = json_number(o.min_energy);
+  // Which of these defaults were taken relative to the scene, and by which rule (a scene
+  // scaled by k gets k times each): absent when every one was given.
+  if (!o.relative_defaults.empty()) {
+    Json& rel = p["relative_defaults"];
+    rel = Json::object();
+    for (const auto& [name, rule] : o.relative_defaults) rel[name] = rule;
+  }
   p["mode"] = o.mode;
   p["force_bound"] = json_number(o.force_bound);
   p["refine"] = o.refine;
@@ -153,10 +163,44 @@ std::string cages_csv(const SynthesizeResult& res) {
   return csv.str();
 }
 
-std::string no_cage_warning(const SynthesizeOptions& o) {
-  return "no cage found with escape energy >= " + format_number(o.min_energy) +
-         " in any direction; more samples (--samples, now " + std::to_string(o.samples) +
-         ") resolve narrower voids, and a lower --min-energy keeps weaker cages";
+std::string no_cage_warning(const SynthesizeOptions& o,
+                            const std::vector<DirectionCages>& directions) {
+  int64_t pruned = 0, voids = 0;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const DirectionCages& d : directions) {
+    voids += int64_t(d.pairs.size());
+    pruned += d.pruned_cages;
+    best = std::max(best, d.best_pruned_energy);
+  }
+  const auto rule = o.relative_defaults.find("u_t");
+  const std::string u_t =
+      "u_t = " + format_number(o.min_energy) +
+      (rule != o.relative_defaults.end() ? " (the default, " + rule->second + ")"
+                                         : " (--min-energy)");
+  std::string w = "no cage found with escape energy >= " + u_t + " in any direction; ";
+  // What happened decides the hint: weaker cages exist (then the threshold is the reason, not
+  // the sample count), or voids closed without a free pose, or no void closed at all.
+  // The best pruned energy printed rounded down, so that giving it as --min-energy keeps it.
+  auto rounded_down = [](double v) {
+    std::string t = format_number(v);
+    for (int digits = 6; std::strtod(t.c_str(), nullptr) > v && digits < 18; ++digits) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+      t = buf;
+    }
+    return t;
+  };
+  if (pruned > 0)
+    return w + std::to_string(pruned) + " weaker cage(s) were pruned, the best with escape energy " +
+           rounded_down(best) + ": --min-energy " + rounded_down(best) +
+           " (or lower) lists them";
+  if (voids > 0)
+    return w + std::to_string(voids) +
+           " void(s) closed, but none is a cage (no collision-free pose the exact test accepts, "
+           "or one that escapes at no cost); more samples (--samples, now " +
+           std::to_string(o.samples) + ") resolve them";
+  return w + "no void of free space closed; more samples (--samples, now " +
+         std::to_string(o.samples) + ") resolve narrower passages";
 }
 
 }  // namespace ebcs

@@ -17,7 +17,10 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
 // cages.csv: every listed cage of every direction, directions in rank order.
 std::string cages_csv(const SynthesizeResult& res);
 
-// The warning of a run in which no direction has a cage at or above u_t.
-std::string no_cage_warning(const SynthesizeOptions& o);
+// The warning of a run in which no direction has a cage at or above u_t: why (weaker cages
+// pruned by u_t, naming the best and --min-energy; voids without a free pose; no void at all),
+// and what to change.
+std::string no_cage_warning(const SynthesizeOptions& o,
+                            const std::vector<DirectionCages>& directions);
 
 }  // namespace ebcs

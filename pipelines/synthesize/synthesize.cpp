@@ -456,7 +456,7 @@ void validate_options(const SynthesizeOptions& o) {
   check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
   check_number("--theta-scale", o.theta_scale, R::at_least(0));
   check_number("--force-bound", o.force_bound, R::above(0));
-  check_number("--min-energy", o.min_energy, R::at_least(0));
+  if (o.min_energy != kDefaultMinEnergy) check_number("--min-energy", o.min_energy, R::at_least(0));
   check_number("--top", o.top, R::at_least(0).integer());
   if (o.rotation_center) {
     check_number("--rotation-center", o.rotation_center->x, R::any());
@@ -487,7 +487,7 @@ SynthesizeOptions resolved_options(const SynthesizeOptions& given) {
 
 SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   validate_options(given);  // before anything is read or written
-  const SynthesizeOptions o = resolved_options(given);
+  SynthesizeOptions o = resolved_options(given);
   {
     // The output folder and the files the run writes there: refused now (exit 2), not after
     // the whole computation.
@@ -510,6 +510,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   const int parallel = int(std::min(angles.size(), threads));
   check_memory(synthesize_peak_bytes(o.samples, parallel), o.samples, o.force, o.quiet);
   const Inputs in = read_inputs(o);  // bad inputs are refused before the folder is made
+  resolve_scene_defaults(o, in);
   check_sizes(o, in, res);
   for (const std::string& w : res.warnings) warn(o.quiet, w);
   const size_t early_warnings = res.warnings.size();
@@ -540,7 +541,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
 
   if (std::none_of(res.cages.directions.begin(), res.cages.directions.end(),
                    [](const DirectionCages& d) { return !d.cages.empty(); }))
-    res.warnings.push_back(no_cage_warning(o));
+    res.warnings.push_back(no_cage_warning(o, res.cages.directions));
   for (size_t i = early_warnings; i < res.warnings.size(); ++i) warn(o.quiet, res.warnings[i]);
 
   if (complex_write.valid()) complex_write.get();  // written (or its error) before the summary
@@ -555,6 +556,8 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
 std::string cage_table(const SynthesizeResult& res, int top) {
   std::ostringstream s;
   char buf[256];
+  // Lengths and energies with significant digits (%g), not fixed decimals: a part in metres
+  // prints its poses as well as one in millimetres.
   std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle",
                 "cage", "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets",
                 "reachable");
@@ -570,7 +573,7 @@ std::string cage_table(const SynthesizeResult& res, int top) {
     for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
       const Cage& c = d.cages[i];
       std::snprintf(buf, sizeof buf,
-                    "%-5zu %9.3f %5zu %10.4f %10.4f %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
+                    "%-5zu %9.3f %5zu %10.5g %10.5g %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
                     d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
                     c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
       s << buf;

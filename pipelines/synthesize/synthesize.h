@@ -54,7 +54,10 @@ struct SynthesizeOptions {
   int carve_cages = kDefaultCarveCages;
   // Persistence and cages.
   std::string engine = kDefaultPersistenceEngine;
-  double min_energy = kDefaultMinEnergy;
+  double min_energy = kDefaultMinEnergy;  // u_t; kDefaultMinEnergy: relative to the scene
+  // The defaults that resolve_scene_defaults (steps.h) took relative to the scene: name ->
+  // its rule (summary.json "relative_defaults").
+  std::map<std::string, std::string> relative_defaults;
   bool force = false;  // redo every stage
   // Write each computed direction's filtration-k.h5 (false: --no-filtration-files). Only a
   // direction whose cages must be redone reads it back, so a run that keeps only cages (the

@@ -173,7 +173,10 @@ EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb,
   space->setSubspaceWeight(1, mc.theta_scale());  // about the lifted metric
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&mc](const ob::State* s) {
-    return mc.free_radius(to_pose(s), 1.0) >= mc.options().min_step;
+    // Capped at twice the threshold, not at an absolute length: only ">= min_step" is asked,
+    // and min_step is relative to the pose box (a cap of 1 failed every state of a scene
+    // scaled up 2,000 times).
+    return mc.free_radius(to_pose(s), 2 * mc.options().min_step) >= mc.options().min_step;
   });
   si->setMotionValidator(std::make_shared<CheckedMotionValidator>(si, mc));
   si->setup();

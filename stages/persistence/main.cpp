@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"union-find", "phat"}));
   ebcs::number_option(
-      app.add_option("--min-energy", o.min_energy, "Prune cages below this escape energy (u_t)")
-          ->capture_default_str(),
+      app.add_option("--min-energy", o.min_energy, ebcs::kMinEnergyHelp),
       ebcs::NumberRange::at_least(0));
   app.add_option("--mode", mode, "gravity, or push (check reachability along the direction)")
       ->capture_default_str()

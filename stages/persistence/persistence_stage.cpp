@@ -20,6 +20,12 @@ std::map<std::string, std::string> persistence_parameter_text(const PersistenceS
           {"mode", o.push ? "push" : "gravity"}};
 }
 
+PersistenceStageOptions resolved_persistence_options(PersistenceStageOptions o, double rho,
+                                                     double force) {
+  o.min_energy = resolve_min_energy(o.min_energy, rho, force);
+  return o;
+}
+
 std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& g) {
   return make_scene_checker(g);
 }
@@ -43,7 +49,7 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
   }
   Timer tc;
   CageOptions co;
-  co.min_energy = o.min_energy;
+  co.min_energy = resolve_min_energy(o.min_energy, c.geometry.rho, f.force);
   co.push_reachability = o.push;
   DirectionCages d = extract_cages(c.complex, f, r, checker, co);
   if (timings) {
@@ -54,8 +60,11 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
 }
 
 CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtration_path,
-                                const PersistenceStageOptions& o) {
+                                const PersistenceStageOptions& given) {
   FiltrationFile header = read_filtration_header(filtration_path);
+  // The directions of one filtration file share one force (filtration_content_sha256).
+  const PersistenceStageOptions o = resolved_persistence_options(
+      given, c.geometry.rho, header.directions.empty() ? 1.0 : header.directions[0].force);
   if (header.complex_content_sha256 != complex_content_sha256(c))
     throw InputError(filtration_path + ": was built from another complex (content hash " +
                      header.complex_content_sha256.substr(0, 12) + "..., the complex's is " +

@@ -15,12 +15,19 @@ namespace ebcs {
 
 struct PersistenceStageOptions {
   std::string engine = kDefaultPersistenceEngine;
-  double min_energy = kDefaultMinEnergy;  // u_t
+  // u_t; kDefaultMinEnergy: relative to the scene (common/cages/cages.h), resolved by
+  // resolved_persistence_options from the complex's rho and the direction's force.
+  double min_energy = kDefaultMinEnergy;
   bool push = false;                      // pushing: check reachability along the push direction
   bool quiet = true;  // false: run_persistence_stage prints a progress line per direction
 };
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o);
+
+// `o` with the relative u_t resolved for a part of radius rho and force bound `force` (an
+// explicit min_energy stays as given).
+PersistenceStageOptions resolved_persistence_options(PersistenceStageOptions o, double rho,
+                                                     double force);
 
 // A collision checker on the part and gripper embedded in the complex file.
 std::unique_ptr<CollisionChecker> make_checker(const EmbeddedGeometry& geometry);

@@ -107,6 +107,68 @@ TEST(ScaleInvariance, ScaledCupGivesScaledCages) {
   }
 }
 
+// The defaults only (issue 31): u_t is relative to the scene (0.04 rho F), as eps and the theta
+// scale are, so a scene in metres, microns or kilometres gives the same cages, each energy
+// and position k times the unit scene's (relative 1e-9), and summary.json records k times
+// the unit scene's u_t. The cup and obj1 in the parallel jaw (whose best cage, 7.9, was
+// pruned by the absolute 0.5 of earlier versions once the scene was given in metres).
+struct DefaultRun {
+  test::CommandResult r;
+  std::vector<CageRow> cages;
+  double u_t = 0;
+};
+
+DefaultRun run_defaults(const std::string& part, const std::string& gripper, int64_t samples,
+                        const std::string& out) {
+  DefaultRun run;
+  run.r = test::run_command("timeout 120 " + test::bin_path("ebcs-synthesize") + " -q -p " + part +
+                            " -g " + gripper + " -o " + out + " -n " + std::to_string(samples));
+  if (run.r.exit_code == 0) {
+    run.cages = read_cages(out + "/cages.csv");
+    const std::string s = test::read_file(out + "/summary.json");
+    const size_t at = s.find("\"u_t\": ");
+    if (at != std::string::npos) run.u_t = std::stod(s.substr(at + 7));
+  }
+  return run;
+}
+
+void check_defaults_scale_free(const std::string& part, const std::string& gripper,
+                               int64_t samples) {
+  const test::TempDir dir;
+  const DefaultRun base = run_defaults(part, gripper, samples, dir.file("unit"));
+  ASSERT_EQ(base.r.exit_code, 0) << base.r.output;
+  ASSERT_FALSE(base.cages.empty()) << base.r.output;
+  ASSERT_GT(base.u_t, 0);
+  for (double k : {1e-6, 1e-3, 1e3, 1e6}) {
+    SCOPED_TRACE("scale " + std::to_string(k));
+    const std::string tag = "k" + std::to_string(int(std::lround(std::log10(k))));
+    const DefaultRun run =
+        run_defaults(scaled_copy(part, k, dir, tag + "-part.wkt"),
+                     scaled_copy(gripper, k, dir, tag + "-gripper.wkt"), samples, dir.file(tag));
+    ASSERT_EQ(run.r.exit_code, 0) << run.r.output;
+    EXPECT_NEAR(run.u_t / k, base.u_t, 1e-9 * base.u_t);
+    ASSERT_EQ(run.cages.size(), base.cages.size()) << run.r.output;
+    for (size_t i = 0; i < base.cages.size(); ++i) {
+      const CageRow& a = base.cages[i];
+      const CageRow& b = run.cages[i];
+      EXPECT_NEAR(b.energy / k, a.energy, 1e-9 * std::fabs(a.energy)) << "cage " << i;
+      EXPECT_NEAR(b.x / k, a.x, 1e-9 * (1 + std::fabs(a.x))) << "cage " << i;
+      EXPECT_NEAR(b.y / k, a.y, 1e-9 * (1 + std::fabs(a.y))) << "cage " << i;
+      EXPECT_NEAR(b.theta_deg, a.theta_deg, 1e-6) << "cage " << i;  // %.10g of ~300
+    }
+  }
+}
+
+TEST(ScaleInvariance, DefaultsAreScaleFreeCup) {
+  check_defaults_scale_free(test::data_path("scenes/cup/part.wkt"),
+                            test::data_path("scenes/cup/gripper.wkt"), 3000);
+}
+
+TEST(ScaleInvariance, DefaultsAreScaleFreeObj1InTheJaw) {
+  check_defaults_scale_free(test::data_path("parts/obj1.wkt"),
+                            test::data_path("grippers/parallel_jaw_fig5.wkt"), 10000);
+}
+
 TEST(ScaleInvariance, TinyPartInANormalCupEndsQuickly) {
   const test::TempDir dir;
   const std::string part = scaled_copy(test::data_path("scenes/cup/part.wkt"), 1e-9, dir, "p.wkt");
@@ -115,8 +177,9 @@ TEST(ScaleInvariance, TinyPartInANormalCupEndsQuickly) {
   // periodic triangulation exists at this density, and the run must say so, not hang.
   const RunResult dflt = synthesize(part, gripper, 1, dir, "default");
   ASSERT_NE(dflt.r.exit_code, 124) << "timed out";
-  if (dflt.r.exit_code != 0)
+  if (dflt.r.exit_code != 0) {
     EXPECT_NE(dflt.r.output.find("--theta-scale"), std::string::npos) << dflt.r.output;
+  }
   // With a theta period comparable to the sample spacing it goes through; the balls are
   // 1e-9 thin, so no cage is expected, only a finished run.
   const RunResult wide = synthesize(part, gripper, 1, dir, "wide", "--theta-scale 0.3");

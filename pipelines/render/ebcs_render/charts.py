@@ -24,8 +24,9 @@ def line_chart(series, title, xlabel, ylabel, logx=True, logy=False, width=420, 
     y0, y1 = min(ys), max(ys)
     if x1 == x0:
         x0, x1 = x0 - 0.5, x1 + 0.5
-    if y1 == y0:
-        y0, y1 = y0 - 0.5, y1 + 0.5
+    if y1 == y0:  # one value: a span relative to it (on a log axis, half a decade)
+        half = 0.5 if logy else 0.5 * (abs(y0) or 1.0)
+        y0, y1 = y0 - half, y1 + half
     if not logy:
         y0 = min(y0, 0.0)
     left, right, top, bottom = 56, 130, 28, 40

@@ -82,8 +82,8 @@ def diagram_svg(direction, u_t, max_points=1500):
     birth, death, status, zero = direction.diagram()
     finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
     lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
-    if hi <= lo:
-        hi = lo + 1
+    if hi <= lo:  # one value: a span relative to it, so a scaled scene draws the same
+        hi = lo + (abs(lo) or 1.0)
     pad = 0.04 * (hi - lo)
     lo_f, hi_f = lo - 2 * pad, hi + 2 * pad
     svg = Svg((lo_f, lo_f, hi_f, hi_f), width=360, margin=0.08, header_px=110,
@@ -119,7 +119,8 @@ def diagram_svg(direction, u_t, max_points=1500):
             svg.text(10, y, f"\u25cf {label}: {counts[code]}{more}", "small")
             y += 12
     svg.text(10, y, f"zero-persistence pairs (not drawn): {zero}", "small")
-    svg.text(10, y + 12, f"u_t = {u_t:g}", "small")
+    if u_t is not None:
+        svg.text(10, y + 12, f"u_t = {float(u_t):g}", "small")
     return svg.render(), counts, zero
 
 

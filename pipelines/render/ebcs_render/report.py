@@ -86,7 +86,7 @@ def render_run(folder, top=3, slices=True, timings=True, out=None):
     pic_dir = os.path.join(out, "render")
     os.makedirs(pic_dir, exist_ok=True)
     written = []
-    u_t = float(run.params.get("u_t", 0.5))
+    u_t = run.params.get("u_t")  # summary.json always records it (no made-up fallback)
     sections = []
     slices = slices and run.has_complex()
     for d in run.directions:

@@ -13,7 +13,9 @@ def f(v: float) -> str:
 class Svg:
     def __init__(self, box, width=520, margin=0.06, title="", header_px=0):
         xmin, ymin, xmax, ymax = box
-        dx, dy = max(xmax - xmin, 1e-9), max(ymax - ymin, 1e-9)
+        # A floor for a flat box, relative to the coordinates (a scene scaled by k draws the same).
+        tiny = 1e-9 * (max(abs(xmin), abs(xmax), abs(ymin), abs(ymax)) or 1.0)
+        dx, dy = max(xmax - xmin, tiny), max(ymax - ymin, tiny)
         xmin, xmax = xmin - margin * dx, xmax + margin * dx
         ymin, ymax = ymin - margin * dy, ymax + margin * dy
         self.box = (xmin, ymin, xmax, ymax)
