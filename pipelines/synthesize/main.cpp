@@ -169,14 +169,15 @@ int main(int argc, char** argv) {
       app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
       NumberRange::at_least(1).integer());
   number_option(app.add_option("--refine", o.refine,
-                               "Adaptive refinement rounds after a uniform pass (0: uniform; "
-                               "default 3 under " + std::to_string(ebcs::kThreeRoundsBelow) +
-                                   " --samples, 2 under " +
-                                   std::to_string(ebcs::kTwoRoundsBelow) + ", else 0)"),
+                               "Adaptive refinement rounds after a uniform pass: the first toward "
+                               "the collision boundary, the others toward the cages' passages "
+                               "(0: uniform; default 1 under " +
+                                   std::to_string(ebcs::kUniformFrom) + " --samples, else 0)"),
                 NumberRange::between(0, 64).integer());
   number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
-                               "With --refine: share of --samples in the uniform pass")
-                    ->capture_default_str(),
+                               "With --refine: share of --samples in the uniform pass (default "
+                               "0.6 under " + std::to_string(ebcs::kLargerFirstPassFrom) +
+                                   " --samples, else 0.8)"),
                 NumberRange::between(0, 1, false, true));
   number_option(app.add_option("--time-budget", o.time_budget,
                                "With --refine: seconds for the rounds (0: no limit)")

@@ -15,9 +15,11 @@
 namespace ebcs {
 
 int default_refine_rounds(int64_t samples) {
-  if (samples < kThreeRoundsBelow) return 3;
-  if (samples < kTwoRoundsBelow) return 2;
-  return 0;
+  return samples < kUniformFrom ? 1 : 0;
+}
+
+double default_refine_first_fraction(int64_t samples) {
+  return samples < kLargerFirstPassFrom ? 0.6 : 0.8;
 }
 
 SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
@@ -50,8 +52,14 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
     const int64_t want = (n - int64_t(s.size())) / (o.rounds - r + 1);
     std::vector<RefinementTarget> targets;
     bool boundary = false;
-    // Past the time budget a round only draws uniformly (no complex is built).
-    if (!(o.time_budget > 0 && total.seconds() > o.time_budget)) {
+    const bool boundary_round = r <= o.boundary_rounds;
+    if (boundary_round) {
+      // Toward the collision boundary, the whole round, with no analysis: where balls are
+      // small the union leaves the gaps that keep voids open, whether or not a cage exists
+      // yet (docs/design.md, "Adaptive refinement").
+      targets = boundary_targets(s);
+    } else if (!(o.time_budget > 0 && total.seconds() > o.time_budget)) {
+      // Past the time budget a round only draws uniformly (no complex is built).
       const ComplexFile complex = run_triangulate_stage(s, TriangulateStageOptions());
       auto checker = make_checker(complex.geometry);
       double best = -std::numeric_limits<double>::infinity();
@@ -77,7 +85,7 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
     // Boundary densification takes only part of the round: at small sample counts the rest,
     // drawn uniformly, is what first closes a void (obj1 in the jaw at 8,000 samples has no
     // cage with the whole round near the boundary, cages in every direction with half).
-    const double share = boundary ? o.boundary_share : 1.0;
+    const double share = boundary_round ? 1.0 : boundary ? o.boundary_share : 1.0;
     const int64_t near = int64_t(std::llround(share * double(want)));
     sample_near_targets(part, gripper, targets, r, near, 8 * near, s);
     sample_near_targets(part, gripper, {}, r, want - near, 0, s);

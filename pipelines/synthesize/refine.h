@@ -16,21 +16,29 @@
 
 namespace ebcs {
 
-// Rounds when none are asked for (--refine not given): default_refine_rounds(samples).
+// Rounds when none are asked for (--refine not given): default_refine_rounds(samples); the
+// uniform pass's share likewise (--refine-first-fraction not given).
 constexpr int kAutoRefineRounds = -1;
-// Fewer samples get more rounds: 3 under 75,000 samples, 2 under 150,000, else none (the
-// uniform pass alone). A round costs one analysis (triangulation, filtration, persistence) of
-// the samples drawn so far; with few samples the passages are coarse and the analyses cheap
-// (docs/design.md, "Adaptive refinement": 8 reference pairs, 6 seeds, 50,000 samples: mean
-// 0.93 of the reference with one round, 0.96 with three). From 150,000 on, with escape
-// carving's ways in, a uniform run is as tight as a refined one of the same sample count
-// with one round (8 pairs, 150k and 200k: within 0.005 on every pair), in 0.6-0.75x its time.
-constexpr int64_t kThreeRoundsBelow = 75000, kTwoRoundsBelow = 150000;
+constexpr double kAutoRefineFirstFraction = -1;
+// The default, chosen by the worst seed (scripts/bench_refine_seeds.py; docs/design.md,
+// "Adaptive refinement"): one boundary round, with 40% of the samples under 25,000 and 20%
+// from there. On the 8 reference pairs at 12,500-50,000 samples, seeds 1-6, its worst seed is
+// within 0.03 of uniform sampling's on every row and far above it where the uniform pass
+// leaves the best cage open (obj1 in the jaw at 12,500: 0.978 against 0.554), where the three
+// cage rounds of earlier versions lost up to 0.43 (0.554 against 0.987 at 25,000): a round
+// that targets the cages it has spends its samples on a minor cage when the best one is not
+// closed yet. A boundary round needs no analysis, so it costs about what the uniform samples
+// it replaces cost.
+constexpr int64_t kLargerFirstPassFrom = 25000, kUniformFrom = 150000;
 int default_refine_rounds(int64_t samples);
+double default_refine_first_fraction(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 
 struct RefineOptions {
   int rounds = 1;                                      // 0: the paper's uniform sampling
+  // The first rounds draw toward the collision boundary (boundary_targets), the whole round,
+  // with no analysis; the later ones toward the passages of the cages they find.
+  int boundary_rounds = 1;
   double first_fraction = kDefaultRefineFirstFraction;  // of the samples, in the uniform pass
   double time_budget = 0;  // seconds for the rounds (0: none); a round that would start past
                            // it is skipped and its samples drawn uniformly instead

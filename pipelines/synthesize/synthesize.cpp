@@ -451,6 +451,8 @@ void validate_options(const SynthesizeOptions& o) {
                      " times; give --directions 1 or a positive --angle-limit");
   check_number("--samples", double(o.samples), R::at_least(1).integer());
   if (o.refine != kAutoRefineRounds) check_number("--refine", o.refine, R::between(0, 64).integer());
+  if (o.refine_first_fraction != kAutoRefineFirstFraction)
+    check_number("--refine-first-fraction", o.refine_first_fraction, R::between(0, 1, false, true));
   check_number("--nu", o.nu, R::between(0, 1, false, true));
   if (o.eps != kDefaultEps) check_number("--eps", o.eps, R::at_least(0));  // else relative
   check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
@@ -482,6 +484,8 @@ std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
 SynthesizeOptions resolved_options(const SynthesizeOptions& given) {
   SynthesizeOptions o = given;
   if (o.refine == kAutoRefineRounds) o.refine = default_refine_rounds(o.samples);
+  if (o.refine_first_fraction == kAutoRefineFirstFraction)
+    o.refine_first_fraction = default_refine_first_fraction(o.samples);
   return o;
 }
 

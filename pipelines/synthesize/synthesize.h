@@ -40,7 +40,7 @@ struct SynthesizeOptions {
   // kAutoRefineRounds = default_refine_rounds(samples), resolved by run_synthesis), the
   // share of --samples in the uniform pass, and a time budget for the rounds (0 = none).
   int refine = kAutoRefineRounds;
-  double refine_first_fraction = kDefaultRefineFirstFraction;
+  double refine_first_fraction = kAutoRefineFirstFraction;  // resolved like `refine`
   double time_budget = 0;
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
   // evenly spaced over [center - limit, center + limit].

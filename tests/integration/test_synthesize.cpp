@@ -196,7 +196,8 @@ TEST(Scenes, StickCupRefinesTowardTheBoundaryAndStaysABound) {
         << c.pose.theta << ")";
   const auto s = nlohmann::json::parse(test::read_file(dir.file("summary.json")));
   const auto& ref = s.at("refinement");
-  EXPECT_EQ(ref.at("best_energy").at(0), "-inf") << "the uniform pass found a cage after all";
+  EXPECT_EQ(ref.at("rounds").get<int>(), 1);
+  EXPECT_EQ(ref.at("best_energy").size(), 1u) << "a boundary round analyses nothing";
   EXPECT_EQ(ref.at("targets_per_round").at(0).get<int64_t>(),
             ref.at("samples_per_round").at(0).get<int64_t>())
       << "one boundary target per uniform sample";
@@ -294,8 +295,12 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
   const auto& ref = s.at("refinement");
   EXPECT_EQ(ref.at("rounds").get<int>(), 2);
   EXPECT_EQ(ref.at("samples_per_round").get<std::vector<int64_t>>(), per_round);
-  EXPECT_EQ(ref.at("best_energy").size(), 3u);  // before rounds 1 and 2, then the final
-  EXPECT_GT(ref.at("targets_per_round").at(0).get<int64_t>(), 0) << "no target to refine";
+  // Round 1 draws toward the collision boundary (no analysis), round 2 toward the cages found
+  // then: a best energy before round 2, then the final.
+  EXPECT_EQ(ref.at("best_energy").size(), 2u);
+  EXPECT_EQ(ref.at("targets_per_round").at(0).get<int64_t>(), per_round[0])
+      << "round 1: one boundary target per sample of the uniform pass";
+  EXPECT_GT(ref.at("targets_per_round").at(1).get<int64_t>(), 0) << "no cage target";
 
   // A rerun reuses everything and reports the same refinement.
   const std::string before = test::read_file(a + "/summary.json");
@@ -320,22 +325,52 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
   EXPECT_EQ(su.params.refine_rounds, 0);
 }
 
+// Issue 31's case: obj1 in the jaw at 12,500 samples, where the three cage rounds of earlier
+// versions ended at 0.55 of the reference (4.4 against 7.97), seeds 1 and 2, while a uniform
+// run of the same count reached 0.99: their first pass closed only a minor cage and every
+// round went to its passages. The default (one boundary round) must reach 0.9 of the
+// reference and not fall below the uniform run by more than noise (0.02 of the reference).
+TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
+  const double reference = 7.97;  // data/reference-energies.csv
+  test::TempDir dir;
+  auto best_of = [&](const std::string& out) {
+    const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+    return s.at("best").is_null() ? 0.0 : s.at("best").at("escape_energy").get<double>();
+  };
+  for (int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const std::string d = dir.file("default" + std::to_string(seed)),
+                      u = dir.file("uniform" + std::to_string(seed));
+    auto r = synthesize(obj1_jaw_args(d, 12500, seed) + " --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    r = synthesize(obj1_jaw_args(u, 12500, seed) + " --refine 0 --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double bd = best_of(d), bu = best_of(u);
+    std::printf("[obj1 jaw 12500 seed %d] default %.4f, uniform %.4f of the reference\n", seed,
+                bd / reference, bu / reference);
+    EXPECT_GE(bd, 0.9 * reference);
+    EXPECT_GE(bd, bu - 0.02 * reference);
+  }
+}
+
 // Escape carving (--carve-cages): recorded in the filtration file and summary.json; another
 // count redoes the filtration (not the samples: refinement rounds target the uncarved
 // passages), the same count reuses everything; 0 turns it off and never gives a higher energy.
 // --refine not given: the rounds follow the sample count (default_refine_rounds), are
 // recorded as given explicitly would be, and an explicit --refine is taken as given.
 TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
-  EXPECT_EQ(default_refine_rounds(1), 3);
-  EXPECT_EQ(default_refine_rounds(74999), 3);
-  EXPECT_EQ(default_refine_rounds(75000), 2);
-  EXPECT_EQ(default_refine_rounds(149999), 2);
+  EXPECT_EQ(default_refine_rounds(1), 1);
+  EXPECT_EQ(default_refine_rounds(149999), 1);
   EXPECT_EQ(default_refine_rounds(150000), 0);
   EXPECT_EQ(default_refine_rounds(2000000), 0);
+  EXPECT_EQ(default_refine_first_fraction(24999), 0.6);
+  EXPECT_EQ(default_refine_first_fraction(25000), 0.8);
   SynthesizeOptions o;
   EXPECT_EQ(o.refine, kAutoRefineRounds);
+  EXPECT_EQ(o.refine_first_fraction, kAutoRefineFirstFraction);
   o.samples = 100000;
-  EXPECT_EQ(resolved_options(o).refine, 2);
+  EXPECT_EQ(resolved_options(o).refine, 1);
+  EXPECT_EQ(resolved_options(o).refine_first_fraction, 0.8);
   for (const int given : {0, 1, 5}) {
     o.refine = given;
     EXPECT_EQ(resolved_options(o).refine, given);
@@ -349,19 +384,20 @@ TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
   auto r = synthesize(obj1_jaw_args(a, 6000, 5));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = nlohmann::json::parse(test::read_file(a + "/summary.json"));
-  EXPECT_EQ(s.at("parameters").at("refine").get<int>(), 3);
-  EXPECT_EQ(s.at("refinement").at("rounds").get<int>(), 3);
-  EXPECT_EQ(s.at("refinement").at("samples_per_round").size(), 4u);
-  EXPECT_EQ(read_samples(a + "/samples.h5").params.refine_rounds, 3);
+  EXPECT_EQ(s.at("parameters").at("refine").get<int>(), 1);
+  EXPECT_EQ(s.at("refinement").at("rounds").get<int>(), 1);
+  EXPECT_EQ(s.at("refinement").at("first_fraction").get<double>(), 0.6);
+  EXPECT_EQ(s.at("refinement").at("samples_per_round").size(), 2u);
+  EXPECT_EQ(read_samples(a + "/samples.h5").params.refine_rounds, 1);
   // The same run asked for explicitly: everything is reused.
-  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 3");
+  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 1 --refine-first-fraction 0.6");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(reused_of(a), all_reused(true));
   // An explicit other count is other samples.
-  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 1");
+  r = synthesize(obj1_jaw_args(a, 6000, 5) + " --refine 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto one = nlohmann::json::parse(test::read_file(a + "/summary.json"));
-  EXPECT_EQ(one.at("parameters").at("refine").get<int>(), 1);
+  EXPECT_EQ(one.at("parameters").at("refine").get<int>(), 2);
   EXPECT_FALSE(one.at("reused").at("samples").get<bool>());
 }
 
