@@ -325,6 +325,55 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
   EXPECT_EQ(su.params.refine_rounds, 0);
 }
 
+// The warning of a run with no cage says what happened (issue 31): weak cages pruned by u_t
+// (how many, the best, and --min-energy, not "more samples"), or voids that are no cages
+// (then more samples). And the default u_t is recorded with its rule.
+TEST(Synthesize, NoCageHintSaysWhatHappened) {
+  test::TempDir dir;
+  SynthesizeOptions o;
+  o.part_file = obj1();
+  o.gripper_file = jaw();
+  o.samples = 10000;
+  o.refine = 0;
+  o.out_dir = dir.file("pruned");
+  o.min_energy = 100;  // above every cage of obj1 in the jaw (the reference is 7.97)
+  SynthesizeResult r = run_synthesis(o);
+  ASSERT_FALSE(r.warnings.empty());
+  const std::string w = r.warnings.back();
+  EXPECT_NE(w.find("weaker cage(s) were pruned"), std::string::npos) << w;
+  EXPECT_NE(w.find("--min-energy 4."), std::string::npos) << w;  // the best pruned, ~4.4
+  EXPECT_EQ(w.find("more samples"), std::string::npos) << w;
+  EXPECT_NE(w.find("u_t = 100 (--min-energy)"), std::string::npos) << w;
+  double best = -kInf;
+  int64_t pruned = 0;
+  for (const DirectionCages& d : r.cages.directions) {
+    best = std::max(best, d.best_pruned_energy);
+    pruned += d.pruned_cages;
+  }
+  EXPECT_GT(pruned, 0);
+  EXPECT_GT(best, 4.0);
+  // Giving the printed value keeps that cage.
+  const size_t at = w.find("--min-energy ") + 13;
+  o.min_energy = std::stod(w.substr(at));
+  o.out_dir = dir.file("kept");
+  r = run_synthesis(o);
+  ASSERT_FALSE(r.cages.directions.at(0).cages.empty()) << "--min-energy " << o.min_energy;
+
+  o.samples = 3000;  // too few for any cage of obj1: voids, but no cage
+  o.min_energy = kDefaultMinEnergy;
+  o.out_dir = dir.file("few");
+  r = run_synthesis(o);
+  ASSERT_FALSE(r.warnings.empty());
+  const std::string few = r.warnings.back();
+  EXPECT_NE(few.find("more samples (--samples, now 3000)"), std::string::npos) << few;
+  EXPECT_EQ(few.find("weaker cage"), std::string::npos) << few;
+  EXPECT_NE(few.find("(the default, 0.04 * rho * force_bound)"), std::string::npos) << few;
+  const auto s = nlohmann::json::parse(test::read_file(dir.file("few") + "/summary.json"));
+  EXPECT_NEAR(s.at("parameters").at("u_t").get<double>(), 0.04 * s.at("parameters").at("rho").get<double>(),
+              1e-9);
+  EXPECT_EQ(s.at("parameters").at("relative_defaults").at("u_t"), "0.04 * rho * force_bound");
+}
+
 // Issue 31's case: obj1 in the jaw at 12,500 samples, where the three cage rounds of earlier
 // versions ended at 0.55 of the reference (4.4 against 7.97), seeds 1 and 2, while a uniform
 // run of the same count reached 0.99: their first pass closed only a minor cage and every
@@ -618,7 +667,9 @@ std::vector<double> ranked_angles(const std::string& dir) {
 TEST(Synthesize, PushModeFiveDirections) {
   test::TempDir dir;
   const std::string a = dir.file("t1"), b = dir.file("t2");
-  const int64_t n = 8000;
+  // 12,000: at 8,000 the default boundary round leaves four of the five directions without a
+  // cage (the three cage rounds of earlier versions had all five; 12,000 has all five again).
+  const int64_t n = 12000;
   // M = 5 directions over 90 +- 10 degrees (at this sample count the paper's +-45 leaves
   // cages in the middle direction only), cages down to 0.2.
   const std::string push = " --mode push --directions 5 --angle-limit 10 --min-energy 0.2";

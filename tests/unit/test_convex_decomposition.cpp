@@ -114,9 +114,20 @@ void check_cover(const Shape& s, const std::vector<ConvexPiece>& pieces, int sam
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(box.xmin - margin, box.xmax + margin),
       uy(box.ymin - margin, box.ymax + margin);
+  // Every other point in one polygon's own box (a little larger), in turn: thin shapes (the
+  // plates of data/scenes/thin-cup-0.01 cover 1% of their box) get points inside too.
+  std::vector<BBox> boxes;
+  for (const Polygon& p : s.polygons) boxes.push_back(bounding_box(p.outer));
+  std::uniform_real_distribution<double> unit(0, 1);
   int inside = 0, outside = 0;
   for (int k = 0; k < samples; ++k) {
     Vec2 p{ux(rng), uy(rng)};
+    if (k % 2) {
+      const BBox& b = boxes[size_t(k / 2) % boxes.size()];
+      const double mx = 0.1 * (b.xmax - b.xmin), my = 0.1 * (b.ymax - b.ymin);
+      p = {b.xmin - mx + (b.xmax - b.xmin + 2 * mx) * unit(rng),
+           b.ymin - my + (b.ymax - b.ymin + 2 * my) * unit(rng)};
+    }
     if (boundary_distance(s, p) < eps) continue;
     bool in_shape = std::any_of(s.polygons.begin(), s.polygons.end(),
                                 [&](const Polygon& poly) { return in_polygon(poly, p); });
