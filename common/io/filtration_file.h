@@ -15,8 +15,11 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // The value rule every filtration file holds (FiltrationValues::kCovered), recorded in its
 // parameters and its content hash. "covered-inf": an edge or triangle that its balls cover
 // whole is +inf (cover_bounds.h, kFullyCovered); files that say "covered" gave it its highest
-// vertex potential, and are not reused (another rule, another content hash).
-constexpr const char* kFiltrationValueRule = "covered-inf";
+// vertex potential, and are not reused (another rule, another content hash). "-walls": the
+// edges and triangles the simplex certificate puts wholly in the collision space from their
+// vertices' pair depths are +inf too (common/cages/certified_walls.h); "covered-inf" files
+// (without) are not reused.
+constexpr const char* kFiltrationValueRule = "covered-inf-walls";
 // What escape carving does, recorded (and hashed) with carve_cages when carving is on:
 // "certified-ways-in-1024": it also drops the parts of a simplex that the simplex certificate
 // puts wholly in the collision space, cuts the ways out below the level of the regions its

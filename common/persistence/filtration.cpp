@@ -517,7 +517,7 @@ std::vector<double> cover_radii(const Complex& complex) {
 }
 
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
-                           FiltrationValues values) {
+                           FiltrationValues values, const WholeInCollision* walls) {
   const std::array<double, 2> g = potential_gradient(angle_deg, force);
   const size_t nv = complex.num_vertices();
   check_alpha_size(complex.vertex_in_alpha, nv, "vertex_in_alpha");
@@ -570,6 +570,19 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
                  potential, rad, g, f.value[2]);
   fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift,
                  complex.tetrahedron_in_alpha, potential, rad, g, f.value[3]);
+  if (covered && walls) {
+    // Wholly in the collision space: no free pose, so +inf (then lowered to the faces).
+    auto mark = [](const std::vector<uint8_t>& whole, std::vector<double>& value, const char* what) {
+      if (whole.empty()) return;
+      if (whole.size() != value.size())
+        throw std::invalid_argument(std::string("make_filtration: walls.") + what +
+                                    " has the wrong size");
+      for (size_t i = 0; i < whole.size(); ++i)
+        if (whole[i]) value[i] = kInf;
+    };
+    mark(walls->edge, f.value[1], "edge");
+    mark(walls->triangle, f.value[2], "triangle");
+  }
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
     if (covered) raise_covered_edges(complex, potential, radius, g, f);

@@ -90,6 +90,15 @@ std::array<double, 2> potential_gradient(double angle_deg, double force);
 
 enum class FiltrationValues { kMinVertex, kBallAware, kCovered };
 
+// Edges and triangles known to lie wholly in the collision space beyond what the balls show
+// (common/cages/certified_walls.h): with kCovered, make_filtration gives them +inf, the exact
+// minimum of P over their empty free part, as it gives those their balls cover whole; empty
+// vectors: none. Counts and the vertices evaluated, for the record.
+struct WholeInCollision {
+  std::vector<uint8_t> edge, triangle;
+  int64_t edges = 0, triangles = 0, evaluations = 0;
+};
+
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3
 // and `order` (decreasing value; ties: lower dim first, then lower index), sorted with
 // tbb::parallel_sort on a strict total order (order-preserving 64-bit key of the value, then
@@ -99,7 +108,8 @@ enum class FiltrationValues { kMinVertex, kBallAware, kCovered };
 // kBallAware also on radii, samples, shifts or boundary relations of the wrong size or range,
 // a negative or non-finite radius, or a non-finite period.
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
-                           FiltrationValues values = FiltrationValues::kCovered);
+                           FiltrationValues values = FiltrationValues::kCovered,
+                           const WholeInCollision* walls = nullptr);
 
 // b(sigma) of kBallAware for one simplex of 1 to 4 vertices (before the min with its faces):
 // lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),

@@ -164,10 +164,11 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   ProgressBar bar("directions", int64_t(dirs.size()), base.quiet || dirs.size() < 2);
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
+  SharedWalls walls(complex);
   tbb::parallel_for(size_t(0), dirs.size(), [&](size_t k) {
     Direction& d = dirs[k];
     Timer tf;
-    FiltrationFile ff = direction_filtration(complex, base, d.angle_deg);
+    FiltrationFile ff = direction_filtration(complex, base, d.angle_deg, walls.get());
     d.filtration_hash =
         filtration_content_sha256(complex_hash, {d.angle_deg}, base.force_bound, base.carve_cages);
     complex_write.get();  // rethrows its error

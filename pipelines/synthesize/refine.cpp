@@ -10,6 +10,7 @@
 #include "common/sampling/refined_sampling.h"
 #include "common/util/progress.h"
 #include "common/util/timer.h"
+#include "stages/filtration/filtration_stage.h"
 #include "stages/triangulate/triangulate_stage.h"
 
 namespace ebcs {
@@ -63,8 +64,10 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       const ComplexFile complex = run_triangulate_stage(s, TriangulateStageOptions());
       auto checker = make_checker(complex.geometry);
       double best = -std::numeric_limits<double>::infinity();
+      const WholeInCollision walls = complex_walls(complex);
       for (double angle : angles) {
-        const Filtration f = make_filtration(complex.complex, angle, force);
+        const Filtration f =
+            make_filtration(complex.complex, angle, force, FiltrationValues::kCovered, &walls);
         const PersistenceResult pr = engine->compute(complex.complex, f);
         const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, co);
         if (const Cage* b = best_cage(d)) best = std::max(best, b->escape_energy);

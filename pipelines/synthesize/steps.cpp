@@ -81,9 +81,15 @@ std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const 
          " samples asked for (the attempt limit was reached)";
 }
 
+const WholeInCollision* SharedWalls::get() {
+  std::call_once(once_, [&] { walls_ = complex_walls(complex_); });
+  return &walls_;
+}
+
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
-                                    double angle_deg) {
+                                    double angle_deg, const WholeInCollision* walls) {
   FiltrationStageOptions fo;
+  fo.walls = walls;
   fo.angles_deg = {angle_deg};
   fo.force = o.force_bound;
   fo.carve_cages = o.carve_cages;

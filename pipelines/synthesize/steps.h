@@ -3,6 +3,7 @@
 // options it hands to the stage functions. One owner, so that a cell computes exactly what a
 // run of its options computes.
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -41,9 +42,23 @@ void record_input_files(const SynthesizeOptions& o, SampleSet& samples);
 // The warning of a run that kept fewer samples than asked for, if it did.
 std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const SampleSet& samples);
 
-// One direction's filtration, as a run with options `o` computes it.
+// One direction's filtration, as a run with options `o` computes it; `walls`: the complex's
+// certified walls (complex_walls), computed once for all directions (null: computed here).
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
-                                    double angle_deg);
+                                    double angle_deg, const WholeInCollision* walls = nullptr);
+
+// The complex's certified walls, computed on the first call only (thread-safe): the
+// directions that need a filtration share them.
+class SharedWalls {
+ public:
+  explicit SharedWalls(const ComplexFile& complex) : complex_(complex) {}
+  const WholeInCollision* get();
+
+ private:
+  const ComplexFile& complex_;
+  std::once_flag once_;
+  WholeInCollision walls_;
+};
 
 // One direction's cages file from its filtration (`filtration_hash`: the filtration's content
 // hash, which the cages record as their provenance).

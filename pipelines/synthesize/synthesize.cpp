@@ -294,6 +294,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
     note(o.quiet, "filtration and persistence of direction " + format_number(angles[0]) + " deg");
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
+  SharedWalls walls(complex);  // computed by the first direction that needs a filtration
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
     DirectionRun& run = res.runs[k];
     run.angle_deg = angles[k];
@@ -329,7 +330,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
       std::future<void> filtration_write;
       if (!run.filtration_reused) {
         Timer t;
-        ff = direction_filtration(complex, o, angles[k]);
+        ff = direction_filtration(complex, o, angles[k], walls.get());
         if (complex_written.valid()) complex_written.get();  // rethrows its error
         guard.before_change();
         if (o.filtration_files) {

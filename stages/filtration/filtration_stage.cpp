@@ -11,6 +11,11 @@
 
 namespace ebcs {
 
+WholeInCollision complex_walls(const ComplexFile& c) {
+  const auto checker = make_scene_checker(c.geometry, complex_depth_backend(c));
+  return certify_walls(c.complex, *checker, complex_radius_rule(c));
+}
+
 FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageOptions& o) {
   if (o.angles_deg.empty()) throw std::invalid_argument("at least one --direction is needed");
   if (!(o.force > 0)) throw std::invalid_argument("--force-bound must be positive");
@@ -29,6 +34,15 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   }
   CarveOptions co;
   co.cages = o.carve_cages;
+  WholeInCollision own;
+  const WholeInCollision* walls = o.walls;
+  if (!walls) {
+    Timer tw;
+    own = complex_walls(c);
+    walls = &own;
+    out.timings["walls"] = tw.seconds();
+
+  }
   const size_t m = o.angles_deg.size();
   double carving = 0;
   for (size_t k = 0; k < m; ++k) {
@@ -40,7 +54,8 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
                                          c.complex.num_triangles() + c.complex.num_tetrahedra()) +
                           " simplices",
                       which);
-    out.directions.push_back(make_filtration(c.complex, o.angles_deg[k], o.force));
+    out.directions.push_back(
+        make_filtration(c.complex, o.angles_deg[k], o.force, FiltrationValues::kCovered, walls));
     if (checker) {
       Timer tc;
       const CarveReport r = carve_escape_passages(c.complex, out.directions.back(), *checker, rule, co);

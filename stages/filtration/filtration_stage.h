@@ -2,6 +2,7 @@
 // The filtration stage as a library function (ebcs-filtration is a thin front end).
 #include <vector>
 
+#include "common/cages/certified_walls.h"
 #include "common/cages/escape_carving.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
@@ -14,9 +15,16 @@ struct FiltrationStageOptions {
   // Escape carving (common/cages/escape_carving.h) of each direction's best cages; 0: none.
   int carve_cages = kDefaultCarveCages;
   bool quiet = true;                  // false: a progress line on stderr per direction
+  // The complex's certified walls (common/cages/certified_walls.h), when the caller has them
+  // (they depend on the complex only: a run of several directions computes them once);
+  // null: run_filtration_stage computes them.
+  const WholeInCollision* walls = nullptr;
 };
 
 FiltrationFile run_filtration_stage(const ComplexFile& complex,
                                     const FiltrationStageOptions& options);
+
+// The certified walls of a complex file, with its scene and radius rule.
+WholeInCollision complex_walls(const ComplexFile& complex);
 
 }  // namespace ebcs

@@ -1,0 +1,131 @@
+// Certified walls (common/cages/certified_walls.h): every edge and triangle they certify holds
+// no collision-free pose (dense barycentric points, each tested with the exact checker), a
+// complex of a thin-walled scene gets many, the filtration gives them +inf and stays a
+// filtration, one and two threads certify the same simplices, and frame vertices (no sample)
+// certify nothing.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <array>
+#include <memory>
+
+#include "common/cages/certified_walls.h"
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+#include "stages/sample/sample_stage.h"
+#include "stages/triangulate/triangulate_stage.h"
+#include "support/test_support.h"
+
+namespace ebcs {
+namespace {
+
+using P3 = std::array<double, 3>;
+
+struct Scene {
+  ComplexFile complex;
+  std::unique_ptr<CollisionChecker> checker;
+  RadiusRule rule;
+};
+
+Scene make_scene(const std::string& scene, int64_t samples) {
+  SampleStageOptions so;
+  so.part_file = test::data_path("scenes/" + scene + "/part.wkt");
+  so.gripper_file = test::data_path("scenes/" + scene + "/gripper.wkt");
+  so.samples = samples;
+  so.seed = 4;
+  Scene s;
+  s.complex = run_triangulate_stage(run_sample_stage(so), TriangulateStageOptions());
+  s.checker = make_scene_checker(s.complex.geometry, complex_depth_backend(s.complex));
+  s.rule = complex_radius_rule(s.complex);
+  return s;
+}
+
+// Barycentric grid points (n steps per side) of the simplex with these corners that are free.
+int free_points(const Scene& s, const P3* v, int count, int n) {
+  const double ts = s.complex.complex.theta_scale;
+  int free = 0;
+  const P3 v2 = count == 3 ? v[2] : v[0];
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; b <= (count == 3 ? n - a : 0); ++b) {
+      const double l1 = double(a) / n, l2 = double(b) / n;
+      P3 p;
+      for (int d = 0; d < 3; ++d)
+        p[size_t(d)] = v[0][size_t(d)] + l1 * (v[1][size_t(d)] - v[0][size_t(d)]) +
+                       l2 * (v2[size_t(d)] - v[0][size_t(d)]);
+      free += !s.checker->in_collision(unlift(p, ts));
+    }
+  return free;
+}
+
+TEST(CertifiedWalls, CertifiedSimplicesHoldNoFreePose) {
+  const Scene s = make_scene("thin-cup-0.05", 30000);
+  const Complex& c = s.complex.complex;
+  const WholeInCollision w = certify_walls(c, *s.checker, s.rule);
+  ASSERT_EQ(w.edge.size(), c.num_edges());
+  ASSERT_EQ(w.triangle.size(), c.num_triangles());
+  EXPECT_GT(w.triangles, 1000) << "a thin-walled scene's complex has certified triangles";
+  EXPECT_GT(w.edges, 1000);
+  int tested = 0;
+  for (size_t i = 0; i < c.num_triangles() && tested < 3000; i += 7) {
+    if (!w.triangle[i]) continue;
+    ++tested;
+    P3 v[3];
+    for (int k = 0; k < 3; ++k)
+      v[k] = shifted_vertex_position(c, c.triangles[i][size_t(k)], c.triangle_shift[i][size_t(k)]);
+    ASSERT_EQ(free_points(s, v, 3, 12), 0) << "certified triangle " << i << " holds a free pose";
+    EXPECT_FALSE(c.triangle_in_alpha[i]) << "A's simplices are +inf already";
+  }
+  EXPECT_GT(tested, 100);
+  tested = 0;
+  for (size_t e = 0; e < c.num_edges() && tested < 3000; e += 5) {
+    if (!w.edge[e]) continue;
+    ++tested;
+    P3 v[2];
+    for (int k = 0; k < 2; ++k)
+      v[k] = shifted_vertex_position(c, c.edges[e][size_t(k)], c.edge_shift[e][size_t(k)]);
+    ASSERT_EQ(free_points(s, v, 2, 60), 0) << "certified edge " << e << " holds a free pose";
+  }
+  EXPECT_GT(tested, 100);
+  // Frame vertices are free: no simplex with one is certified.
+  for (size_t e = 0; e < c.num_edges(); ++e) {
+    if (!w.edge[e]) continue;
+    for (int32_t v : c.edges[e]) ASSERT_GE(c.vertex_sample[size_t(v)], 0);
+  }
+}
+
+TEST(CertifiedWalls, FiltrationGivesThemInfinityAndThreadsDoNotMatter) {
+  const Scene s = make_scene("thin-cup-0.05", 20000);
+  const Complex& c = s.complex.complex;
+  WholeInCollision one, two;
+  {
+    tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
+    one = certify_walls(c, *s.checker, s.rule);
+  }
+  {
+    tbb::global_control g(tbb::global_control::max_allowed_parallelism, 2);
+    two = certify_walls(c, *s.checker, s.rule);
+  }
+  EXPECT_EQ(one.edge, two.edge);
+  EXPECT_EQ(one.triangle, two.triangle);
+  const Filtration plain = make_filtration(c, 90, 1);
+  const Filtration walled = make_filtration(c, 90, 1, FiltrationValues::kCovered, &one);
+  size_t raised = 0;
+  for (int dim = 0; dim < 4; ++dim)
+    for (size_t i = 0; i < plain.value[dim].size(); ++i) {
+      // Values only rise (a certified simplex to +inf, then lowered to its faces).
+      ASSERT_GE(walled.value[dim][i], plain.value[dim][i]) << "dim " << dim << " simplex " << i;
+      raised += walled.value[dim][i] > plain.value[dim][i];
+    }
+  EXPECT_GT(raised, 0u);
+  for (size_t i = 0; i < c.num_triangles(); ++i) {
+    if (!one.triangle[i]) continue;
+    double faces = kFullyCovered;
+    for (int32_t e : c.triangle_edges[i]) faces = std::min(faces, walled.value[1][size_t(e)]);
+    EXPECT_EQ(walled.value[2][i], faces) << "a certified triangle enters with its lowest edge";
+  }
+  // Still a filtration of this complex.
+  EXPECT_NO_THROW(check_filtration_matches("walled", 0, walled, c));
+}
+
+}  // namespace
+}  // namespace ebcs
