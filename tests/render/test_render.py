@@ -210,5 +210,65 @@ class Render(unittest.TestCase):
             self.assertIn("no summary.json", r.stdout)
 
 
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def scaled_wkt(src, dst, k):
+    with open(src) as f:
+        text = f.read()
+    with open(dst, "w") as f:
+        f.write(NUMBER.sub(lambda m: repr(float(m.group(0)) * k), text))
+
+
+class PicturesUpToScale(unittest.TestCase):
+    """Issue 31: the cup scene in its own units and x 1e-3 (a part in metres), with the
+    defaults only, draws the same pictures up to scale: the SVGs have the same text between
+    their numbers, and each number is either the same (pixels, counts, angles), k times the
+    unit scene's (world lengths and energies) or 1/k times (pixels per world unit, the
+    transform that draws both the same size), to the printed precision. The persistence
+    diagrams are left out: a few pairs whose birth and death are equal up to rounding (of
+    about 28,000, 17 in this scene) are zero-persistence at one scale and not at the other,
+    as the last bit of their values falls; none of them is a cage."""
+
+    def test_cup_in_metres_draws_the_same_pictures(self):
+        k = 1e-3
+        tmp = tempfile.mkdtemp()
+        self.addCleanup(shutil.rmtree, tmp)
+        runs = {}
+        for tag, scale in (("unit", 1.0), ("metres", k)):
+            part, gripper = os.path.join(tmp, f"{tag}-part.wkt"), os.path.join(tmp, f"{tag}-gripper.wkt")
+            scaled_wkt(os.path.join(DATA, "scenes", "cup", "part.wkt"), part, scale)
+            scaled_wkt(os.path.join(DATA, "scenes", "cup", "gripper.wkt"), gripper, scale)
+            out = os.path.join(tmp, tag)
+            r = subprocess.run([os.path.join(BIN, "ebcs-synthesize"), "--part", part, "--gripper", gripper,
+                                "--samples", "3000", "--out", out, "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            r = render(out)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            runs[tag] = out
+        def pictures(folder):
+            return sorted(os.path.relpath(p, folder) for p in glob.glob(os.path.join(folder, "render", "*.svg"))
+                          if not os.path.basename(p).startswith("diagram"))
+        unit, metres = pictures(runs["unit"]), pictures(runs["metres"])
+        self.assertTrue(unit, "no picture drawn")
+        self.assertEqual(unit, metres)
+        scaled = 0
+        for name in unit:
+            with open(os.path.join(runs["unit"], name)) as f:
+                a = f.read()
+            with open(os.path.join(runs["metres"], name)) as f:
+                b = f.read()
+            self.assertEqual(NUMBER.split(a), NUMBER.split(b), f"{name}: the text between numbers differs")
+            for x, y in zip(NUMBER.findall(a), NUMBER.findall(b)):
+                x, y = float(x), float(y)
+                same = math.isclose(x, y, rel_tol=2e-4, abs_tol=1e-12)
+                times_k = math.isclose(y, k * x, rel_tol=2e-4, abs_tol=1e-12 * k)
+                per_k = math.isclose(y, x / k, rel_tol=2e-4, abs_tol=1e-12 / k)
+                self.assertTrue(same or times_k or per_k, f"{name}: {x} in its own units, {y} in metres")
+                scaled += times_k and not same
+        self.assertGreater(scaled, 0, "no world length in the pictures: the check proves nothing")
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
