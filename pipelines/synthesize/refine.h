@@ -23,7 +23,7 @@ constexpr double kAutoRefineFirstFraction = -1;
 // The default, chosen by the worst seed (scripts/bench_refine_seeds.py; docs/design.md,
 // "Adaptive refinement"): one boundary round, with 40% of the samples under 25,000 and 20%
 // from there. On the 8 reference pairs at 12,500-50,000 samples, seeds 1-6, its worst seed is
-// within 0.03 of uniform sampling's on every row and far above it where the uniform pass
+// within 0.032 of uniform sampling's on every row and far above it where the uniform pass
 // leaves the best cage open (obj1 in the jaw at 12,500: 0.978 against 0.554), where the three
 // cage rounds of earlier versions lost up to 0.43 (0.554 against 0.987 at 25,000): a round
 // that targets the cages it has spends its samples on a minor cage when the best one is not
