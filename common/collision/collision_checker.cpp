@@ -217,6 +217,29 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
   return out;
 }
 
+double CollisionChecker::wall_thickness(const Pose& q) const {
+  double best = 0, thickness = INFINITY;
+  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t, size_t) {
+    Vec2 u{0, 0};
+    const double d = exact_penetration_depth(a.vertices.data(), a.vertices.size(), b.vertices.data(),
+                                             b.vertices.size(), &u);
+    if (d > best && (u.x != 0 || u.y != 0)) {
+      auto width = [&](const ConvexPiece& p) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const Vec2& v : p.vertices) {
+          const double t = v.x * u.x + v.y * u.y;
+          lo = std::min(lo, t), hi = std::max(hi, t);
+        }
+        return hi - lo;
+      };
+      best = d;
+      thickness = width(a) + width(b);
+    }
+    return false;
+  });
+  return thickness;
+}
+
 void CollisionChecker::pair_depths(const Pose& q, std::vector<PairDepth>& out) const {
   out.clear();
   const PairDepthBackend& backend = *backend_;

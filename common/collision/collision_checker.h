@@ -81,6 +81,14 @@ class CollisionChecker {
   void pair_depths(const Pose& q, std::vector<PairDepth>& out) const;
   double part_radius() const { return part_radius_; }
 
+  // How thick the collision space is at q, across: for the deepest overlapping pair (on the
+  // depth pieces), the length of the line of translations q + s u (s real, u the direction of
+  // its exact penetration depth) that keep the pair overlapping, width_a(u) + width_b(u) (for
+  // convex pieces that set is one interval). Where it is small against the samples' spacing
+  // the balls cannot close the wall (a thin part against a thin finger). +inf when q is free.
+  // Only steers where samples are drawn (refinement), never a bound.
+  double wall_thickness(const Pose& q) const;
+
   // Pushing reachability: is the straight corridor q + t d, t >= 0 (fixed theta) free, i.e.
   // does the part placed at q, swept along direction d until it is past the gripper, touch
   // the gripper's interior nowhere? Exact: the swept region of each convex piece is the

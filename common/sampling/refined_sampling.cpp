@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -103,6 +104,28 @@ std::vector<RefinementTarget> boundary_targets(const SampleSet& s, double scale)
   const double ts = s.params.theta_scale;
   for (size_t i = 0; i < s.size(); ++i)
     out.push_back({{s.x[i], s.y[i], ts * s.theta[i]}, scale * s.radius[i]});
+  return out;
+}
+
+std::vector<RefinementTarget> thin_wall_targets(const PartFrame& part, const PreparedShape& gripper,
+                                                const SampleSet& s, double factor) {
+  std::vector<RefinementTarget> out;
+  const size_t m = s.size();
+  if (m == 0 || !(factor > 0)) return out;
+  const double ts = s.params.theta_scale;
+  const double volume = s.acceptance_rate * (s.box.xmax - s.box.xmin) *
+                        (s.box.ymax - s.box.ymin) * kTwoPi * ts;
+  const double spacing = std::cbrt(volume / double(m));
+  if (!(spacing > 0) || !std::isfinite(spacing)) return out;
+  CollisionChecker checker(part.shape.pieces, gripper.pieces, s.params.depth_backend);
+  std::vector<double> thickness(m);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i)
+      thickness[i] = checker.wall_thickness({s.x[i], s.y[i], s.theta[i]});
+  });
+  for (size_t i = 0; i < m; ++i)
+    if (thickness[i] < factor * spacing)
+      out.push_back({{s.x[i], s.y[i], ts * s.theta[i]}, thickness[i]});
   return out;
 }
 

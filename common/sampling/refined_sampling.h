@@ -30,4 +30,16 @@ void sample_near_targets(const PartFrame& part, const PreparedShape& gripper,
 // are small (their density around sample i goes as 1 / r_i^3), i.e. near the boundary.
 std::vector<RefinementTarget> boundary_targets(const SampleSet& samples, double scale = 3.0);
 
+// Targets in thin walls of the collision space (issue 31), from the geometry: a sample whose
+// wall_thickness (CollisionChecker: how thick the collision space is across, at its pose) is
+// under `factor` x the samples' spacing h = (V / n)^(1/3) (V the collision space's lifted
+// volume, estimated from the acceptance rate) lies in a wall the balls cannot close, so it
+// gets a cube of half-width its thickness. Scale-free (h and the thickness are lengths of the
+// scene); deterministic (one answer per sample, in sample order). Empty when no sample is in
+// a thin wall, e.g. on every reference pair from about 100,000 samples but two.
+constexpr double kDefaultThinFactor = 3.0;
+std::vector<RefinementTarget> thin_wall_targets(const PartFrame& part, const PreparedShape& gripper,
+                                                const SampleSet& samples,
+                                                double factor = kDefaultThinFactor);
+
 }  // namespace ebcs

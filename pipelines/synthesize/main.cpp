@@ -169,10 +169,11 @@ int main(int argc, char** argv) {
       app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
       NumberRange::at_least(1).integer());
   number_option(app.add_option("--refine", o.refine,
-                               "Adaptive refinement rounds after a uniform pass: the first toward "
-                               "the collision boundary, the others toward the cages' passages "
-                               "(0: uniform; default 1 under " +
-                                   std::to_string(ebcs::kUniformFrom) + " --samples, else 0)"),
+                               "Adaptive refinement rounds after a uniform pass: the first near "
+                               "thin walls of the collision space (and, under " +
+                                   std::to_string(ebcs::kUniformFrom) +
+                                   " --samples, toward its boundary), the others toward the "
+                                   "cages' passages (0: uniform; default 1)"),
                 NumberRange::between(0, 64).integer());
   number_option(app.add_option("--refine-first-fraction", o.refine_first_fraction,
                                "With --refine: share of --samples in the uniform pass (default "

@@ -15,12 +15,20 @@
 
 namespace ebcs {
 
-int default_refine_rounds(int64_t samples) {
-  return samples < kUniformFrom ? 1 : 0;
-}
+int default_refine_rounds(int64_t) { return 1; }
 
 double default_refine_first_fraction(int64_t samples) {
   return samples < kLargerFirstPassFrom ? 0.6 : 0.8;
+}
+
+RefineOptions default_refine_options(int64_t samples) {
+  RefineOptions o;
+  o.first_fraction = default_refine_first_fraction(samples);
+  // From kUniformFrom the rest of the round is uniform: half the round near thin walls keeps a
+  // 0.05-thick cup's cage at 400,000 (3.495 of 3.5; a quarter: 2.83), the whole round cost
+  // obj6 in the Zymark 0.05 of the reference at 200,000 (worst of 6 seeds).
+  if (samples >= kUniformFrom) o.boundary_share_of_first = 0;
+  return o;
 }
 
 SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
@@ -54,11 +62,13 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
     std::vector<RefinementTarget> targets;
     bool boundary = false;
     const bool boundary_round = r <= o.boundary_rounds;
+    std::vector<RefinementTarget> thin;
     if (boundary_round) {
-      // Toward the collision boundary, the whole round, with no analysis: where balls are
+      // Toward thin walls and the collision boundary, with no analysis: where balls are
       // small the union leaves the gaps that keep voids open, whether or not a cage exists
       // yet (docs/design.md, "Adaptive refinement").
-      targets = boundary_targets(s);
+      thin = thin_wall_targets(part, gripper, s, o.thin_factor);
+      if (o.boundary_share_of_first > 0) targets = boundary_targets(s);
     } else if (!(o.time_budget > 0 && total.seconds() > o.time_budget)) {
       // Past the time budget a round only draws uniformly (no complex is built).
       const ComplexFile complex = run_triangulate_stage(s, TriangulateStageOptions());
@@ -81,17 +91,22 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
         boundary = true;
       }
     }
-    rec.targets_per_round.push_back(int64_t(targets.size()));
+    rec.targets_per_round.push_back(int64_t(targets.size() + thin.size()));
     const int64_t before_attempts = s.attempts;
     // Attempts near targets: enough for `want` kept at a modest acceptance; what they do not
     // place (targets in free space) is drawn uniformly, so every round adds `want`.
     // Boundary densification takes only part of the round: at small sample counts the rest,
     // drawn uniformly, is what first closes a void (obj1 in the jaw at 8,000 samples has no
     // cage with the whole round near the boundary, cages in every direction with half).
-    const double share = boundary_round ? 1.0 : boundary ? o.boundary_share : 1.0;
-    const int64_t near = int64_t(std::llround(share * double(want)));
+    // The first round: thin_share of it near thin walls (when there are any), then of the
+    // rest boundary_share_of_first toward the boundary, and the remainder uniformly.
+    const int64_t to_thin =
+        thin.empty() ? 0 : int64_t(std::llround(o.thin_share * double(want)));
+    sample_near_targets(part, gripper, thin, r, to_thin, 8 * to_thin, s);
+    const double share = boundary_round ? o.boundary_share_of_first : boundary ? o.boundary_share : 1.0;
+    const int64_t near = int64_t(std::llround(share * double(want - to_thin)));
     sample_near_targets(part, gripper, targets, r, near, 8 * near, s);
-    sample_near_targets(part, gripper, {}, r, want - near, 0, s);
+    sample_near_targets(part, gripper, {}, r, want - to_thin - near, 0, s);
     rec.samples_per_round.push_back(want);
     rec.attempts_per_round.push_back(s.attempts - before_attempts);
     bar.update(int64_t(s.size()));

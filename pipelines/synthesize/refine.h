@@ -11,6 +11,7 @@
 #include "common/cages/refinement_targets.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/samples_file.h"
+#include "common/sampling/refined_sampling.h"
 #include "common/sampling/sampling.h"
 #include "stages/persistence/persistence_stage.h"
 
@@ -21,24 +22,34 @@ namespace ebcs {
 constexpr int kAutoRefineRounds = -1;
 constexpr double kAutoRefineFirstFraction = -1;
 // The default, chosen by the worst seed (scripts/bench_refine_seeds.py; docs/design.md,
-// "Adaptive refinement"): one boundary round, with 40% of the samples under 25,000 and 20%
-// from there. On the 8 reference pairs at 12,500-50,000 samples, seeds 1-6, its worst seed is
-// within 0.032 of uniform sampling's on every row and far above it where the uniform pass
-// leaves the best cage open (obj1 in the jaw at 12,500: 0.978 against 0.554), where the three
-// cage rounds of earlier versions lost up to 0.43 (0.554 against 0.987 at 25,000): a round
-// that targets the cages it has spends its samples on a minor cage when the best one is not
-// closed yet. A boundary round needs no analysis, so it costs about what the uniform samples
-// it replaces cost.
+// "Adaptive refinement"): one first round, with 40% of the samples under 25,000 and 20% from
+// there, near thin walls and (under kUniformFrom) toward the collision boundary. On the 8
+// reference pairs at 12,500-50,000 samples, seeds 1-6, its worst seed stays close to uniform
+// sampling's on every row and far above it where the uniform pass leaves the best cage open
+// (obj1 in the jaw at 12,500: 0.97 against 0.56), where the three cage rounds of earlier
+// versions lost up to 0.43 (0.554 against 0.987 at 25,000): a round that targets the cages it
+// has spends its samples on a minor cage when the best one is not closed yet. A first round
+// needs no analysis, so it costs about what the uniform samples it replaces cost.
 constexpr int64_t kLargerFirstPassFrom = 25000, kUniformFrom = 150000;
 int default_refine_rounds(int64_t samples);
 double default_refine_first_fraction(int64_t samples);
+struct RefineOptions;
+// The first round's shares by --samples: half near thin walls (when the samples show one),
+// the rest toward the boundary under kUniformFrom and uniform from there.
+RefineOptions default_refine_options(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 
 struct RefineOptions {
   int rounds = 1;                                      // 0: the paper's uniform sampling
-  // The first rounds draw toward the collision boundary (boundary_targets), the whole round,
-  // with no analysis; the later ones toward the passages of the cages they find.
+  // The first rounds draw toward thin walls and the collision boundary, with no analysis; the
+  // later ones toward the passages of the cages they find.
   int boundary_rounds = 1;
+  // Of a first round: the share near thin walls (thin_wall_targets with thin_factor; only
+  // when the samples show one), then of the rest the share toward the boundary
+  // (boundary_targets); the remainder is drawn uniformly.
+  double thin_factor = kDefaultThinFactor;
+  double thin_share = 0.5;
+  double boundary_share_of_first = 1.0;
   double first_fraction = kDefaultRefineFirstFraction;  // of the samples, in the uniform pass
   double time_budget = 0;  // seconds for the rounds (0: none); a round that would start past
                            // it is skipped and its samples drawn uniformly instead

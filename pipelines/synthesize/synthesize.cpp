@@ -181,7 +181,7 @@ SampleSet samples_step(const SynthesizeOptions& o, const Inputs& in, const std::
   Timer t;
   if (o.refine > 0) {
     const PersistenceStageOptions po = persistence_options(o);
-    RefineOptions ro;
+    RefineOptions ro = default_refine_options(o.samples);
     ro.rounds = o.refine;
     ro.first_fraction = o.refine_first_fraction;
     ro.time_budget = o.time_budget;

@@ -184,9 +184,10 @@ void check_cup(const std::string& scene, double truth) {
 TEST(Scenes, Cup) { check_cup("cup", 3.5); }
 TEST(Scenes, CupLowWall) { check_cup("cup-low-wall", 2.5); }
 
-// The thin stick in the thin-walled cup (scene.toml: 3.5): small balls everywhere, so the
-// uniform pass finds no cage and refinement densifies toward the collision boundary instead
-// (refined_sampling.h, boundary_targets). Every cage it reports stays under the truth.
+// The thin stick in the thin-walled cup (scene.toml: 3.5): small balls everywhere, so uniform
+// samples leave every void open (no cage at 200,000); the first round draws near its thin
+// walls and toward the collision boundary (refined_sampling.h), and with the certified walls
+// the cage closes at 50,000 (measured: 3.4978). Every cage it reports stays under the truth.
 TEST(Scenes, StickCupRefinesTowardTheBoundaryAndStaysABound) {
   test::TempDir dir;
   const DirectionCages d = run_scene("stick-cup", 50000, dir.path());
@@ -198,11 +199,32 @@ TEST(Scenes, StickCupRefinesTowardTheBoundaryAndStaysABound) {
   const auto& ref = s.at("refinement");
   EXPECT_EQ(ref.at("rounds").get<int>(), 1);
   EXPECT_EQ(ref.at("best_energy").size(), 1u) << "a boundary round analyses nothing";
-  EXPECT_EQ(ref.at("targets_per_round").at(0).get<int64_t>(),
+  EXPECT_GT(ref.at("targets_per_round").at(0).get<int64_t>(),
             ref.at("samples_per_round").at(0).get<int64_t>())
-      << "one boundary target per uniform sample";
+      << "one boundary target per uniform sample, and thin-wall targets besides";
   std::printf("[scene stick-cup] best escape energy %s\n",
               d.cages.empty() ? "none" : std::to_string(d.cages[0].escape_energy).c_str());
+  ASSERT_FALSE(d.cages.empty());
+  EXPECT_GE(d.cages[0].escape_energy, 0.9 * 3.5);
+}
+
+// Issue 31's thin walls: the bar in the cup of plates 0.05 thick (data/scenes/thin-cup-0.05,
+// truth 3.5). Uniform sampling closes no void at 400,000 samples (nor at 1,000,000); the
+// default's round near thin walls (refined_sampling.h, thin_wall_targets) with the certified
+// walls (certified_walls.h) finds the cage at 0.9 of the truth or more, and stays a bound.
+TEST(Scenes, ThinCupFindsItsCageNearTheThinWalls) {
+  test::TempDir dir;
+  const DirectionCages d = run_scene("thin-cup-0.05", 400000, dir.path());
+  ASSERT_FALSE(d.cages.empty()) << "no cage in the 0.05-thick cup at 400,000 samples";
+  for (const Cage& c : d.cages)
+    EXPECT_LE(c.escape_energy, 3.5 * (1 + 1e-12))
+        << "ESCAPE ENERGY ABOVE THE TRUE VALUE at (" << c.pose.x << ", " << c.pose.y << ", "
+        << c.pose.theta << ")";
+  std::printf("[scene thin-cup-0.05] best escape energy %.6g of 3.5\n", d.cages[0].escape_energy);
+  EXPECT_GE(d.cages[0].escape_energy, 0.9 * 3.5);
+  const auto s = nlohmann::json::parse(test::read_file(dir.file("summary.json")));
+  EXPECT_GT(s.at("refinement").at("targets_per_round").at(0).get<int64_t>(), 0)
+      << "no sample in a thin wall";
 }
 
 TEST(Scenes, RingSpinningIsACompleteCage) {
@@ -298,8 +320,8 @@ TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
   // Round 1 draws toward the collision boundary (no analysis), round 2 toward the cages found
   // then: a best energy before round 2, then the final.
   EXPECT_EQ(ref.at("best_energy").size(), 2u);
-  EXPECT_EQ(ref.at("targets_per_round").at(0).get<int64_t>(), per_round[0])
-      << "round 1: one boundary target per sample of the uniform pass";
+  EXPECT_GE(ref.at("targets_per_round").at(0).get<int64_t>(), per_round[0])
+      << "round 1: one boundary target per sample of the uniform pass (and thin-wall ones)";
   EXPECT_GT(ref.at("targets_per_round").at(1).get<int64_t>(), 0) << "no cage target";
 
   // A rerun reuses everything and reports the same refinement.
@@ -410,8 +432,13 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
 TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
   EXPECT_EQ(default_refine_rounds(1), 1);
   EXPECT_EQ(default_refine_rounds(149999), 1);
-  EXPECT_EQ(default_refine_rounds(150000), 0);
-  EXPECT_EQ(default_refine_rounds(2000000), 0);
+  EXPECT_EQ(default_refine_rounds(2000000), 1);
+  // The round is half near thin walls (if any), the rest toward the boundary under 150,000
+  // and uniform from there.
+  EXPECT_EQ(default_refine_options(149999).thin_share, 0.5);
+  EXPECT_EQ(default_refine_options(149999).boundary_share_of_first, 1.0);
+  EXPECT_EQ(default_refine_options(150000).thin_share, 0.5);
+  EXPECT_EQ(default_refine_options(150000).boundary_share_of_first, 0.0);
   EXPECT_EQ(default_refine_first_fraction(24999), 0.6);
   EXPECT_EQ(default_refine_first_fraction(25000), 0.8);
   SynthesizeOptions o;

@@ -42,6 +42,21 @@ TEST(CollisionChecker, UnknownBackendThrows) {
   EXPECT_THROW(CollisionChecker(square_part(), two_jaws(), "mpr"), std::invalid_argument);
 }
 
+// wall_thickness (issue 31): a bar 2 x 0.02 over a plate 6 x 0.02, parallel, overlapping:
+// the collision space across is 0.04 thick (the two widths along the plate's normal); turned
+// by 30 degrees the bar's width along that normal is 2 sin 30 + 0.02 cos 30, so the wall is
+// thicker; a free pose has +inf.
+TEST(CollisionChecker, WallThickness) {
+  const std::vector<ConvexPiece> bar = {rect(-1, -0.01, 1, 0.01)};
+  const std::vector<ConvexPiece> plate = {rect(-3, -0.02, 3, 0)};
+  const CollisionChecker cc(bar, plate, "exact");
+  EXPECT_NEAR(cc.wall_thickness({0.3, -0.005, 0}), 0.04, 1e-12);
+  const double a = M_PI / 6;
+  const double turned = cc.wall_thickness({0, -0.01, a});
+  EXPECT_NEAR(turned, 2 * std::sin(a) + 0.02 * std::cos(a) + 0.02, 1e-9);
+  EXPECT_EQ(cc.wall_thickness({0, 5, 0}), INFINITY);
+}
+
 TEST(CollisionChecker, KnownPoses) {
   for (const std::string& name : depth_backend_names()) {
     SCOPED_TRACE(name);
