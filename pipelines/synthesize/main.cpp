@@ -151,6 +151,13 @@ int main(int argc, char** argv) {
   CLI::App app{"Synthesize energy-bounded caging grasps of a planar part", "ebcs-synthesize"};
   ebcs::CommonOptions common;
   ebcs::add_common_options(app, common);
+  // Which options are lengths and which defaults follow the scene (issue 31): a part in
+  // metres and one in millimetres get the same cages, k times the energies.
+  app.footer(app.get_footer() +
+             "\nUnits: lengths (--eps, --theta-scale, --rotation-center, the shapes) are in the "
+             "input files' units; energies (--min-energy, escape energies) are force x length. "
+             "Left out, --eps, --theta-scale and --min-energy are relative to the scene (rho, "
+             "the pose box), recorded in summary.json (parameters.relative_defaults).");
   ebcs::SynthesizeOptions o;
   std::vector<double> rotation_center;
   // Paths from a --config file are relative to its folder (ebcs::path_option).
