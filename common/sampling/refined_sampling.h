@@ -37,7 +37,11 @@ std::vector<RefinementTarget> boundary_targets(const SampleSet& samples, double 
 // gets a cube of half-width its thickness. Scale-free (h and the thickness are lengths of the
 // scene); deterministic (one answer per sample, in sample order). Empty when no sample is in
 // a thin wall, e.g. on every reference pair from about 100,000 samples but two.
-constexpr double kDefaultThinFactor = 3.0;
+// 2, measured: the thin scenes close with 2 as with 3 (the 0.05 cup at 400,000: 526 thin
+// samples, 3.495; the stick cup at 50,000: 3.498; with 1.5 the 0.05 cup closes no void), and
+// on the reference pairs under 150,000 samples the worst seed stays within 0.015 of uniform
+// sampling's (3 marked more of their samples and cost up to 0.057).
+constexpr double kDefaultThinFactor = 2.0;
 std::vector<RefinementTarget> thin_wall_targets(const PartFrame& part, const PreparedShape& gripper,
                                                 const SampleSet& samples,
                                                 double factor = kDefaultThinFactor);
