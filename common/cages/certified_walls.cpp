@@ -55,11 +55,12 @@ WholeInCollision certify_walls(const Complex& c, const CollisionChecker& checker
     for (double x : p) mag = std::max(mag, std::fabs(x));
   mag += 2 * std::fabs(c.period);
   const double position_error = 64 * std::numeric_limits<double>::epsilon() * mag;
+  auto is_sample = [&](size_t v) { return c.vertex_sample[v] >= 0 && c.vertex_radius[v] > 0; };
   tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 256), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t v = r.begin(); v != r.end(); ++v)
-      if (c.vertex_sample[v] >= 0 && c.vertex_radius[v] > 0) cert.evaluate(c.vertex_position[v], depths[v]);
+      if (is_sample(v)) cert.evaluate(c.vertex_position[v], depths[v]);
   });
-  for (size_t v = 0; v < nv; ++v) walls.evaluations += !depths[v].empty() || c.vertex_sample[v] >= 0;
+  for (size_t v = 0; v < nv; ++v) walls.evaluations += is_sample(v);
   certify<2>(c, cert, depths, c.edges, c.edge_shift, c.edge_in_alpha, position_error, walls.edge,
              walls.edges);
   certify<3>(c, cert, depths, c.triangles, c.triangle_shift, c.triangle_in_alpha, position_error,

@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
   number_option(app.add_option("--refine", o.refine,
                                "Adaptive refinement rounds after a uniform pass: the first near "
                                "thin walls of the collision space (and, under " +
-                                   std::to_string(ebcs::kUniformFrom) +
+                                   std::to_string(ebcs::kBoundaryShareBelow) +
                                    " --samples, toward its boundary), the others toward the "
                                    "cages' passages (0: uniform; default 1)"),
                 NumberRange::between(0, 64).integer());

@@ -24,10 +24,10 @@ double default_refine_first_fraction(int64_t samples) {
 RefineOptions default_refine_options(int64_t samples) {
   RefineOptions o;
   o.first_fraction = default_refine_first_fraction(samples);
-  // From kUniformFrom the rest of the round is uniform: half the round near thin walls keeps a
-  // 0.05-thick cup's cage at 400,000 (3.495 of 3.5; a quarter: 2.83), the whole round cost
-  // obj6 in the Zymark 0.05 of the reference at 200,000 (worst of 6 seeds).
-  if (samples >= kUniformFrom) o.boundary_share_of_first = 0;
+  // From kBoundaryShareBelow the rest of the round is uniform: half the round near thin walls
+  // keeps a 0.05-thick cup's cage at 400,000 (3.495 of 3.5; a quarter: 2.83), the whole round
+  // cost obj6 in the Zymark 0.05 of the reference at 200,000 (worst of 6 seeds).
+  if (samples >= kBoundaryShareBelow) o.boundary_share_of_first = 0;
   return o;
 }
 

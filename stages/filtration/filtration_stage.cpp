@@ -26,22 +26,20 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   if (o.carve_cages < 0) throw std::invalid_argument("--carve-cages must be >= 0");
   out.carve_cages = o.carve_cages;
   Timer t;
+  const bool carve = o.carve_cages > 0;
+  // One checker for the walls (unless given) and for carving.
   std::unique_ptr<CollisionChecker> checker;
-  RadiusRule rule;
-  if (o.carve_cages > 0) {
-    rule = complex_radius_rule(c);
-    checker = make_scene_checker(c.geometry, complex_depth_backend(c));
-  }
+  const RadiusRule rule = complex_radius_rule(c);
+  if (carve || !o.walls) checker = make_scene_checker(c.geometry, complex_depth_backend(c));
   CarveOptions co;
   co.cages = o.carve_cages;
   WholeInCollision own;
   const WholeInCollision* walls = o.walls;
   if (!walls) {
     Timer tw;
-    own = complex_walls(c);
+    own = certify_walls(c.complex, *checker, rule);
     walls = &own;
     out.timings["walls"] = tw.seconds();
-
   }
   const size_t m = o.angles_deg.size();
   double carving = 0;
@@ -56,7 +54,7 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
                       which);
     out.directions.push_back(
         make_filtration(c.complex, o.angles_deg[k], o.force, FiltrationValues::kCovered, walls));
-    if (checker) {
+    if (carve) {
       Timer tc;
       const CarveReport r = carve_escape_passages(c.complex, out.directions.back(), *checker, rule, co);
       out.carved.push_back(r);
@@ -65,7 +63,7 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
     step.done();
   }
   out.timings["filtration"] = t.seconds();
-  if (checker) out.timings["carving"] = carving;
+  if (carve) out.timings["carving"] = carving;
   return out;
 }
 
