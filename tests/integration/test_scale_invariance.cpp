@@ -57,8 +57,25 @@ std::vector<CageRow> read_cages(const std::string& csv) {
 struct RunResult {
   test::CommandResult r;
   std::vector<CageRow> cages;
-  double eps = 0;
+  double eps = 0, u_t = 0;  // as the run recorded them (samples.h5, summary.json)
 };
+
+// ebcs-synthesize into `out` with `args` after the files; a timeout turns a hang into a
+// failure instead of stalling the suite.
+RunResult run_synthesize(const std::string& part, const std::string& gripper,
+                         const std::string& out, const std::string& args) {
+  RunResult run;
+  run.r = test::run_command("timeout 120 " + test::bin_path("ebcs-synthesize") + " -q -p " + part +
+                            " -g " + gripper + " -o " + out + " " + args);
+  if (run.r.exit_code == 0) {
+    run.cages = read_cages(out + "/cages.csv");
+    run.eps = read_samples(out + "/samples.h5").params.eps;
+    const std::string s = test::read_file(out + "/summary.json");
+    const size_t at = s.find("\"u_t\": ");
+    if (at != std::string::npos) run.u_t = std::stod(s.substr(at + 7));
+  }
+  return run;
+}
 
 // ebcs-synthesize at 3,000 samples with u_t = 0.5 k (u_t is an energy the user gives: it
 // scales with the scene like every other absolute value).
@@ -67,17 +84,23 @@ RunResult synthesize(const std::string& part, const std::string& gripper, double
                      const std::string& extra = "") {
   char ut[64];
   std::snprintf(ut, sizeof ut, "%.17g", 0.5 * k);
-  RunResult run;
-  const std::string out = dir.file(name);
-  // timeout: a hang fails this test instead of stalling the suite.
-  run.r = test::run_command("timeout 120 " + test::bin_path("ebcs-synthesize") + " -q -p " + part +
-                            " -g " + gripper + " -o " + out + " -n 3000 --min-energy " + ut + " " +
-                            extra);
-  if (run.r.exit_code == 0) {
-    run.cages = read_cages(out + "/cages.csv");
-    run.eps = read_samples(out + "/samples.h5").params.eps;
+  return run_synthesize(part, gripper, dir.file(name),
+                        std::string("-n 3000 --min-energy ") + ut + " " + extra);
+}
+
+// The scaled run's cages are the base run's, energies and positions k times theirs (relative
+// `tol`), angles the same (`theta_tol` degrees).
+void expect_scaled_cages(const RunResult& base, const RunResult& run, double k, double tol,
+                         double theta_tol) {
+  ASSERT_EQ(run.cages.size(), base.cages.size()) << run.r.output;
+  for (size_t i = 0; i < base.cages.size(); ++i) {
+    const CageRow& a = base.cages[i];
+    const CageRow& b = run.cages[i];
+    EXPECT_NEAR(b.energy / k, a.energy, tol * std::fabs(a.energy)) << "cage " << i;
+    EXPECT_NEAR(b.x / k, a.x, tol * (1 + std::fabs(a.x))) << "cage " << i;
+    EXPECT_NEAR(b.y / k, a.y, tol * (1 + std::fabs(a.y))) << "cage " << i;
+    EXPECT_NEAR(b.theta_deg, a.theta_deg, theta_tol) << "cage " << i;
   }
-  return run;
 }
 
 TEST(ScaleInvariance, ScaledCupGivesScaledCages) {
@@ -95,15 +118,7 @@ TEST(ScaleInvariance, ScaledCupGivesScaledCages) {
                    scaled_copy(gripper, k, dir, tag + "-gripper.wkt"), k, dir, tag);
     ASSERT_EQ(run.r.exit_code, 0) << run.r.output;
     EXPECT_NEAR(run.eps / k, base.eps, 1e-9 * base.eps);
-    ASSERT_EQ(run.cages.size(), base.cages.size()) << run.r.output;
-    for (size_t i = 0; i < base.cages.size(); ++i) {
-      const CageRow& a = base.cages[i];
-      const CageRow& b = run.cages[i];
-      EXPECT_NEAR(b.energy / k, a.energy, 1e-6 * std::fabs(a.energy)) << "cage " << i;
-      EXPECT_NEAR(b.x / k, a.x, 1e-6 * (1 + std::fabs(a.x))) << "cage " << i;
-      EXPECT_NEAR(b.y / k, a.y, 1e-6 * (1 + std::fabs(a.y))) << "cage " << i;
-      EXPECT_NEAR(b.theta_deg, a.theta_deg, 1e-5) << "cage " << i;
-    }
+    expect_scaled_cages(base, run, k, 1e-6, 1e-5);
   }
 }
 
@@ -112,50 +127,27 @@ TEST(ScaleInvariance, ScaledCupGivesScaledCages) {
 // and position k times the unit scene's (relative 1e-9), and summary.json records k times
 // the unit scene's u_t. The cup and obj1 in the parallel jaw (whose best cage, 7.9, was
 // pruned by the absolute 0.5 of earlier versions once the scene was given in metres).
-struct DefaultRun {
-  test::CommandResult r;
-  std::vector<CageRow> cages;
-  double u_t = 0;
-};
-
-DefaultRun run_defaults(const std::string& part, const std::string& gripper, int64_t samples,
-                        const std::string& out) {
-  DefaultRun run;
-  run.r = test::run_command("timeout 120 " + test::bin_path("ebcs-synthesize") + " -q -p " + part +
-                            " -g " + gripper + " -o " + out + " -n " + std::to_string(samples));
-  if (run.r.exit_code == 0) {
-    run.cages = read_cages(out + "/cages.csv");
-    const std::string s = test::read_file(out + "/summary.json");
-    const size_t at = s.find("\"u_t\": ");
-    if (at != std::string::npos) run.u_t = std::stod(s.substr(at + 7));
-  }
-  return run;
+RunResult run_defaults(const std::string& part, const std::string& gripper, int64_t samples,
+                       const std::string& out) {
+  return run_synthesize(part, gripper, out, "-n " + std::to_string(samples));
 }
 
 void check_defaults_scale_free(const std::string& part, const std::string& gripper,
                                int64_t samples) {
   const test::TempDir dir;
-  const DefaultRun base = run_defaults(part, gripper, samples, dir.file("unit"));
+  const RunResult base = run_defaults(part, gripper, samples, dir.file("unit"));
   ASSERT_EQ(base.r.exit_code, 0) << base.r.output;
   ASSERT_FALSE(base.cages.empty()) << base.r.output;
   ASSERT_GT(base.u_t, 0);
   for (double k : {1e-6, 1e-3, 1e3, 1e6}) {
     SCOPED_TRACE("scale " + std::to_string(k));
     const std::string tag = "k" + std::to_string(int(std::lround(std::log10(k))));
-    const DefaultRun run =
+    const RunResult run =
         run_defaults(scaled_copy(part, k, dir, tag + "-part.wkt"),
                      scaled_copy(gripper, k, dir, tag + "-gripper.wkt"), samples, dir.file(tag));
     ASSERT_EQ(run.r.exit_code, 0) << run.r.output;
     EXPECT_NEAR(run.u_t / k, base.u_t, 1e-9 * base.u_t);
-    ASSERT_EQ(run.cages.size(), base.cages.size()) << run.r.output;
-    for (size_t i = 0; i < base.cages.size(); ++i) {
-      const CageRow& a = base.cages[i];
-      const CageRow& b = run.cages[i];
-      EXPECT_NEAR(b.energy / k, a.energy, 1e-9 * std::fabs(a.energy)) << "cage " << i;
-      EXPECT_NEAR(b.x / k, a.x, 1e-9 * (1 + std::fabs(a.x))) << "cage " << i;
-      EXPECT_NEAR(b.y / k, a.y, 1e-9 * (1 + std::fabs(a.y))) << "cage " << i;
-      EXPECT_NEAR(b.theta_deg, a.theta_deg, 1e-6) << "cage " << i;  // %.10g of ~300
-    }
+    expect_scaled_cages(base, run, k, 1e-9, 1e-6);  // theta: %.10g of ~300 degrees
   }
 }
 

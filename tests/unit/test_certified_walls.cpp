@@ -12,8 +12,7 @@
 #include "common/cages/certified_walls.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
-#include "stages/sample/sample_stage.h"
-#include "stages/triangulate/triangulate_stage.h"
+#include "support/sampled_scene.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -21,23 +20,11 @@ namespace {
 
 using P3 = std::array<double, 3>;
 
-struct Scene {
-  ComplexFile complex;
-  std::unique_ptr<CollisionChecker> checker;
-  RadiusRule rule;
-};
+using Scene = test::SampledScene;
 
 Scene make_scene(const std::string& scene, int64_t samples) {
-  SampleStageOptions so;
-  so.part_file = test::data_path("scenes/" + scene + "/part.wkt");
-  so.gripper_file = test::data_path("scenes/" + scene + "/gripper.wkt");
-  so.samples = samples;
-  so.seed = 4;
-  Scene s;
-  s.complex = run_triangulate_stage(run_sample_stage(so), TriangulateStageOptions());
-  s.checker = make_scene_checker(s.complex.geometry, complex_depth_backend(s.complex));
-  s.rule = complex_radius_rule(s.complex);
-  return s;
+  return test::sampled_scene("scenes/" + scene + "/part.wkt", "scenes/" + scene + "/gripper.wkt",
+                             samples, 4);
 }
 
 // Barycentric grid points (n steps per side) of the simplex with these corners that are free.

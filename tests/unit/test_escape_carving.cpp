@@ -25,6 +25,7 @@
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
 #include "stages/triangulate/triangulate_stage.h"
+#include "support/sampled_scene.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -32,23 +33,10 @@ namespace {
 
 using P3 = std::array<double, 3>;
 
-struct Scene {
-  ComplexFile complex;
-  std::unique_ptr<CollisionChecker> checker;
-  RadiusRule rule;
-};
+using Scene = test::SampledScene;
 
 Scene make_scene(const char* part, const char* gripper, int64_t samples) {
-  SampleStageOptions so;
-  so.part_file = test::data_path(part);
-  so.gripper_file = test::data_path(gripper);
-  so.samples = samples;
-  so.seed = 3;
-  Scene s;
-  s.complex = run_triangulate_stage(run_sample_stage(so), TriangulateStageOptions());
-  s.checker = make_scene_checker(s.complex.geometry, complex_depth_backend(s.complex));
-  s.rule = complex_radius_rule(s.complex);
-  return s;
+  return test::sampled_scene(part, gripper, samples, 3);
 }
 
 // obj2 in the parallel jaw at 6000 samples: its best cage's passage is carved (measured).
