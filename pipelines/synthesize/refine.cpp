@@ -22,8 +22,7 @@ double default_refine_first_fraction(int64_t samples) {
 }
 
 RefineOptions default_refine_options(int64_t samples) {
-  RefineOptions o;
-  o.first_fraction = default_refine_first_fraction(samples);
+  RefineOptions o;  // the first fraction is resolved with the options (resolved_options)
   // From kBoundaryShareBelow the rest of the round is uniform: half the round near thin walls
   // keeps a 0.05-thick cup's cage at 400,000 (3.495 of 3.5; a quarter: 2.83), the whole round
   // cost obj6 in the Zymark 0.05 of the reference at 200,000 (worst of 6 seeds).

@@ -34,8 +34,9 @@ constexpr int64_t kLargerFirstPassFrom = 25000, kBoundaryShareBelow = 150000;
 int default_refine_rounds(int64_t samples);
 double default_refine_first_fraction(int64_t samples);
 struct RefineOptions;
-// The first round's shares by --samples: half near thin walls (when the samples show one),
-// the rest toward the boundary under kBoundaryShareBelow and uniform from there.
+// The first round's shares by --samples (the rest of RefineOptions as declared): half near
+// thin walls (when the samples show one), the rest toward the boundary under
+// kBoundaryShareBelow and uniform from there.
 RefineOptions default_refine_options(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 

@@ -180,7 +180,8 @@ std::string no_cage_warning(const SynthesizeOptions& o,
   std::string w = "no cage found with escape energy >= " + u_t + " in any direction; ";
   // What happened decides the hint: weaker cages exist (then the threshold is the reason, not
   // the sample count), or voids closed without a free pose, or no void closed at all.
-  // The best pruned energy printed rounded down, so that giving it as --min-energy keeps it.
+  // The best pruned energy printed with the fewest digits (from 6) that do not exceed it, so
+  // that giving it as --min-energy keeps that cage.
   auto rounded_down = [](double v) {
     std::string t = format_number(v);
     for (int digits = 6; std::strtod(t.c_str(), nullptr) > v && digits < 18; ++digits) {
