@@ -75,53 +75,91 @@ def cage_svg(run, direction, cage, index):
     return svg.render()
 
 
-def diagram_svg(direction, u_t, max_points=1500):
-    """H2 diagram: each pair with birth != death as a dot (birth, death), by status; pairs of
-    zero persistence are only counted. Infinite values sit on the frame."""
-    import numpy as np
-    birth, death, status, zero = direction.diagram()
-    finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
-    lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
-    if hi <= lo:  # one value: a span relative to it, so a scaled scene draws the same
-        hi = lo + (abs(lo) or 1.0)
-    pad = 0.04 * (hi - lo)
-    lo_f, hi_f = lo - 2 * pad, hi + 2 * pad
-    svg = Svg((lo_f, lo_f, hi_f, hi_f), width=360, margin=0.08, header_px=110,
-              title=f"H2 persistence diagram, direction {direction.angle_deg:g}")
-    svg.line((lo_f, lo_f), (hi_f, hi_f), "axis", ident="diagonal")
-    svg.line((lo_f, lo_f), (hi_f, lo_f), "axis")
-    svg.line((lo_f, lo_f), (lo_f, hi_f), "axis")
+# How the diagram draws each status (by its STATUS name): colour, marker size (pt), drawing order
+# (the numerous classes first, kept cages on top).
+DIAGRAM_LOOK = {
+    "nofree": ("#ef4444", 2.6, 1),
+    "below": ("#9ca3af", 2.6, 2),
+    "blocked": ("#f97316", 3.0, 3),
+    "dup": ("#a855f7", 3.6, 4),
+    "same": ("#0ea5e9", 3.6, 5),
+    "cage": ("#16a34a", 6.0, 6),
+}
 
-    def clamp(v):
-        return np.where(np.isposinf(v), hi + pad, np.where(np.isneginf(v), lo - pad, v))
-    b, dth = clamp(birth), clamp(death)
-    counts = {}
-    r = 2.2 / svg.scale
-    drawn = {}
-    for code, (name, cls, _) in STATUS.items():
+
+def diagram_svg(direction, u_t, max_points=1500):
+    """H2 persistence diagram (matplotlib): each pair with birth != death as a dot at (death,
+    birth), coloured by its status, so the pairs lie above the diagonal; births at +inf (inside
+    A) sit in a marked band at the top; the line birth - death = u_t. Pairs of zero
+    persistence are only counted. Returns (svg, counts per status code, zero-persistence
+    pairs).
+
+    In the SVG each status with pairs is a group <g id="diag-r<rank>-<name>"
+    data-status="<name>" data-count="<pairs>" data-drawn="<dots>" data-infinite="<dots in the
+    band>">, one <use> per dot; the band is <g id="diag-r<rank>-inf-band">, the diagonal and
+    the u_t line <g id="diag-r<rank>-diagonal"> and <g id="diag-r<rank>-u_t">."""
+    import numpy as np
+    from . import figures
+    birth, death, status, zero = direction.diagram()
+    tag = f"diag-r{direction.rank}"
+    finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
+    lo, hi = figures.span(finite.tolist()) or (0.0, 1.0)
+    has_inf = bool(np.isposinf(birth).any() or np.isposinf(death).any())
+    fig = figures.figure(5.0, 6.6)
+    ax, lax = fig.subplots(2, 1, gridspec_kw={"height_ratios": [4.0, 1.25]})
+    band_y = (figures.inf_band(ax, lo, hi, "+inf", gid=f"{tag}-inf-band") if has_inf else None)
+    if band_y is None:
+        ax.set_ylim(lo, hi)
+    ax.set_xlim(lo, hi)
+    figures.linear_axis(ax, "x", lo, hi)
+    figures.linear_axis(ax, "y", lo, hi)
+    ax.set_aspect("auto")
+    ax.plot([lo, hi], [lo, hi], color="#6b7280", lw=0.8, gid=f"{tag}-diagonal", zorder=2)
+    if u_t is not None and float(u_t) < hi - lo:
+        ut = float(u_t)
+        ax.plot([lo, hi - ut], [lo + ut, hi], color="#111827", lw=0.8, ls="--", zorder=2,
+                gid=f"{tag}-u_t", label=f"birth \u2212 death = u_t = {ut:g}")
+
+    def at(v, band):
+        return np.where(np.isposinf(v), band if band is not None else hi,
+                        np.where(np.isneginf(v), lo, v))
+    xs = at(death, hi)
+    ys = at(birth, band_y)
+    counts, groups = {}, {}
+    order = sorted(STATUS.items(), key=lambda kv: DIAGRAM_LOOK[kv[1][0]][2])
+    for code, (name, cls, label) in order:
         idx = np.flatnonzero(status == code)
         counts[code] = int(idx.size)
+        if not idx.size:
+            continue
         if idx.size > max_points and code != 0:
             # The most persistent pairs of a crowded class; the rest are only counted.
-            pers = np.abs(b[idx] - dth[idx])
+            pers = np.abs(np.where(np.isfinite(birth[idx]), birth[idx], hi + (hi - lo)) - death[idx])
             idx = np.sort(idx[np.argsort(-pers, kind="stable")[:max_points]])
-        drawn[code] = int(idx.size)
-        if idx.size:
-            svg.world.append(f'<g class="{cls}" data-status="{name}" data-count="{counts[code]}" '
-                             f'data-drawn="{idx.size}">' +
-                             "".join(f'<circle cx="{x:.5g}" cy="{y:.5g}" r="{r:.3g}"/>'
-                                     for x, y in zip(b[idx], dth[idx])) + "</g>")
-    svg.text(6, 14, f"direction {direction.angle_deg:g}\u00b0: birth (x) vs death (y)", "label")
-    y = 28
-    for code, (name, cls, label) in STATUS.items():
-        if counts.get(code):
-            more = f" ({drawn[code]} most persistent drawn)" if drawn[code] < counts[code] else ""
-            svg.text(10, y, f"\u25cf {label}: {counts[code]}{more}", "small")
-            y += 12
-    svg.text(10, y, f"zero-persistence pairs (not drawn): {zero}", "small")
-    if u_t is not None:
-        svg.text(10, y + 12, f"u_t = {float(u_t):g}", "small")
-    return svg.render(), counts, zero
+        colour, size, z = DIAGRAM_LOOK[name]
+        more = f" ({idx.size} most persistent drawn)" if idx.size < counts[code] else ""
+        gid = f"{tag}-{name}"
+        ax.plot(xs[idx], ys[idx], ls="none", marker="o", ms=size, mfc=colour,
+                mec="#052e16" if code == 0 else "none", mew=0.5, zorder=3 + z, gid=gid,
+                label=f"{label}: {counts[code]}{more}")
+        groups[gid] = {"class": cls, "data-status": name, "data-count": counts[code],
+                       "data-drawn": int(idx.size),
+                       "data-infinite": int(np.isposinf(birth[idx]).sum())}
+    ax.set_xlabel("death level (potential energy)")
+    ax.set_ylabel("birth level (potential energy)")
+    ax.set_title(f"H2 persistence diagram, direction {direction.angle_deg:g}\u00b0")
+    handles, labels = ax.get_legend_handles_labels()
+    # The zero-persistence pairs and u_t as legend lines without a mark.
+    from matplotlib.lines import Line2D
+    handles.append(Line2D([], [], ls="none"))
+    labels.append(f"zero-persistence pairs (not drawn): {zero}")
+    lax.axis("off")
+    lax.legend(handles, labels, loc="upper left", ncol=1, frameon=False, fontsize=8,
+               markerscale=1.4, handlelength=1.6, borderaxespad=0)
+    svg = figures.svg_text(fig, title=f"H2 persistence diagram, direction {direction.angle_deg:g}",
+                           groups=groups, attrs={"data-figure": "diagram",
+                                                 "data-direction-deg": f"{direction.angle_deg:g}"})
+    return svg, counts, zero
 
 
 def void_tetrahedra(run, direction, cage_row):
