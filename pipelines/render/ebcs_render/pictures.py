@@ -126,7 +126,7 @@ def diagram_svg(direction, u_t, max_points=1500):
     xs = at(death, hi)
     ys = at(birth, band_y)
     counts, groups = {}, {}
-    order = sorted(STATUS.items(), key=lambda kv: DIAGRAM_LOOK[kv[1][0]][2])
+    order = sorted(STATUS.items(), key=lambda kv: DIAGRAM_LOOK.get(kv[1][0], ("", 0, 0))[2])
     for code, (name, cls, label) in order:
         idx = np.flatnonzero(status == code)
         counts[code] = int(idx.size)
@@ -136,7 +136,7 @@ def diagram_svg(direction, u_t, max_points=1500):
             # The most persistent pairs of a crowded class; the rest are only counted.
             pers = np.abs(np.where(np.isfinite(birth[idx]), birth[idx], hi + (hi - lo)) - death[idx])
             idx = np.sort(idx[np.argsort(-pers, kind="stable")[:max_points]])
-        colour, size, z = DIAGRAM_LOOK[name]
+        colour, size, z = DIAGRAM_LOOK.get(name, ("#6b7280", 3.0, 0))
         more = f" ({idx.size} most persistent drawn)" if idx.size < counts[code] else ""
         gid = f"{tag}-{name}"
         ax.plot(xs[idx], ys[idx], ls="none", marker="o", ms=size, mfc=colour,

@@ -175,12 +175,16 @@ def render_sweep(out_dir):
         import sys
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
             os.path.abspath(__file__)))), "sweep"))
-        from ebcs_sweep.scaling import build_table, stages_in
+        from ebcs_sweep.scaling import build_part_table, build_table, stages_in
         from .charts import scaling_charts
         rows = build_table(out_dir)
-        charts = scaling_charts(rows, stages_in(rows))
-        body += ('<h2 id="scaling">Scaling (the paper\'s Fig. 7)</h2><div class="pics">' +
-                 "".join(f'<div class="pic">{c}</div>' for c in charts if c) + "</div>")
+        charts = scaling_charts(rows, stages_in(rows), build_part_table(out_dir))
+        body += ('<h2 id="scaling">Scaling (the paper\'s Fig. 7)</h2><p>Time and peak memory '
+                 "over the parts and seeds; the escape energy per part, over its seeds "
+                 "(scripts/plot-scaling.py draws the same figure as scaling.png and .svg)."
+                 '</p><div class="pics">' +
+                 "".join(f'<div class="pic wide" data-kind="fig7">{c}</div>'
+                         for c in charts if c) + "</div>")
     write(os.path.join(out_dir, "report.html"), page(f"ebcs sweep {name}", body, SWEEP_STYLE))
 
 

@@ -4,7 +4,9 @@ Reads OUT/aggregate.csv and OUT/timings.csv of a finished sweep and writes OUT/s
 one row per (samples, threads): per-stage time (mean over parts and seeds, and its spread),
 the peak memory of any stage job, and the escape energy of the best cage against s, as it is
 and as a ratio to the value at the largest s of the same part, seed and thread count (mean
-and spread over the cells where both are finite). Prints the same as a Markdown table.
+and spread over the cells where both are finite), and OUT/scaling-parts.csv, the escape
+energy per part (build_part_table: one row per part, gripper, samples and threads, over the
+seeds). Prints the first as a Markdown table.
 
 Usage: /usr/bin/python3 scripts/sweep-scaling-table.py OUT (a thin front end of this module;
 ebcs-render draws the same table as Fig. 7's plots in the sweep's report).
@@ -103,10 +105,63 @@ def build_table(out):
     return rows
 
 
+def min_max(values):
+    values = [v for v in values if v is not None and math.isfinite(v)]
+    return (min(values), max(values)) if values else (None, None)
+
+
+def build_part_table(out):
+    """Fig. 7's escape energy per part (not averaged across parts): one row per (part,
+    gripper, direction set, samples, threads), over its seeds: the best cage's escape energy
+    (mean, sd, min and max of the finite ones), its ratio to the value at the largest s of the
+    same part, gripper, direction set, seed and thread count (the same over the seeds where
+    both are finite), and how many seeds found a cage and a complete cage."""
+    with open(os.path.join(out, "aggregate.csv")) as f:
+        cells = list(csv.DictReader(f))
+    if not cells:
+        return []
+    largest = max(int(c["samples"]) for c in cells)
+    energy, seeds = {}, defaultdict(list)
+    for c in cells:
+        k = (c["part"], c["gripper"], c.get("direction_set", ""), int(c["samples"]),
+             int(c["threads"]))
+        energy[k + (c["seed"],)] = number(c.get("best_escape_energy"))
+        seeds[k].append(c["seed"])
+    rows = []
+    for k in sorted(seeds, key=lambda k: (k[0], k[1], k[2], k[4], k[3])):
+        part, gripper, dset, s, th = k
+        es = [energy[k + (seed,)] for seed in seeds[k]]
+        ratios = []
+        for seed, e in zip(seeds[k], es):
+            ref = energy.get((part, gripper, dset, largest, th, seed))
+            if e is not None and ref is not None and math.isfinite(e) and math.isfinite(ref) and ref > 0:
+                ratios.append(e / ref)
+        row = {"part": part, "gripper": gripper, "direction_set": dset, "samples": s, "threads": th,
+               "seeds": len(es), "cells_with_cage": sum(1 for e in es if e is not None),
+               "complete_cages": sum(1 for e in es if e is not None and math.isinf(e))}
+        row["energy_mean"], row["energy_sd"] = mean_spread(es)
+        row["energy_min"], row["energy_max"] = min_max(es)
+        row["ratio_to_largest_mean"], row["ratio_to_largest_sd"] = mean_spread(ratios)
+        row["ratio_to_largest_min"], row["ratio_to_largest_max"] = min_max(ratios)
+        rows.append(row)
+    return rows
+
+
+def write_csv(path, rows):
+    if not rows:
+        return
+    cols = list(rows[0].keys())
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(cols)
+        for r in rows:
+            w.writerow([fmt(r[c], 6) for c in cols])
+
+
 def fmt(v, digits=3):
     if v is None:
         return ""
-    if isinstance(v, int):
+    if isinstance(v, (int, str)):
         return str(v)
     return f"{v:.{digits}g}"
 
@@ -118,12 +173,8 @@ def main():
     rows = build_table(out)
     if not rows:
         sys.exit(f"{out}: no cells in aggregate.csv")
-    cols = list(rows[0].keys())
-    with open(os.path.join(out, "scaling.csv"), "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(cols)
-        for r in rows:
-            w.writerow([fmt(r[c], 6) for c in cols])
+    write_csv(os.path.join(out, "scaling.csv"), rows)
+    write_csv(os.path.join(out, "scaling-parts.csv"), build_part_table(out))
     shown = ["samples", "threads"] + [f"{s}_s" for s in stages_in(rows)] + \
         ["total_s", "peak_rss_mb", "energy_mean", "ratio_to_largest_mean", "ratio_to_largest_sd",
          "cells_with_cage"]
@@ -131,7 +182,7 @@ def main():
     print("|" + "---|" * len(shown))
     for r in rows:
         print("| " + " | ".join(fmt(r[c]) for c in shown) + " |")
-    print(f"\nwritten: {os.path.join(out, 'scaling.csv')}")
+    print(f"\nwritten: {os.path.join(out, 'scaling.csv')} and scaling-parts.csv (per part)")
 
 
 if __name__ == "__main__":
