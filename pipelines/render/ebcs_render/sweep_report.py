@@ -2,8 +2,10 @@
 cells.
 
 The page opens with static summaries (no script needed): the counts, the best escape energy
-over parts x grippers as a heat map (and per direction set where there are several), and the
-failed cells (the first FAILED_LISTED). The cell table follows: every row is embedded once as
+over parts x grippers as a heat map (and per direction set where there are several), charts
+(matplotlib SVG, charts.energy_chart) of the best escape energy against each swept gripper
+parameter and against the direction where the sweep has such axes, and the failed cells (the
+first FAILED_LISTED). The cell table follows: every row is embedded once as
 JSON and a small inline script shows pages of PAGE_ROWS rows, sorted by any column and
 filtered over all rows; without script the first page is there as plain HTML. Only the first
 THUMBNAILS cells (config order) have their best cage drawn inline; every other row links to
@@ -41,6 +43,7 @@ table.heat small{display:block;font-size:11px}
 .legend span{display:inline-block;padding:1px 8px;margin-right:4px;border:1px solid #d1d5db}
 .pager{margin:4px 0}.pager button{margin-right:4px}.pager span{margin-left:8px}
 nav a{margin-right:12px}
+.pic.wide svg{max-width:100%;width:1050px}
 """
 
 # The cell table: pages of D.page rows of the JSON data, sorted and filtered over every row.
@@ -267,6 +270,134 @@ def duration(s):
     return f"{s // 3600} h {s % 3600 // 60:02d} min"
 
 
+# The summary charts: at most this many series (lines) in one chart; past it, coarser series.
+MAX_SERIES = 10
+# ebcs-gripper's numeric parameters (ebcs_sweep.plan.GENERATOR_PARAMS, less the text ones),
+# for a sweep folder read without the sweep package at hand.
+GRIPPER_PARAMS = ("jaw_width", "jaw_height", "opening", "radius", "ring", "ring_radius", "phase",
+                  "segments")
+NUMBER = r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
+
+
+def gripper_param_names():
+    try:
+        import sys
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+            os.path.abspath(__file__)))), "sweep"))
+        from ebcs_sweep.plan import GENERATOR_PARAMS
+        return sorted({k for ks in GENERATOR_PARAMS.values() for k in ks} -
+                      {"centers", "centres"})
+    except ImportError:
+        return list(GRIPPER_PARAMS)
+
+
+def gripper_parameters(name, keys):
+    """The generator parameters a generated gripper's name carries (ebcs_sweep.plan names a
+    generated gripper <generator or name>-<key><value>-...): {key: value}."""
+    out = {}
+    for k in keys:
+        m = re.search(rf"(?:^|-){re.escape(k)}({NUMBER})(?=-|$)", name)
+        if m:
+            out[k] = float(m.group(1))
+    return out
+
+
+def pick_series(rows, choices):
+    """The first of choices (tuples of row keys) that splits rows into at most MAX_SERIES
+    series: (key, labels in first-seen order); (None, ["all cells"]) when none does."""
+    for keys in choices:
+        labels = unique(" / ".join(r[k] for k in keys) for r in rows)
+        if len(labels) <= MAX_SERIES:
+            return keys, labels
+    return None, ["all cells"]
+
+
+def best_points(items, keys):
+    """items: (row, x, energy). Per series and x: (x, best energy, lowest and highest finite
+    energy): [(label, [(x, best, lo, hi), ...])]."""
+    labels = unique(" / ".join(r[k] for k in keys) if keys else "all cells" for r, _, _ in items)
+    at = {}
+    for r, x, e in items:
+        label = " / ".join(r[k] for k in keys) if keys else "all cells"
+        at.setdefault((label, x), []).append(e)
+    out = []
+    for label in labels:
+        pts = []
+        for (lab, x), es in at.items():
+            if lab != label:
+                continue
+            fin = [e for e in es if math.isfinite(e)]
+            pts.append((x, max(es), min(fin) if fin else None, max(fin) if fin else None))
+        out.append((label, sorted(pts)))
+    return out
+
+
+def read_direction_energies(out_dir, rows, oks):
+    """(row, angle, energy) of every ok cell and direction with a cage: each direction's best
+    cage from cages.csv where the sweep has one, else each cell's best cage and its direction."""
+    by_cell = {tuple(r[k] for k in KEYS): r for r, ok in zip(rows, oks) if ok}
+    path = os.path.join(out_dir, "cages.csv")
+    best = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for c in csv.DictReader(f):
+                r = by_cell.get(tuple(c.get(k, "") for k in KEYS))
+                e = energy(c.get("escape_energy"))
+                if r is None or e is None or c.get("angle_deg") in ("", None):
+                    continue
+                k = (id(r), float(c["angle_deg"]))
+                if k not in best or e > best[k][2]:
+                    best[k] = (r, k[1], e)
+        if best:
+            return list(best.values())
+    out = []
+    for r in by_cell.values():
+        e = energy(r.get("best_escape_energy"))
+        if e is not None and r.get("best_angle_deg") not in ("", None):
+            out.append((r, float(r["best_angle_deg"]), e))
+    return out
+
+
+def summary_charts(out_dir, rows, oks, energies):
+    """The best escape energy against each swept gripper parameter (one with two or more
+    values over the sweep's generated grippers) and against the direction (per mode, where
+    the sweep has two or more directions of it): [(heading, svg)]."""
+    charts = []
+    from . import charts as ch  # matplotlib only when a chart is drawn
+    keys = gripper_param_names()
+    params = {g: gripper_parameters(g, keys) for g in unique(r["gripper"] for r in rows)}
+    for k in keys:
+        values = {p[k] for p in params.values() if k in p}
+        if len(values) < 2:
+            continue
+        items = [(r, params[r["gripper"]][k], e) for r, ok, e in zip(rows, oks, energies)
+                 if ok and e is not None and k in params[r["gripper"]]]
+        if not items:
+            continue
+        series_keys, _ = pick_series([r for r, _, _ in items], [("part",)])
+        svg = ch.energy_chart(
+            best_points(items, series_keys), f"energy-vs-{k}",
+            f"best escape energy against the gripper's {k}", k,
+            ylabel="best escape energy (bars: range)")
+        if svg:
+            charts.append((f"against the gripper's {k}", svg))
+    modes = {}
+    for item in read_direction_energies(out_dir, rows, oks):
+        modes.setdefault(item[0].get("mode") or "gravity", []).append(item)
+    for mode, items in modes.items():
+        if len({x for _, x, _ in items}) < 2:
+            continue
+        series_keys, _ = pick_series([r for r, _, _ in items],
+                                     [("part", "gripper"), ("gripper",), ("part",)])
+        what = "push direction" if mode == "push" else f"{mode} direction"
+        svg = ch.energy_chart(best_points(items, series_keys), f"energy-vs-{mode}-direction",
+                              f"best escape energy against the {what}", f"{what} (deg)",
+                              ylabel="best escape energy (bars: range)")
+        if svg:
+            charts.append((f"against the {what}", svg))
+    return charts
+
+
 def sweep_body(out_dir, name, rows):
     """The page's body (without the scaling section) and the number of thumbnails inlined."""
     times = read_times(out_dir)
@@ -358,6 +489,16 @@ def sweep_body(out_dir, name, rows):
             heat_table("by-set", "direction set \\ gripper", sets, grippers, per_set, set_all,
                        scale, lead))
 
+    charts = summary_charts(out_dir, rows, oks, energies)
+    if charts:
+        sections.append(
+            '<h2 id="charts">Best escape energy against the gripper parameters and the '
+            'directions</h2><p>Each point is the best escape energy over the cells at that '
+            "value (a triangle in the top band: a complete cage), its bar the range of those "
+            "cells' finite energies.</p><div class=\"pics\">" +
+            "".join(f'<div class="pic" data-kind="summary-chart" title="{esc(h)}">{svg}</div>'
+                    for h, svg in charts) + "</div>")
+
     if failed:
         listed = failed[:FAILED_LISTED]
         frows = []
@@ -425,6 +566,7 @@ def sweep_body(out_dir, name, rows):
 
     nav = ('<nav><a href="#best">best energies</a>' +
            ('<a href="#best-by-set">per direction set</a>' if len(sets) > 1 else "") +
+           ('<a href="#charts">charts</a>' if charts else "") +
            (f'<a href="#failed">failed cells ({len(failed)})</a>' if failed else "") +
            '<a href="#cell-table">all cells</a>' +
            ('<a href="#scaling">scaling</a>' if len(set(samples)) > 1 else "") + "</nav>")
