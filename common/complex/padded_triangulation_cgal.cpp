@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "common/complex/omitted_copies.h"
+#include "common/util/run_observer.h"
 #include "common/util/timer.h"
 
 namespace ebcs {
@@ -492,10 +493,59 @@ std::vector<CopyPoint> band(const PaddedTriangulationInput& in, double lo0, doub
   return points;
 }
 
+// CGAL's insert(first, last) of points with info (Regular_triangulation_3::insert_with_info,
+// sequential), written out so that a stop request (common/util/run_observer.h) is seen between
+// insertions: the same spatial sort of the same points through the same traits, then the same
+// located insertions with the same hints, so the very same triangulation.
+template <class Rt>
+void insert_with_checkpoints(Rt& rt, const std::vector<CopyPoint>& copies) {
+  using Gt = typename Rt::Geom_traits;
+  using Construct = typename Gt::Construct_point_3;
+  using Ret = typename boost::result_of<const Construct(const Wp&)>::type;
+  std::vector<Wp> points;
+  std::vector<Copy> infos;
+  std::vector<std::size_t> indices;
+  points.reserve(copies.size());
+  infos.reserve(copies.size());
+  indices.reserve(copies.size());
+  for (const CopyPoint& c : copies) {
+    indices.push_back(points.size());
+    points.push_back(c.first);
+    infos.push_back(c.second);
+  }
+  struct Bare {
+    Ret operator()(const std::size_t& i) const { return cp(pts[i]); }
+    const std::vector<Wp>& pts;
+    const Construct cp;
+  };
+  using Map = boost::function_property_map<Bare, std::size_t, Ret>;
+  const Bare bare{points, rt.geom_traits().construct_point_3_object()};
+  CGAL::spatial_sort(indices.begin(), indices.end(),
+                     CGAL::Spatial_sort_traits_adapter_3<Gt, Map>(
+                         boost::make_function_property_map<std::size_t, Ret, Bare>(bare),
+                         rt.geom_traits()));
+  typename Rt::Cell_handle hint;
+  constexpr std::size_t kCheckEvery = 4096;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (k % kCheckEvery == 0) checkpoint();
+    const std::size_t i = indices[k];
+    typename Rt::Locate_type lt;
+    int li, lj;
+    const typename Rt::Cell_handle c = rt.locate(points[i], lt, li, lj, hint);
+    const typename Rt::Vertex_handle v = rt.insert(points[i], lt, c, li, lj);
+    if (v != typename Rt::Vertex_handle()) {
+      v->info() = infos[i];
+      hint = v->cell();
+    } else {
+      hint = c;
+    }
+  }
+}
+
 // One triangulation per slab: the direct classification, kept between attempts.
 class DirectSlab {
  public:
-  void insert(const std::vector<CopyPoint>& points) { rt_.insert(points.begin(), points.end()); }
+  void insert(const std::vector<CopyPoint>& points) { insert_with_checkpoints(rt_, points); }
   // Sets present[i] for every base point i that is a vertex now.
   void mark_present(std::vector<uint8_t>& present) const {
     for (auto v = rt_.finite_vertices_begin(); v != rt_.finite_vertices_end(); ++v)

@@ -1,7 +1,7 @@
 #include "common/sampling/sampling.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 
 #include <algorithm>
 #include <memory>
@@ -14,6 +14,7 @@
 #include "common/lift/lift.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
+#include "common/util/run_observer.h"
 #include "common/util/random.h"
 #include "common/util/timer.h"
 
@@ -80,7 +81,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
   s.geometry.rho = part.rho;
   s.box = colliding_pose_box(gripper.box, part.rho);
   s.threads =
-      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      int64_t(run_threads());
 
   const CounterRandom rng(o.seed);
   const BBox box = s.box;
@@ -114,6 +115,7 @@ SampleSet sample_poses(const PartFrame& part, const PreparedShape& gripper,
     const uint64_t base = next_attempt;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, block_size, 256),
                       [&](const tbb::blocked_range<size_t>& r) {
+                        checkpoint();  // a stop request (run_observer.h), on the caller's thread
                         for (size_t k = r.begin(); k != r.end(); ++k) {
                           const uint64_t a = base + k;
                           Pose q{box.xmin + w * rng.uniform(a, 0), box.ymin + h * rng.uniform(a, 1),

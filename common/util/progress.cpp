@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <utility>
 
+#include "common/util/run_observer.h"
+
 namespace ebcs {
 
 namespace {
@@ -27,10 +29,13 @@ ProgressBar::ProgressBar(std::string label, int64_t total, bool quiet)
     : label_(std::move(label)),
       total_(total > 0 ? total : 1),
       style_(quiet                   ? Style::kNone
+             : current_observer()    ? Style::kObserver
              : isatty(STDERR_FILENO) ? Style::kBar
                                      : Style::kLines),
       start_(std::chrono::steady_clock::now()),
-      last_line_(start_) {}
+      last_line_(start_) {
+  if (style_ == Style::kObserver) report_progress(label_, 0, total_);
+}
 
 ProgressBar::~ProgressBar() { finish(); }
 
@@ -47,8 +52,10 @@ void ProgressBar::print_line(int64_t done, bool last) {
 }
 
 void ProgressBar::update(int64_t done) {
-  if (style_ == Style::kNone || finished_) return;
+  if (finished_) return;
+  if (style_ == Style::kNone) return checkpoint();
   done_ = done > total_ ? total_ : done;
+  if (style_ == Style::kObserver) return report_progress(label_, done_, total_);
   if (style_ == Style::kLines) {
     const auto now = std::chrono::steady_clock::now();
     if (done_ < total_ &&
@@ -71,6 +78,12 @@ void ProgressBar::update(int64_t done) {
 
 void ProgressBar::finish() {
   if (style_ == Style::kNone || finished_) return;
+  if (style_ == Style::kObserver) {
+    finished_ = true;
+    // Only a bar that ran to its end is reported done (a failed step's bar is destroyed early).
+    if (done_ == total_) notify_progress(label_, total_, total_);
+    return;
+  }
   if (style_ == Style::kLines) {
     finished_ = true;
     print_line(done_, true);
@@ -83,6 +96,8 @@ void ProgressBar::finish() {
 
 ProgressStep::ProgressStep(bool quiet, const std::string& start_text, std::string done_label)
     : quiet_(quiet), done_label_(std::move(done_label)), start_(std::chrono::steady_clock::now()) {
+  if (!quiet_) report_progress(done_label_, 0, 1);
+  else checkpoint();
   note(quiet_, start_text);
 }
 
@@ -92,14 +107,21 @@ void ProgressStep::done() {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", seconds);
   note(quiet_, done_label_ + " done in " + buf + " s");
+  if (!quiet_) report_progress(done_label_, 1, 1);
+  else checkpoint();
 }
 
 void note(bool quiet, const std::string& text) {
   if (quiet) return;
+  if (RunObserver* o = current_observer()) return o->message(text, false);
   std::fprintf(stderr, "%s: %s\n", program(), text.c_str());
   std::fflush(stderr);
 }
 
-void warn(bool quiet, const std::string& text) { note(quiet, "warning: " + text); }
+void warn(bool quiet, const std::string& text) {
+  if (quiet) return;
+  if (RunObserver* o = current_observer()) return o->message(text, true);
+  note(quiet, "warning: " + text);
+}
 
 }  // namespace ebcs

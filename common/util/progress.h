@@ -1,7 +1,10 @@
 #pragma once
 // Progress of a long step on stderr, silent under --quiet. On a terminal it is a bar redrawn
 // in place; when stderr is a file or a pipe (batch logs) it is a plain line every few seconds,
-// "ebcs-synthesize: sampling 45% (90000/200000)", and one when the step ends.
+// "ebcs-synthesize: sampling 45% (90000/200000)", and one when the step ends. Under a
+// RunObserver (common/util/run_observer.h) the reports, notes and warnings go to it instead of
+// stderr, and every update is a checkpoint (also when quiet: a quiet bar is one nested in a
+// step that shows its own).
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -20,7 +23,7 @@ class ProgressBar {
   static double line_interval();
 
  private:
-  enum class Style { kNone, kBar, kLines };
+  enum class Style { kNone, kBar, kLines, kObserver };
   void print_line(int64_t done, bool last);
 
   std::string label_;

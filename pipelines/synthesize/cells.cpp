@@ -1,6 +1,6 @@
 #include "pipelines/synthesize/cells.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -120,7 +120,7 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
       check_output_folder("--cells", o.out_dir, {"summary.json", "cages.csv"});
   }
   const size_t threads =
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+      run_threads();
   const int parallel = int(std::min(dirs.size(), threads));
   check_memory(synthesize_peak_bytes(base.samples, parallel), base.samples, base.force,
                base.quiet);

@@ -1,6 +1,6 @@
 #include "pipelines/synthesize/steps.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 
 #include <algorithm>
 #include <cmath>
@@ -103,7 +103,7 @@ CagesFile direction_cages(const ComplexFile& complex, const Filtration& filtrati
   out.filtration_content_sha256 = filtration_hash;
   out.parameters = persistence_parameter_text(po);
   out.threads =
-      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      int64_t(run_threads());
   out.directions.push_back(run_persistence_direction(complex, filtration, checker, po, &out.timings));
   return out;
 }

@@ -1,6 +1,6 @@
 #include "pipelines/synthesize/synthesize.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -23,6 +23,7 @@
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
+#include "common/util/run_observer.h"
 #include "common/util/resources.h"
 #include "common/util/timer.h"
 #include "common/cages/ranking.h"
@@ -263,8 +264,10 @@ void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const st
     return;
   }
   note(o.quiet, "triangulating " + std::to_string(samples.size()) + " samples");
+  if (!o.quiet) report_progress("triangulation", 0, 1);
   Timer t;
   complex = run_triangulate_stage(samples, to);
+  if (!o.quiet) report_progress("triangulation", 1, 1);
   guard.before_change();
   write = std::async(std::launch::async, [path, &complex] { write_complex(path, complex); })
               .share();
@@ -289,13 +292,15 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   const size_t m = angles.size();
   std::vector<DirectionCages> per(m);
   res.runs.assign(m, DirectionRun());
-  ProgressBar bar("directions", int64_t(m), o.quiet || m < 2);
+  // One direction shows no bar on a terminal; an observer (the Python package) sees it.
+  ProgressBar bar("directions", int64_t(m), o.quiet || (m < 2 && !current_observer()));
   if (m == 1)
     note(o.quiet, "filtration and persistence of direction " + format_number(angles[0]) + " deg");
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
   SharedWalls walls(complex);  // computed by the first direction that needs a filtration
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
+    checkpoint();  // a stop request (common/util/run_observer.h), on the caller's thread
     DirectionRun& run = res.runs[k];
     run.angle_deg = angles[k];
     run.filtration_file = direction_file("filtration", k);
@@ -511,7 +516,7 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   // The memory a run of this size needs, told before anything is read or written (exit 2, or a
   // warning under --force). Directions run in parallel, up to the threads.
   const size_t threads =
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+      run_threads();
   const int parallel = int(std::min(angles.size(), threads));
   check_memory(synthesize_peak_bytes(o.samples, parallel), o.samples, o.force, o.quiet);
   const Inputs in = read_inputs(o);  // bad inputs are refused before the folder is made

@@ -1,6 +1,6 @@
 #include "stages/filtration/filtration_stage.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 
 #include <memory>
 #include <stdexcept>
@@ -22,7 +22,7 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   FiltrationFile out;
   out.complex_content_sha256 = complex_content_sha256(c);
   out.threads =
-      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      int64_t(run_threads());
   if (o.carve_cages < 0) throw std::invalid_argument("--carve-cages must be >= 0");
   out.carve_cages = o.carve_cages;
   Timer t;

@@ -1,6 +1,6 @@
 #include "stages/persistence/persistence_stage.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 
 #include <cstdio>
 #include <stdexcept>
@@ -79,7 +79,7 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
                                 header.carve_cages);
   out.parameters = persistence_parameter_text(o);
   out.threads =
-      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      int64_t(run_threads());
   for (size_t k = 0; k < header.directions.size(); ++k) {
     const std::string which =
         "direction " + std::to_string(k + 1) + "/" + std::to_string(header.directions.size());

@@ -1,6 +1,6 @@
 #include "stages/triangulate/triangulate_stage.h"
 
-#include <tbb/global_control.h>
+#include "common/util/threads.h"
 #include <tbb/task_group.h>
 
 #include <cstdio>
@@ -38,7 +38,7 @@ ComplexFile run_triangulate_stage(const SampleSet& s, const TriangulateStageOpti
   out.frame_points = report.frame_points;
   out.padding = report.padding;
   out.threads =
-      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+      int64_t(run_threads());
   out.timings = report.timings;
   out.timings["stage"] = t.seconds();
   return out;
