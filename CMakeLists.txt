@@ -12,6 +12,9 @@ endif()
 option(EBCS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(EBCS_BUILD_TESTS "Build the test suite" ON)
 option(EBCS_UNIT_TESTS_ONLY "Build only the fast unit tests (used by the sanitizer build)" OFF)
+# Debian's python3 (it has snakemake, h5py, numpy, matplotlib): the sweep, the renderer, the
+# Python package's extension and their tests. The first python3 on PATH may be another one.
+set(EBCS_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Debian's python3 (has snakemake, h5py)")
 
 if(EBCS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

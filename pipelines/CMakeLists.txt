@@ -60,6 +60,11 @@ function(ebcs_python_tool name folder)
     PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                WORLD_READ WORLD_EXECUTE)
 endfunction()
+# The Python package (pybind11; not in the sanitizer build, whose libraries need ASan's
+# runtime loaded before the interpreter).
+if(NOT EBCS_UNIT_TESTS_ONLY)
+  add_subdirectory(python)
+endif()
 if(NOT EBCS_UNIT_TESTS_ONLY)
   ebcs_python_tool(ebcs-sweep sweep)
   ebcs_python_tool(ebcs-render render)

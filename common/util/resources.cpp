@@ -161,6 +161,11 @@ uint64_t synthesize_peak_bytes(int64_t samples, int parallel_directions) {
                   n * (kSynthesizeBytesPerSample + extra * kPerParallelDirectionBytesPerSample));
 }
 
+int64_t stage_job_mem_mb(int64_t samples, double mb_per_sample) {
+  return kStageJobBaseMb +
+         int64_t(std::ceil(mb_per_sample * double(std::max<int64_t>(samples, 0))));
+}
+
 uint64_t sample_stage_peak_bytes(int64_t samples) {
   return uint64_t(kSampleBaseBytes + double(std::max<int64_t>(samples, 0)) * kSampleBytesPerSample);
 }

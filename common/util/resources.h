@@ -24,6 +24,15 @@ std::optional<uint64_t> available_memory_bytes();
 // resources.cpp.
 uint64_t synthesize_peak_bytes(int64_t samples, int parallel_directions);
 uint64_t sample_stage_peak_bytes(int64_t samples);
+// What one job of a sweep that runs stage by stage (a stage of one cell) asks its scheduler for,
+// in MB (10^6 bytes): kStageJobBaseMb plus mb_per_sample (a sweep config's mem_mb_per_sample;
+// default kStageJobMbPerSample) per kept sample, rounded up. Measured peak resident memory at
+// 200k samples (obj1, parallel jaw): sample 53 MB, triangulate 347 MB, filtration 237 MB,
+// persistence 381 MB (1.9 KB per sample), summary 194 MB. The sweep planner
+// (pipelines/sweep/ebcs_sweep/plan.py) takes the rule from here, through the Python package.
+constexpr int64_t kStageJobBaseMb = 300;
+constexpr double kStageJobMbPerSample = 0.0025;
+int64_t stage_job_mem_mb(int64_t samples, double mb_per_sample = kStageJobMbPerSample);
 
 // Refuses (UsageError, exit 2) a run whose estimate `need` exceeds the available memory:
 // "--samples 50000000 needs about 116.5 GiB of memory at peak (estimated), more than the 3.2 GiB

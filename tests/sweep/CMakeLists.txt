@@ -1,6 +1,5 @@
 # The sweep workflow's tests: Python (Debian's python3 with snakemake, yaml, jsonschema, h5py),
 # one CTest test per unittest class so that they run in parallel and report apart.
-set(EBCS_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Debian's python3 (has snakemake, h5py)")
 set(sweep_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR})
 foreach(case Sweep RunJobs RefinedSweep BadConfigs Failures Version Scaling SweepVerify)
   add_test(NAME sweep.${case}

@@ -1,0 +1,256 @@
+// The stage files read through the library's own readers, which check the format, its
+// version, the checksums and the completeness marker (a file a killed writer left is refused
+// with the reader's message): every Python reader of a stage file goes through these
+// (ebcs.read_samples, ..., and the renderer through ebcs.stage_files).
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+
+#include "common/io/cages_file.h"
+#include "common/io/complex_file.h"
+#include "common/io/filtration_file.h"
+#include "common/io/samples_file.h"
+#include "common/io/verify_file.h"
+#include "pipelines/python/bindings.h"
+
+namespace py = pybind11;
+
+namespace ebcs::python {
+namespace {
+
+template <class T>
+py::array_t<T> vector_array(const std::vector<T>& v) {
+  py::array_t<T> a{py::ssize_t(v.size())};
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+template <class T, size_t N>
+py::array_t<T> rows_array(const std::vector<std::array<T, N>>& v) {
+  py::array_t<T> a({py::ssize_t(v.size()), py::ssize_t(N)});
+  T* out = a.mutable_data();
+  for (const auto& row : v)
+    for (size_t k = 0; k < N; ++k) *out++ = row[k];
+  return a;
+}
+
+py::dict geometry_dict(const EmbeddedGeometry& g) {
+  py::dict d;
+  d["part_wkt"] = g.part_wkt;
+  d["gripper_wkt"] = g.gripper_wkt;
+  d["part_file"] = g.part_file;
+  d["gripper_file"] = g.gripper_file;
+  d["part_file_sha256"] = g.part_file_sha256;
+  d["gripper_file_sha256"] = g.gripper_file_sha256;
+  d["part_sha256"] = g.part_sha256;
+  d["gripper_sha256"] = g.gripper_sha256;
+  d["rotation_center"] = py::make_tuple(g.rotation_center.x, g.rotation_center.y);
+  d["rho"] = g.rho;
+  return d;
+}
+
+py::dict samples_dict(const SampleSet& s) {
+  py::dict d;
+  d["format"] = kSamplesFormat;
+  d["version"] = kSamplesFormatVersion;
+  d["x"] = vector_array(s.x);
+  d["y"] = vector_array(s.y);
+  d["theta"] = vector_array(s.theta);
+  d["depth"] = vector_array(s.depth);
+  d["radius"] = vector_array(s.radius);
+  d["attempt"] = vector_array(s.attempt);
+  d["round"] = vector_array(s.round);
+  d["parameters"] = sampling_parameter_text(s);
+  d["geometry"] = geometry_dict(s.geometry);
+  d["box"] = py::make_tuple(s.box.xmin, s.box.ymin, s.box.xmax, s.box.ymax);
+  d["attempts"] = s.attempts;
+  d["acceptance_rate"] = s.acceptance_rate;
+  d["threads"] = s.threads;
+  d["ebcs_version"] = s.ebcs_version;
+  d["timings"] = s.timings;
+  d["content_sha256"] = samples_content_sha256(s);
+  return d;
+}
+
+py::dict complex_dict(const ComplexFile& f) {
+  const Complex& c = f.complex;
+  py::dict d;
+  d["format"] = kComplexFormat;
+  d["version"] = kComplexFormatVersion;
+  d["vertex_position"] = rows_array(c.vertex_position);
+  d["vertex_radius"] = vector_array(c.vertex_radius);
+  d["vertex_sample"] = vector_array(c.vertex_sample);
+  d["edges"] = rows_array(c.edges);
+  d["edge_shift"] = rows_array(c.edge_shift);
+  d["triangles"] = rows_array(c.triangles);
+  d["triangle_shift"] = rows_array(c.triangle_shift);
+  d["tetrahedra"] = rows_array(c.tetrahedra);
+  d["tetrahedron_shift"] = rows_array(c.tetrahedron_shift);
+  d["vertex_in_alpha"] = vector_array(c.vertex_in_alpha);
+  d["edge_in_alpha"] = vector_array(c.edge_in_alpha);
+  d["triangle_in_alpha"] = vector_array(c.triangle_in_alpha);
+  d["tetrahedron_in_alpha"] = vector_array(c.tetrahedron_in_alpha);
+  d["geometry"] = geometry_dict(f.geometry);
+  d["parameters"] = f.parameters;
+  d["samples_content_sha256"] = f.samples_content_sha256;
+  d["threads"] = f.threads;
+  d["ebcs_version"] = f.ebcs_version;
+  d["timings"] = f.timings;
+  d["content_sha256"] = complex_content_sha256(f);
+  return d;
+}
+
+py::dict filtration_dict(const FiltrationFile& f) {
+  py::dict d;
+  d["format"] = kFiltrationFormat;
+  d["version"] = kFiltrationFormatVersion;
+  py::list dirs;
+  for (const Filtration& x : f.directions) {
+    py::dict e;
+    e["angle_deg"] = x.angle_deg;
+    e["force"] = x.force;
+    py::list values;
+    for (int k = 0; k < 4; ++k) values.append(vector_array(x.value[k]));
+    e["value"] = values;
+    e["order"] = vector_array(x.order);
+    dirs.append(e);
+  }
+  d["directions"] = dirs;
+  d["ebcs_version"] = f.ebcs_version;
+  d["timings"] = f.timings;
+  return d;
+}
+
+py::dict cages_dict(const CagesFile& f) {
+  py::dict d;
+  d["format"] = kCagesFormat;
+  d["version"] = kCagesFormatVersion;
+  py::list dirs;
+  for (const DirectionCages& x : f.directions) {
+    py::dict e;
+    e["angle_deg"] = x.angle_deg;
+    e["force"] = x.force;
+    std::vector<double> birth, death;
+    std::vector<uint8_t> status;
+    std::vector<int32_t> birth_triangle, death_tetrahedron;
+    for (size_t i = 0; i < x.pairs.size(); ++i) {
+      birth.push_back(x.pairs[i].birth);
+      death.push_back(x.pairs[i].death);
+      birth_triangle.push_back(x.pairs[i].birth_triangle);
+      death_tetrahedron.push_back(x.pairs[i].death_tetrahedron);
+      status.push_back(uint8_t(x.status[i]));
+    }
+    e["birth"] = vector_array(birth);
+    e["death"] = vector_array(death);
+    e["birth_triangle"] = vector_array(birth_triangle);
+    e["death_tetrahedron"] = vector_array(death_tetrahedron);
+    e["status"] = vector_array(status);
+    e["zero_persistence_pairs"] = x.zero_persistence_pairs;
+    e["pruned_cages"] = x.pruned_cages;
+    e["best_pruned_energy"] = x.best_pruned_energy;
+    py::list cages;
+    for (const Cage& c : x.cages) {
+      py::dict r;
+      r["pair"] = c.pair;
+      r["tetrahedron"] = c.tetrahedron;
+      r["escape_event"] = c.escape_event;
+      r["x"] = c.pose.x;
+      r["y"] = c.pose.y;
+      r["theta_deg"] = c.pose.theta * 180.0 / M_PI;
+      r["potential"] = c.potential;
+      r["escape_level"] = c.escape_level;
+      r["escape_energy"] = c.escape_energy;
+      r["paper_energy"] = c.paper_energy;
+      r["void_tetrahedra"] = c.void_tetrahedra;
+      r["void_volume"] = c.void_volume;
+      r["reachable"] = c.reachable;
+      cages.append(r);
+    }
+    e["cages"] = cages;
+    dirs.append(e);
+  }
+  d["directions"] = dirs;
+  d["parameters"] = f.parameters;
+  d["filtration_content_sha256"] = f.filtration_content_sha256;
+  d["threads"] = f.threads;
+  d["ebcs_version"] = f.ebcs_version;
+  d["timings"] = f.timings;
+  d["content_sha256"] = cages_content_sha256(f);
+  return d;
+}
+
+py::dict verify_dict(const VerifyFile& f) {
+  py::dict d;
+  d["format"] = kVerifyFormat;
+  d["version"] = kVerifyFormatVersion;
+  py::list dirs;
+  for (const VerifiedDirection& x : f.directions) {
+    py::dict e;
+    e["angle_deg"] = x.angle_deg;
+    e["force"] = x.force;
+    e["cages_file"] = x.cages_file;
+    py::list cages;
+    for (const VerifiedCage& c : x.cages) {
+      py::dict r;
+      r["cage_index"] = c.cage_index;
+      r["x"] = c.pose.x;
+      r["y"] = c.pose.y;
+      r["theta_deg"] = c.pose.theta * 180.0 / M_PI;
+      r["potential"] = c.potential;
+      r["escape_energy"] = c.escape_energy;
+      r["found"] = c.found;
+      r["escape_level_upper"] = c.escape_level_upper;
+      r["escape_energy_upper"] = c.escape_energy_upper;
+      r["broken"] = c.broken;
+      r["seconds"] = c.seconds;
+      r["planner"] = c.planner;
+      std::vector<std::array<double, 3>> path;
+      for (const Pose& p : c.path) path.push_back({p.x, p.y, p.theta});
+      r["path"] = rows_array(path);
+      r["path_length"] = c.path_length;
+      cages.append(r);
+    }
+    e["cages"] = cages;
+    dirs.append(e);
+  }
+  d["directions"] = dirs;
+  d["parameters"] = f.parameters;
+  d["tolerance"] = f.tolerance;
+  d["threads"] = f.threads;
+  d["ebcs_version"] = f.ebcs_version;
+  d["timings"] = f.timings;
+  return d;
+}
+
+// Reads with the GIL released (a large complex takes a while), then converts with it held.
+template <class Read, class Convert>
+auto reader(Read read, Convert convert) {
+  return [read, convert](const std::string& path) {
+    decltype(read(path)) file;
+    {
+      py::gil_scoped_release release;
+      file = read(path);
+    }
+    return convert(file);
+  };
+}
+
+}  // namespace
+
+void register_readers(py::module_& m) {
+  m.def("read_samples", reader([](const std::string& p) { return read_samples(p); }, samples_dict),
+        py::arg("path"));
+  m.def("read_complex", reader([](const std::string& p) { return read_complex(p); }, complex_dict),
+        py::arg("path"));
+  m.def("read_filtration",
+        reader([](const std::string& p) { return read_filtration(p); }, filtration_dict),
+        py::arg("path"));
+  m.def("read_cages", reader([](const std::string& p) { return read_cages(p); }, cages_dict),
+        py::arg("path"));
+  m.def("read_verify", reader([](const std::string& p) { return read_verify(p); }, verify_dict),
+        py::arg("path"));
+}
+
+}  // namespace ebcs::python

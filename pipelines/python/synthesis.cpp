@@ -1,0 +1,268 @@
+// ebcs.synthesize and ebcs.verify: the driver and the verifier the executables run, with the
+// options as keyword arguments (the CLI's names with '_' for '-'), the GIL released while they
+// compute, and Ctrl-C or a progress callback observed at the library's checkpoints.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include "common/util/errors.h"
+#include "common/util/json_number.h"
+#include "pipelines/python/bindings.h"
+#include "pipelines/python/observer.h"
+#include "pipelines/synthesize/summary.h"
+#include "pipelines/synthesize/synthesize.h"
+#include "pipelines/verify/verify.h"
+
+namespace py = pybind11;
+
+namespace ebcs::python {
+namespace {
+
+template <class T>
+T as(const py::handle& v, const std::string& name) {
+  try {
+    return v.cast<T>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(name + ": cannot take " + std::string(py::str(py::type::of(v).attr("__name__"))));
+  }
+}
+
+// Integer options: a float with an integer value is refused as the CLI refuses "1.5"; True and
+// False are not numbers.
+int64_t as_integer(const py::handle& v, const std::string& name) {
+  if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v)) {
+    if (py::isinstance<py::float_>(v)) {
+      const double d = v.cast<double>();
+      if (std::isfinite(d) && d == std::floor(d)) return int64_t(d);
+      throw UsageError(name + " must be an integer, got " + format_number(d));
+    }
+    throw py::type_error(name + " must be an integer");
+  }
+  return v.cast<int64_t>();
+}
+
+// The keyword arguments of ebcs.synthesize: name -> how it sets SynthesizeOptions (and which
+// option of the CLI it is: the messages name the CLI's flags, as its checks do).
+using Setter = std::function<void(SynthesizeOptions&, const py::handle&)>;
+const std::map<std::string, Setter>& synthesize_setters() {
+  static const std::map<std::string, Setter> table = {
+      {"samples", [](auto& o, auto v) { o.samples = as_integer(v, "samples"); }},
+      {"seed", [](auto& o, auto v) {
+         const int64_t s = as_integer(v, "seed");
+         if (s < 0) throw UsageError("--seed must be >= 0, got " + std::to_string(s));
+         o.seed = uint64_t(s);
+       }},
+      {"refine", [](auto& o, auto v) { o.refine = int(as_integer(v, "refine")); }},
+      {"refine_first_fraction", [](auto& o, auto v) { o.refine_first_fraction = as<double>(v, "refine_first_fraction"); }},
+      {"time_budget", [](auto& o, auto v) { o.time_budget = as<double>(v, "time_budget"); }},
+      {"mode", [](auto& o, auto v) { o.mode = as<std::string>(v, "mode"); }},
+      {"direction", [](auto& o, auto v) { o.direction = as<double>(v, "direction"); o.given.direction = true; }},
+      {"directions", [](auto& o, auto v) { o.directions = int(as_integer(v, "directions")); o.given.directions = true; }},
+      {"angle_limit", [](auto& o, auto v) { o.angle_limit = as<double>(v, "angle_limit"); o.given.angle_limit = true; }},
+      {"center", [](auto& o, auto v) { o.center = as<double>(v, "center"); o.given.center = true; }},
+      {"angles", [](auto& o, auto v) {
+         o.angles = as<std::vector<double>>(v, "angles");
+         if (o.angles.empty()) throw UsageError("--angles needs at least one direction");
+       }},
+      {"force_bound", [](auto& o, auto v) { o.force_bound = as<double>(v, "force_bound"); }},
+      {"carve_cages", [](auto& o, auto v) { o.carve_cages = int(as_integer(v, "carve_cages")); }},
+      {"min_energy", [](auto& o, auto v) {
+         o.min_energy = as<double>(v, "min_energy");
+         check_number("--min-energy", o.min_energy, NumberRange::at_least(0));
+       }},
+      {"engine", [](auto& o, auto v) { o.engine = as<std::string>(v, "engine"); }},
+      {"nu", [](auto& o, auto v) { o.nu = as<double>(v, "nu"); }},
+      {"eps", [](auto& o, auto v) {
+         o.eps = as<double>(v, "eps");
+         check_number("--eps", o.eps, NumberRange::at_least(0));
+       }},
+      {"theta_scale_factor", [](auto& o, auto v) { o.theta_scale_factor = as<double>(v, "theta_scale_factor"); }},
+      {"theta_scale", [](auto& o, auto v) { o.theta_scale = as<double>(v, "theta_scale"); }},
+      {"depth_backend", [](auto& o, auto v) { o.depth_backend = as<std::string>(v, "depth_backend"); }},
+      {"radius_bound", [](auto& o, auto v) { o.radius_bound = as<std::string>(v, "radius_bound"); }},
+      {"rotation_center", [](auto& o, auto v) {
+         const auto c = as<std::vector<double>>(v, "rotation_center");
+         if (c.size() != 2) throw UsageError("--rotation-center needs 2 numbers, x,y");
+         for (double x : c) check_number("--rotation-center", x, NumberRange::any());
+         o.rotation_center = Vec2{c[0], c[1]};
+       }},
+      {"force", [](auto& o, auto v) { o.force = as<bool>(v, "force"); }},
+      {"filtration_files", [](auto& o, auto v) { o.filtration_files = as<bool>(v, "filtration_files"); }},
+      {"lock", [](auto& o, auto v) { o.lock = parse_lock_mode(as<std::string>(v, "lock")); }},
+  };
+  return table;
+}
+
+// The CLI's value checks that CLI11 does before validate_options (the set of a word option).
+void check_words(const SynthesizeOptions& o) {
+  auto member = [](const std::string& flag, const std::string& v,
+                   std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return;
+      list += std::string(list.empty() ? "" : ", ") + a;
+    }
+    throw UsageError(flag + " must be one of " + list + ", got '" + v + "'");
+  };
+  member("--engine", o.engine, {"union-find", "phat"});
+  member("--depth-backend", o.depth_backend, {"exact", "libccd"});
+  member("--radius-bound", o.radius_bound, {"support", "rho"});
+}
+
+SynthesizeOptions options_from(const std::string& part, const std::string& gripper,
+                               const std::string& out, const py::dict& kwargs) {
+  SynthesizeOptions o;
+  o.part_file = part;
+  o.gripper_file = gripper;
+  o.out_dir = out;
+  const auto& table = synthesize_setters();
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    if (value.is_none()) continue;  // None: the default, as if not given
+    const auto it = table.find(name);
+    if (it == table.end())
+      throw py::type_error("synthesize() got an unexpected keyword argument '" + name + "'");
+    it->second(o, value);
+  }
+  check_words(o);
+  o.quiet = false;  // notes and progress go to the observer (observer.h), never to stderr
+  return o;
+}
+
+py::dict cage_dict(const Cage& c) {
+  py::dict d;
+  d["x"] = c.pose.x;
+  d["y"] = c.pose.y;
+  d["theta_deg"] = c.pose.theta * 180.0 / M_PI;
+  d["escape_energy"] = c.escape_energy;
+  d["paper_energy"] = c.paper_energy;
+  d["void_tetrahedra"] = c.void_tetrahedra;
+  d["void_volume"] = c.void_volume;
+  d["potential"] = c.potential;
+  d["reachable"] = c.reachable;
+  d["escape_level"] = c.escape_level;
+  d["pair"] = c.pair;
+  return d;
+}
+
+py::dict direction_dict(const DirectionCages& d) {
+  py::dict out;
+  out["angle_deg"] = d.angle_deg;
+  out["force"] = d.force;
+  py::list cages;
+  for (const Cage& c : d.cages) cages.append(cage_dict(c));
+  out["cages"] = cages;
+  const size_t n = d.pairs.size();
+  py::array_t<double> birth{py::ssize_t(n)}, death{py::ssize_t(n)};
+  py::array_t<uint8_t> status{py::ssize_t(n)};
+  for (size_t i = 0; i < n; ++i) {
+    birth.mutable_at(py::ssize_t(i)) = d.pairs[i].birth;
+    death.mutable_at(py::ssize_t(i)) = d.pairs[i].death;
+    status.mutable_at(py::ssize_t(i)) = uint8_t(d.status[i]);
+  }
+  out["birth"] = birth;
+  out["death"] = death;
+  out["status"] = status;
+  out["zero_persistence_pairs"] = d.zero_persistence_pairs;
+  out["pruned_cages"] = d.pruned_cages;
+  out["best_pruned_energy"] = d.best_pruned_energy;
+  return out;
+}
+
+py::dict result_dict(const SynthesizeResult& r) {
+  py::dict out;
+  out["out_dir"] = r.out_dir;
+  out["summary_json"] = r.summary_json;
+  out["cages_csv"] = cages_csv(r);
+  out["table"] = cage_table(r, 5);
+  py::list directions;
+  for (const DirectionCages& d : r.cages.directions) directions.append(direction_dict(d));
+  out["directions"] = directions;
+  out["ranking"] = r.ranking;
+  out["warnings"] = r.warnings;
+  out["timings"] = r.timings;
+  out["reused"] = r.reused;
+  return out;
+}
+
+}  // namespace
+
+void register_synthesis(py::module_& m) {
+  m.attr("EbcsWarning") = py::handle(PyExc_UserWarning);
+  m.def("synthesize_option_names", [] {
+        std::vector<std::string> names;
+        for (const auto& [k, v] : synthesize_setters()) names.push_back(k);
+        return names;
+      });
+  m.def("synthesize",
+        [](const std::string& part, const std::string& gripper, const std::string& out,
+           const py::dict& kwargs, py::object progress, bool verbose, int threads) {
+          SynthesizeOptions o = options_from(part, gripper, out, kwargs);
+          validate_options(o);  // before the GIL goes: the CLI's usage errors, unchanged
+          PythonObserver observer(std::move(progress), verbose);
+          SynthesizeResult r = run_observed(observer, threads, [&] { return run_synthesis(o); });
+          return result_dict(r);
+        },
+        py::arg("part"), py::arg("gripper"), py::arg("out"), py::arg("options"),
+        py::arg("progress") = py::none(), py::arg("verbose") = false, py::arg("threads") = 0);
+  m.def("verify_planner_names", &verify_planner_names);
+  m.def("verify",
+        [](const std::string& run_dir, const std::string& planner, double time_limit,
+           int64_t cages, uint64_t seed, bool merge, py::object progress, bool verbose,
+           int threads) {
+          VerifyOptions vo;
+          vo.run_dir = run_dir;
+          vo.planner = planner;
+          vo.time_limit = time_limit;
+          vo.cages = cages;
+          vo.seed = seed;
+          vo.quiet = false;
+          PythonObserver observer(std::move(progress), verbose);
+          VerifyResult v = run_observed(observer, threads, [&] {
+            VerifyResult r = run_verify(vo);
+            if (merge) merge_verify_into_run(run_dir, r);
+            return r;
+          });
+          py::dict out;
+          py::list directions;
+          for (const VerifiedDirection& d : v.file.directions) {
+            py::dict dd;
+            dd["angle_deg"] = d.angle_deg;
+            dd["cages_file"] = d.cages_file;
+            py::list rows;
+            for (const VerifiedCage& c : d.cages) {
+              py::dict row;
+              row["cage_index"] = c.cage_index;
+              row["x"] = c.pose.x;
+              row["y"] = c.pose.y;
+              row["theta_deg"] = c.pose.theta * 180.0 / M_PI;
+              row["potential"] = c.potential;
+              row["escape_energy"] = c.escape_energy;
+              row["found"] = c.found;
+              row["escape_level_upper"] = c.escape_level_upper;
+              row["escape_energy_upper"] = c.escape_energy_upper;
+              row["broken"] = c.broken;
+              row["seconds"] = c.seconds;
+              row["planner"] = c.planner;
+              row["path_length"] = c.path_length;
+              rows.append(row);
+            }
+            dd["cages"] = rows;
+            directions.append(dd);
+          }
+          out["directions"] = directions;
+          out["json"] = v.json;
+          out["broken"] = v.broken;
+          out["table"] = verify_table(v);
+          return out;
+        },
+        py::arg("run_dir"), py::arg("planner") = "lattice", py::arg("time_limit") = 10.0,
+        py::arg("cages") = 0, py::arg("seed") = 1, py::arg("merge") = true,
+        py::arg("progress") = py::none(), py::arg("verbose") = false, py::arg("threads") = 0);
+}
+
+}  // namespace ebcs::python
