@@ -27,8 +27,8 @@ def main():
     rows = scaling.build_table(out)
     if not rows:
         sys.exit(f"{out}: no cells in aggregate.csv")
-    fig, _ = charts.fig7_figure(rows, scaling.stages_in(rows), scaling.build_part_table(out))
-    written = figures.save(fig, os.path.join(out, "scaling"))
+    fig, groups = charts.fig7_figure(rows, scaling.stages_in(rows), scaling.build_part_table(out))
+    written = figures.save(fig, os.path.join(out, "scaling"), ident="fig7", groups=groups)
     print("written: " + " and ".join(written))
 
 

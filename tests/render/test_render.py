@@ -151,20 +151,82 @@ class Render(unittest.TestCase):
         self.assertAlmostEqual(float(a.get("x2")), float(a.get("x1")), delta=1e-6)
 
     def test_diagram_counts_every_pair(self):
+        """The diagram (matplotlib SVG) has a group per pair status with pairs: its count is
+        the cages file's count of that status, its dots (<use>) are the pairs drawn (all of
+        them, or the most persistent max_points of a crowded class), the dots in the +inf
+        band are the drawn pairs born at +inf; the axes, the u_t line and the legend are
+        there."""
         import h5py
-        s = load_json((os.path.join(self.gravity, "summary.json")))
-        with h5py.File(os.path.join(self.gravity, "cages-0.h5"), "r") as h:
-            g = h["directions/0/diagram"]
-            rows, zero = len(g["status"]), int(g.attrs["zero_persistence_pairs"])
-            kept = int((g["status"][()] == 0).sum())
-        root = ET.parse(os.path.join(self.gravity, "render", "diagram-r1.svg")).getroot()
-        groups = root.findall(".//s:g[@data-status]", NS)
-        self.assertEqual(sum(int(g.get("data-count")) for g in groups), rows)
-        cage_group = [g for g in groups if g.get("data-status") == "cage"]
-        self.assertEqual(int(cage_group[0].get("data-count")), kept)
-        self.assertEqual(kept, len(s["directions"][0]["cages"]))
-        text = "".join(root.itertext())
-        self.assertIn(f"zero-persistence pairs (not drawn): {zero}", text)
+        import numpy as np
+        from ebcs_render.pictures import STATUS
+        code_of = {name: code for code, (name, _, _) in STATUS.items()}
+        for folder in (self.gravity, self.push):
+            s = load_json((os.path.join(folder, "summary.json")))
+            for d in s["directions"]:
+                with h5py.File(self.cages_file(folder, d["angle_deg"]), "r") as h:
+                    g = h["directions/0/diagram"]
+                    status, birth = g["status"][()], g["birth"][()]
+                    zero = int(g.attrs["zero_persistence_pairs"])
+                want = {int(c): int(n) for c, n in zip(*np.unique(status, return_counts=True))}
+                svg = os.path.join(folder, "render", f"diagram-r{d['rank']}.svg")
+                root = ET.parse(svg).getroot()
+                groups = root.findall(".//s:g[@data-status]", NS)
+                got = {code_of[g.get("data-status")]: int(g.get("data-count")) for g in groups}
+                self.assertEqual(got, want, svg)
+                self.assertEqual(sum(got.values()), len(status))
+                self.assertEqual(got.get(0, 0), len(d["cages"]))
+                band = root.find(f".//s:g[@id='diag-r{d['rank']}-inf-band']/s:path", NS)
+                self.assertEqual(band is not None, bool(np.isposinf(birth).any()), svg)
+                if band is not None:
+                    ys = [float(v) for v in NUMBER.findall(band.get("d"))[1::2]]
+                for grp in groups:
+                    code = code_of[grp.get("data-status")]
+                    dots = grp.findall(".//s:use", NS)
+                    drawn = int(grp.get("data-drawn"))
+                    self.assertEqual(len(dots), drawn, (svg, grp.get("id")))
+                    self.assertEqual(drawn, want[code] if code == 0 else min(want[code], 1500))
+                    self.assertEqual(grp.get("id"), f"diag-r{d['rank']}-{grp.get('data-status')}")
+                    in_band = 0 if band is None else sum(
+                        1 for u in dots if min(ys) <= float(u.get("y")) <= max(ys))
+                    self.assertEqual(in_band, int(grp.get("data-infinite")), (svg, grp.get("id")))
+                    if drawn == want[code]:  # every pair drawn: the band has every +inf birth
+                        self.assertEqual(in_band, int(np.isposinf(birth[status == code]).sum()))
+                text = "".join(root.itertext())
+                self.assertIn(f"zero-persistence pairs (not drawn): {zero}", text)
+                self.assertIn("death level (potential energy)", text)
+                self.assertIn("birth level (potential energy)", text)
+                for code, (name, _, label) in STATUS.items():
+                    if want.get(code):
+                        self.assertIn(f"{label}: {want[code]}", text)
+                u_t = root.find(f".//s:g[@id='diag-r{d['rank']}-u_t']", NS)
+                self.assertIsNotNone(u_t, svg)
+                self.assertIn(f"u_t = {float(s['parameters']['u_t']):g}", text)
+                # Round ticks, not the data's extremes: every tick label is a short number.
+                ticks = [t.text for t in root.iter("{http://www.w3.org/2000/svg}text")
+                         if t.text and re.fullmatch(r"[-\u2212]?[\d.]+", t.text)]
+                self.assertGreater(len(ticks), 4)
+                for t in ticks:
+                    self.assertLessEqual(len(t.lstrip("-\u2212").replace(".", "")), 3, t)
+
+    def cages_file(self, folder, angle):
+        import h5py
+        for f in glob.glob(os.path.join(folder, "cages-*.h5")):
+            with h5py.File(f, "r") as h:
+                if float(h["directions/0"].attrs["angle_deg"]) == float(angle):
+                    return f
+        raise AssertionError(f"{folder}: no cages file for {angle}")
+
+    def test_diagram_is_deterministic(self):
+        """Drawing a diagram twice gives the same bytes (a sweep's cells compare byte for byte)."""
+        from ebcs_render.pictures import diagram_svg
+        from ebcs_render.run import Run
+        run = Run(self.push)
+        d = run.directions[0]
+        a = diagram_svg(d, run.params["u_t"])[0]
+        with open(os.path.join(self.push, "render", f"diagram-r{d.rank}.svg")) as f:
+            self.assertEqual(a, f.read())
+        self.assertNotIn("xlink", a)
+        self.assertNotIn("<style", a)
 
     def test_slice_shows_the_void_and_the_passage(self):
         root = ET.parse(os.path.join(self.gravity, "render", "slice-r1-1.svg")).getroot()

@@ -2,8 +2,10 @@
 the npm registry (installed into the build folder on first use). For the report of a run and
 of a small sweep: no console or page errors, no network request at all, a click on a column
 header sorts the table (then a second click reverses it), and a screenshot is kept as a test
-artefact in <build>/test-artefacts/. For a synthetic sweep of 300 cells: the cell table
-pages, filters and sorts over every row, not only the page shown."""
+artefact in <build>/test-artefacts/, with one of each matplotlib figure as the page shows it
+(the persistence diagram; Fig. 7 and the summary charts of synthetic sweeps). For a
+synthetic sweep of 300 cells: the cell table pages, filters and sorts over every row, not
+only the page shown."""
 import json
 import math
 import os
@@ -71,10 +73,15 @@ class Browser(unittest.TestCase):
     def tearDownClass(cls):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
-    def check(self, report, table, column, shot):
+    def check(self, report, table, column, shot, figures=None):
+        """figures: {selector: png name}: screenshots of those elements into ARTEFACTS."""
         env = dict(os.environ, NODE_PATH=os.path.join(NODE_DIR, "node_modules"))
-        r = sh(["node", os.path.join(HERE, "browser_check.js"), report, shot, table, str(column)],
-               env=env, timeout=180)
+        shots = {sel: os.path.join(ARTEFACTS, name) for sel, name in (figures or {}).items()}
+        for png in shots.values():
+            if os.path.exists(png):
+                os.remove(png)
+        r = sh(["node", os.path.join(HERE, "browser_check.js"), report, shot, table, str(column),
+                json.dumps(shots)], env=env, timeout=180)
         self.assertEqual(r.returncode, 0, r.stdout)
         out = json.loads(r.stdout.strip().splitlines()[-1])
         self.assertEqual(out["consoleErrors"], [])
@@ -88,6 +95,11 @@ class Browser(unittest.TestCase):
                          [k for k in keys if k[0] == 2])  # empty cells stay last
         self.assertGreater(out["svgs"], 0)
         self.assertTrue(os.path.getsize(shot) > 1000, "no screenshot")
+        for sel, png in shots.items():
+            box = out["elements"][sel]
+            self.assertIsNotNone(box, f"{sel}: not on the page")
+            self.assertGreater(min(box["width"], box["height"]), 100, (sel, box))
+            self.assertTrue(os.path.getsize(png) > 1000, f"{sel}: no screenshot")
         return out
 
     def test_run_report(self):
@@ -97,7 +109,8 @@ class Browser(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stdout)
         # The ranked directions by angle (column 1): ranked by energy, so the order changes.
         self.check(os.path.join(run, "report.html"), "directions", 1,
-                   os.path.join(ARTEFACTS, "run-report.png"))
+                   os.path.join(ARTEFACTS, "run-report.png"),
+                   {'.pic[data-kind="diagram"]': "run-diagram.png"})
 
     def test_sweep_report(self):
         out = os.path.join(self.tmp, "sweep")
@@ -107,6 +120,23 @@ class Browser(unittest.TestCase):
         # Cells by best escape energy (column 7), empty cells (no cage) last.
         self.check(os.path.join(out, "report.html"), "cells", 7,
                    os.path.join(ARTEFACTS, "sweep-report.png"))
+
+    def test_sweep_figures(self):
+        """A synthetic scaling sweep (2 parts, 2 generated jaws of different openings, a gravity
+        and a push set, 3 sample counts, 2 seeds, 1 and 2 threads: 96 cells, one page of the
+        cell table to sort): Fig. 7 and the summary charts as the page shows them."""
+        out = os.path.join(self.tmp, "figures")
+        cells, timings = synthetic.scaling_rows(
+            parts=2, grippers=(synthetic.jaw(12), synthetic.jaw(14)),
+            sets=(("down", "gravity"), ("push3", "push")), samples=(2000, 4000, 8000), seeds=2)
+        self.assertLessEqual(len(cells), synthetic.sweep_report.PAGE_ROWS)
+        synthetic.write_sweep(out, cells)
+        synthetic.write_timings(out, timings)
+        synthetic.render_sweep(out)
+        self.check(os.path.join(out, "report.html"), "cells", 7,
+                   os.path.join(ARTEFACTS, "sweep-figures.png"),
+                   {'.pic[data-kind="fig7"]': "sweep-fig7.png",
+                    '.pic[data-kind="summary-chart"]': "sweep-energy-chart.png"})
 
     def test_sweep_report_paging(self):
         """300 cells (a few failed, pictures for cells 0, 1 and 120): pages of 100 rows, the

@@ -2,8 +2,9 @@
 few best.svg; no executable runs): it is written, its size stays bounded, only the first
 cells' pictures are inlined, every cell is in the embedded table data, the failed cells are
 listed, and the summaries (counts, the parts x grippers heat map, the per-set table) are
-static HTML. Also an older sweep without a status column (all ok), and a small sweep with
-more failures than are listed.
+static HTML. Also an older sweep without a status column (all ok), a small sweep with more
+failures than are listed, the charts (matplotlib SVG) of a synthetic scaling sweep (Fig. 7)
+and of a sweep with gripper parameters and push directions.
 
 Run by CTest (tests/render/CMakeLists.txt) with Debian's python3; EBCS_SOURCE_DIR from CTest."""
 import csv
@@ -81,6 +82,68 @@ def write_sweep(out, rows, pictures=(), reports=True):
         if reports:
             with open(os.path.join(d, "report.html"), "w") as f:
                 f.write("<!DOCTYPE html><html><body>cell</body></html>\n")
+
+
+TIMING_COLUMNS = ["stage", "part", "gripper", "samples", "seed", "threads", "direction",
+                  "mode", "direction_set", "seconds", "cpu_s", "max_rss_mb"]
+
+
+def jaw(opening):
+    """A generated gripper's name as ebcs_sweep.plan writes it (its parameters in the name)."""
+    return f"parallel-jaw-jaw_width3.8-jaw_height6.1-opening{opening:g}"
+
+
+def scaling_rows(parts=3, grippers=("jaw",), sets=(("down", "gravity"),),
+                 samples=(2000, 4000, 8000, 16000), seeds=3, threads=(1, 2)):
+    """A scaling study's cells and their stage timings: energies that grow with the sample
+    count toward each part's own level; obj1 with complete cages for every seed at the largest
+    count, obj2 without a cage at the smallest; push cells whose best cage is in one of three
+    directions; times and memory that grow with s."""
+    cells, timings = [], []
+    for p in range(parts):
+        for gi, g in enumerate(grippers):
+            for si, (dset, mode) in enumerate(sets):
+                for k, s in enumerate(samples):
+                    for seed in range(1, seeds + 1):
+                        for t in threads:
+                            e = (1.0 + p + 0.3 * gi + 0.2 * si) * (1 - 0.5 * samples[0] / s) \
+                                + 0.01 * seed
+                            text = "%.10g" % e
+                            if p == 1 and s == samples[-1]:
+                                text = "inf"
+                            if p == 2 and s == samples[0]:
+                                text = ""
+                            angle = "90" if mode == "gravity" else str(60 + 30 * ((seed + k) % 3))
+                            r = {c: "" for c in COLUMNS}
+                            r.update({"part": f"obj{p}", "gripper": g, "direction_set": dset,
+                                      "mode": mode, "samples": str(s), "seed": str(seed),
+                                      "threads": str(t), "best_escape_energy": text,
+                                      "best_angle_deg": angle if text else "",
+                                      "cages": "1" if text else "0",
+                                      "reachable_cages": "1" if text else "0", "directions": "1",
+                                      "status": "ok"})
+                            cells.append(r)
+        for g in grippers:
+            for s in samples:
+                for seed in range(1, seeds + 1):
+                    for t in threads:
+                        for k, st in enumerate(("sample", "triangulate", "direction", "summary")):
+                            sec = (k + 1) * 1e-4 * s * (1.0 + 0.1 * seed + 0.05 * p) / t
+                            timings.append({
+                                "stage": st, "part": f"obj{p}", "gripper": g, "samples": str(s),
+                                "seed": str(seed), "threads": str(t),
+                                "direction": "90" if st == "direction" else "", "mode": "gravity",
+                                "direction_set": sets[0][0], "seconds": "%.6g" % sec,
+                                "cpu_s": "%.6g" % (sec * t),
+                                "max_rss_mb": "%.6g" % (50 + 0.002 * s * (k + 1))})
+    return cells, timings
+
+
+def write_timings(out, timings):
+    with open(os.path.join(out, "timings.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, TIMING_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(timings)
 
 
 def report_of(out):
@@ -233,6 +296,198 @@ class BigSweep(unittest.TestCase):
         for (s, mode), tr in zip(SETS, rows):
             self.assertIn(f">{s}</th>", tr)
             self.assertIn(f"<td>{mode}</td>", tr)
+
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+def svg_of(page, ident):
+    """The inline <svg id="ident"> of a page, parsed (xml.etree)."""
+    import xml.etree.ElementTree as ET
+    m = re.search(rf'<svg\b[^>]*\bid="{ident}".*?</svg>', page, re.S)
+    return ET.fromstring(m.group(0)) if m else None
+
+
+def series_groups(root, prefix):
+    """{gid: (data-series, data-points, <use> marks in it)} of the groups whose id starts with
+    prefix and that carry data-series."""
+    out = {}
+    for g in root.iter(f"{SVG}g"):
+        if g.get("id", "").startswith(prefix) and g.get("data-series") is not None:
+            out[g.get("id")] = (g.get("data-series"), int(g.get("data-points")),
+                                len(list(g.iter(f"{SVG}use"))))
+    return out
+
+
+def tick_labels(root, axes_id):
+    ax = next(g for g in root.iter(f"{SVG}g") if g.get("id") == axes_id)
+    return [t.text for t in ax.iter(f"{SVG}text") if t.text]
+
+
+class Fig7(unittest.TestCase):
+    """The paper's Fig. 7 in a scaling sweep's report: one figure of four panels; every
+    series has as many points (marks in its group) as the scaling table has rows for it:
+    build_table's per (samples, threads) for time and memory, build_part_table's per part for
+    the escape energy and its ratio; complete cages in the band; the log axes have round
+    ticks. scripts/plot-scaling.py writes the same figure as scaling.png and scaling.svg."""
+
+    @classmethod
+    def setUpClass(cls):
+        sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
+        from ebcs_sweep import scaling
+        cls.tmp = tempfile.mkdtemp(prefix="ebcs-fig7-test-")
+        cls.out = os.path.join(cls.tmp, "scaling")
+        cells, timings = scaling_rows()
+        write_sweep(cls.out, cells)
+        write_timings(cls.out, timings)
+        cls.page = report_of(cls.out)
+        cls.rows = scaling.build_table(cls.out)
+        cls.parts = scaling.build_part_table(cls.out)
+        cls.stages = scaling.stages_in(cls.rows)
+        cls.root = svg_of(cls.page, "fig7")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_panels(self):
+        self.assertIsNotNone(self.root)
+        ids = {g.get("id") for g in self.root.iter(f"{SVG}g")}
+        for panel in ("fig7-time", "fig7-memory", "fig7-energy", "fig7-ratio"):
+            self.assertIn(panel, ids)
+        self.assertEqual(self.page.count('<svg id="fig7"'), 1)
+
+    def test_time_and_memory_points(self):
+        time = series_groups(self.root, "fig7-time-")
+        memory = series_groups(self.root, "fig7-memory-")
+        threads = sorted({r["threads"] for r in self.rows})
+        self.assertEqual(len(time), len(threads) * len(self.stages))
+        for t in threads:
+            rs = [r for r in self.rows if r["threads"] == t]
+            for st in self.stages:
+                label, points, marks = time[f"fig7-time-{st}-t{t}"]
+                self.assertEqual(label, f"{st} ({t} thr)")
+                self.assertEqual(points, sum(1 for r in rs if r[f"{st}_s"]))
+                self.assertEqual(marks, points)
+            label, points, marks = memory[f"fig7-memory-t{t}"]
+            self.assertEqual(points, sum(1 for r in rs if r["peak_rss_mb"]))
+            self.assertEqual(marks, points)
+        self.assertEqual(points, 4)
+
+    def test_energy_per_part(self):
+        import math
+        energy = series_groups(self.root, "fig7-energy-p")
+        ratio = series_groups(self.root, "fig7-ratio-p")
+        t0 = min(r["threads"] for r in self.parts)
+        parts = sorted({r["part"] for r in self.parts})
+        self.assertEqual(len([k for k in energy if not k.endswith("-inf")]), len(parts))
+        for i, p in enumerate(parts):
+            rs = [r for r in self.parts if r["part"] == p and r["threads"] == t0]
+            fin = sum(1 for r in rs if r["energy_mean"] is not None and math.isfinite(r["energy_mean"]))
+            label, points, marks = energy[f"fig7-energy-p{i}"]
+            self.assertEqual((label, points, marks), (p, fin, fin))
+            band = sum(1 for r in rs if r["energy_mean"] is None and r["complete_cages"])
+            self.assertEqual(energy.get(f"fig7-energy-p{i}-inf", (p, 0, 0))[1:], (band, band))
+            rat = sum(1 for r in rs if r["ratio_to_largest_mean"] is not None)
+            self.assertEqual(ratio[f"fig7-ratio-p{i}"][1:], (rat, rat))
+        # obj1: complete cages at the largest count (in the band, no ratio); obj2: no cage at
+        # the smallest.
+        self.assertEqual(energy["fig7-energy-p1-inf"][1], 1)
+        self.assertEqual(energy["fig7-energy-p2"][1], 3)
+        self.assertEqual(ratio["fig7-ratio-p1"][1], 0)
+        band = next(g for g in self.root.iter(f"{SVG}g") if g.get("id") == "fig7-energy-inf-band")
+        self.assertIsNotNone(band)
+
+    def test_round_log_ticks(self):
+        for panel in ("fig7-time", "fig7-memory", "fig7-energy", "fig7-ratio"):
+            labels = tick_labels(self.root, panel)
+            xs = [t for t in labels if t.endswith("k")]
+            self.assertEqual(xs, ["2k", "5k", "10k"], panel)  # not the data's 16k
+        secs = [float(t) for t in tick_labels(self.root, "fig7-time") if re.fullmatch(r"[\d.]+", t)]
+        self.assertGreater(len(secs), 3)
+        for v in secs:
+            self.assertRegex(f"{v:g}", r"^(0\.0*)?[125]0*$", secs)
+
+    def test_plot_scaling_script(self):
+        import subprocess
+        r = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts", "plot-scaling.py"),
+                            self.out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        import xml.etree.ElementTree as ET
+        self.assertGreater(os.path.getsize(os.path.join(self.out, "scaling.png")), 10000)
+        root = ET.parse(os.path.join(self.out, "scaling.svg")).getroot()
+        for prefix in ("fig7-time-", "fig7-memory-", "fig7-energy-p", "fig7-ratio-p"):
+            self.assertEqual(series_groups(root, prefix), series_groups(self.root, prefix))
+
+
+class SummaryCharts(unittest.TestCase):
+    """The charts after the heat maps: the best escape energy against a swept gripper
+    parameter (generated jaws of three openings, one file gripper) and against the push
+    direction (the best cage's direction of each push cell; the sweep has no cages.csv):
+    a series per part (per gripper for the directions: parts x grippers are more than ten
+    series), a point per value with a cage, at the best energy over its cells (complete cages
+    in the band). A sweep without such axes has none (BigSweep)."""
+
+    def test_charts(self):
+        import math
+        rows = synthetic_rows(parts=3, grippers=4, seeds=2)
+        names = [jaw(12), jaw(14), jaw(16), "barrett_fig5"]
+        for i, r in enumerate(rows):
+            r["gripper"] = names[int(r["gripper"][4:])]
+            if r["mode"] == "push" and r["best_escape_energy"]:
+                r["best_angle_deg"] = str(60 + 15 * (i % 5))
+        with tempfile.TemporaryDirectory() as d:
+            write_sweep(d, rows)
+            page = report_of(d)
+        self.assertIn('href="#charts"', page)
+
+        def expected(key, x_of, rs):
+            best = {}
+            for r in rs:
+                if r["best_escape_energy"] == "":
+                    continue
+                e = float(r["best_escape_energy"])
+                k = (r[key], x_of(r))
+                best[k] = max(best.get(k, e), e)
+            out = {}
+            for (label, _), e in best.items():
+                fin, inf = out.get(label, (0, 0))
+                out[label] = (fin + math.isfinite(e), inf + math.isinf(e))
+            return out
+
+        jaws = [r for r in rows if r["gripper"] != "barrett_fig5"]
+        want = expected("part", lambda r: r["gripper"], jaws)
+        root = svg_of(page, "energy-vs-opening")
+        got = series_groups(root, "energy-vs-opening-s")
+        self.assertEqual(len([k for k in got if not k.endswith("-inf")]), 3)
+        for gid, (label, points, marks) in got.items():
+            self.assertEqual(points, marks)
+        for label, (fin, inf) in want.items():
+            i = next(k for k, v in got.items() if v[0] == label and not k.endswith("-inf"))
+            self.assertEqual(got[i][1], fin, label)
+            self.assertEqual(got.get(f"{i}-inf", (label, 0, 0))[1], inf, label)
+        self.assertEqual(sorted(t for t in tick_labels(root, "energy-vs-opening-axes")
+                                if t in ("12", "14", "16")), ["12", "14", "16"])
+
+        push = [r for r in rows if r["mode"] == "push"]
+        want = expected("gripper", lambda r: r["best_angle_deg"], push)
+        root = svg_of(page, "energy-vs-push-direction")
+        got = series_groups(root, "energy-vs-push-direction-s")
+        labels = {v[0] for v in got.values()}
+        self.assertEqual(labels, set(names))
+        for label, (fin, inf) in want.items():
+            i = next(k for k, v in got.items() if v[0] == label and not k.endswith("-inf"))
+            self.assertEqual(got[i][1:], (fin, fin), label)
+            self.assertEqual(got.get(f"{i}-inf", (label, 0, 0))[1:], (inf, inf), label)
+        self.assertIsNone(svg_of(page, "energy-vs-gravity-direction"))  # one gravity direction
+
+    def test_none_without_axes(self):
+        rows = synthetic_rows(parts=2, grippers=2, seeds=2)
+        with tempfile.TemporaryDirectory() as d:
+            write_sweep(d, rows)
+            page = report_of(d)
+        self.assertNotIn('id="charts"', page)
+        self.assertNotIn("<svg id=", page)
 
 
 class HeatValues(unittest.TestCase):

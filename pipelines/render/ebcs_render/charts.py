@@ -44,8 +44,10 @@ def _samples_axis(ax, samples):
     ax.set_xlabel("samples s")
 
 
-def _dodge(x, i, n, step=0.012):
-    """x moved a little on the log axis so that the error bars of n series do not overlap."""
+def _dodge(x, i, n):
+    """x moved a little on the log axis so that the error bars of n series do not overlap
+    (all of them within 5% of a decade)."""
+    step = min(0.012, 0.05 / max(n, 1))
     return x * 10 ** (step * (i - (n - 1) / 2))
 
 
@@ -160,7 +162,7 @@ def _energy_panel(ax, series, key, gid_base, groups, ratio=False):
     span = figures.span(finite)
     if span is None and not band_pts:
         _no_data(ax, "no finite escape energy" if not ratio else "no ratio (no finite pair)")
-        return
+        return []
     lo, hi = span or (0.0, 1.0)
     if not ratio:
         lo = min(lo, 0.0)
@@ -171,6 +173,7 @@ def _energy_panel(ax, series, key, gid_base, groups, ratio=False):
     figures.linear_axis(ax, "y", lo, hi)
     if ratio:
         ax.axhline(1.0, color="#6b7280", lw=0.8, zorder=1)
+    handles = []
     for i, label, pts, inf_pts in drawn:
         colour = figures.COLOURS[i % 10]
         gid = f"{gid_base}-p{i}"
@@ -181,22 +184,31 @@ def _energy_panel(ax, series, key, gid_base, groups, ratio=False):
             eb = ax.errorbar(xs, ys, yerr=err, marker="o", ms=3.5, lw=1.1, capsize=2,
                              elinewidth=0.7, color=colour, label=label)
             eb.lines[0].set_gid(gid)
+            handles.append(eb)
         else:
-            ax.plot([], [], marker="o", ms=3.5, color=colour, label=label)
+            handles.append(ax.plot([], [], marker="o", ms=3.5, color=colour, label=label,
+                                   gid=gid)[0])
         groups[gid] = {"data-series": label, "data-points": len(pts)}
         if inf_pts:
             g2 = f"{gid}-inf"
             ax.plot([_dodge(x, i, n) for x in inf_pts], [band_y] * len(inf_pts), ls="none",
                     marker="^", ms=5, color=colour, gid=g2)
             groups[g2] = {"data-series": label, "data-points": len(inf_pts)}
+    return handles
 
 
 def fig7_figure(rows, stages, part_rows=None):
     """The paper's Fig. 7 from ebcs_sweep.scaling: build_table's rows (per samples and
     threads) for time and memory, build_part_table's rows (per part) for the escape energy.
     Returns (figure, {gid: data attributes})."""
-    fig = figures.figure(11.0, 8.2)
-    axes = fig.subplots(2, 2)
+    series = part_series(part_rows, rows)
+    ncol = 3 if max((len(label) for label, _ in series), default=0) <= 40 else 2
+    legend_in = 0.18 * (math.ceil(len(series) / ncol) + 1) if series else 0.0
+    fig = figures.figure(11.0, 8.0 + legend_in)
+    grid = fig.add_gridspec(3, 2, height_ratios=[4.0, 4.0, max(legend_in, 0.01)])
+    axes = grid[:2, :].subgridspec(2, 2).subplots()
+    lax = fig.add_subplot(grid[2, :])
+    lax.axis("off")
     groups = {}
     samples = [r["samples"] for r in rows] + [r["samples"] for r in part_rows or []]
     ids = ["fig7-time", "fig7-memory", "fig7-energy", "fig7-ratio"]
@@ -205,16 +217,18 @@ def fig7_figure(rows, stages, part_rows=None):
         _samples_axis(ax, samples)
     _time_panel(axes[0, 0], rows, stages, groups)
     _memory_panel(axes[0, 1], rows, groups)
-    series = part_series(part_rows, rows)
-    _energy_panel(axes[1, 0], series, "energy", "fig7-energy", groups)
     axes[1, 0].set_title("best escape energy per part (mean, min-max over seeds)")
     axes[1, 0].set_ylabel("escape energy")
-    _energy_panel(axes[1, 1], series, "ratio_to_largest", "fig7-ratio", groups, ratio=True)
+    handles = _energy_panel(axes[1, 0], series, "energy", "fig7-energy", groups)
+    handles = _energy_panel(axes[1, 1], series, "ratio_to_largest", "fig7-ratio", groups,
+                            ratio=True) or handles
     axes[1, 1].set_title("escape energy / energy at the largest s")
     axes[1, 1].set_ylabel("ratio (mean, min-max over seeds)")
-    if series:
-        axes[1, 1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
-                          borderaxespad=0, title="part", title_fontsize=7)
+    if handles:
+        lax.legend(handles, [label for label, _ in series], fontsize=7.5, loc="upper center",
+                   ncol=ncol, frameon=False, borderaxespad=0,
+                   title="escape energy and ratio: per part (mean over the seeds, bars min-max)",
+                   title_fontsize=7.5)
     return fig, groups
 
 
@@ -271,7 +285,7 @@ def energy_chart(series, ident, title, xlabel, ylabel="best escape energy", cate
         sx = figures.span(xs_all)
         figures.linear_axis(ax, "x", *sx)
         ax.set_xlim(*sx)
-    groups = {}
+    groups, handles = {}, []
     for i, (label, pts) in enumerate(series):
         colour = figures.COLOURS[i % 10]
         pts = sorted(pts)
@@ -284,8 +298,10 @@ def energy_chart(series, ident, title, xlabel, ylabel="best escape energy", cate
             eb = ax.errorbar([p[0] for p in fin], [p[1] for p in fin], yerr=err, marker="o",
                              ms=4, lw=1.1, capsize=2, elinewidth=0.7, color=colour, label=label)
             eb.lines[0].set_gid(gid)
+            handles.append(eb)
         else:
-            ax.plot([], [], marker="o", ms=4, color=colour, label=label)
+            handles.append(ax.plot([], [], marker="o", ms=4, color=colour, label=label,
+                                   gid=gid)[0])
         groups[gid] = {"data-series": label, "data-points": len(fin)}
         if inf:
             # Side by side in the band where several series have a complete cage at one x.
@@ -302,8 +318,7 @@ def energy_chart(series, ident, title, xlabel, ylabel="best escape energy", cate
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if many:
-        handles, labels = ax.get_legend_handles_labels()
-        lax.legend(handles, labels, loc="upper left", ncol=ncol, fontsize=7, frameon=False,
-                   borderaxespad=0)
+        lax.legend(handles, [label for label, _ in series], loc="upper left", ncol=ncol,
+                   fontsize=7, frameon=False, borderaxespad=0)
     return figures.svg_text(fig, ident=ident, title=title, groups=groups,
                             attrs={"data-figure": "energy-chart"})

@@ -110,17 +110,23 @@ def svg_text(fig, ident=None, title=None, groups=None, attrs=None):
     if title:
         end = s.index(">") + 1
         s = s[:end] + f"<title>{escape(title)}</title>" + s[end:]
+    empty = []
     for gid, extra in (groups or {}).items():
         tag = f'<g id={quoteattr(gid)}>'
-        if tag not in s:
-            continue  # an artist with nothing drawn writes no group
         more = "".join(f" {k}={quoteattr(str(v))}" for k, v in extra.items())
-        s = s.replace(tag, f'<g id={quoteattr(gid)}{more}>', 1)
+        if tag in s:
+            s = s.replace(tag, f'<g id={quoteattr(gid)}{more}>', 1)
+        else:  # an artist with nothing to draw writes no group: an empty one says so
+            empty.append(f'<g id={quoteattr(gid)}{more}/>')
+    if empty:
+        end = s.rindex("</svg>")
+        s = s[:end] + "".join(empty) + s[end:]
     return s + "\n"
 
 
-def save(fig, stem, formats=("png", "svg"), dpi=110):
-    """The figure as STEM.png and STEM.svg (for scripts; the SVG as svg_text writes it)."""
+def save(fig, stem, formats=("png", "svg"), dpi=110, **svg_args):
+    """The figure as STEM.png and STEM.svg (for scripts; the SVG as svg_text writes it, with
+    svg_args: ident, title, groups, attrs)."""
     written = []
     for ext in formats:
         path = f"{stem}.{ext}"
@@ -131,7 +137,7 @@ def save(fig, stem, formats=("png", "svg"), dpi=110):
     if "svg" in formats:
         path = f"{stem}.svg"
         with open(path, "w") as f:
-            f.write(svg_text(fig))
+            f.write(svg_text(fig, **svg_args))
         written.append(path)
     else:
         pyplot().close(fig)
