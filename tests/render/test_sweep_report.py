@@ -481,6 +481,24 @@ class SummaryCharts(unittest.TestCase):
             self.assertEqual(got.get(f"{i}-inf", (label, 0, 0))[1:], (inf, inf), label)
         self.assertIsNone(svg_of(page, "energy-vs-gravity-direction"))  # one gravity direction
 
+    def test_parameter_names_follow_the_plan(self):
+        sys.path.insert(0, os.path.join(SRC, "pipelines", "sweep"))
+        try:
+            from ebcs_sweep.plan import GENERATOR_PARAMS
+        except ImportError as e:  # the plan needs what the sweep needs (its own tests run it)
+            self.skipTest(f"ebcs_sweep.plan: {e}")
+        want = {k for ks in GENERATOR_PARAMS.values() for k in ks} - {"centers", "centres"}
+        self.assertEqual(set(sweep_report.GRIPPER_PARAMS), want)
+
+    def test_gripper_parameters(self):
+        keys = sweep_report.GRIPPER_PARAMS
+        self.assertEqual(sweep_report.gripper_parameters(jaw(12.5), keys),
+                         {"jaw_width": 3.8, "jaw_height": 6.1, "opening": 12.5})
+        self.assertEqual(sweep_report.gripper_parameters(
+            "discs-radius0.5-ring4-ring_radius2-phase-30", keys),
+            {"radius": 0.5, "ring": 4.0, "ring_radius": 2.0, "phase": -30.0})
+        self.assertEqual(sweep_report.gripper_parameters("parallel_jaw_fig5", keys), {})
+
     def test_none_without_axes(self):
         rows = synthetic_rows(parts=2, grippers=2, seeds=2)
         with tempfile.TemporaryDirectory() as d:

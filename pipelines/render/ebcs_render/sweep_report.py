@@ -272,23 +272,12 @@ def duration(s):
 
 # The summary charts: at most this many series (lines) in one chart; past it, coarser series.
 MAX_SERIES = 10
-# ebcs-gripper's numeric parameters (ebcs_sweep.plan.GENERATOR_PARAMS, less the text ones),
-# for a sweep folder read without the sweep package at hand.
+# ebcs-gripper's numeric parameters: ebcs_sweep.plan.GENERATOR_PARAMS less the text ones
+# (centers), kept here so that the report reads a sweep folder without the sweep package
+# (tests/render/test_sweep_report.py checks that the two agree).
 GRIPPER_PARAMS = ("jaw_width", "jaw_height", "opening", "radius", "ring", "ring_radius", "phase",
                   "segments")
 NUMBER = r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
-
-
-def gripper_param_names():
-    try:
-        import sys
-        sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-            os.path.abspath(__file__)))), "sweep"))
-        from ebcs_sweep.plan import GENERATOR_PARAMS
-        return sorted({k for ks in GENERATOR_PARAMS.values() for k in ks} -
-                      {"centers", "centres"})
-    except ImportError:
-        return list(GRIPPER_PARAMS)
 
 
 def gripper_parameters(name, keys):
@@ -364,7 +353,7 @@ def summary_charts(out_dir, rows, oks, energies):
     the sweep has two or more directions of it): [(heading, svg)]."""
     charts = []
     from . import charts as ch  # matplotlib only when a chart is drawn
-    keys = gripper_param_names()
+    keys = GRIPPER_PARAMS
     params = {g: gripper_parameters(g, keys) for g in unique(r["gripper"] for r in rows)}
     for k in keys:
         values = {p[k] for p in params.values() if k in p}
