@@ -43,6 +43,7 @@ if(NOT EBCS_UNIT_TESTS_ONLY)
   add_subdirectory(install)
   add_subdirectory(sweep)
   add_subdirectory(render)
+  add_subdirectory(python)
 endif()
 
 # Benchmarks (not tests): plain executables that print measured figures and ratios. Build

@@ -88,6 +88,11 @@ py::dict complex_dict(const ComplexFile& f) {
   d["triangle_shift"] = rows_array(c.triangle_shift);
   d["tetrahedra"] = rows_array(c.tetrahedra);
   d["tetrahedron_shift"] = rows_array(c.tetrahedron_shift);
+  d["triangle_edges"] = rows_array(c.triangle_edges);
+  d["tetrahedron_triangles"] = rows_array(c.tetrahedron_triangles);
+  d["triangle_cofaces"] = rows_array(c.triangle_cofaces);
+  d["theta_scale"] = c.theta_scale;
+  d["period"] = c.period;
   d["vertex_in_alpha"] = vector_array(c.vertex_in_alpha);
   d["edge_in_alpha"] = vector_array(c.edge_in_alpha);
   d["triangle_in_alpha"] = vector_array(c.triangle_in_alpha);

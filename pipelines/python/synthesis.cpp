@@ -192,7 +192,9 @@ py::dict result_dict(const SynthesizeResult& r) {
 }  // namespace
 
 void register_synthesis(py::module_& m) {
-  m.attr("EbcsWarning") = py::handle(PyExc_UserWarning);
+  // The run's warnings (summary.json's "warnings": fewer samples kept, no cage, ...).
+  m.attr("EbcsWarning") = py::reinterpret_steal<py::object>(
+      PyErr_NewException("ebcs._ebcs.EbcsWarning", PyExc_UserWarning, nullptr));
   m.def("synthesize_option_names", [] {
         std::vector<std::string> names;
         for (const auto& [k, v] : synthesize_setters()) names.push_back(k);

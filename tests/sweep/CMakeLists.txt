@@ -1,6 +1,7 @@
 # The sweep workflow's tests: Python (Debian's python3 with snakemake, yaml, jsonschema, h5py),
 # one CTest test per unittest class so that they run in parallel and report apart.
-set(sweep_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+set(sweep_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  PYTHONPATH=${PROJECT_BINARY_DIR}/python)
 foreach(case Sweep RunJobs RefinedSweep BadConfigs Failures Version Scaling SweepVerify)
   add_test(NAME sweep.${case}
     COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_sweep.${case}

@@ -1,6 +1,8 @@
 """What a run folder of ebcs-synthesize holds, read for pictures: summary.json, the shapes
 embedded in the stage files (re-centred part, gripper), each direction's cages file and, for
-theta slices, the complex's weighted vertices."""
+theta slices, the complex's weighted vertices. Every stage file is read by the C++ readers of
+the Python package (ebcs.read_cages, ...), which check its format, version, checksums and
+completeness: a damaged or unfinished file is a RunError naming it, never half-drawn."""
 from __future__ import annotations
 
 import glob
@@ -9,15 +11,13 @@ import math
 import os
 import re
 
+import ebcs
+
 from .geometry import parse_wkt
 
 
 class RunError(Exception):
     pass
-
-
-def _text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 class Direction:
@@ -28,42 +28,42 @@ class Direction:
         self.best = summary_entry["best"]
         self.cages_file = cages_file
         self._diagram = None
+        self._file = None
+
+    def _cages(self):
+        if self._file is None:
+            self._file = _read(ebcs.read_cages, self.cages_file)["directions"][0]
+        return self._file
 
     def cage_rows(self):
         """Per listed cage (in rank order, as in summary.json), what the cages file adds:
-        the pose's tetrahedron and the escape event (cages.h5 version 2)."""
+        the pose's tetrahedron and the escape event."""
         if not self.cages_file:
             return [{} for _ in self.cages]
-        import h5py
-        with h5py.File(self.cages_file, "r") as h:
-            g = h["directions/0/cages"]
-            tet = g["tetrahedron"][()] if "tetrahedron" in g else None
-            ev = g["escape_event"][()] if "escape_event" in g else None
-        n = len(self.cages)
-        if tet is None or len(tet) != n:
+        rows = self._cages()["cages"]
+        if len(rows) != len(self.cages):
             return [{} for _ in self.cages]
-        return [{"tetrahedron": int(tet[i]),
-                 "escape_event": int(ev[i]) if ev is not None else None} for i in range(n)]
+        return [{"tetrahedron": int(r["tetrahedron"]), "escape_event": int(r["escape_event"])}
+                for r in rows]
 
     def diagram(self):
         """(birth, death, status) arrays of the pairs with birth != death, and the number of
-        zero-persistence pairs (stored as a count, or counted from the rows)."""
+        zero-persistence pairs (stored as a count)."""
         if self._diagram is None:
-            import h5py
             import numpy as np
             if not self.cages_file:
                 self._diagram = (np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.uint8), 0)
                 return self._diagram
-            with h5py.File(self.cages_file, "r") as h:
-                g = h["directions/0/diagram"]
-                birth, death = g["birth"][()], g["death"][()]
-                status = g["status"][()]
-                zero = int(g.attrs.get("zero_persistence_pairs", 0))
-                # Older layout: zero-persistence pairs as rows (status 1).
-                keep = status != 1
-                zero += int((~keep).sum())
-                self._diagram = (birth[keep], death[keep], status[keep], zero)
+            d = self._cages()
+            self._diagram = (d["birth"], d["death"], d["status"], int(d["zero_persistence_pairs"]))
         return self._diagram
+
+
+def _read(reader, path):
+    try:
+        return reader(path)
+    except ebcs.InputError as e:
+        raise RunError(str(e)) from None
 
 
 class Run:
@@ -76,19 +76,19 @@ class Run:
             self.summary = json.load(f)
         self.params = self.summary["parameters"]
         self.mode = self.params.get("mode", "gravity")
-        geometry_file = self._first(["complex.h5", "samples.h5"])
-        import h5py
-        with h5py.File(geometry_file, "r") as h:
-            self.part = parse_wkt(_text(h["geometry/part_wkt"][()]))
-            self.gripper = parse_wkt(_text(h["geometry/gripper_wkt"][()]))
+        self._complex = None
+        if self.has_complex():
+            g = self._complex_file()["geometry"]
+        else:
+            g = _read(ebcs.read_samples, self._first(["complex.h5", "samples.h5"]))["geometry"]
+        self.part = parse_wkt(g["part_wkt"])
+        self.gripper = parse_wkt(g["gripper_wkt"])
         by_angle = {}
         for f in sorted(glob.glob(os.path.join(folder, "cages-*.h5")),
                         key=lambda p: int(re.findall(r"(\d+)", os.path.basename(p))[-1])):
-            with h5py.File(f, "r") as h:
-                by_angle.setdefault(float(h["directions/0"].attrs["angle_deg"]), f)
+            by_angle.setdefault(float(_read(ebcs.read_cages, f)["directions"][0]["angle_deg"]), f)
         self.directions = [Direction(d, by_angle.get(float(d["angle_deg"])))
                            for d in self.summary["directions"]]
-        self._vertices = None
 
     def _first(self, names):
         for n in names:
@@ -98,46 +98,41 @@ class Run:
         raise RunError(f"{self.folder}: none of {', '.join(names)} (the stage files are needed "
                        "for pictures; rerun ebcs-synthesize into this folder)")
 
+    def _complex_file(self):
+        if self._complex is None:
+            self._complex = _read(ebcs.read_complex, self._first(["complex.h5"]))
+        return self._complex
+
     def lifted_vertices(self):
-        """(position N x 3 with z = s * theta, radius N, period) of the complex's vertices."""
-        if self._vertices is None:
-            import h5py
-            path = self._first(["complex.h5"])
-            with h5py.File(path, "r") as h:
-                self._vertices = (h["vertices/position"][()], h["vertices/radius"][()],
-                                  float(h.attrs["period"]), float(h.attrs["theta_scale"]))
-        return self._vertices
+        """(position N x 3 with z = s * theta, radius N, period, theta scale) of the complex's
+        vertices."""
+        c = self._complex_file()
+        return c["vertex_position"], c["vertex_radius"], float(c["period"]), float(c["theta_scale"])
 
     def complex_arrays(self):
         """The complex's simplices, for voids and passages (read once)."""
-        if getattr(self, "_complex", None) is None:
-            import h5py
-            with h5py.File(self._first(["complex.h5"]), "r") as h:
-                self._complex = {k: h[k][()] for k in (
-                    "tetrahedra/vertices", "tetrahedra/shift", "tetrahedra/triangles",
-                    "triangles/vertices", "triangles/shift", "triangles/cofaces")}
-        return self._complex
+        c = self._complex_file()
+        return {"tetrahedra/vertices": c["tetrahedra"], "tetrahedra/shift": c["tetrahedron_shift"],
+                "tetrahedra/triangles": c["tetrahedron_triangles"],
+                "triangles/vertices": c["triangles"], "triangles/shift": c["triangle_shift"],
+                "triangles/cofaces": c["triangle_cofaces"]}
 
     def filtration_position(self, direction):
         """pos[dim][index]: where each simplex stands in the direction's filtration order
         (decreasing value), from the direction's filtration file; None if there is none."""
-        import glob as _glob
-        import h5py
         import numpy as np
-        for f in sorted(_glob.glob(os.path.join(self.folder, "filtration-*.h5"))):
-            with h5py.File(f, "r") as h:
-                g = h["directions/0"]
-                if float(g.attrs["angle_deg"]) != direction.angle_deg:
-                    continue
-                order = g["order"][()]
-                sizes = [len(g[n]) for n in ("vertex_value", "edge_value", "triangle_value",
-                                             "tetrahedron_value")]
+        for f in sorted(glob.glob(os.path.join(self.folder, "filtration-*.h5"))):
+            d = _read(ebcs.read_filtration, f)["directions"][0]
+            if float(d["angle_deg"]) != direction.angle_deg:
+                continue
+            order = d["order"]
+            sizes = [len(v) for v in d["value"]]
             pos = [np.empty(n, dtype=np.int64) for n in sizes]
             dim, idx = order >> 40, order & ((1 << 40) - 1)
             at = np.arange(order.size, dtype=np.int64)
-            for d in range(4):
-                sel = dim == d
-                pos[d][idx[sel]] = at[sel]
+            for k in range(4):
+                sel = dim == k
+                pos[k][idx[sel]] = at[sel]
             return pos
         return None
 

@@ -13,6 +13,10 @@ import math
 import os
 from dataclasses import dataclass, field
 
+# The C++ core's rules (the push angles, the planners, the memory of a job) come from the C++
+# through the Python package, never from a copy here (ebcs-sweep puts it on the path).
+import ebcs
+
 
 class ConfigError(Exception):
     """A sweep config that cannot run; the message names the file and the key."""
@@ -81,11 +85,9 @@ DEFAULT_CLUSTER_CELLS_PER_JOB = 50
 # only, so that a cell's folder (t<threads>) names the same cell on every machine.
 SMALL_CELL_THREADS = 1
 SMALL_CELL_SAMPLES = 50_000
-# Memory a stage job asks for: a fixed base plus this much per kept sample. Measured peak
-# resident memory at 200k samples (obj1, parallel jaw): sample 53 MB, triangulate 347 MB,
-# filtration 237 MB, persistence 381 MB (1.9 KB per sample), summary 194 MB.
-DEFAULT_MEM_MB_PER_SAMPLE = 0.0025
-BASE_MEM_MB = 300
+# Memory a stage job asks for: a fixed base plus this much per kept sample, by the C++'s rule
+# (ebcs.stage_job_mem_mb, common/util/resources.h, where the measurements behind it are).
+DEFAULT_MEM_MB_PER_SAMPLE = ebcs.DEFAULTS["stage_job_mb_per_sample"]
 
 
 def number_text(v: float) -> str:
@@ -95,12 +97,9 @@ def number_text(v: float) -> str:
 
 
 def push_angles(directions: int, angle_limit: float, center: float) -> list[float]:
-    # The same arithmetic, in the same order, as synthesis_angles() in
-    # pipelines/synthesize/synthesize.cpp, so that both name the very same doubles.
-    if directions == 1:
-        return [float(center)]
-    return [center - angle_limit + 2 * angle_limit * k / (directions - 1)
-            for k in range(directions)]
+    """The directions ebcs-synthesize uses for --directions/--angle-limit/--center: its own
+    arithmetic (synthesis_angles), so that both name the very same doubles."""
+    return ebcs.push_angles(directions, angle_limit, center)
 
 
 @dataclass
@@ -245,7 +244,7 @@ class Plan:
         return g.path if g.path else f"grippers/{name}.wkt"
 
     def mem_mb(self, samples: int) -> int:
-        return int(BASE_MEM_MB + math.ceil(self.mem_mb_per_sample * samples))
+        return int(ebcs.stage_job_mem_mb(samples, self.mem_mb_per_sample))
 
 
 def _near(word, choices):
@@ -563,10 +562,10 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
             if k not in ("planner", "time_limit", "cages"):
                 raise ConfigError(f"{where}: verify.{k} is not a key of verify"
                                   f"{_near(str(k), ('planner', 'time_limit', 'cages'))}")
-        planner = verify.get("planner", "lattice")
-        if planner not in ("lattice", "rrtstar", "prmstar", "rrtconnect", "rrt"):
-            raise ConfigError(f"{where}: verify.planner '{planner}' is not one of lattice, "
-                              "rrtstar, prmstar, rrtconnect, rrt")
+        planner = verify.get("planner", ebcs.DEFAULTS["verify_planner"])
+        if planner not in ebcs.VERIFY_PLANNERS:
+            raise ConfigError(f"{where}: verify.planner '{planner}' is not one of "
+                              f"{', '.join(ebcs.VERIFY_PLANNERS)}")
         tl = _num(where, verify.get("time_limit", 5), "verify.time_limit")
         if tl <= 0:
             raise ConfigError(f"{where}: verify.time_limit must be positive")
