@@ -1,7 +1,8 @@
 # ebcs-render's tests (Python, Debian's python3 with h5py) and the reports in headless
 # Chromium (installed by the test if missing, as root; playwright-core from the npm registry
 # into <build>/node). Screenshots are kept in <build>/test-artefacts/.
-set(render_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+set(render_env EBCS_BIN_DIR=${PROJECT_BINARY_DIR}/bin EBCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  PYTHONPATH=${PROJECT_BINARY_DIR}/python)
 add_test(NAME render.Render COMMAND ${EBCS_SYSTEM_PYTHON} -m unittest -v test_render
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(render.Render PROPERTIES LABELS render ENVIRONMENT "${render_env}" TIMEOUT 600)
