@@ -71,10 +71,11 @@ def plot_cage(result, ax=None, cage=None, **style):
         a = math.radians(cage.angle_deg)
         # The arrow points where the part is driven: downhill (-d) under gravity and pushing.
         length = 0.18 * span
-        ax.annotate("", xy=(cage.x - length * math.cos(a), cage.y - length * math.sin(a)),
-                    xytext=(cage.x, cage.y),
-                    arrowprops={"arrowstyle": "-|>", "color": "#dc2626", "lw": 1.5},
-                    gid="force-arrow")
+        from matplotlib.patches import FancyArrowPatch
+        ax.add_patch(FancyArrowPatch((cage.x, cage.y), (cage.x - length * math.cos(a),
+                                                         cage.y - length * math.sin(a)),
+                                     arrowstyle="-|>", mutation_scale=12, color="#dc2626",
+                                     lw=1.5, gid="force-arrow"))
         energy = "inf" if math.isinf(cage.escape_energy) else f"{cage.escape_energy:.4g}"
         title = (f"escape energy >= {energy}  (direction {cage.angle_deg:g} deg, "
                  f"theta {cage.theta_deg:.3g} deg)")

@@ -4,19 +4,26 @@ from __future__ import annotations
 
 import math
 
+import ebcs
+
 from .geometry import bounds, place, union_bounds
 from .run import energy_text
 from .svg import Svg
 
-# Pair status codes of cages.h5 (docs/formats.md) and how the diagram draws them.
-STATUS = {
-    0: ("cage", "diag-cage", "kept cage"),
-    2: ("nofree", "diag-nofree", "no collision-free pose"),
-    3: ("below", "diag-below", "below u_t"),
-    4: ("blocked", "diag-blocked", "unreachable"),
-    5: ("dup", "diag-dup", "duplicate pose"),
-    6: ("same", "diag-same", "same escape as a listed cage"),
+# How the pictures name and label each pair status of a cages file. The codes and the C++
+# names are the library's (ebcs.PAIR_STATUS, common/cages/cages.h); a status the C++ adds
+# without a look here fails at import (and the Python tests), never drawn as another.
+_STATUS_LOOK = {
+    "cage": ("cage", "kept cage"),
+    "no-free-candidate": ("nofree", "no collision-free pose"),
+    "below-min-energy": ("below", "below u_t"),
+    "unreachable": ("blocked", "unreachable"),
+    "duplicate-pose": ("dup", "duplicate pose"),
+    "same-escape": ("same", "same escape as a listed cage"),
 }
+# Zero-persistence pairs are only counted in cages files, never rows (docs/formats.md).
+STATUS = {code: (_STATUS_LOOK[name][0], "diag-" + _STATUS_LOOK[name][0], _STATUS_LOOK[name][1])
+          for code, name in sorted(ebcs.PAIR_STATUS.items()) if name != "zero-persistence"}
 
 
 def pose_of(cage):
@@ -105,8 +112,10 @@ def diagram_svg(direction, u_t, max_points=1500):
     finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
     lo, hi = figures.span(finite.tolist()) or (0.0, 1.0)
     has_inf = bool(np.isposinf(birth).any() or np.isposinf(death).any())
-    fig = figures.figure(5.0, 6.6)
-    ax, lax = fig.subplots(2, 1, gridspec_kw={"height_ratios": [4.0, 1.25]})
+    # A fixed layout (inches): no layout pass, a cell's report is drawn in a sweep's jobs.
+    w, h = 5.0, 6.6
+    fig = figures.pyplot().figure(figsize=(w, h))
+    ax = fig.add_axes([0.72 / w, 1.95 / h, 4.1 / w, 4.3 / h])
     band_y = (figures.inf_band(ax, lo, hi, "+inf", gid=f"{tag}-inf-band") if has_inf else None)
     if band_y is None:
         ax.set_ylim(lo, hi)
@@ -153,9 +162,8 @@ def diagram_svg(direction, u_t, max_points=1500):
     from matplotlib.lines import Line2D
     handles.append(Line2D([], [], ls="none"))
     labels.append(f"zero-persistence pairs (not drawn): {zero}")
-    lax.axis("off")
-    lax.legend(handles, labels, loc="upper left", ncol=1, frameon=False, fontsize=8,
-               markerscale=1.4, handlelength=1.6, borderaxespad=0)
+    fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(0.72 / w, 1.45 / h), ncol=1,
+               frameon=False, fontsize=8, markerscale=1.4, handlelength=1.6, borderaxespad=0)
     svg = figures.svg_text(fig, title=f"H2 persistence diagram, direction {direction.angle_deg:g}",
                            groups=groups, attrs={"data-figure": "diagram",
                                                  "data-direction-deg": f"{direction.angle_deg:g}"})
