@@ -197,6 +197,7 @@ def _energy_panel(ax, series, key, gid_base, groups, ratio=False):
     return handles
 
 
+@figures.styled
 def fig7_figure(rows, stages, part_rows=None):
     """The paper's Fig. 7 from ebcs_sweep.scaling: build_table's rows (per samples and
     threads) for time and memory, build_part_table's rows (per part) for the escape energy.
@@ -232,6 +233,7 @@ def fig7_figure(rows, stages, part_rows=None):
     return fig, groups
 
 
+@figures.styled
 def scaling_charts(rows, stages, part_rows=None):
     """Fig. 7 as inline SVG (a list of one chart, for the sweep's report)."""
     if not rows:
@@ -241,6 +243,7 @@ def scaling_charts(rows, stages, part_rows=None):
                              "sample count", groups=groups, attrs={"data-figure": "fig7"})]
 
 
+@figures.styled
 def energy_chart(series, ident, title, xlabel, ylabel="best escape energy", categories=None,
                  logx=False):
     """Best escape energy against x: series [(label, [(x, best, lo, hi), ...])], x numbers

@@ -38,28 +38,34 @@ COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e
            "#bcbd22", "#17becf", "#7f7f7f"]
 INF_BAND = "#eef0f3"
 
-_plt = None
+def _matplotlib():
+    try:
+        import matplotlib
+    except ImportError as e:  # pragma: no cover - the set-up installs it
+        raise ImportError("ebcs-render needs Debian's python3-matplotlib "
+                          "(apt-get install python3-matplotlib)") from e
+    return matplotlib
 
 
-def pyplot():
-    """matplotlib.pyplot on the Agg backend with the reports' rcParams (imported once)."""
-    global _plt
-    if _plt is None:
-        try:
-            import matplotlib
-        except ImportError as e:  # pragma: no cover - the set-up installs it
-            raise ImportError("ebcs-render needs Debian's python3-matplotlib "
-                              "(apt-get install python3-matplotlib)") from e
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        plt.rcParams.update(RC)
-        _plt = plt
-    return _plt
+def styled(fn):
+    """fn run with the reports' rcParams (a context: the process's own rcParams, a notebook's
+    say, are left as they are). Every function here that makes or saves a figure uses it."""
+    import functools
+
+    @functools.wraps(fn)
+    def run(*args, **kw):
+        with _matplotlib().rc_context(RC):
+            return fn(*args, **kw)
+    return run
 
 
-def figure(width_in, height_in):
-    plt = pyplot()
-    return plt.figure(figsize=(width_in, height_in), layout="constrained")
+def figure(width_in, height_in, layout="constrained"):
+    """A matplotlib Figure (no pyplot: no backend is chosen for the process, no figure is kept
+    open; savefig draws SVG and PNG with matplotlib's own canvases). Call it, and draw on it,
+    inside a styled function."""
+    _matplotlib()
+    from matplotlib.figure import Figure
+    return Figure(figsize=(width_in, height_in), layout=layout)
 
 
 _AUTO_ID = re.compile(r' id="[A-Za-z0-9.]+_\d+"')
@@ -86,13 +92,13 @@ def compact(s):
     return _USE_RUN.sub(_hoist, _USE_AT.sub(_coord, s))
 
 
+@styled
 def svg_text(fig, ident=None, title=None, groups=None, attrs=None):
-    """The figure as inline SVG text (and closes it). ident: the <svg>'s id; title: its
+    """The figure as inline SVG text. ident: the <svg>'s id; title: its
     <title>; groups: {gid: {attribute: value}} added to the <g id="gid"> of those artists;
     attrs: more attributes of the <svg> element."""
     buf = io.StringIO()
     fig.savefig(buf, format="svg", metadata=METADATA)
-    pyplot().close(fig)
     s = buf.getvalue()
     s = s[s.index("<svg"):]
     s = s.replace(' xmlns:xlink="http://www.w3.org/1999/xlink"', "").replace("xlink:href=", "href=")
@@ -124,23 +130,19 @@ def svg_text(fig, ident=None, title=None, groups=None, attrs=None):
     return s + "\n"
 
 
+@styled
 def save(fig, stem, formats=("png", "svg"), dpi=110, **svg_args):
     """The figure as STEM.png and STEM.svg (for scripts; the SVG as svg_text writes it, with
-    svg_args: ident, title, groups, attrs)."""
+    svg_args: ident, title, groups, attrs). Returns the paths written."""
     written = []
     for ext in formats:
         path = f"{stem}.{ext}"
         if ext == "svg":
-            continue
-        fig.savefig(path, dpi=dpi)
+            with open(path, "w") as f:
+                f.write(svg_text(fig, **svg_args))
+        else:
+            fig.savefig(path, dpi=dpi)
         written.append(path)
-    if "svg" in formats:
-        path = f"{stem}.svg"
-        with open(path, "w") as f:
-            f.write(svg_text(fig, **svg_args))
-        written.append(path)
-    else:
-        pyplot().close(fig)
     return written
 
 

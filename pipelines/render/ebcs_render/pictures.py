@@ -6,6 +6,7 @@ import math
 
 import ebcs
 
+from . import figures
 from .geometry import bounds, place, union_bounds
 from .run import energy_text
 from .svg import Svg
@@ -94,6 +95,7 @@ DIAGRAM_LOOK = {
 }
 
 
+@figures.styled
 def diagram_svg(direction, u_t, max_points=1500):
     """H2 persistence diagram (matplotlib): each pair with birth != death as a dot at (death,
     birth), coloured by its status, so the pairs lie above the diagonal; births at +inf (inside
@@ -106,7 +108,6 @@ def diagram_svg(direction, u_t, max_points=1500):
     band>">, one <use> per dot; the band is <g id="diag-r<rank>-inf-band">, the diagonal and
     the u_t line <g id="diag-r<rank>-diagonal"> and <g id="diag-r<rank>-u_t">."""
     import numpy as np
-    from . import figures
     birth, death, status, zero = direction.diagram()
     tag = f"diag-r{direction.rank}"
     finite = np.concatenate([birth[np.isfinite(birth)], death[np.isfinite(death)]])
@@ -114,7 +115,7 @@ def diagram_svg(direction, u_t, max_points=1500):
     has_inf = bool(np.isposinf(birth).any() or np.isposinf(death).any())
     # A fixed layout (inches): no layout pass, a cell's report is drawn in a sweep's jobs.
     w, h = 5.0, 6.6
-    fig = figures.pyplot().figure(figsize=(w, h))
+    fig = figures.figure(w, h, layout=None)
     ax = fig.add_axes([0.72 / w, 1.95 / h, 4.1 / w, 4.3 / h])
     band_y = (figures.inf_band(ax, lo, hi, "+inf", gid=f"{tag}-inf-band") if has_inf else None)
     if band_y is None:
