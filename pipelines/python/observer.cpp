@@ -50,7 +50,7 @@ void PythonObserver::issue_warnings() {
   if (warnings_.empty()) return;
   py::object warn = py::module_::import("warnings").attr("warn");
   py::object category = py::module_::import("ebcs._ebcs").attr("EbcsWarning");
-  for (const std::string& w : warnings_) warn(w, category, 3);
+  for (const std::string& w : warnings_) warn(w, category, 2);  // at the caller of ebcs.synthesize
   warnings_.clear();
 }
 

@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "common/geometry/gripper_generator.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/sha256.h"
 #include "common/util/errors.h"
@@ -82,6 +83,23 @@ void register_shapes(py::module_& m) {
         validate_and_orient(s, source);
         return s;
       }, py::arg("polygons"), py::arg("source"));
+  // The parametric grippers of ebcs-gripper (common/geometry/gripper_generator.h); a bad
+  // parameter raises ValueError (std::invalid_argument) naming it.
+  m.def("parallel_jaw", &parallel_jaw, py::arg("jaw_width"), py::arg("jaw_height"),
+        py::arg("opening"));
+  m.def("disc_fingers",
+        [](double radius, const std::vector<std::pair<double, double>>& centres, int segments) {
+          std::vector<Vec2> c;
+          for (const auto& [x, y] : centres) c.push_back({x, y});
+          return disc_fingers(radius, c, segments);
+        },
+        py::arg("radius"), py::arg("centres"), py::arg("segments") = kDefaultDiscSegments);
+  m.def("ring_centres", [](int n, double ring_radius, double phase_deg) {
+        std::vector<std::pair<double, double>> out;
+        for (const Vec2& v : ring_centres(n, ring_radius, phase_deg)) out.emplace_back(v.x, v.y);
+        return out;
+      }, py::arg("n"), py::arg("ring_radius"), py::arg("phase_deg") = 0.0);
+  m.attr("DEFAULT_DISC_SEGMENTS") = kDefaultDiscSegments;
 }
 
 }  // namespace ebcs::python

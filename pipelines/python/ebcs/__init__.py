@@ -10,13 +10,19 @@ Every escape energy is a provable lower bound on the true one. See help(ebcs.syn
 from ._ebcs import (EXIT_CODES, FORMATS, PAIR_STATUS, VERIFY_PLANNERS, DEFAULTS, EbcsError,
                     EbcsWarning, InputError, UsageError, __version__, push_angles,
                     sample_stage_peak_bytes, stage_job_mem_mb, synthesize_peak_bytes)
+from . import grippers
 from .api import OPTIONS, synthesize, verify
 from .results import CAGE_FIELDS, Cage, Direction, Result
 from .shapes import Shape, shape
 from .stage_files import (read_cages, read_complex, read_filtration, read_samples,
                           read_stage_file, read_verify)
 
-__all__ = ["synthesize", "verify", "Shape", "shape", "Result", "Direction", "Cage",
+# The errors and the warning are ebcs's, wherever they are defined.
+for _cls in (EbcsError, InputError, UsageError, EbcsWarning):
+    _cls.__module__ = "ebcs"
+del _cls
+
+__all__ = ["synthesize", "verify", "grippers", "Shape", "shape", "Result", "Direction", "Cage",
            "CAGE_FIELDS", "OPTIONS", "InputError", "UsageError", "EbcsError", "EbcsWarning",
            "read_samples", "read_complex", "read_filtration", "read_cages", "read_verify",
            "read_stage_file", "PAIR_STATUS", "VERIFY_PLANNERS", "FORMATS", "EXIT_CODES",
