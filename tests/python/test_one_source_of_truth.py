@@ -59,3 +59,15 @@ def test_formats_and_exit_codes():
     assert ebcs.EXIT_CODES == {"ok": 0, "failure": 1, "usage": 2, "bad_input": 3,
                                "broken_bound": 4}
     assert "3" in run_cli("--help").stdout  # the footer lists the exit codes
+
+
+def test_a_run_job_asks_for_at_least_the_drivers_estimate():
+    from ebcs_sweep import plan
+    p = plan.Plan.__new__(plan.Plan)
+    p.mem_mb_per_sample = plan.DEFAULT_MEM_MB_PER_SAMPLE
+    for samples in (1000, 200000, 2_000_000, 10_000_000):
+        for threads, dirs in ((1, 1), (2, 5), (8, 3)):
+            par = min(threads, dirs)
+            assert p.run_mem_mb(samples, threads, dirs) * 1_000_000 >= \
+                ebcs.synthesize_peak_bytes(samples, par)
+            assert p.run_mem_mb(samples, threads, dirs) >= p.mem_mb(samples) * par

@@ -246,6 +246,15 @@ class Plan:
     def mem_mb(self, samples: int) -> int:
         return int(ebcs.stage_job_mem_mb(samples, self.mem_mb_per_sample))
 
+    def run_mem_mb(self, samples: int, threads: int, directions: int) -> int:
+        """A run job computes up to `threads` directions side by side, each with its own order
+        and persistence state beside the one complex: one stage job's memory per direction at
+        once, and never less than ebcs-synthesize's own estimate of the run
+        (ebcs.synthesize_peak_bytes), which it checks against the job's memory limit."""
+        parallel = max(1, min(threads, directions))
+        estimate = -(-ebcs.synthesize_peak_bytes(samples, parallel) // 1_000_000)
+        return int(max(self.mem_mb(samples) * parallel, estimate))
+
 
 def _near(word, choices):
     m = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.5)
