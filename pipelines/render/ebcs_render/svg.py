@@ -92,7 +92,5 @@ def style(px):
         f".passage{{fill:#f97316;stroke:#9a3412;stroke-width:{w(1)}}}"
         f".pose{{fill:#1d4ed8;stroke:#fff;stroke-width:{w(1.5)}}}"
         f".axis{{stroke:#6b7280;stroke-width:{w(1)}}}"
-        ".diag-cage{fill:#16a34a}.diag-below{fill:#9ca3af}.diag-dup{fill:#a855f7}"
-        ".diag-blocked{fill:#f97316}.diag-nofree{fill:#ef4444}.diag-same{fill:#0ea5e9}"
         ".label{font:12px sans-serif;fill:#111}.small{font:10px sans-serif;fill:#374151}"
     )
