@@ -71,3 +71,15 @@ def test_a_run_job_asks_for_at_least_the_drivers_estimate():
             assert p.run_mem_mb(samples, threads, dirs) * 1_000_000 >= \
                 ebcs.synthesize_peak_bytes(samples, par)
             assert p.run_mem_mb(samples, threads, dirs) >= p.mem_mb(samples) * par
+
+
+def test_the_planner_takes_the_clis_direction_defaults():
+    src = open(os.path.join(SOURCE, "pipelines", "sweep", "ebcs_sweep", "plan.py")).read()
+    for key in ("direction", "directions", "angle_limit", "center"):
+        assert f'ds.get("{key}", ebcs.DEFAULTS["{key}"])' in src, key
+    assert (ebcs.DEFAULTS["direction"], ebcs.DEFAULTS["directions"], ebcs.DEFAULTS["angle_limit"],
+            ebcs.DEFAULTS["center"]) == (90, 5, 45, 90)
+    # The CLI's --help shows the same defaults.
+    help_text = " ".join(run_cli("--help").stdout.split())
+    for flag, value in (("--directions", 5), ("--angle-limit", 45), ("--center", 90)):
+        assert re.search(re.escape(flag) + r" [A-Z]+:[^=]*=" + str(value) + r" ", help_text), flag

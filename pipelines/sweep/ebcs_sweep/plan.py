@@ -425,7 +425,7 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 if k not in ("name", "mode", "direction"):
                     raise ConfigError(f"{w}: '{k}' does not fit mode gravity (gravity has one "
                                       "'direction'; use one set per gravity angle)")
-            a = _num(w, ds.get("direction", 90), "direction")
+            a = _num(w, ds.get("direction", ebcs.DEFAULTS["direction"]), "direction")
             sets[name] = DirectionSet(name, mode, [a], ["--mode", "gravity", "--direction", number_text(a)])
         elif mode == "push":
             if "direction" in ds:
@@ -445,15 +445,15 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 sets[name] = DirectionSet(name, mode, angles, [
                     "--mode", "push", "--angles", ",".join(number_text(a) for a in angles)])
             else:
-                m = ds.get("directions", 5)
+                m = ds.get("directions", ebcs.DEFAULTS["directions"])
                 if isinstance(m, bool) or not isinstance(m, int) or m < 1:
                     raise ConfigError(f"{w}: directions must be a whole number >= 1, not {m!r}")
-                lim = _num(w, ds.get("angle_limit", 45), "angle_limit")
+                lim = _num(w, ds.get("angle_limit", ebcs.DEFAULTS["angle_limit"]), "angle_limit")
                 if not 0 <= lim < 180:
                     raise ConfigError(f"{w}: angle_limit must be in [0, 180), not {number_text(lim)}")
                 if m > 1 and lim == 0:
                     raise ConfigError(f"{w}: {m} directions over angle_limit 0 are all the same direction")
-                c = _num(w, ds.get("center", 90), "center")
+                c = _num(w, ds.get("center", ebcs.DEFAULTS["center"]), "center")
                 sets[name] = DirectionSet(name, mode, push_angles(m, lim, c), [
                     "--mode", "push", "--directions", str(m), "--angle-limit", number_text(lim),
                     "--center", number_text(c)])
