@@ -82,4 +82,4 @@ def test_the_planner_takes_the_clis_direction_defaults():
     # The CLI's --help shows the same defaults.
     help_text = " ".join(run_cli("--help").stdout.split())
     for flag, value in (("--directions", 5), ("--angle-limit", 45), ("--center", 90)):
-        assert re.search(re.escape(flag) + r" [A-Z]+:[^=]*=" + str(value) + r" ", help_text), flag
+        assert re.search(re.escape(flag) + r" [A-Z]+:.{0,40}?=" + str(value) + r" ", help_text), flag
