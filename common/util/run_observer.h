@@ -9,6 +9,7 @@
 // so a stop request takes effect at the caller's next checkpoint, and the run unwinds by the
 // exception Interrupted like any failure: every output is atomic (common/io/atomic_output.h),
 // so a stopped run leaves no partial file, and the files it finished stay valid for a rerun.
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -44,7 +45,25 @@ class ObserveRun {
 
  private:
   RunObserver* previous_;
+  std::atomic<bool>* previous_stop_;
+  std::atomic<bool> stop_{false};  // set once a stop request was seen (StopToken)
 };
+
+// A run's stop, for loops on worker threads (which see no observer), e.g. ebcs-verify's
+// planners, one cage per task: taken on the calling thread before the parallel loop
+// (current_stop()), requested() polls the observer on that thread and reads the flag a
+// checkpoint or a poll set on any other; it never throws. Empty (never requested) without an
+// observer.
+class StopToken {
+ public:
+  bool requested() const;
+  void throw_if_requested() const;  // Interrupted
+
+ private:
+  friend StopToken current_stop();
+  std::atomic<bool>* flag_ = nullptr;
+};
+StopToken current_stop();
 
 // Throws Interrupted if this thread's observer asks to stop (polled at most every
 // kPollSeconds; a no-op without an observer or on another thread).

@@ -68,7 +68,8 @@ class Search {
  public:
   Search(const MotionChecker& mc, const EscapeProblem& pb, const Grid& g,
          const std::vector<Pose>& specials, const std::unordered_set<int64_t>* allowed,
-         double target, double deadline_s, const Timer& clock, int64_t max_nodes)
+         double target, double deadline_s, const Timer& clock, int64_t max_nodes,
+         StopToken stop)
       : mc_(mc),
         pb_(pb),
         g_(g),
@@ -76,7 +77,8 @@ class Search {
         target_(target),
         deadline_(deadline_s),
         clock_(clock),
-        max_nodes_(max_nodes) {
+        max_nodes_(max_nodes),
+        stop_(stop) {
     const double s = mc.theta_scale();
     edge_ = std::sqrt(2 * g.h * g.h + s * s * g.dth * g.dth);
     cap_ = 3 * edge_ / mc.options().fraction;
@@ -127,7 +129,8 @@ class Search {
       nodes_[u].settled = true;
       ++res.popped;
       if ((res.popped & 255) == 0 &&
-          (clock_.seconds() > deadline_ || int64_t(nodes_.size()) > max_nodes_)) {
+          (clock_.seconds() > deadline_ || int64_t(nodes_.size()) > max_nodes_ ||
+           stop_.requested())) {
         res.aborted = true;
         break;
       }
@@ -214,6 +217,7 @@ class Search {
   double target_, deadline_;
   const Timer& clock_;
   int64_t max_nodes_;
+  StopToken stop_;
   double edge_ = 0, cap_ = 0;
   std::vector<Node> nodes_;
   int32_t nspecial_ = 0;
@@ -288,7 +292,7 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     const Grid g = grid_at_level(g0, level);
     const double target = best.found ? best.L - 1e-9 * (hair_scale + std::fabs(best.L)) : kInf;
     const double deadline = best.found ? o.time_limit / 3 : o.time_limit;
-    Search search(mc, pb, g, {pb.start}, nullptr, target, deadline, clock, o.max_nodes);
+    Search search(mc, pb, g, {pb.start}, nullptr, target, deadline, clock, o.max_nodes, o.stop);
     SearchResult r = search.run();
     detail << "level " << level << " (whole lattice, h " << g.h << ", " << g.nt << " theta steps): "
            << (r.found ? "L " + std::to_string(r.L)
@@ -303,7 +307,8 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     ++level;
   }
   int stale = 0;
-  while (best.found && level < o.max_level && clock.seconds() < o.time_limit) {
+  while (best.found && level < o.max_level && clock.seconds() < o.time_limit &&
+         !o.stop.requested()) {
     const Grid prev = grid_at_level(g0, level);
     ++level;
     const Grid g = grid_at_level(g0, level);
@@ -312,7 +317,8 @@ EscapePath plan_lattice(const MotionChecker& mc, const EscapeProblem& pb, const 
     const std::unordered_set<int64_t> allowed =
         windows(g, pb, best.path, best.L, delta, half, size_t(o.max_nodes));
     const double target = best.L - 1e-9 * (hair_scale + std::fabs(best.L));
-    Search search(mc, pb, g, best.path, &allowed, target, o.time_limit, clock, o.max_nodes);
+    Search search(mc, pb, g, best.path, &allowed, target, o.time_limit, clock, o.max_nodes,
+                  o.stop);
     SearchResult r = search.run();
     detail << "level " << level << " (windows " << allowed.size() << " nodes): "
            << (r.found ? "L " + std::to_string(r.L)

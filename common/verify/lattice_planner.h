@@ -15,6 +15,7 @@
 // lattice (see uniform_levels), which also finds a lower route the coarse level missed.
 #include <cstdint>
 
+#include "common/util/run_observer.h"
 #include "common/verify/checked_motion.h"
 #include "common/verify/escape.h"
 
@@ -30,6 +31,7 @@ struct LatticeOptions {
   int uniform_levels = 2;
   int64_t uniform_node_budget = 1000000;  // ... and the finer one would stay below this
   int64_t max_nodes = 4000000;            // per search (memory bound: about 100 bytes a node)
+  StopToken stop;  // a stop request (common/util/run_observer.h) ends the search as a deadline does
 };
 
 EscapePath plan_lattice(const MotionChecker& motion, const EscapeProblem& problem,

@@ -222,7 +222,9 @@ void register_synthesis(py::module_& m) {
           vo.time_limit = time_limit;
           vo.cages = cages;
           vo.seed = seed;
-          vo.quiet = false;
+          // Its notes come from the planners' worker threads, which see no observer: quiet
+          // unless verbose (then on stderr, as ebcs-verify prints them).
+          vo.quiet = !verbose;
           PythonObserver observer(std::move(progress), verbose);
           VerifyResult v = run_observed(observer, threads, [&] {
             VerifyResult r = run_verify(vo);

@@ -144,7 +144,8 @@ std::vector<std::string> ompl_planner_names() {
 }
 
 EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb,
-                     const std::string& planner_name, double time_limit, uint64_t seed) {
+                     const std::string& planner_name, double time_limit, uint64_t seed,
+                     StopToken stop) {
   static std::once_flag once;
   std::call_once(once, [seed] {
     ompl::msg::setLogLevel(std::getenv("EBCS_OMPL_DEBUG") ? ompl::msg::LOG_DEBUG
@@ -189,7 +190,10 @@ EscapePath plan_ompl(const MotionChecker& mc, const EscapeProblem& pb,
   ob::PlannerPtr planner = make_planner(planner_name, si);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(time_limit));
+  // The time limit, or a stop request (common/util/run_observer.h), whichever comes first.
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(time_limit),
+      ob::PlannerTerminationCondition([stop] { return stop.requested(); })));
   std::ostringstream detail;
   detail << "OMPL " << planner_name << ": " << status.asString();
   if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {

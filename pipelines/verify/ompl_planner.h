@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/util/run_observer.h"
 #include "common/verify/checked_motion.h"
 #include "common/verify/escape.h"
 
@@ -16,6 +17,7 @@ namespace ebcs {
 std::vector<std::string> ompl_planner_names();  // rrtstar, prmstar, rrtconnect, rrt
 
 EscapePath plan_ompl(const MotionChecker& motion, const EscapeProblem& problem,
-                     const std::string& planner, double time_limit, uint64_t seed);
+                     const std::string& planner, double time_limit, uint64_t seed,
+                     StopToken stop = {});
 
 }  // namespace ebcs

@@ -133,7 +133,10 @@ VerifyResult run_verify(const VerifyOptions& o) {
     vf.directions.push_back(std::move(vd));
   }
   Timer t_plan;
+  // A stop request (common/util/run_observer.h) ends every cage's planner, on any thread.
+  const StopToken stop = current_stop();
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+    if (stop.requested()) return;
     const Job job = jobs[j];
     const Cage& cage = run[job.dir].cages.cages[job.cage];
     VerifiedCage& vc = vf.directions[job.dir].cages[job.cage];
@@ -147,9 +150,10 @@ VerifyResult run_verify(const VerifyOptions& o) {
     if (o.planner == "lattice") {
       LatticeOptions lo;
       lo.time_limit = o.time_limit;
+      lo.stop = stop;
       path = plan_lattice(mc, pb, lo);
     } else {
-      path = plan_ompl(mc, pb, o.planner, o.time_limit, o.seed + j);
+      path = plan_ompl(mc, pb, o.planner, o.time_limit, o.seed + j, stop);
     }
     vc.cage_index = int64_t(job.cage);
     vc.pose = cage.pose;
@@ -175,6 +179,7 @@ VerifyResult run_verify(const VerifyOptions& o) {
       vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
     }
   });
+  stop.throw_if_requested();  // a stopped run writes nothing
   for (size_t k = 0; k < vf.directions.size(); ++k)
     for (const VerifiedCage& c : vf.directions[k].cages)
       if (c.broken) {

@@ -74,3 +74,28 @@ def test_a_raising_progress_callback_stops_the_run(tmp_path):
     with pytest.raises(Stop):
         ebcs.synthesize(PART, GRIPPER, samples=20000, out=tmp_path / "run", progress=progress)
     assert not (tmp_path / "run").exists()
+
+
+def test_ctrl_c_stops_verify_and_writes_nothing(tmp_path):
+    out = tmp_path / "run"
+    r = ebcs.synthesize(PART, GRIPPER, samples=4000, seed=3, out=out, threads=1)
+    assert r.best is not None
+    fired = {}
+
+    def fire():
+        fired["t"] = time.perf_counter()
+        _thread.interrupt_main()
+    timer = threading.Timer(1.0, fire)
+    timer.start()
+    try:
+        # RRT* optimises until its time limit: without the stop it would take 30 s per cage.
+        with pytest.raises(KeyboardInterrupt):
+            ebcs.verify(r, planner="rrtstar", time_limit=30, cages=1)
+        latency = time.perf_counter() - fired["t"]
+    finally:
+        timer.cancel()
+    print(f"verify stopped {latency:.3f} s after the interrupt")
+    assert latency < 2.0
+    assert not (out / "verify.h5").exists() and not (out / "verify.json").exists()
+    assert "verify" not in ebcs.synthesize(PART, GRIPPER, samples=4000, seed=3, out=out,
+                                           threads=1).summary
