@@ -23,7 +23,7 @@ assert not any('build' in p and 'release' in p for p in sys.path), sys.path
 share = os.path.join(sys.argv[2], 'share', 'ebcs')
 r = ebcs.synthesize(os.path.join(share, 'examples', 'obj1.wkt'),
                     os.path.join(share, 'examples', 'parallel_jaw_fig5.wkt'), samples=3000,
-                    threads=1)
+                    threads=1, out='run')
 print(r.best.escape_energy if r.best else 'none')
 """
     env = {"PATH": "/usr/bin:/bin", "PYTHONPATH": str(site), "HOME": str(tmp_path)}
@@ -31,3 +31,9 @@ print(r.best.escape_energy if r.best else 'none')
                        env=env, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() != "none"
+    # The installed renderer finds the installed package beside it (no PYTHONPATH at all).
+    env.pop("PYTHONPATH")
+    p = subprocess.run([str(prefix / "bin" / "ebcs-render"), "run", "--top", "1", "--no-slices"],
+                       cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "run" / "report.html").exists()
