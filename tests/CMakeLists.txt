@@ -38,6 +38,7 @@ function(ebcs_add_tests kind)
 endfunction()
 
 ebcs_add_tests(unit)
+add_subdirectory(layers)
 if(NOT EBCS_UNIT_TESTS_ONLY)
   ebcs_add_tests(integration)
   add_subdirectory(install)
