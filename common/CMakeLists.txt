@@ -1,16 +1,19 @@
 # The shared library, one static library per concept folder (layer), in the one-way order of
 # docs/design.md: each layer links only the layers below it.
 #
-#   util       errors, timers, progress, huge pages      (no ebcs dependency)
-#   geometry   shapes, readers, convex pieces            -> util
+#   util       errors, timers, progress, SHA-256, huge pages (no ebcs dependency)
+#   geometry   shapes, readers, convex pieces, the embedded scene -> util
 #   lift       lifting and radius bounds (header-only)   -> geometry
-#   collision  collision checker, depth backends, radii -> geometry lift
+#   collision  collision checker, depth backends, radii, the scene's checker -> geometry lift
 #   complex    padded / periodic complex                 -> geometry lift util
 #   persistence filtration, union-find, PHAT             -> complex
-#   verify     checked motions, descent, escape planners -> collision geometry util
+#   verify     checked motions, descent, escape planners, verified cages -> collision geometry persistence util
 #   cages      cages from voids                          -> collision complex lift persistence verify
-#   io         stage files, HDF5, SHA-256, provenance    -> cages complex geometry persistence util
-#   sampling   the sampling kernel                       -> io collision lift geometry util
+#   sampling   the sampling kernel and the SampleSet     -> cages collision lift geometry util
+#   io         stage files, HDF5, provenance: reads and writes the records below
+#              -> sampling cages complex geometry persistence verify util
+#
+# The CTest layers.Order (tests/layers/check_layers.py) checks every include against this order.
 #
 # cli (common/util/cli.*, CLI11) is its own target, ebcs_cli, linked by the executables and the
 # tests that include it, never by a library. ebcs_common is an INTERFACE target linking every
@@ -50,23 +53,22 @@ function(ebcs_add_layer name)
   set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_${name})
 endfunction()
 
-set(EBCS_LAYERS util geometry lift collision complex persistence verify cages io)
-ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads)
+set(EBCS_LAYERS util geometry lift collision complex persistence verify cages sampling io)
+ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads PRIVATE_LIBS OpenSSL::Crypto)
 ebcs_add_layer(geometry DEPS util PRIVATE_LIBS CGAL::CGAL)
 ebcs_add_layer(lift DEPS geometry)
 ebcs_add_layer(collision DEPS geometry lift PRIVATE_LIBS CGAL::CGAL PkgConfig::CCD)
 ebcs_add_layer(complex DEPS geometry lift util PRIVATE_LIBS CGAL::CGAL TBB::tbb)
 ebcs_add_layer(persistence DEPS complex PRIVATE_LIBS TBB::tbb)
 target_include_directories(ebcs_persistence PRIVATE ${PHAT_INCLUDE_DIR})
-ebcs_add_layer(verify DEPS collision geometry util)
+ebcs_add_layer(verify DEPS collision geometry persistence util)
 ebcs_add_layer(cages DEPS collision complex lift persistence verify PRIVATE_LIBS TBB::tbb)
-ebcs_add_layer(io DEPS cages complex geometry persistence util PRIVATE_LIBS OpenSSL::Crypto)
+# The sampling kernel (colliding poses with sound radii) and its record, the SampleSet.
+ebcs_add_layer(sampling DEPS cages collision lift geometry util PRIVATE_LIBS TBB::tbb)
+# io reads and writes the records of the layers below it (stage files, HDF5, provenance).
+ebcs_add_layer(io DEPS sampling cages complex geometry persistence verify util)
 target_include_directories(ebcs_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(ebcs_io PRIVATE ${HDF5_C_LIBRARIES})
-
-# The sampling kernel (colliding poses with sound radii) produces the samples file's SampleSet.
-ebcs_add_layer(sampling DEPS io collision lift geometry util PRIVATE_LIBS TBB::tbb)
-list(APPEND EBCS_LAYERS sampling)
 
 # A folder added under common/ without a line above still builds (as a layer on top of all
 # the others), with a warning to place it in the order.

@@ -8,7 +8,7 @@
 
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/io/stage_file.h"
 #include "common/util/errors.h"
 

@@ -1,6 +1,5 @@
 #include "common/io/embedded_geometry.h"
 
-#include "common/geometry/shape_io.h"
 #include "common/io/hdf5_file.h"
 
 namespace ebcs {
@@ -34,13 +33,6 @@ EmbeddedGeometry read_geometry(const h5::Group& parent) {
   s.rotation_center = {g.attr_double("rotation_center_x"), g.attr_double("rotation_center_y")};
   s.rho = g.attr_double("rho");
   return s;
-}
-
-std::unique_ptr<CollisionChecker> make_scene_checker(const EmbeddedGeometry& g,
-                                                     const std::string& depth_backend) {
-  PreparedShape part = prepare_shape(parse_wkt(g.part_wkt, "embedded part"));
-  PreparedShape gripper = prepare_shape(parse_wkt(g.gripper_wkt, "embedded gripper"));
-  return std::make_unique<CollisionChecker>(part.pieces, gripper.pieces, depth_backend);
 }
 
 }  // namespace ebcs

@@ -4,7 +4,7 @@
 #include "common/io/embedded_geometry.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/io/stage_file.h"
 
 #include <algorithm>

@@ -10,7 +10,7 @@
 
 #include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/lift/lift.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"

@@ -7,7 +7,7 @@
 
 #include "common/collision/collision_checker.h"
 #include "common/geometry/shape_io.h"
-#include "common/io/samples_file.h"
+#include "common/sampling/sample_set.h"
 #include "common/lift/lift.h"
 
 namespace ebcs {

@@ -6,7 +6,7 @@
 
 #include "common/geometry/gripper_generator.h"
 #include "common/geometry/shape_io.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/util/errors.h"
 #include "pipelines/python/bindings.h"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "common/geometry/shape_io.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/util/errors.h"
 
 namespace ebcs {

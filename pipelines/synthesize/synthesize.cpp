@@ -18,7 +18,7 @@
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
 #include "common/io/output_folder.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/io/stage_file.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"

@@ -1,5 +1,6 @@
 #include "stages/filtration/filtration_stage.h"
 
+#include "common/collision/scene_checker.h"
 #include "common/util/threads.h"
 
 #include <memory>

@@ -1,5 +1,6 @@
 #include "stages/persistence/persistence_stage.h"
 
+#include "common/collision/scene_checker.h"
 #include "common/util/threads.h"
 
 #include <cstdio>

@@ -7,6 +7,7 @@
 #include "common/util/errors.h"
 #include "common/util/progress.h"
 #include "common/util/resources.h"
+#include "common/io/samples_file.h"
 #include "stages/sample/sample_stage.h"
 
 int main(int argc, char** argv) {

@@ -1,6 +1,6 @@
 #include "stages/sample/sample_stage.h"
 
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "common/util/timer.h"
 
 namespace ebcs {

@@ -50,7 +50,7 @@ target_link_libraries(tiny PRIVATE ebcs::io)
 CMAKE
 cat >"$tmp/cxxonly/tiny.cpp" <<'CPP'
 #include <cstdio>
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 int main() { std::printf("%s\n", ebcs::sha256_hex("abc").c_str()); }
 CPP
 cmake -S "$tmp/cxxonly" -B "$tmp/cxxonly/build" -DCMAKE_PREFIX_PATH="$prefix" \
@@ -65,7 +65,7 @@ flags=$(pkg-config --cflags --libs ebcs) || fail "pkg-config --cflags --libs ebc
 echo "pkg-config: $flags"
 cat >"$tmp/tiny.cpp" <<'CPP'
 #include <cstdio>
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 int main() { std::printf("%s\n", ebcs::sha256_hex("abc").c_str()); }
 CPP
 # shellcheck disable=SC2086

@@ -7,6 +7,7 @@
 // reference 6.80 (data/reference-energies.csv); 6.2390 (0.917) with up to 64, the old limit.
 #include <gtest/gtest.h>
 
+#include "common/collision/scene_checker.h"
 #include "common/cages/escape_carving.h"
 #include "common/io/complex_file.h"
 #include "common/io/embedded_geometry.h"

@@ -16,7 +16,7 @@
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
 #include "common/io/samples_file.h"
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 #include "support/h5_rewrite.h"
 #include "support/test_support.h"
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "common/collision/scene_checker.h"
 #include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
 #include "common/io/complex_file.h"

@@ -1,4 +1,4 @@
-#include "common/io/sha256.h"
+#include "common/util/sha256.h"
 
 #include <gtest/gtest.h>
 
