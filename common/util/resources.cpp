@@ -130,46 +130,6 @@ std::optional<uint64_t> available_memory_bytes() {
   return avail;
 }
 
-// Peak resident memory (maximum resident set size of /usr/bin/time -v), measured on
-// data/parts/obj1.wkt in data/grippers/parallel_jaw_fig5.wkt, --threads 2, Release build:
-//
-//   samples                            50 000     200 000    slope
-//   ebcs-synthesize, gravity           167 MiB    451 MiB    1990 bytes/sample
-//   ebcs-synthesize, push (5 dirs, 2   240 MiB    728 MiB    3420 bytes/sample
-//     of them at a time)
-//   ebcs-sample                         25 MiB     45 MiB     140 bytes/sample
-//
-// The peak grows linearly with the samples (the complex holds a roughly fixed number of
-// simplices per sample, the persistence of a direction a fixed amount per simplex) on a base of
-// about 70 MiB (the executable, CGAL, HDF5; about 18 MiB for ebcs-sample). Each direction
-// running at the same time adds about 1430 bytes/sample. The constants round these up by about
-// a quarter, since other parts give somewhat more simplices per sample: the estimate is to catch
-// a request off by orders of magnitude, not to budget a run to the megabyte.
-namespace {
-constexpr double kMiB = 1024.0 * 1024;
-constexpr double kSynthesizeBaseBytes = 80 * kMiB;
-constexpr double kSynthesizeBytesPerSample = 2500;            // one direction at a time
-constexpr double kPerParallelDirectionBytesPerSample = 1800;  // each further one
-constexpr double kSampleBaseBytes = 24 * kMiB;
-constexpr double kSampleBytesPerSample = 180;
-}  // namespace
-
-uint64_t synthesize_peak_bytes(int64_t samples, int parallel_directions) {
-  const double n = double(std::max<int64_t>(samples, 0));
-  const double extra = std::max(0, parallel_directions - 1);
-  return uint64_t(kSynthesizeBaseBytes +
-                  n * (kSynthesizeBytesPerSample + extra * kPerParallelDirectionBytesPerSample));
-}
-
-int64_t stage_job_mem_mb(int64_t samples, double mb_per_sample) {
-  return kStageJobBaseMb +
-         int64_t(std::ceil(mb_per_sample * double(std::max<int64_t>(samples, 0))));
-}
-
-uint64_t sample_stage_peak_bytes(int64_t samples) {
-  return uint64_t(kSampleBaseBytes + double(std::max<int64_t>(samples, 0)) * kSampleBytesPerSample);
-}
-
 std::string format_bytes(uint64_t bytes) {
   char buf[32];
   const double b = double(bytes);
@@ -180,19 +140,20 @@ std::string format_bytes(uint64_t bytes) {
   return buf;
 }
 
-void check_memory(uint64_t need, int64_t samples, bool force, bool quiet) {
+void check_memory(uint64_t need, const std::string& option, int64_t value, bool force,
+                  bool quiet) {
   const std::optional<uint64_t> avail = available_memory_bytes();
   // A large run says what it expects to take, so a tight fit is no surprise either.
   constexpr uint64_t kTellAbove = uint64_t(1) << 30;
   if (need > kTellAbove && (!avail || need <= *avail))
-    note(quiet, "memory: about " + format_bytes(need) + " at peak (estimated) for --samples " +
-                    std::to_string(samples) +
+    note(quiet, "memory: about " + format_bytes(need) + " at peak (estimated) for " + option + " " +
+                    std::to_string(value) +
                     (avail ? ", of the " + format_bytes(*avail) + " available" : std::string()));
   if (!avail || need <= *avail) return;
-  const std::string what = "--samples " + std::to_string(samples) + " needs about " +
+  const std::string what = option + " " + std::to_string(value) + " needs about " +
                            format_bytes(need) + " of memory at peak (estimated), more than the " +
                            format_bytes(*avail) + " available";
-  if (!force) throw UsageError(what + "; lower --samples, or give --force to run anyway");
+  if (!force) throw UsageError(what + "; lower " + option + ", or give --force to run anyway");
   warn(quiet, what + "; going on (--force)");
 }
 

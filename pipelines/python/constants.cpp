@@ -14,7 +14,9 @@
 #include "common/util/errors.h"
 #include "common/util/resources.h"
 #include "pipelines/python/bindings.h"
+#include "pipelines/synthesize/memory_model.h"
 #include "pipelines/synthesize/synthesize.h"
+#include "stages/sample/sample_stage.h"
 #include "pipelines/verify/verify.h"
 
 namespace py = pybind11;
@@ -74,11 +76,12 @@ void register_constants(py::module_& m) {
         "order; the very doubles ebcs-synthesize computes).");
   m.def("synthesize_peak_bytes", &synthesize_peak_bytes, py::arg("samples"),
         py::arg("parallel_directions") = 1,
-        "Estimated peak memory (bytes) of a whole ebcs-synthesize run (common/util/resources.h).");
+        "Estimated peak memory (bytes) of a whole ebcs-synthesize run "
+        "(pipelines/synthesize/memory_model.h).");
   m.def("sample_stage_peak_bytes", &sample_stage_peak_bytes, py::arg("samples"));
   m.def("stage_job_mem_mb", &stage_job_mem_mb, py::arg("samples"),
         py::arg("mb_per_sample") = kStageJobMbPerSample,
-        "The memory (MB) a sweep's stage job asks for (common/util/resources.h).");
+        "The memory (MB) a sweep's stage job asks for (pipelines/synthesize/memory_model.h).");
 }
 
 }  // namespace ebcs::python

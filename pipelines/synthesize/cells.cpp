@@ -1,6 +1,5 @@
 #include "pipelines/synthesize/cells.h"
 
-#include "common/util/threads.h"
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -17,7 +16,9 @@
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
 #include "common/util/resources.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
+#include "pipelines/synthesize/memory_model.h"
 #include "pipelines/synthesize/steps.h"
 #include "pipelines/synthesize/summary.h"
 #include "stages/triangulate/triangulate_stage.h"
@@ -122,7 +123,7 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
   const size_t threads =
       run_threads();
   const int parallel = int(std::min(dirs.size(), threads));
-  check_memory(synthesize_peak_bytes(base.samples, parallel), base.samples, base.force,
+  check_memory(synthesize_peak_bytes(base.samples, parallel), "--samples", base.samples, base.force,
                base.quiet);
   Timer total;
   CellsResult out;

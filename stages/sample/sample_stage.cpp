@@ -1,5 +1,7 @@
 #include "stages/sample/sample_stage.h"
 
+#include <algorithm>
+
 #include "common/util/sha256.h"
 #include "common/util/timer.h"
 
@@ -17,6 +19,11 @@ SampleSet run_sample_stage(const SampleStageOptions& o) {
   s.geometry.gripper_file_sha256 = sha256_file_hex(o.gripper_file);
   s.timings["read_inputs"] = read_s;
   return s;
+}
+
+uint64_t sample_stage_peak_bytes(int64_t samples) {
+  constexpr double kBaseBytes = 24.0 * 1024 * 1024, kBytesPerSample = 180;
+  return uint64_t(kBaseBytes + double(std::max<int64_t>(samples, 0)) * kBytesPerSample);
 }
 
 }  // namespace ebcs

@@ -18,6 +18,7 @@
 #include "common/io/samples_file.h"
 #include "common/util/errors.h"
 #include "common/util/resources.h"
+#include "pipelines/synthesize/memory_model.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -250,14 +251,14 @@ TEST(InputChecks, MemoryEstimateRefusesOrWarns) {
 TEST(InputChecks, LargeEstimateIsToldInAdvance) {
   setenv("EBCS_TEST_MEM_AVAILABLE_MB", "4096", 1);
   testing::internal::CaptureStderr();
-  check_memory(uint64_t(2) << 30, 123, false, false);
+  check_memory(uint64_t(2) << 30, "--samples", 123, false, false);
   const std::string told = testing::internal::GetCapturedStderr();
   EXPECT_NE(told.find("memory: about 2.0 GiB at peak (estimated) for --samples 123, of the 4.0 GiB "
                       "available"),
             std::string::npos)
       << told;
-  EXPECT_THROW(check_memory(uint64_t(8) << 30, 123, false, true), UsageError);
-  EXPECT_NO_THROW(check_memory(uint64_t(8) << 30, 123, true, true));
+  EXPECT_THROW(check_memory(uint64_t(8) << 30, "--samples", 123, false, true), UsageError);
+  EXPECT_NO_THROW(check_memory(uint64_t(8) << 30, "--samples", 123, true, true));
   unsetenv("EBCS_TEST_MEM_AVAILABLE_MB");
 }
 
