@@ -100,9 +100,7 @@ VerifyResult run_verify(const VerifyOptions& o) {
   const BBox box = samples.box;
   MotionOptions mo;
   mo.min_step = 1e-5 * std::max(box.xmax - box.xmin, box.ymax - box.ymin);
-  // The broken-bound test's floor: potentials are at most about F times the pose box's size,
-  // and their rounding a few ulps of that, so the floor scales with the scene (an absolute 1
-  // would hide every broken bound of a scene 1e-9 across). Set per direction from its F.
+  // The broken-bound test's scale (common/verify/bounds.h): the pose box's larger side.
   const double box_size = std::max(box.xmax - box.xmin, box.ymax - box.ymin);
   const double read_seconds = t_read.seconds();
 
@@ -166,15 +164,12 @@ VerifyResult run_verify(const VerifyOptions& o) {
       note(false, "direction " + number_text(pb.angle_deg) + " cage " +
                       std::to_string(job.cage + 1) + ": " + path.detail);
     if (path.found) {
-      const double energy_scale = pb.force * box_size;
       vc.path = path.poses;
       vc.escape_level_upper = path_max_potential(pb, path.poses);
       vc.escape_energy_upper = vc.escape_level_upper - vc.potential;
       vc.path_length = path_length(path.poses, s);
-      const double tol = kBoundTolerance * (1e-3 * energy_scale + std::fabs(vc.escape_energy) +
-                                            std::fabs(vc.potential));
-      vc.broken =
-          !(vc.escape_energy_upper >= vc.escape_energy - tol);  // inf u- with a path: broken
+      vc.broken = breaks_lower_bound(vc.escape_energy, vc.escape_energy_upper, vc.potential,
+                                     pb.force, box_size);
     } else {
       vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
     }

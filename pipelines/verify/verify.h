@@ -10,15 +10,13 @@
 #include <vector>
 
 #include "common/io/verify_file.h"
+#include "common/verify/bounds.h"
 #include "common/util/errors.h"
 
 namespace ebcs {
 
-// Exit code when some u+ < u-: kExitBrokenBound (4), in the table of common/util/errors.h.
-// u+ < u- counts as broken only when u- - u+ > kBoundTolerance * (1e-3 F D + |u-| + |P(q)|),
-// D the pose box's larger side: both are differences of potentials computed in double
-// precision from the same pose, and the floor scales with the scene.
-constexpr double kBoundTolerance = 1e-6;
+// Exit code when some u+ < u-: kExitBrokenBound (4), in the table of common/util/errors.h. What
+// counts as broken is the rule of common/verify/bounds.h (breaks_lower_bound, kBoundTolerance).
 
 struct VerifyOptions {
   std::string run_dir;

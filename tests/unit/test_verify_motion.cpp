@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "common/geometry/shape_io.h"
 #include "common/verify/checked_motion.h"
+#include "common/verify/bounds.h"
 #include "common/verify/descent.h"
 #include "common/verify/lattice_planner.h"
 #include "support/test_support.h"
@@ -220,6 +222,27 @@ TEST(VerifyDescent, ReachesTheCupFloorAlongCheckedDescendingSegments) {
   ASSERT_EQ(again.size(), path.size());
   EXPECT_EQ(again.back().y, path.back().y);
   EXPECT_EQ(certified_descent(mc, {0, -2.5, 0}, g, d).size(), 1u);
+}
+
+}  // namespace
+}  // namespace ebcs
+
+namespace ebcs {
+namespace {
+
+// The broken-bound rule (common/verify/bounds.h): beyond rounding only, at every scale.
+TEST(VerifyBounds, BrokenOnlyBeyondRoundingAtEveryScale) {
+  for (double k : {1e-9, 1.0, 1e9}) {
+    const double lower = 2.0 * k, potential = 5.0 * k, force = 1.0, box = 10.0 * k;
+    EXPECT_FALSE(breaks_lower_bound(lower, lower, potential, force, box));
+    EXPECT_FALSE(breaks_lower_bound(lower, lower * (1 - 1e-12), potential, force, box));
+    EXPECT_TRUE(breaks_lower_bound(lower, lower * (1 - 1e-3), potential, force, box));
+    EXPECT_FALSE(breaks_lower_bound(lower, 3 * lower, potential, force, box));
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(breaks_lower_bound(inf, 1.0, 0.0, 1.0, 1.0));  // a complete cage with a path
+  EXPECT_TRUE(breaks_lower_bound(inf, 1e300, 0.0, 1.0, 1.0));
+  // (Without a path there is no u+ to test: ebcs-verify records u+ = inf and does not ask.)
 }
 
 }  // namespace
