@@ -1,21 +1,21 @@
 #include "common/sampling/sampling.h"
 
 #include <tbb/parallel_for.h>
-#include "common/util/threads.h"
 
 #include <algorithm>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "common/collision/certified_radius.h"
 #include "common/collision/collision_checker.h"
-#include "common/util/sha256.h"
 #include "common/lift/lift.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
-#include "common/util/run_observer.h"
 #include "common/util/random.h"
+#include "common/util/run_observer.h"
+#include "common/util/sha256.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
 
 namespace ebcs {

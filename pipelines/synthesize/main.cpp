@@ -18,6 +18,7 @@
 #include "common/util/json_number.h"
 #include "common/util/errors.h"
 #include "pipelines/verify/verify.h"
+#include "stages/sample/sampling_options.h"
 
 extern char** environ;
 
@@ -172,9 +173,8 @@ int main(int argc, char** argv) {
       ->required();
   using ebcs::number_option;
   using ebcs::NumberRange;
-  number_option(
-      app.add_option("--samples,-n", o.samples, "Kept (colliding) samples")->capture_default_str(),
-      NumberRange::at_least(1).integer());
+  // The sampling options, as ebcs-sample has them (stages/sample/sampling_options.h).
+  ebcs::add_sampling_options(app, ebcs::sampling_flags(o, rotation_center));
   number_option(app.add_option("--refine", o.refine,
                                "Adaptive refinement rounds after a uniform pass: the first near "
                                "thin walls of the collision space (and, under " +
@@ -191,8 +191,6 @@ int main(int argc, char** argv) {
                                "With --refine: seconds for the rounds (0: no limit)")
                     ->capture_default_str(),
                 NumberRange::at_least(0));
-  number_option(app.add_option("--seed", o.seed, "Random seed")->capture_default_str(),
-                NumberRange::at_least(0).integer());
   const DirectionOptions direction_options = add_direction_options(app, o);
   number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
                     ->capture_default_str(),
@@ -208,31 +206,6 @@ int main(int argc, char** argv) {
   app.add_option("--engine", o.engine, "H2 engine: union-find or phat")
       ->capture_default_str()
       ->check(CLI::IsMember({"union-find", "phat"}));
-  number_option(app.add_option("--nu", o.nu, "Ball radius shrink factor")->capture_default_str(),
-                NumberRange::between(0, 1, false, true));
-  number_option(
-      app.add_option("--eps", o.eps,
-                     "Penetration depth tolerance, absolute (default: relative to the scene, "
-                     "1e-6 rho + 1e-12 times the largest pose-box coordinate)"),
-      NumberRange::at_least(0));
-  number_option(
-      app.add_option("--theta-scale-factor", o.theta_scale_factor, "s = factor * rho (0: auto)")
-          ->capture_default_str(),
-      NumberRange::at_least(0));
-  number_option(app.add_option("--theta-scale", o.theta_scale,
-                               "Absolute theta scale s (overrides the factor)"),
-                NumberRange::at_least(0));
-  app.add_option("--depth-backend", o.depth_backend, "exact or libccd")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"exact", "libccd"}));
-  app.add_option("--radius-bound", o.radius_bound, "support (tighter, default) or rho")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"support", "rho"}));
-  number_option(app.add_option("--rotation-center", rotation_center,
-                               "Part rotation centre x,y (default: area centroid)")
-                    ->expected(2)
-                    ->delimiter(','),
-                NumberRange::any());
   number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")
                     ->capture_default_str(),
                 NumberRange::at_least(0).integer());

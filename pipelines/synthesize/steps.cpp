@@ -1,13 +1,12 @@
 #include "pipelines/synthesize/steps.h"
 
-#include "common/util/threads.h"
-
 #include <algorithm>
 #include <cmath>
 
 #include "common/geometry/shape_io.h"
-#include "common/util/sha256.h"
 #include "common/util/errors.h"
+#include "common/util/sha256.h"
+#include "common/util/threads.h"
 
 namespace ebcs {
 

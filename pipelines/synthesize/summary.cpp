@@ -204,4 +204,33 @@ std::string no_cage_warning(const SynthesizeOptions& o,
          std::to_string(o.samples) + ") resolve narrower passages";
 }
 
+std::string cage_table(const SynthesizeResult& res, int top) {
+  std::ostringstream s;
+  char buf[256];
+  // Lengths and energies with significant digits (%g), not fixed decimals: a part in metres
+  // prints its poses as well as one in millimetres.
+  std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle",
+                "cage", "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets",
+                "reachable");
+  s << buf;
+  for (size_t r = 0; r < res.ranking.size(); ++r) {
+    const DirectionCages& d = res.cages.directions[res.ranking[r]];
+    if (d.cages.empty()) {
+      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5s  (no cage above u_t)\n", r + 1, d.angle_deg,
+                    "-");
+      s << buf;
+      continue;
+    }
+    for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
+      const Cage& c = d.cages[i];
+      std::snprintf(buf, sizeof buf,
+                    "%-5zu %9.3f %5zu %10.5g %10.5g %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
+                    d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
+                    c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
+      s << buf;
+    }
+  }
+  return s.str();
+}
+
 }  // namespace ebcs

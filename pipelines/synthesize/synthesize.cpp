@@ -1,6 +1,5 @@
 #include "pipelines/synthesize/synthesize.h"
 
-#include "common/util/threads.h"
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -15,18 +14,21 @@
 #include <regex>
 #include <sstream>
 
+#include "common/cages/ranking.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
 #include "common/io/output_folder.h"
-#include "common/util/sha256.h"
 #include "common/io/stage_file.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "common/util/progress.h"
-#include "common/util/run_observer.h"
 #include "common/util/resources.h"
+#include "common/util/run_observer.h"
+#include "common/util/sha256.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
-#include "common/cages/ranking.h"
+#include "pipelines/synthesize/memory_model.h"
+#include "pipelines/synthesize/reuse.h"
 #include "pipelines/synthesize/steps.h"
 #include "pipelines/synthesize/summary.h"
 #include "stages/filtration/filtration_stage.h"
@@ -38,118 +40,6 @@ namespace ebcs {
 namespace {
 
 namespace fs = std::filesystem;
-
-// ---------------------------------------------------------------------------------------
-// Step 1: options.
-
-bool same_direction(double a, double b) {
-  const double d = std::fmod(std::fabs(a - b), 360.0);
-  return std::min(d, 360.0 - d) < 1e-9;
-}
-
-// ---------------------------------------------------------------------------------------
-// Step 2: inputs and reuse. Each stage's file is reused when its recorded parameters equal
-// the ones this run would record, it was written by this ebcs version (a new version may
-// compute other values from the same inputs, and nobody should need --force after an
-// upgrade), and it is readable; anything else is redone.
-
-bool same_version(const std::string& file_version) { return file_version == EBCS_VERSION; }
-
-template <typename F>
-bool try_reuse(bool force, const std::string& path, F&& check) {
-  if (force || !fs::exists(path)) return false;
-  try {
-    return check();
-  } catch (const InvalidValueError& e) {
-    // It reads cleanly but holds numbers no stage writes (a NaN pose, an order that is not the
-    // filtration's): refused, not silently replaced, so that whatever changed it is noticed.
-    throw InvalidValueError(std::string(e.what()) + "; --force redoes it");
-  } catch (const InputError&) {
-    return false;  // an unreadable or foreign file is simply redone
-  }
-}
-
-// The sampling parameters this run records (sampling_parameter_text of what it would write).
-std::map<std::string, std::string> wanted_sampling_parameters(const Inputs& in,
-                                                              const SampleStageOptions& so,
-                                                              const SynthesizeOptions& o) {
-  SampleSet s;
-  s.params.refine_rounds = o.refine;
-  s.params.refine_first_fraction = o.refine > 0 ? o.refine_first_fraction : 0;
-  s.params.samples = so.samples;
-  s.params.seed = so.seed;
-  s.params.nu = so.nu;
-  s.params.eps = resolve_eps(in.part, in.gripper.box, so);
-  s.params.theta_scale_factor = so.theta_scale_factor;
-  s.params.theta_scale = resolve_theta_scale(in.part, so);
-  s.params.depth_backend = so.depth_backend;
-  s.params.radius_bound = so.radius_bound;
-  s.geometry.rho = in.part.rho;
-  s.geometry.part_sha256 = sha256_hex(in.part.shape.wkt);
-  s.geometry.gripper_sha256 = sha256_hex(in.gripper.wkt);
-  return sampling_parameter_text(s);
-}
-
-bool samples_reusable(const SampleSet& file, const std::map<std::string, std::string>& wanted,
-                      int64_t n) {
-  return same_version(file.ebcs_version) && sampling_parameter_text(file) == wanted &&
-         int64_t(file.size()) == n;
-}
-
-bool complex_reusable(const ComplexFile& file, const SampleSet& samples,
-                      const std::string& samples_hash, const TriangulateStageOptions& to) {
-  auto wanted = sampling_parameter_text(samples);
-  for (const auto& [k, v] : triangulation_parameter_text(to)) wanted["triangulation." + k] = v;
-  return same_version(file.ebcs_version) && file.samples_content_sha256 == samples_hash &&
-         file.parameters == wanted;
-}
-
-bool filtration_reusable(const FiltrationFile& file, const std::string& complex_hash, double angle,
-                         double force, int carve_cages) {
-  return same_version(file.ebcs_version) && file.complex_content_sha256 == complex_hash &&
-         file.directions.size() == 1 && file.directions[0].angle_deg == angle &&
-         file.directions[0].force == force && file.carve_cages == carve_cages;
-}
-
-bool cages_reusable(const CagesFile& file, const std::string& filtration_hash,
-                    const std::map<std::string, std::string>& wanted, const std::string& fpath,
-                    const std::string& complex_hash) {
-  if (!(same_version(file.ebcs_version) && file.filtration_content_sha256 == filtration_hash &&
-        file.parameters == wanted && file.directions.size() == 1))
-    return false;
-  // The recorded filtration hash already ties the cages to this complex, direction and force.
-  // The folder's filtration file may be absent (--no-filtration-files: nothing reads it for
-  // reused cages), but one that is there must be the same stage, or the folder is mixed.
-  if (!fs::exists(fpath)) return true;
-  const FiltrationFile header = read_filtration_header(fpath);
-  return header.complex_content_sha256 == complex_hash && same_version(header.ebcs_version);
-}
-
-// The folder's summary.json (with cages.csv, verify.*, report.html) describes its stage files
-// as a whole. It is removed, once and durably, just before the first stage file is replaced or
-// removed, so a run that is killed or fails midway never leaves a summary beside stage files
-// it does not describe; a rerun that reuses every file leaves it until the new one replaces it.
-class SummaryGuard {
- public:
-  SummaryGuard(std::string dir, bool quiet, SynthesizeResult& res)
-      : dir_(std::move(dir)), quiet_(quiet), res_(res) {}
-  void before_change() {
-    std::call_once(once_, [&] {
-      res_.invalidated = remove_run_summary(dir_);
-      std::string names;
-      for (const std::string& f : res_.invalidated) names += (names.empty() ? "" : ", ") + f;
-      if (!names.empty())
-        note(quiet_,
-             "removed " + names + " of the earlier run in " + dir_ + " (its stage files change)");
-    });
-  }
-
- private:
-  std::string dir_;
-  bool quiet_;
-  SynthesizeResult& res_;
-  std::once_flag once_;
-};
 
 // Test-only (docs/cli.md): with EBCS_TEST_FAIL_AFTER=<stage> the run fails (exit 1) right
 // after that stage, so tests can check what a run that fails midway leaves in its folder.
@@ -415,86 +305,6 @@ void finish_timings(SynthesizeResult& res, double directions_wall, double total)
 
 }  // namespace
 
-void validate_options(const SynthesizeOptions& o) {
-  using R = NumberRange;
-  if (o.part_file.empty()) throw UsageError("--part is required");
-  if (o.gripper_file.empty()) throw UsageError("--gripper is required");
-  if (o.out_dir.empty()) throw UsageError("--out is required");
-  if (o.mode != "gravity" && o.mode != "push")
-    throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
-  const bool spaced = o.given.directions || o.given.angle_limit || o.given.center;
-  if (o.mode == "gravity") {
-    if (!o.angles.empty())
-      throw UsageError("--angles is for --mode push; gravity has one direction, --direction");
-    if (spaced)
-      throw UsageError(
-          "--directions, --angle-limit and --center are for --mode push; gravity has "
-          "one direction, --direction");
-  } else {
-    if (o.given.direction)
-      throw UsageError(
-          "--direction is for --mode gravity; in push mode give --angles, or "
-          "--directions with --angle-limit and --center");
-    if (!o.angles.empty() && spaced)
-      throw UsageError(
-          "--angles cannot be combined with --directions, --angle-limit or --center "
-          "(--angles lists the directions itself)");
-  }
-  check_number("--direction", o.direction, R::any());
-  check_number("--directions", o.directions, R::at_least(1).integer());
-  check_number("--angle-limit", o.angle_limit, R::between(0, 180, true, false));
-  check_number("--center", o.center, R::any());
-  for (double a : o.angles) check_number("--angles", a, R::any());
-  for (size_t i = 0; i < o.angles.size(); ++i)
-    for (size_t j = 0; j < i; ++j)
-      if (same_direction(o.angles[i], o.angles[j]))
-        throw UsageError("--angles names the same direction twice (" + format_number(o.angles[j]) +
-                         " and " + format_number(o.angles[i]) + ")");
-  if (o.mode == "push" && o.angles.empty() && o.directions > 1 && o.angle_limit == 0)
-    throw UsageError("--directions " + std::to_string(o.directions) +
-                     " with --angle-limit 0 names the same direction " +
-                     std::to_string(o.directions) +
-                     " times; give --directions 1 or a positive --angle-limit");
-  check_number("--samples", double(o.samples), R::at_least(1).integer());
-  if (o.refine != kAutoRefineRounds) check_number("--refine", o.refine, R::between(0, 64).integer());
-  if (o.refine_first_fraction != kAutoRefineFirstFraction)
-    check_number("--refine-first-fraction", o.refine_first_fraction, R::between(0, 1, false, true));
-  check_number("--nu", o.nu, R::between(0, 1, false, true));
-  if (o.eps != kDefaultEps) check_number("--eps", o.eps, R::at_least(0));  // else relative
-  check_number("--theta-scale-factor", o.theta_scale_factor, R::at_least(0));
-  check_number("--theta-scale", o.theta_scale, R::at_least(0));
-  check_number("--force-bound", o.force_bound, R::above(0));
-  if (o.min_energy != kDefaultMinEnergy) check_number("--min-energy", o.min_energy, R::at_least(0));
-  check_number("--top", o.top, R::at_least(0).integer());
-  if (o.rotation_center) {
-    check_number("--rotation-center", o.rotation_center->x, R::any());
-    check_number("--rotation-center", o.rotation_center->y, R::any());
-  }
-}
-
-std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
-  if (o.mode == "gravity") return {o.direction};
-  if (o.mode != "push") throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
-  if (!o.angles.empty()) return o.angles;
-  if (o.directions < 1)
-    throw UsageError("--directions must be an integer >= 1, got " + std::to_string(o.directions));
-  // The sweep (pipelines/sweep/ebcs_sweep/plan.py, push_angles) repeats this arithmetic, in
-  // this order, to name the very same doubles.
-  if (o.directions == 1) return {o.center};
-  std::vector<double> a;
-  for (int k = 0; k < o.directions; ++k)
-    a.push_back(o.center - o.angle_limit + 2 * o.angle_limit * k / (o.directions - 1));
-  return a;
-}
-
-SynthesizeOptions resolved_options(const SynthesizeOptions& given) {
-  SynthesizeOptions o = given;
-  if (o.refine == kAutoRefineRounds) o.refine = default_refine_rounds(o.samples);
-  if (o.refine_first_fraction == kAutoRefineFirstFraction)
-    o.refine_first_fraction = default_refine_first_fraction(o.samples);
-  return o;
-}
-
 SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   validate_options(given);  // before anything is read or written
   SynthesizeOptions o = resolved_options(given);
@@ -518,7 +328,8 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   const size_t threads =
       run_threads();
   const int parallel = int(std::min(angles.size(), threads));
-  check_memory(synthesize_peak_bytes(o.samples, parallel), o.samples, o.force, o.quiet);
+  check_memory(synthesize_peak_bytes(o.samples, parallel), "--samples", o.samples, o.force,
+               o.quiet);
   const Inputs in = read_inputs(o);  // bad inputs are refused before the folder is made
   resolve_scene_defaults(o, in);
   check_sizes(o, in, res);
@@ -561,35 +372,6 @@ SynthesizeResult run_synthesis(const SynthesizeOptions& given) {
   write_text_atomically(dir + "/cages.csv", cages_csv(res));
   if (!o.keep_lock) res.lock.reset();  // a later call into this folder must not wait on it
   return res;
-}
-
-std::string cage_table(const SynthesizeResult& res, int top) {
-  std::ostringstream s;
-  char buf[256];
-  // Lengths and energies with significant digits (%g), not fixed decimals: a part in metres
-  // prints its poses as well as one in millimetres.
-  std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle",
-                "cage", "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets",
-                "reachable");
-  s << buf;
-  for (size_t r = 0; r < res.ranking.size(); ++r) {
-    const DirectionCages& d = res.cages.directions[res.ranking[r]];
-    if (d.cages.empty()) {
-      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5s  (no cage above u_t)\n", r + 1, d.angle_deg,
-                    "-");
-      s << buf;
-      continue;
-    }
-    for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
-      const Cage& c = d.cages[i];
-      std::snprintf(buf, sizeof buf,
-                    "%-5zu %9.3f %5zu %10.5g %10.5g %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
-                    d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
-                    c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
-      s << buf;
-    }
-  }
-  return s.str();
 }
 
 }  // namespace ebcs

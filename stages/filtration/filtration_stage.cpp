@@ -1,13 +1,12 @@
 #include "stages/filtration/filtration_stage.h"
 
-#include "common/collision/scene_checker.h"
-#include "common/util/threads.h"
-
 #include <memory>
 #include <stdexcept>
 
+#include "common/collision/scene_checker.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
 
 namespace ebcs {

@@ -1,16 +1,15 @@
 #include "stages/persistence/persistence_stage.h"
 
-#include "common/collision/scene_checker.h"
-#include "common/util/threads.h"
-
 #include <cstdio>
 #include <stdexcept>
 
 #include "common/collision/collision_checker.h"
+#include "common/collision/scene_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
 #include "common/util/text.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
 
 namespace ebcs {

@@ -1,11 +1,11 @@
 #include "stages/triangulate/triangulate_stage.h"
 
-#include "common/util/threads.h"
 #include <tbb/task_group.h>
 
 #include <cstdio>
 
 #include "common/util/text.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
 
 namespace ebcs {

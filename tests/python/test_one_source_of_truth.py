@@ -83,3 +83,23 @@ def test_the_planner_takes_the_clis_direction_defaults():
     help_text = " ".join(run_cli("--help").stdout.split())
     for flag, value in (("--directions", 5), ("--angle-limit", 45), ("--center", 90)):
         assert re.search(re.escape(flag) + r" [A-Z]+:.{0,40}?=" + str(value) + r" ", help_text), flag
+
+
+def test_every_executable_that_samples_has_the_same_sampling_options():
+    def options(tool):
+        text = run_cli(tool, "--help").stdout
+        out, cur = {}, None
+        for line in text.splitlines():
+            m = re.match(r"\s+(?:-\w,)?(--[\w-]+)\s*(.*)", line)
+            if m:
+                cur = m.group(1)
+                out[cur] = m.group(2).strip()
+            elif cur and line.startswith(" " * 20):
+                out[cur] += " " + line.strip()
+        return out
+    flags = ("--samples", "--seed", "--nu", "--eps", "--theta-scale-factor", "--theta-scale",
+             "--depth-backend", "--radius-bound", "--rotation-center")
+    sample, synth = options("ebcs-sample"), options("ebcs-synthesize")
+    for f in flags:
+        assert f in sample and f in synth, f
+        assert sample[f] == synth[f], (f, sample[f], synth[f])
