@@ -24,7 +24,7 @@
 #include "common/collision/collision_checker.h"
 #include "common/complex/complex.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 
 namespace ebcs {
 

@@ -13,7 +13,7 @@
 #include "common/cages/cages.h"
 #include "common/collision/simplex_certificate.h"
 #include "common/lift/lift.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 
 namespace ebcs {
 
@@ -302,7 +302,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
                                   const RadiusRule& rule, const CarveOptions& o) {
   CarveReport report;
   if (o.cages <= 0) return report;
-  const PersistenceResult pr = make_persistence_engine("union-find")->compute(c, f);
+  const PersistenceResult pr = union_find_persistence(c, f);
   CageOptions co;
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;

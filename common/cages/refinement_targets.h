@@ -13,7 +13,7 @@
 #include "common/cages/cages.h"
 #include "common/complex/complex.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 
 namespace ebcs {
 

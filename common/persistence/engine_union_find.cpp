@@ -21,10 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 
 namespace ebcs {
-namespace detail {
 
 namespace {
 
@@ -68,185 +67,175 @@ int32_t find_root(std::vector<Node>& nodes, int32_t x) {
   return x;
 }
 
-class UnionFindEngine final : public PersistenceEngine {
- public:
-  const char* name() const override { return "union-find"; }
-
-  PersistenceResult compute(const Complex& complex, const Filtration& filtration) const override {
-    const size_t nt = complex.num_tetrahedra();
-    const size_t nf = complex.num_triangles();
-    if (filtration.value[2].size() != nf || filtration.value[3].size() != nt)
-      throw std::invalid_argument("union-find engine: filtration does not match the complex");
-    if (complex.triangle_cofaces.size() != nf)
-      throw std::invalid_argument("union-find engine: triangle_cofaces has the wrong size");
-    if (nt >= size_t(std::numeric_limits<int32_t>::max()))
-      throw std::invalid_argument("union-find engine: too many tetrahedra");
-    const int32_t outside = int32_t(nt);  // node of the outside 3-cell
-    const size_t num_nodes = nt + 1;
-    const std::vector<int64_t>& order = filtration.order;
-
-    std::vector<Node> nodes(num_nodes);
-    for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, int32_t(i), -1, -1, 0, -1};
-    std::vector<int32_t> next(nt, -1);
-    nodes[size_t(outside)].size = 1;
-    nodes[size_t(outside)].oldest_position = int64_t(order.size());  // enters first, at -inf
-
-    std::vector<Death> deaths;
-    std::vector<Escape> escapes;
-    // The components of the free complement (finite values), taken once, when the sweep
-    // reaches the +inf simplices (those in A) or ends: which never-escaping component each
-    // cell is in.
-    std::vector<int32_t> caged_component(nt, -1);
-    bool caged_taken = false;
-    auto take_caged_components = [&] {
-      caged_taken = true;
-      for (size_t t = 0; t < nt; ++t) {
-        if (nodes[t].size == 0) {
-          caged_component[t] = int32_t(t);  // not entered yet: a cell of A
-          continue;
-        }
-        const int32_t r = find_root(nodes, int32_t(t));
-        if (nodes[size_t(r)].oldest != outside) caged_component[t] = nodes[size_t(r)].oldest;
-      }
-    };
-    for (size_t p = order.size(); p-- > 0;) {
-      const int dim = SimplexId::dim(order[p]);
-      const int64_t index = SimplexId::index(order[p]);
-      if (!caged_taken && dim >= 2 && index >= 0 &&
-          size_t(index) < filtration.value[size_t(dim)].size() &&
-          filtration.value[size_t(dim)][size_t(index)] == kInf)
-        take_caged_components();
-      if (dim == 3) {
-        if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
-          throw std::invalid_argument(
-              "union-find engine: bad or repeated tetrahedron in the order");
-        Node& n = nodes[size_t(index)];
-        n.size = 1;
-        n.head = n.tail = int32_t(index);
-        n.count = 1;
-        n.oldest_position = int64_t(p);
-      } else if (dim == 2) {
-        if (index < 0 || size_t(index) >= nf)
-          throw std::invalid_argument("union-find engine: triangle out of range in the order");
-        int32_t c[2];
-        for (int k = 0; k < 2; ++k) {
-          const int32_t cell = complex.triangle_cofaces[size_t(index)][size_t(k)];
-          if (cell != kOutside && (cell < 0 || size_t(cell) >= nt))
-            throw std::invalid_argument("union-find engine: triangle coface out of range");
-          c[k] = cell == kOutside ? outside : cell;
-          if (nodes[size_t(c[k])].size == 0)
-            throw std::invalid_argument(
-                "union-find engine: a triangle precedes its coface in the reversed order "
-                "(faces must enter before cofaces)");
-        }
-        int32_t ra = find_root(nodes, c[0]), rb = find_root(nodes, c[1]);
-        if (ra == rb) continue;
-        // rb: the younger component, which dies.
-        if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position)
-          std::swap(ra, rb);
-        Node& a = nodes[size_t(ra)];
-        Node& b = nodes[size_t(rb)];
-        const Run run{b.head, b.count};
-        deaths.push_back({int32_t(index), b.oldest, run});
-        if (a.oldest == outside)
-          escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
-        // The union: b's list spliced after a's, a's age.
-        Node u = a;
-        if (u.head < 0) {
-          u.head = b.head;
-          u.tail = b.tail;
-        } else if (b.head >= 0) {
-          next[size_t(u.tail)] = b.head;
-          u.tail = b.tail;
-        }
-        u.count += b.count;
-        u.size += b.size;
-        if (a.size >= b.size) {
-          b.parent = ra;
-          a = u;
-        } else {
-          u.parent = rb;
-          a.parent = rb;
-          b = u;
-        }
-      }
-    }
-    for (size_t t = 0; t < nt; ++t)
-      if (nodes[t].size == 0)
-        throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
-    if (!caged_taken) take_caged_components();
-
-    // Flatten the final lists: every recorded run is contiguous in `flat`.
-    std::vector<int32_t> flat;
-    flat.reserve(nt);
-    std::vector<int64_t> where(nt, -1);
-    for (size_t r = 0; r < num_nodes; ++r) {
-      if (nodes[r].parent != int32_t(r)) continue;
-      for (int32_t t = nodes[r].head; t >= 0; t = next[size_t(t)]) {
-        where[size_t(t)] = int64_t(flat.size());
-        flat.push_back(t);
-      }
-    }
-    if (flat.size() != nt)
-      throw std::logic_error("union-find engine: lost tetrahedra in the lists");
-    auto run_begin = [&](const Run& run) {
-      return run.head < 0 ? int64_t(0) : where[size_t(run.head)];
-    };
-
-    PersistenceResult result;
-    VoidStructure& voids = result.voids;
-    voids.escape_level.assign(nt, kInf);
-    voids.escape_triangle.assign(nt, -1);
-    for (const Escape& e : escapes) {
-      const int64_t b = run_begin(e.run);
-      const int32_t tri = e.level == kInf ? -1 : e.triangle;
-      for (int64_t k = 0; k < e.run.count; ++k) {
-        const size_t t = size_t(flat[size_t(b + k)]);
-        voids.escape_level[t] = e.level;
-        voids.escape_triangle[t] = tri;
-      }
-    }
-    voids.caged_component = std::move(caged_component);
-
-    // Pairs sorted by birth triangle (each triangle kills at most once).
-    std::vector<int32_t> death_of_triangle(nf, -1);
-    for (size_t i = 0; i < deaths.size(); ++i)
-      death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
-    std::vector<int32_t> by_triangle;
-    by_triangle.reserve(deaths.size());
-    for (const int32_t i : death_of_triangle)
-      if (i >= 0) by_triangle.push_back(i);
-    result.pairs.resize(deaths.size());
-    voids.void_offsets.resize(deaths.size() + 1);
-    voids.void_offsets[0] = 0;
-    for (size_t i = 0; i < deaths.size(); ++i) {
-      const Death& d = deaths[size_t(by_triangle[i])];
-      PersistencePair& pair = result.pairs[i];
-      pair.birth_triangle = d.triangle;
-      pair.death_tetrahedron = d.tetrahedron;
-      pair.birth = filtration.value[2][size_t(d.triangle)];
-      pair.death = filtration.value[3][size_t(d.tetrahedron)];
-      voids.void_offsets[i + 1] = voids.void_offsets[i] + d.run.count;
-    }
-    voids.void_tetrahedra.resize(size_t(voids.void_offsets.back()));
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, deaths.size(), 256),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        for (size_t i = r.begin(); i != r.end(); ++i) {
-                          const Death& d = deaths[size_t(by_triangle[i])];
-                          const int64_t b = run_begin(d.run);
-                          std::copy(flat.begin() + b, flat.begin() + b + d.run.count,
-                                    voids.void_tetrahedra.begin() + voids.void_offsets[i]);
-                        }
-                      });
-    return result;
-  }
-};
-
 }  // namespace
 
-std::unique_ptr<PersistenceEngine> make_union_find_engine() {
-  return std::make_unique<UnionFindEngine>();
+PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration) {
+  const size_t nt = complex.num_tetrahedra();
+  const size_t nf = complex.num_triangles();
+  if (filtration.value[2].size() != nf || filtration.value[3].size() != nt)
+    throw std::invalid_argument("union-find engine: filtration does not match the complex");
+  if (complex.triangle_cofaces.size() != nf)
+    throw std::invalid_argument("union-find engine: triangle_cofaces has the wrong size");
+  if (nt >= size_t(std::numeric_limits<int32_t>::max()))
+    throw std::invalid_argument("union-find engine: too many tetrahedra");
+  const int32_t outside = int32_t(nt);  // node of the outside 3-cell
+  const size_t num_nodes = nt + 1;
+  const std::vector<int64_t>& order = filtration.order;
+
+  std::vector<Node> nodes(num_nodes);
+  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, int32_t(i), -1, -1, 0, -1};
+  std::vector<int32_t> next(nt, -1);
+  nodes[size_t(outside)].size = 1;
+  nodes[size_t(outside)].oldest_position = int64_t(order.size());  // enters first, at -inf
+
+  std::vector<Death> deaths;
+  std::vector<Escape> escapes;
+  // The components of the free complement (finite values), taken once, when the sweep
+  // reaches the +inf simplices (those in A) or ends: which never-escaping component each
+  // cell is in.
+  std::vector<int32_t> caged_component(nt, -1);
+  bool caged_taken = false;
+  auto take_caged_components = [&] {
+    caged_taken = true;
+    for (size_t t = 0; t < nt; ++t) {
+      if (nodes[t].size == 0) {
+        caged_component[t] = int32_t(t);  // not entered yet: a cell of A
+        continue;
+      }
+      const int32_t r = find_root(nodes, int32_t(t));
+      if (nodes[size_t(r)].oldest != outside) caged_component[t] = nodes[size_t(r)].oldest;
+    }
+  };
+  for (size_t p = order.size(); p-- > 0;) {
+    const int dim = SimplexId::dim(order[p]);
+    const int64_t index = SimplexId::index(order[p]);
+    if (!caged_taken && dim >= 2 && index >= 0 &&
+        size_t(index) < filtration.value[size_t(dim)].size() &&
+        filtration.value[size_t(dim)][size_t(index)] == kInf)
+      take_caged_components();
+    if (dim == 3) {
+      if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
+        throw std::invalid_argument(
+            "union-find engine: bad or repeated tetrahedron in the order");
+      Node& n = nodes[size_t(index)];
+      n.size = 1;
+      n.head = n.tail = int32_t(index);
+      n.count = 1;
+      n.oldest_position = int64_t(p);
+    } else if (dim == 2) {
+      if (index < 0 || size_t(index) >= nf)
+        throw std::invalid_argument("union-find engine: triangle out of range in the order");
+      int32_t c[2];
+      for (int k = 0; k < 2; ++k) {
+        const int32_t cell = complex.triangle_cofaces[size_t(index)][size_t(k)];
+        if (cell != kOutside && (cell < 0 || size_t(cell) >= nt))
+          throw std::invalid_argument("union-find engine: triangle coface out of range");
+        c[k] = cell == kOutside ? outside : cell;
+        if (nodes[size_t(c[k])].size == 0)
+          throw std::invalid_argument(
+              "union-find engine: a triangle precedes its coface in the reversed order "
+              "(faces must enter before cofaces)");
+      }
+      int32_t ra = find_root(nodes, c[0]), rb = find_root(nodes, c[1]);
+      if (ra == rb) continue;
+      // rb: the younger component, which dies.
+      if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position)
+        std::swap(ra, rb);
+      Node& a = nodes[size_t(ra)];
+      Node& b = nodes[size_t(rb)];
+      const Run run{b.head, b.count};
+      deaths.push_back({int32_t(index), b.oldest, run});
+      if (a.oldest == outside)
+        escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
+      // The union: b's list spliced after a's, a's age.
+      Node u = a;
+      if (u.head < 0) {
+        u.head = b.head;
+        u.tail = b.tail;
+      } else if (b.head >= 0) {
+        next[size_t(u.tail)] = b.head;
+        u.tail = b.tail;
+      }
+      u.count += b.count;
+      u.size += b.size;
+      if (a.size >= b.size) {
+        b.parent = ra;
+        a = u;
+      } else {
+        u.parent = rb;
+        a.parent = rb;
+        b = u;
+      }
+    }
+  }
+  for (size_t t = 0; t < nt; ++t)
+    if (nodes[t].size == 0)
+      throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
+  if (!caged_taken) take_caged_components();
+
+  // Flatten the final lists: every recorded run is contiguous in `flat`.
+  std::vector<int32_t> flat;
+  flat.reserve(nt);
+  std::vector<int64_t> where(nt, -1);
+  for (size_t r = 0; r < num_nodes; ++r) {
+    if (nodes[r].parent != int32_t(r)) continue;
+    for (int32_t t = nodes[r].head; t >= 0; t = next[size_t(t)]) {
+      where[size_t(t)] = int64_t(flat.size());
+      flat.push_back(t);
+    }
+  }
+  if (flat.size() != nt)
+    throw std::logic_error("union-find engine: lost tetrahedra in the lists");
+  auto run_begin = [&](const Run& run) {
+    return run.head < 0 ? int64_t(0) : where[size_t(run.head)];
+  };
+
+  PersistenceResult result;
+  VoidStructure& voids = result.voids;
+  voids.escape_level.assign(nt, kInf);
+  voids.escape_triangle.assign(nt, -1);
+  for (const Escape& e : escapes) {
+    const int64_t b = run_begin(e.run);
+    const int32_t tri = e.level == kInf ? -1 : e.triangle;
+    for (int64_t k = 0; k < e.run.count; ++k) {
+      const size_t t = size_t(flat[size_t(b + k)]);
+      voids.escape_level[t] = e.level;
+      voids.escape_triangle[t] = tri;
+    }
+  }
+  voids.caged_component = std::move(caged_component);
+
+  // Pairs sorted by birth triangle (each triangle kills at most once).
+  std::vector<int32_t> death_of_triangle(nf, -1);
+  for (size_t i = 0; i < deaths.size(); ++i)
+    death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
+  std::vector<int32_t> by_triangle;
+  by_triangle.reserve(deaths.size());
+  for (const int32_t i : death_of_triangle)
+    if (i >= 0) by_triangle.push_back(i);
+  result.pairs.resize(deaths.size());
+  voids.void_offsets.resize(deaths.size() + 1);
+  voids.void_offsets[0] = 0;
+  for (size_t i = 0; i < deaths.size(); ++i) {
+    const Death& d = deaths[size_t(by_triangle[i])];
+    PersistencePair& pair = result.pairs[i];
+    pair.birth_triangle = d.triangle;
+    pair.death_tetrahedron = d.tetrahedron;
+    pair.birth = filtration.value[2][size_t(d.triangle)];
+    pair.death = filtration.value[3][size_t(d.tetrahedron)];
+    voids.void_offsets[i + 1] = voids.void_offsets[i] + d.run.count;
+  }
+  voids.void_tetrahedra.resize(size_t(voids.void_offsets.back()));
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, deaths.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        const Death& d = deaths[size_t(by_triangle[i])];
+                        const int64_t b = run_begin(d.run);
+                        std::copy(flat.begin() + b, flat.begin() + b + d.run.count,
+                                  voids.void_tetrahedra.begin() + voids.void_offsets[i]);
+                      }
+                    });
+  return result;
 }
 
-}  // namespace detail
 }  // namespace ebcs

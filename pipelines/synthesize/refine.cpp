@@ -6,7 +6,7 @@
 
 #include "common/cages/ranking.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "common/sampling/refined_sampling.h"
 #include "common/util/progress.h"
 #include "common/util/timer.h"
@@ -50,7 +50,6 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
   rec.samples_per_round.push_back(int64_t(s.size()));
   rec.attempts_per_round.push_back(s.attempts);
   bar.update(int64_t(s.size()));
-  auto engine = make_persistence_engine("union-find");
   CageOptions co;
   // Every cage is a target candidate, also those under u_t: at the uniform pass the best
   // final cage often still leaks low (its energy then rises once its passage is refined).
@@ -77,7 +76,7 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       for (double angle : angles) {
         const Filtration f =
             make_filtration(complex.complex, angle, force, FiltrationValues::kCovered, &walls);
-        const PersistenceResult pr = engine->compute(complex.complex, f);
+        const PersistenceResult pr = union_find_persistence(complex.complex, f);
         const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, co);
         if (const Cage* b = best_cage(d)) best = std::max(best, b->escape_energy);
         const auto t = refinement_targets(complex.complex, f, pr, d, o.targets);

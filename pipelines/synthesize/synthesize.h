@@ -16,7 +16,7 @@
 #include "common/io/samples_file.h"
 #include "common/lift/lift.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "pipelines/synthesize/refine.h"
 
 namespace ebcs {

@@ -35,17 +35,14 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
                                          const PersistenceStageOptions& o,
                                          std::map<std::string, double>* timings) {
   Timer t;
-  auto uf = make_persistence_engine("union-find");
-  PersistenceResult r = uf->compute(c.complex, f);
+  const PersistenceCheck check = parse_persistence_engine(o.engine);
+  PersistenceResult r = union_find_persistence(c.complex, f);
   double t_uf = t.seconds();
-  if (o.engine == "phat") {
+  if (check == PersistenceCheck::kPhat) {
     Timer tp;
-    PersistenceResult p = make_persistence_engine("phat")->compute(c.complex, f);
-    if (!(p.pairs == r.pairs))
+    if (!(phat_pairs(c.complex, f) == r.pairs))
       throw std::logic_error("PHAT and union-find disagree on the H2 pairs");
     if (timings) (*timings)["persistence_phat"] += tp.seconds();
-  } else if (o.engine != "union-find") {
-    make_persistence_engine(o.engine);  // throws, naming the engines
   }
   Timer tc;
   CageOptions co;

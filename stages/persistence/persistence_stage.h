@@ -9,7 +9,7 @@
 #include "common/io/cages_file.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 
 namespace ebcs {
 

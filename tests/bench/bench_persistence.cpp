@@ -13,7 +13,7 @@
 
 #include "common/util/huge_pages.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "support/synthetic_complex.h"
 
 namespace {
@@ -62,11 +62,9 @@ int main(int argc, char** argv) {
   }
   std::printf("make_filtration: %.4f s (all threads), %.4f s (1 thread)\n", t_filt, t_filt1);
 
-  const auto uf_engine = make_persistence_engine("union-find");
-  const auto phat_engine = make_persistence_engine("phat");
   PersistenceResult uf, ph;
-  const double t_uf = best_of(repeats, [&] { uf = uf_engine->compute(c, f); });
-  const double t_ph = best_of(std::min(repeats, 2), [&] { ph = phat_engine->compute(c, f); });
+  const double t_uf = best_of(repeats, [&] { uf = union_find_persistence(c, f); });
+  const double t_ph = best_of(std::min(repeats, 2), [&] { ph.pairs = phat_pairs(c, f); });
   const bool same = uf.pairs == ph.pairs;
   size_t persistent = 0;
   for (const auto& p : uf.pairs) persistent += p.birth > p.death;

@@ -29,7 +29,7 @@
 #include "common/io/complex_file.h"
 #include "common/lift/lift.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "stages/sample/sample_stage.h"
 #include "stages/triangulate/triangulate_stage.h"
@@ -170,10 +170,11 @@ int main(int argc, char** argv) {
     const Filtration f = make_filtration(c, 90, 1.0);
     const double t_f = since(t0);
     t0 = Clock::now();
-    const PersistenceResult uf = make_persistence_engine("union-find")->compute(c, f);
+    const PersistenceResult uf = union_find_persistence(c, f);
     const double t_uf = since(t0);
     t0 = Clock::now();
-    const PersistenceResult ph = make_persistence_engine("phat")->compute(c, f);
+    PersistenceResult ph;
+    ph.pairs = phat_pairs(c, f);
     const double t_ph = since(t0);
     std::printf(
         "\n(c) persistence, obj1, s = %lld, direction 90 (%zu simplices; filtration %.3f s)\n",

@@ -53,7 +53,7 @@
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "stages/persistence/persistence_stage.h"
 #include "support/test_support.h"
@@ -489,7 +489,7 @@ TEST(LowerBound, Obj3ParallelJawOneCagePerEscapeEvent) {
   const ComplexFile cf = read_complex(dir.file("complex.h5"));
   const FiltrationFile ff = read_filtration(dir.file("filtration-0.h5"));
   const PersistenceResult pr =
-      make_persistence_engine("union-find")->compute(cf.complex, ff.directions.at(0));
+      union_find_persistence(cf.complex, ff.directions.at(0));
   EXPECT_EQ(int64_t(d.pairs.size()) + d.zero_persistence_pairs, int64_t(pr.pairs.size()));
   EXPECT_GT(d.zero_persistence_pairs, int64_t(d.pairs.size()));
   size_t grouped = 0;

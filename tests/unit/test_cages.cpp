@@ -17,7 +17,7 @@
 #include "common/collision/collision_checker.h"
 #include "common/io/cages_file.h"
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "support/synthetic_complex.h"
 #include "support/test_support.h"
 
@@ -76,7 +76,7 @@ struct SceneRun {
 SceneRun run(const Complex& c, double angle, const CollisionChecker& checker, bool push = false) {
   const Filtration f = make_filtration(c, angle, 1.0);
   SceneRun r;
-  r.persistence = make_persistence_engine("union-find")->compute(c, f);
+  r.persistence = union_find_persistence(c, f);
   CageOptions o;
   o.push_reachability = push;
   // These scenes' walls live in A only (the checker sees no gripper near them), so a descent
@@ -133,7 +133,7 @@ TEST(Cages, EscapeEventsOfTheSweep) {
   const Complex c =
       grid_scene(10, [](int i, int j, int k) { return cup_wall(i, j, k, 2, 7, 2, 6, 2, 7); });
   const Filtration f = make_filtration(c, 90, 1.0);
-  const PersistenceResult r = make_persistence_engine("union-find")->compute(c, f);
+  const PersistenceResult r = union_find_persistence(c, f);
   const auto& v = r.voids;
   ASSERT_EQ(v.escape_triangle.size(), c.num_tetrahedra());
   ASSERT_EQ(v.caged_component.size(), c.num_tetrahedra());
@@ -148,7 +148,8 @@ TEST(Cages, EscapeEventsOfTheSweep) {
     }
   }
   // PHAT gives no void structure, and extract_cages refuses it.
-  const PersistenceResult ph = make_persistence_engine("phat")->compute(c, f);
+  PersistenceResult ph;
+  ph.pairs = phat_pairs(c, f);
   EXPECT_TRUE(ph.voids.escape_triangle.empty() && ph.voids.caged_component.empty());
   EXPECT_THROW(extract_cages(c, f, ph, make_checker(), CageOptions{}), std::invalid_argument);
 }

@@ -20,7 +20,7 @@
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
 #include "common/lift/lift.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
 #include "stages/filtration/filtration_stage.h"
 #include "stages/persistence/persistence_stage.h"
 #include "stages/sample/sample_stage.h"
@@ -46,7 +46,7 @@ const Scene& jaw_scene() {
 }
 
 double best_energy(const Scene& s, const Filtration& f) {
-  const PersistenceResult r = make_persistence_engine("union-find")->compute(s.complex.complex, f);
+  const PersistenceResult r = union_find_persistence(s.complex.complex, f);
   CageOptions co;
   co.descend = false;
   const DirectionCages d = extract_cages(s.complex.complex, f, r, *s.checker, co);

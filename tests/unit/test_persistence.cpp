@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "common/persistence/filtration.h"
-#include "common/persistence/persistence_engine.h"
+#include "common/persistence/persistence.h"
+#include "common/util/errors.h"
 #include "support/synthetic_complex.h"
 
 namespace ebcs {
@@ -20,8 +21,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// "union-find": pairs and voids; "phat": the reference pairs (no voids).
 PersistenceResult run(const char* engine, const Complex& c, const Filtration& f) {
-  return make_persistence_engine(engine)->compute(c, f);
+  if (std::string(engine) == "phat") {
+    PersistenceResult r;
+    r.pairs = phat_pairs(c, f);
+    return r;
+  }
+  return union_find_persistence(c, f);
 }
 
 // Pairs equal in every field.
@@ -152,14 +159,14 @@ std::vector<Case> random_cases() {
   return cases;
 }
 
-TEST(PersistenceEngineFactory, NamesAndUnknown) {
-  EXPECT_STREQ(make_persistence_engine("union-find")->name(), "union-find");
-  EXPECT_STREQ(make_persistence_engine("phat")->name(), "phat");
-  EXPECT_STREQ(make_persistence_engine(kDefaultPersistenceEngine)->name(), "union-find");
+TEST(PersistenceEngineOption, NamesAndUnknown) {
+  EXPECT_EQ(parse_persistence_engine("union-find"), PersistenceCheck::kNone);
+  EXPECT_EQ(parse_persistence_engine("phat"), PersistenceCheck::kPhat);
+  EXPECT_EQ(parse_persistence_engine(kDefaultPersistenceEngine), PersistenceCheck::kNone);
   try {
-    make_persistence_engine("gudhi");
+    parse_persistence_engine("gudhi");
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const UsageError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("gudhi"), std::string::npos);
     EXPECT_NE(msg.find("union-find"), std::string::npos);

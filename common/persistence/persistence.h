@@ -1,12 +1,13 @@
 #pragma once
-// Persistence engines over one complex and one filtration (PHAT's split of algorithm and
-// representation: the engine is chosen at run time, the complex and filtration are shared).
+// H2 persistence of one complex and one filtration. The union-find sweep computes the pairs and
+// the void structure the cages need; PHAT's twist reduction computes the pairs only and is kept
+// as the reference they are checked against (the tests, and --engine phat on every direction).
+// They are not interchangeable engines: only union-find gives what extract_cages reads.
 //
 // H2 pairs of the decreasing filtration: a void is born when triangle `birth_triangle`
 // enters (value `birth`) and dies when 3-cell `death_tetrahedron` enters (value `death`).
 // The outside 3-cell enters last, at -inf, and is never a death.
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,15 +52,18 @@ struct PersistenceResult {
   VoidStructure voids;
 };
 
-class PersistenceEngine {
- public:
-  virtual ~PersistenceEngine() = default;
-  virtual const char* name() const = 0;
-  virtual PersistenceResult compute(const Complex& complex, const Filtration& filtration) const = 0;
-};
+// The pairs and the void structure, by the union-find sweep (engine_union_find.cpp).
+PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration);
 
-// "union-find" (default, fast, gives VoidStructure) or "phat" (twist reduction, pairs only).
-std::unique_ptr<PersistenceEngine> make_persistence_engine(const std::string& name);
+// The pairs alone, by PHAT's twist reduction (engine_phat.cpp), sorted by birth_triangle: the
+// reference cross-check of union_find_persistence.
+std::vector<PersistencePair> phat_pairs(const Complex& complex, const Filtration& filtration);
+
+// --engine: "union-find" (the default) computes persistence by union-find alone; "phat" also
+// computes the pairs by PHAT and fails the run if they differ (a cross-check, slower). Parsed
+// once where an option arrives; anything else is a UsageError naming the known names.
+enum class PersistenceCheck { kNone, kPhat };
 constexpr const char* kDefaultPersistenceEngine = "union-find";
+PersistenceCheck parse_persistence_engine(const std::string& name);
 
 }  // namespace ebcs
