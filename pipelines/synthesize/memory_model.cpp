@@ -5,25 +5,27 @@
 
 namespace ebcs {
 
-// Peak resident memory (maximum resident set size of /usr/bin/time -v), measured on
-// data/parts/obj1.wkt in data/grippers/parallel_jaw_fig5.wkt, --threads 2, Release build:
+// Peak resident memory (maximum resident set size of /usr/bin/time -v; scripts/bench_memory.py),
+// measured on data/parts/obj1.wkt in data/grippers/parallel_jaw_fig5.wkt, --threads 2,
+// Release build, the defaults (no filtration files written: the default adds about 6%):
 //
-//   samples                            50 000     200 000    slope
-//   ebcs-synthesize, gravity           167 MiB    451 MiB    1990 bytes/sample
-//   ebcs-synthesize, push (5 dirs, 2   240 MiB    728 MiB    3420 bytes/sample
-//     of them at a time)
+//   samples                      200 000    1 000 000    2 000 000   slope
+//   ebcs-synthesize, gravity     384 MiB    1425 MiB     2705 MiB    1352 bytes/sample
+//   ebcs-synthesize, push (5     571 MiB    2228 MiB     4278 MiB    2159 bytes/sample
+//     directions, 2 at a time)
 //
-// The peak grows linearly with the samples (the complex holds a roughly fixed number of
-// simplices per sample, the persistence of a direction a fixed amount per simplex) on a base of
-// about 70 MiB (the executable, CGAL, HDF5). Each direction running at the same time adds about
-// 1430 bytes/sample. The constants round these up by about a quarter, since other parts give
-// somewhat more simplices per sample: the estimate is to catch a request off by orders of
-// magnitude, not to budget a run to the megabyte.
+// with the filtration files, gravity at 1,000,000: 1518 MiB (obj3: 1487 MiB). The peak grows
+// linearly with the samples (the complex holds a roughly fixed number of simplices per sample,
+// the persistence of a direction a fixed amount per simplex) on a base of about 130 MiB (the
+// executable, CGAL, HDF5, the first pass's buffers). Each direction running at the same time
+// adds about 810 bytes/sample. The constants sit a little above the gravity slope with the files
+// written (1450) and the push one (+850), so the estimate is within a few percent of these peaks
+// (never 1.25x off: issue 29) and runs that fit are not refused.
 namespace {
 constexpr double kMiB = 1024.0 * 1024;
-constexpr double kSynthesizeBaseBytes = 80 * kMiB;
-constexpr double kSynthesizeBytesPerSample = 2500;            // one direction at a time
-constexpr double kPerParallelDirectionBytesPerSample = 1800;  // each further one
+constexpr double kSynthesizeBaseBytes = 150 * kMiB;
+constexpr double kSynthesizeBytesPerSample = 1450;           // one direction at a time
+constexpr double kPerParallelDirectionBytesPerSample = 850;  // each further one
 }  // namespace
 
 uint64_t synthesize_peak_bytes(int64_t samples, int parallel_directions) {
