@@ -22,7 +22,7 @@ std::optional<uint64_t> available_memory_bytes();
 
 // Refuses (UsageError, exit 2) a run whose estimate `need` exceeds the available memory, naming
 // the option that sizes it (`option` with its `value`, e.g. "--samples", 50000000):
-// "--samples 50000000 needs about 116.5 GiB of memory at peak (estimated), more than the 3.2 GiB
+// "--samples 50000000 needs about 67.7 GiB of memory at peak (estimated), more than the 3.2 GiB
 // available; lower --samples, or give --force to run anyway" (--force: every executable's flag
 // for going on, docs/cli.md). With `force` it warns instead (on stderr unless `quiet`). An
 // estimate above 1 GiB that fits is told in a note ("memory: about 4.7 GiB at peak (estimated)
