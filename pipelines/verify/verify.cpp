@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/collision/collision_checker.h"
+#include "common/collision/scene_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
 #include "common/io/cages_file.h"
@@ -76,8 +77,20 @@ std::vector<std::string> verify_planner_names() {
   return v;
 }
 
-VerifyResult run_verify(const VerifyOptions& o) {
-  Timer total;
+namespace {
+
+// The scene a run folder's cages are verified in: its directions and cages, the exact
+// checker of its embedded shapes, and the motion checks' settings.
+struct VerifyScene {
+  std::vector<RunDirection> run;
+  std::unique_ptr<CollisionChecker> checker;
+  double theta_scale = 0;
+  BBox box;
+  double box_size = 0;  // the pose box's larger side: the broken-bound rule's scale
+  MotionOptions motion;
+};
+
+void check_verify_options(const VerifyOptions& o) {
   bool known = false;
   std::string list;
   for (const std::string& p : verify_planner_names()) {
@@ -88,93 +101,66 @@ VerifyResult run_verify(const VerifyOptions& o) {
   check_number("--time-limit", o.time_limit, NumberRange::above(0));
   check_number("--cages", double(o.cages), NumberRange::at_least(0).integer());
   if (!fs::is_directory(o.run_dir)) throw InputError(o.run_dir + ": not a folder");
+}
 
-  Timer t_read;
-  std::vector<RunDirection> run = read_run(o.run_dir);
-  SampleSet samples = read_samples(o.run_dir + "/samples.h5");
-  PreparedShape part = prepare_shape(parse_wkt(samples.geometry.part_wkt, "embedded part"));
-  PreparedShape gripper =
-      prepare_shape(parse_wkt(samples.geometry.gripper_wkt, "embedded gripper"));
-  CollisionChecker checker(part.pieces, gripper.pieces);
-  const double s = samples.params.theta_scale;
-  const BBox box = samples.box;
-  MotionOptions mo;
-  mo.min_step = 1e-5 * std::max(box.xmax - box.xmin, box.ymax - box.ymin);
-  // The broken-bound test's scale (common/verify/bounds.h): the pose box's larger side.
-  const double box_size = std::max(box.xmax - box.xmin, box.ymax - box.ymin);
-  const double read_seconds = t_read.seconds();
+VerifyScene read_scene(const std::string& run_dir) {
+  VerifyScene sc;
+  sc.run = read_run(run_dir);
+  const SampleSet samples = read_samples(run_dir + "/samples.h5");
+  sc.checker = make_scene_checker(samples.geometry);
+  sc.theta_scale = samples.params.theta_scale;
+  sc.box = samples.box;
+  sc.box_size = std::max(sc.box.xmax - sc.box.xmin, sc.box.ymax - sc.box.ymin);
+  sc.motion.min_step = 1e-5 * sc.box_size;
+  return sc;
+}
 
-  VerifyResult res;
-  VerifyFile& vf = res.file;
-  vf.tolerance = kBoundTolerance;
-  vf.parameters = {{"planner", o.planner},
-                   {"time_limit", exact_text(o.time_limit)},
-                   {"cages", std::to_string(o.cages)},
-                   {"seed", std::to_string(o.seed)},
-                   {"fraction", exact_text(mo.fraction)},
-                   {"min_step", exact_text(mo.min_step)},
-                   {"margin", exact_text(SeparationQuery::kRelativeMargin)},
-                   {"run_dir", o.run_dir}};
-  struct Job {
-    size_t dir, cage;
-  };
-  std::vector<Job> jobs;
-  for (size_t k = 0; k < run.size(); ++k) {
-    VerifiedDirection vd;
-    vd.angle_deg = run[k].angle_deg;
-    vd.force = run[k].cages.force;
-    vd.cages_file = run[k].cages_file;
-    const size_t n = o.cages > 0 ? std::min<size_t>(size_t(o.cages), run[k].cages.cages.size())
-                                 : run[k].cages.cages.size();
-    vd.cages.resize(n);
-    for (size_t i = 0; i < n; ++i) jobs.push_back({k, i});
-    vf.directions.push_back(std::move(vd));
+// One cage: an escape path by the planner, and what it proves (u+, and whether it breaks u-).
+VerifiedCage verify_cage(const VerifyScene& sc, size_t dir, size_t index, const VerifyOptions& o,
+                         uint64_t seed, const StopToken& stop) {
+  const Cage& cage = sc.run[dir].cages.cages[index];
+  const MotionChecker mc(*sc.checker, sc.theta_scale, sc.motion);  // per task: own statistics
+  EscapeProblem pb;
+  pb.start = cage.pose;
+  pb.pose_box = sc.box;
+  pb.angle_deg = sc.run[dir].angle_deg;
+  pb.force = sc.run[dir].cages.force;
+  EscapePath path;
+  if (o.planner == "lattice") {
+    LatticeOptions lo;
+    lo.time_limit = o.time_limit;
+    lo.stop = stop;
+    path = plan_lattice(mc, pb, lo);
+  } else {
+    path = plan_ompl(mc, pb, o.planner, o.time_limit, seed, stop);
   }
-  Timer t_plan;
-  // A stop request (common/util/run_observer.h) ends every cage's planner, on any thread.
-  const StopToken stop = current_stop();
-  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
-    if (stop.requested()) return;
-    const Job job = jobs[j];
-    const Cage& cage = run[job.dir].cages.cages[job.cage];
-    VerifiedCage& vc = vf.directions[job.dir].cages[job.cage];
-    MotionChecker mc(checker, s, mo);  // per task: its statistics are not shared
-    EscapeProblem pb;
-    pb.start = cage.pose;
-    pb.pose_box = box;
-    pb.angle_deg = run[job.dir].angle_deg;
-    pb.force = run[job.dir].cages.force;
-    EscapePath path;
-    if (o.planner == "lattice") {
-      LatticeOptions lo;
-      lo.time_limit = o.time_limit;
-      lo.stop = stop;
-      path = plan_lattice(mc, pb, lo);
-    } else {
-      path = plan_ompl(mc, pb, o.planner, o.time_limit, o.seed + j, stop);
-    }
-    vc.cage_index = int64_t(job.cage);
-    vc.pose = cage.pose;
-    vc.potential = pb.potential(cage.pose);
-    vc.escape_energy = cage.escape_energy;
-    vc.planner = o.planner;
-    vc.seconds = path.seconds;
-    vc.found = path.found;
-    if (!o.quiet)
-      note(false, "direction " + number_text(pb.angle_deg) + " cage " +
-                      std::to_string(job.cage + 1) + ": " + path.detail);
-    if (path.found) {
-      vc.path = path.poses;
-      vc.escape_level_upper = path_max_potential(pb, path.poses);
-      vc.escape_energy_upper = vc.escape_level_upper - vc.potential;
-      vc.path_length = path_length(path.poses, s);
-      vc.broken = breaks_lower_bound(vc.escape_energy, vc.escape_energy_upper, vc.potential,
-                                     pb.force, box_size);
-    } else {
-      vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
-    }
-  });
-  stop.throw_if_requested();  // a stopped run writes nothing
+  VerifiedCage vc;
+  vc.cage_index = int64_t(index);
+  vc.pose = cage.pose;
+  vc.potential = pb.potential(cage.pose);
+  vc.escape_energy = cage.escape_energy;
+  vc.planner = o.planner;
+  vc.seconds = path.seconds;
+  vc.found = path.found;
+  if (!o.quiet)
+    note(false, "direction " + number_text(pb.angle_deg) + " cage " + std::to_string(index + 1) +
+                    ": " + path.detail);
+  if (path.found) {
+    vc.path = path.poses;
+    vc.escape_level_upper = path_max_potential(pb, path.poses);
+    vc.escape_energy_upper = vc.escape_level_upper - vc.potential;
+    vc.path_length = path_length(path.poses, sc.theta_scale);
+    vc.broken = breaks_lower_bound(vc.escape_energy, vc.escape_energy_upper, vc.potential,
+                                   pb.force, sc.box_size);
+  } else {
+    vc.escape_level_upper = vc.escape_energy_upper = INFINITY;
+  }
+  return vc;
+}
+
+// One message per broken bound, naming the cage and the path that proves it.
+std::vector<std::string> broken_bound_messages(const VerifyFile& vf) {
+  std::vector<std::string> out;
   for (size_t k = 0; k < vf.directions.size(); ++k)
     for (const VerifiedCage& c : vf.directions[k].cages)
       if (c.broken) {
@@ -185,11 +171,14 @@ VerifyResult run_verify(const VerifyOptions& o) {
           << number_text(degrees(c.pose.theta)) << " deg: u- = " << number_text(c.escape_energy)
           << " but a checked escape path (" << c.path.size() << " poses, verify.h5 directions/" << k
           << ") proves u+ = " << number_text(c.escape_energy_upper);
-        res.broken.push_back(m.str());
+        out.push_back(m.str());
       }
-  vf.timings = {{"read", read_seconds}, {"plan", t_plan.seconds()}};
+  return out;
+}
 
-  // verify.json: the same numbers without HDF5, in summary.json's direction order.
+// verify.json: the same numbers without HDF5, in summary.json's direction order.
+std::string verify_json(const VerifyOptions& o, const VerifyResult& res) {
+  const VerifyFile& vf = res.file;
   Json j;
   j["tool"] = "ebcs-verify";
   j["version"] = EBCS_VERSION;
@@ -223,10 +212,56 @@ VerifyResult run_verify(const VerifyOptions& o) {
     j["directions"].push_back(std::move(dj));
   }
   j["broken"] = res.broken;
-  vf.timings["total"] = total.seconds();
   Json& t = j["timings_s"];
   for (const auto& [k, v] : vf.timings) t[k] = json_number(v);
-  res.json = j.dump(2) + "\n";
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+VerifyResult run_verify(const VerifyOptions& o) {
+  Timer total;
+  check_verify_options(o);
+  Timer t_read;
+  const VerifyScene sc = read_scene(o.run_dir);
+  const double read_seconds = t_read.seconds();
+
+  VerifyResult res;
+  VerifyFile& vf = res.file;
+  vf.tolerance = kBoundTolerance;
+  vf.parameters = {{"planner", o.planner},
+                   {"time_limit", exact_text(o.time_limit)},
+                   {"cages", std::to_string(o.cages)},
+                   {"seed", std::to_string(o.seed)},
+                   {"fraction", exact_text(sc.motion.fraction)},
+                   {"min_step", exact_text(sc.motion.min_step)},
+                   {"margin", exact_text(SeparationQuery::kRelativeMargin)},
+                   {"run_dir", o.run_dir}};
+  // One job per cage (the first --cages of each direction), cages of all directions in parallel.
+  std::vector<std::pair<size_t, size_t>> jobs;
+  for (size_t k = 0; k < sc.run.size(); ++k) {
+    VerifiedDirection vd;
+    vd.angle_deg = sc.run[k].angle_deg;
+    vd.force = sc.run[k].cages.force;
+    vd.cages_file = sc.run[k].cages_file;
+    const size_t all = sc.run[k].cages.cages.size();
+    const size_t n = o.cages > 0 ? std::min<size_t>(size_t(o.cages), all) : all;
+    vd.cages.resize(n);
+    for (size_t i = 0; i < n; ++i) jobs.emplace_back(k, i);
+    vf.directions.push_back(std::move(vd));
+  }
+  Timer t_plan;
+  // A stop request (common/util/run_observer.h) ends every cage's planner, on any thread.
+  const StopToken stop = current_stop();
+  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+    if (stop.requested()) return;
+    const auto [k, i] = jobs[j];
+    vf.directions[k].cages[i] = verify_cage(sc, k, i, o, o.seed + j, stop);
+  });
+  stop.throw_if_requested();  // a stopped run writes nothing
+  res.broken = broken_bound_messages(vf);
+  vf.timings = {{"read", read_seconds}, {"plan", t_plan.seconds()}, {"total", total.seconds()}};
+  res.json = verify_json(o, res);
   write_verify(o.run_dir + "/verify.h5", vf);
   write_text_atomically(o.run_dir + "/verify.json", res.json);
   return res;
