@@ -21,11 +21,14 @@ install(TARGETS ${ebcs_libraries} EXPORT ebcsTargets
   INCLUDES DESTINATION ${EBCS_INSTALL_INCLUDEDIR})
 install(EXPORT ebcsTargets NAMESPACE ebcs:: DESTINATION ${EBCS_INSTALL_CMAKEDIR})
 
-# Headers keep their source paths; the CLI helpers (CLI11) are not part of the library.
+# Headers keep their source paths. Only the libraries' headers: not the CLI helpers (CLI11;
+# cli.h and the executables' shared option definitions, sampling_options.h), the Python
+# extension's internals (pipelines/python) or the sweep workflow.
 foreach(dir common stages pipelines)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${EBCS_INSTALL_INCLUDEDIR}/${dir}
     FILES_MATCHING PATTERN "*.h"
-    PATTERN "cli.h" EXCLUDE PATTERN "sweep" EXCLUDE)
+    PATTERN "cli.h" EXCLUDE PATTERN "sampling_options.h" EXCLUDE PATTERN "sweep" EXCLUDE
+    PATTERN "python" EXCLUDE PATTERN "render" EXCLUDE)
 endforeach()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${EBCS_INSTALL_DATADIR}/configs)

@@ -25,6 +25,9 @@ for f in bin/ebcs-synthesize bin/ebcs-sample bin/ebcs-triangulate bin/ebcs-filtr
   [ -e "$prefix/$f" ] || fail "not installed: $f"
 done
 [ ! -e "$prefix/include/ebcs/common/util/cli.h" ] || fail "cli.h (CLI11) is installed"
+for f in stages/sample/sampling_options.h pipelines/python pipelines/sweep pipelines/render; do
+  [ ! -e "$prefix/include/ebcs/$f" ] || fail "not a library header, but installed: include/ebcs/$f"
+done
 "$prefix/bin/ebcs-synthesize" --help >/dev/null || fail "installed ebcs-synthesize --help"
 
 # find_package(ebcs): the example as a downstream project, against the prefix only.
