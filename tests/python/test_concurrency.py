@@ -36,8 +36,9 @@ def test_other_python_threads_run_meanwhile():
         t.join()
     start, end = events[0][0], events[-1][0]
     during = [x for x in ticks if start < x < end]
-    # With the GIL held for the whole call, no tick could land inside it.
-    assert len(during) >= 0.25 * (end - start) / 0.005, (len(during), end - start)
+    # With the GIL held for the whole call, no tick could land inside it. (How many land is
+    # the machine's business; test_two_syntheses_at_once is the stricter test.)
+    assert len(during) >= 10, (len(during), end - start)
     print(f"one run {seconds:.2f} s, {len(during)} ticks of another thread during it")
 
 
