@@ -309,59 +309,123 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     where = config_file
     if not isinstance(config, dict):
         raise ConfigError(f"{where}: a sweep config is a mapping of keys (name, parts, ...)")
-    cdir = os.path.abspath(config_dir or config.get("config_dir") or os.path.dirname(config_file) or ".")
     for k in config:
         if k not in TOP_KEYS:
             raise ConfigError(f"{where}: unknown key '{k}'{_near(k, TOP_KEYS)}")
     for k in ("name", "samples"):
         if k not in config:
             raise ConfigError(f"{where}: missing key '{k}'")
+    cdir = os.path.abspath(config_dir or config.get("config_dir") or os.path.dirname(config_file) or ".")
+    r = _GridReader(where, cdir)
+    grids = r.grids(config)
+    sets = dict(sorted(r.sets.items(), key=lambda kv: _first_index(kv[0], grids)))
+    samples = _int_list(config, where, "samples", None, 1)
+    seeds = _int_list(config, where, "seeds", [1], 0)
+    threads = _int_list(config, where, "threads", [DEFAULT_THREADS], 1)
+    tlim, job_size = _job_settings(config, where)
+    options, refine, first_fraction = _synthesize_options(config, where)
+    keep, render = _flag(config, where, "keep_intermediates", False), _flag(config, where, "render", True)
+    verify = _verify(config, where)
+    cpj = config.get("cells_per_job", 1)
+    if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
+        raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
+    mps = _num(where, config.get("mem_mb_per_sample", DEFAULT_MEM_MB_PER_SAMPLE), "mem_mb_per_sample")
+    if mps <= 0:
+        raise ConfigError(f"{where}: mem_mb_per_sample must be positive")
+    return Plan(name=str(config["name"]), config_file=os.path.abspath(config_file), config_dir=cdir,
+                parts=r.parts, part_display=r.part_display, grippers=r.grippers, sets=sets,
+                samples=samples, seeds=seeds, threads=threads, options=options,
+                keep_intermediates=keep, render=render, verify=verify,
+                cells_per_job=cpj, mem_mb_per_sample=mps, grids=grids, refine=refine,
+                refine_first_fraction=first_fraction, job_size=job_size,
+                threads_given="threads" in config, time_limit_min=tlim,
+                # --config cluster=true arrives as text
+                cluster=str(config.get("cluster", False)).lower() in ("1", "true", "yes"))
 
-    # Parts, grippers and direction sets, by name over all grids: a name used in two grids
-    # must mean the same thing in both (it is one folder of the output).
-    parts, part_display, grippers, sets = {}, {}, {}, {}
 
-    def grid_parts(where, entries):
+class _GridReader:
+    """The grids of a config: parts, grippers and direction sets, by name over all grids. A
+    name used in two grids must mean the same thing in both (it is one folder of the output)."""
+
+    def __init__(self, where, cdir):
+        self.where, self.cdir = where, cdir
+        self.parts, self.part_display, self.grippers, self.sets = {}, {}, {}, {}
+
+    def grids(self, config):
+        """[(part names, gripper names, set names), ...]: `grids: [{parts, grippers,
+        direction_sets}, ...]`, or the top-level keys as one grid."""
+        where = self.where
+        if "grids" in config:
+            for k in GRID_KEYS:
+                if k in config:
+                    raise ConfigError(f"{where}: '{k}' cannot be given together with 'grids' "
+                                      f"(give each grid its own '{k}')")
+            raw_grids = config["grids"]
+            if not isinstance(raw_grids, list) or not raw_grids:
+                raise ConfigError(f"{where}: grids: the grid is empty (no grid)")
+        else:
+            for k in GRID_KEYS:
+                if k not in config:
+                    raise ConfigError(f"{where}: missing key '{k}'")
+            raw_grids = [{k: config[k] for k in GRID_KEYS}]
+        grids = []
+        for i, g in enumerate(raw_grids):
+            w = f"{where}: grids[{i}]" if "grids" in config else where
+            if not isinstance(g, dict):
+                raise ConfigError(f"{w} must be a mapping {{parts:, grippers:, direction_sets:}}")
+            for k in g:
+                if k not in GRID_KEYS:
+                    raise ConfigError(f"{w}: unknown key '{k}'{_near(str(k), GRID_KEYS)}")
+            for k in GRID_KEYS:
+                if k not in g:
+                    raise ConfigError(f"{w}: missing key '{k}'")
+            grids.append((self.grid_parts(w, g["parts"]), self.grid_grippers(w, g["grippers"]),
+                          self.grid_sets(w, g["direction_sets"])))
+        return grids
+
+    def grid_parts(self, where, entries):
         names = []
         for i, entry in enumerate(_as_list(entries)):
             if not isinstance(entry, str) or not entry:
                 raise ConfigError(f"{where}: parts[{i}] must be a file name or a glob")
-            for p in _expand_paths(f"{where}: parts[{i}]", entry, cdir, "part"):
+            for p in _expand_paths(f"{where}: parts[{i}]", entry, self.cdir, "part"):
                 name = _stem(p)
-                if name in parts and parts[name] != p:
+                if name in self.parts and self.parts[name] != p:
                     raise ConfigError(f"{where}: parts[{i}]: two parts are named '{name}' "
-                                      f"({parts[name]} and {p}); rename one")
-                parts[name] = p
-                part_display[name] = os.path.relpath(p, cdir) if not os.path.isabs(entry) else p
+                                      f"({self.parts[name]} and {p}); rename one")
+                self.parts[name] = p
+                self.part_display[name] = os.path.relpath(p, self.cdir) if not os.path.isabs(entry) else p
                 names.append(name)
         if not names:
             raise ConfigError(f"{where}: parts: the grid is empty (no part)")
         return names
 
-    def grid_grippers(where, entries):
+    def grid_grippers(self, where, entries):
         names = []
 
         def add_gripper(i, g):
-            old = grippers.get(g.name)
+            old = self.grippers.get(g.name)
             if g.name in names or (old and (old.path, old.generator, old.args) !=
                                    (g.path, g.generator, g.args)):
                 raise ConfigError(f"{where}: grippers[{i}]: two grippers are named '{g.name}'; "
                                   "give one a `name:`")
-            grippers.setdefault(g.name, g)
+            self.grippers.setdefault(g.name, g)
             names.append(g.name)
 
         for i, entry in enumerate(_as_list(entries)):
-            grid_gripper(where, i, entry, add_gripper)
+            for g in self.gripper_entry(where, i, entry):
+                add_gripper(i, g)
         if not names:
             raise ConfigError(f"{where}: grippers: the grid is empty (no gripper)")
         return names
 
-    def grid_gripper(where, i, entry, add_gripper):
+    def gripper_entry(self, where, i, entry):
+        """The grippers of one entry: the files a name or glob matches, or every combination of
+        a generator's parameter lists."""
         if isinstance(entry, str):
-            for p in _expand_paths(f"{where}: grippers[{i}]", entry, cdir, "gripper"):
-                add_gripper(i, Gripper(name=_stem(p), path=p,
-                                       display=os.path.relpath(p, cdir) if not os.path.isabs(entry) else p))
-            return
+            return [Gripper(name=_stem(p), path=p,
+                            display=os.path.relpath(p, self.cdir) if not os.path.isabs(entry) else p)
+                    for p in _expand_paths(f"{where}: grippers[{i}]", entry, self.cdir, "gripper")]
         if not isinstance(entry, dict) or "generator" not in entry:
             raise ConfigError(f"{where}: grippers[{i}] must be a file name or "
                               "{generator: parallel-jaw|discs, ...}")
@@ -388,28 +452,28 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
                 else:
                     _num(f"{where}: grippers[{i}]", v, k)
             values.append(vs)
-        for combo in itertools.product(*values):
+        combos = list(itertools.product(*values))
+        out = []
+        for combo in combos:
             args, tags = [gen], []
             for k, v in zip(keys, combo):
                 text = v if isinstance(v, str) else number_text(v)
                 args += ["--" + k.replace("_", "-"), text]
                 tags.append(f"{k}{text}".replace(";", "_").replace(",", "_"))
             base = entry.get("name") or "-".join([gen] + tags)
-            name = base if len(list(itertools.product(*values))) == 1 or "name" not in entry \
-                else base + "-" + "-".join(tags)
-            add_gripper(i, Gripper(name=name, generator=gen, args=args,
-                                   display=f"grippers/{name}.wkt"))
+            name = base if len(combos) == 1 or "name" not in entry else base + "-" + "-".join(tags)
+            out.append(Gripper(name=name, generator=gen, args=args, display=f"grippers/{name}.wkt"))
+        return out
 
-    def grid_sets(where, dsets):
+    def grid_sets(self, where, dsets):
         if not isinstance(dsets, list) or not dsets:
             raise ConfigError(f"{where}: direction_sets: the grid is empty (no direction set)")
         names = []
         for i, ds in enumerate(dsets):
-            name = grid_set(where, i, ds, names)
-            names.append(name)
+            names.append(self.grid_set(where, i, ds, names))
         return names
 
-    def grid_set(where, i, ds, names):
+    def grid_set(self, where, i, ds, names):
         w = f"{where}: direction_sets[{i}]"
         if not isinstance(ds, dict):
             raise ConfigError(f"{w} must be a mapping {{name:, mode:, ...}}")
@@ -419,97 +483,73 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
         if name in names:
             raise ConfigError(f"{w}: two direction sets are named '{name}'")
         w = f"{where}: direction_sets[{i}] ('{name}')"
-        old = sets.pop(name, None)
         if mode == "gravity":
-            for k in ds:
-                if k not in ("name", "mode", "direction"):
-                    raise ConfigError(f"{w}: '{k}' does not fit mode gravity (gravity has one "
-                                      "'direction'; use one set per gravity angle)")
-            a = _num(w, ds.get("direction", ebcs.DEFAULTS["direction"]), "direction")
-            sets[name] = DirectionSet(name, mode, [a], ["--mode", "gravity", "--direction", number_text(a)])
+            new = _gravity_set(w, name, ds)
         elif mode == "push":
-            if "direction" in ds:
-                raise ConfigError(f"{w}: 'direction' does not fit mode push (use 'angles', or "
-                                  "'directions', 'angle_limit' and 'center')")
-            if "angles" in ds:
-                for k in ("directions", "angle_limit", "center"):
-                    if k in ds:
-                        raise ConfigError(f"{w}: 'angles' cannot be given together with '{k}'")
-                angles = ds["angles"]
-                if not isinstance(angles, list) or not angles:
-                    raise ConfigError(f"{w}: angles must be a non-empty list of numbers, "
-                                      "e.g. [60, 90, 120]")
-                angles = [_num(w, a, "each angle") for a in angles]
-                if len(set(angles)) != len(angles):
-                    raise ConfigError(f"{w}: angles lists a direction twice")
-                sets[name] = DirectionSet(name, mode, angles, [
-                    "--mode", "push", "--angles", ",".join(number_text(a) for a in angles)])
-            else:
-                m = ds.get("directions", ebcs.DEFAULTS["directions"])
-                if isinstance(m, bool) or not isinstance(m, int) or m < 1:
-                    raise ConfigError(f"{w}: directions must be a whole number >= 1, not {m!r}")
-                lim = _num(w, ds.get("angle_limit", ebcs.DEFAULTS["angle_limit"]), "angle_limit")
-                if not 0 <= lim < 180:
-                    raise ConfigError(f"{w}: angle_limit must be in [0, 180), not {number_text(lim)}")
-                if m > 1 and lim == 0:
-                    raise ConfigError(f"{w}: {m} directions over angle_limit 0 are all the same direction")
-                c = _num(w, ds.get("center", ebcs.DEFAULTS["center"]), "center")
-                sets[name] = DirectionSet(name, mode, push_angles(m, lim, c), [
-                    "--mode", "push", "--directions", str(m), "--angle-limit", number_text(lim),
-                    "--center", number_text(c)])
+            new = _push_set(w, name, ds)
         else:
             raise ConfigError(f"{w}: mode must be gravity or push, not {mode!r}")
-        if old is not None:
-            if (old.mode, old.angles) != (sets[name].mode, sets[name].angles):
-                raise ConfigError(f"{w}: two direction sets are named '{name}' (another grid "
-                                  "has a different one); rename one")
-            sets[name] = old
+        old = self.sets.pop(name, None)
+        if old is not None and (old.mode, old.angles) != (new.mode, new.angles):
+            raise ConfigError(f"{w}: two direction sets are named '{name}' (another grid "
+                              "has a different one); rename one")
+        self.sets[name] = old if old is not None else new
         return name
 
-    # The grids: `grids: [{parts, grippers, direction_sets}, ...]`, or the top-level keys.
-    if "grids" in config:
-        for k in GRID_KEYS:
-            if k in config:
-                raise ConfigError(f"{where}: '{k}' cannot be given together with 'grids' "
-                                  f"(give each grid its own '{k}')")
-        raw_grids = config["grids"]
-        if not isinstance(raw_grids, list) or not raw_grids:
-            raise ConfigError(f"{where}: grids: the grid is empty (no grid)")
-    else:
-        for k in GRID_KEYS:
-            if k not in config:
-                raise ConfigError(f"{where}: missing key '{k}'")
-        raw_grids = [{k: config[k] for k in GRID_KEYS}]
-    grids = []
-    for i, g in enumerate(raw_grids):
-        w = f"{where}: grids[{i}]" if "grids" in config else where
-        if not isinstance(g, dict):
-            raise ConfigError(f"{w} must be a mapping {{parts:, grippers:, direction_sets:}}")
-        for k in g:
-            if k not in GRID_KEYS:
-                raise ConfigError(f"{w}: unknown key '{k}'{_near(str(k), GRID_KEYS)}")
-        for k in GRID_KEYS:
-            if k not in g:
-                raise ConfigError(f"{w}: missing key '{k}'")
-        grids.append((grid_parts(w, g["parts"]), grid_grippers(w, g["grippers"]),
-                      grid_sets(w, g["direction_sets"])))
-    # Config order over all grids (the order a cell's sets are listed in).
-    sets = dict(sorted(sets.items(), key=lambda kv: _first_index(kv[0], grids)))
 
-    def int_list(key, default, minimum):
-        vs = _as_list(config.get(key, default))
-        if not vs:
-            raise ConfigError(f"{where}: {key}: the grid is empty")
-        for v in vs:
-            if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-                raise ConfigError(f"{where}: {key}: {v!r} is not a whole number >= {minimum}")
-        if len(set(vs)) != len(vs):
-            raise ConfigError(f"{where}: {key} lists a value twice")
-        return vs
+def _gravity_set(w, name, ds):
+    for k in ds:
+        if k not in ("name", "mode", "direction"):
+            raise ConfigError(f"{w}: '{k}' does not fit mode gravity (gravity has one "
+                              "'direction'; use one set per gravity angle)")
+    a = _num(w, ds.get("direction", ebcs.DEFAULTS["direction"]), "direction")
+    return DirectionSet(name, "gravity", [a], ["--mode", "gravity", "--direction", number_text(a)])
 
-    samples = int_list("samples", None, 1)
-    seeds = int_list("seeds", [1], 0)
-    threads = int_list("threads", [DEFAULT_THREADS], 1)
+
+def _push_set(w, name, ds):
+    if "direction" in ds:
+        raise ConfigError(f"{w}: 'direction' does not fit mode push (use 'angles', or "
+                          "'directions', 'angle_limit' and 'center')")
+    if "angles" in ds:
+        for k in ("directions", "angle_limit", "center"):
+            if k in ds:
+                raise ConfigError(f"{w}: 'angles' cannot be given together with '{k}'")
+        angles = ds["angles"]
+        if not isinstance(angles, list) or not angles:
+            raise ConfigError(f"{w}: angles must be a non-empty list of numbers, "
+                              "e.g. [60, 90, 120]")
+        angles = [_num(w, a, "each angle") for a in angles]
+        if len(set(angles)) != len(angles):
+            raise ConfigError(f"{w}: angles lists a direction twice")
+        return DirectionSet(name, "push", angles, [
+            "--mode", "push", "--angles", ",".join(number_text(a) for a in angles)])
+    m = ds.get("directions", ebcs.DEFAULTS["directions"])
+    if isinstance(m, bool) or not isinstance(m, int) or m < 1:
+        raise ConfigError(f"{w}: directions must be a whole number >= 1, not {m!r}")
+    lim = _num(w, ds.get("angle_limit", ebcs.DEFAULTS["angle_limit"]), "angle_limit")
+    if not 0 <= lim < 180:
+        raise ConfigError(f"{w}: angle_limit must be in [0, 180), not {number_text(lim)}")
+    if m > 1 and lim == 0:
+        raise ConfigError(f"{w}: {m} directions over angle_limit 0 are all the same direction")
+    c = _num(w, ds.get("center", ebcs.DEFAULTS["center"]), "center")
+    return DirectionSet(name, "push", push_angles(m, lim, c), [
+        "--mode", "push", "--directions", str(m), "--angle-limit", number_text(lim),
+        "--center", number_text(c)])
+
+
+def _int_list(config, where, key, default, minimum):
+    vs = _as_list(config.get(key, default))
+    if not vs:
+        raise ConfigError(f"{where}: {key}: the grid is empty")
+    for v in vs:
+        if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+            raise ConfigError(f"{where}: {key}: {v!r} is not a whole number >= {minimum}")
+    if len(set(vs)) != len(vs):
+        raise ConfigError(f"{where}: {key} lists a value twice")
+    return vs
+
+
+def _job_settings(config, where):
     tlim = config.get("time_limit_min")
     if tlim is not None and (isinstance(tlim, bool) or not isinstance(tlim, int) or tlim < 1):
         raise ConfigError(f"{where}: time_limit_min must be a whole number of minutes >= 1")
@@ -517,7 +557,12 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     if job_size not in JOB_SIZES:
         raise ConfigError(f"{where}: job_size must be one of {', '.join(JOB_SIZES)}, not "
                           f"{job_size!r}{_near(str(job_size), JOB_SIZES)}")
+    return tlim, job_size
 
+
+def _synthesize_options(config, where):
+    """`options:` as (the ebcs-synthesize options a sweep may set, as text; refine rounds;
+    the refine first fraction as text or None)."""
     options = {}
     raw = config.get("options") or {}
     if not isinstance(raw, dict):
@@ -552,54 +597,40 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     if first_fraction is not None and refine == 0:
         raise ConfigError(f"{where}: options.refine-first-fraction needs options.refine >= 1 "
                           "(the sweep samples uniformly otherwise)")
+    return options, refine, first_fraction
 
-    keep = config.get("keep_intermediates", False)
-    if not isinstance(keep, bool):
-        raise ConfigError(f"{where}: keep_intermediates must be true or false")
-    render = config.get("render", True)
-    if not isinstance(render, bool):
-        raise ConfigError(f"{where}: render must be true or false")
+
+def _flag(config, where, key, default):
+    v = config.get(key, default)
+    if not isinstance(v, bool):
+        raise ConfigError(f"{where}: {key} must be true or false")
+    return v
+
+
+def _verify(config, where):
+    """`verify:` as {planner, time_limit, cages}, or None (no ebcs-verify per cell)."""
     verify = config.get("verify", False)
     if verify is True:
         verify = {}
     if verify is False or verify is None:
-        verify = None
-    elif not isinstance(verify, dict):
+        return None
+    if not isinstance(verify, dict):
         raise ConfigError(f"{where}: verify must be true, false or {{planner:, time_limit:, cages:}}")
-    else:
-        for k in verify:
-            if k not in ("planner", "time_limit", "cages"):
-                raise ConfigError(f"{where}: verify.{k} is not a key of verify"
-                                  f"{_near(str(k), ('planner', 'time_limit', 'cages'))}")
-        planner = verify.get("planner", ebcs.DEFAULTS["verify_planner"])
-        if planner not in ebcs.VERIFY_PLANNERS:
-            raise ConfigError(f"{where}: verify.planner '{planner}' is not one of "
-                              f"{', '.join(ebcs.VERIFY_PLANNERS)}")
-        tl = _num(where, verify.get("time_limit", 5), "verify.time_limit")
-        if tl <= 0:
-            raise ConfigError(f"{where}: verify.time_limit must be positive")
-        cages = verify.get("cages", 1)
-        if isinstance(cages, bool) or not isinstance(cages, int) or cages < 0:
-            raise ConfigError(f"{where}: verify.cages must be a whole number >= 0 (0: all)")
-        verify = {"planner": planner, "time_limit": tl, "cages": cages}
-    cpj = config.get("cells_per_job", 1)
-    if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
-        raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
-    mps = config.get("mem_mb_per_sample", DEFAULT_MEM_MB_PER_SAMPLE)
-    mps = _num(where, mps, "mem_mb_per_sample")
-    if mps <= 0:
-        raise ConfigError(f"{where}: mem_mb_per_sample must be positive")
-
-    names = str(config["name"])
-    return Plan(name=names, config_file=os.path.abspath(config_file), config_dir=cdir,
-                parts=parts, part_display=part_display, grippers=grippers, sets=sets,
-                samples=samples, seeds=seeds, threads=threads, options=options,
-                keep_intermediates=keep, render=render, verify=verify, cells_per_job=cpj,
-                mem_mb_per_sample=mps, grids=grids, refine=refine,
-                refine_first_fraction=first_fraction, job_size=job_size,
-                threads_given="threads" in config, time_limit_min=tlim,
-                # --config cluster=true arrives as text
-                cluster=str(config.get("cluster", False)).lower() in ("1", "true", "yes"))
+    for k in verify:
+        if k not in ("planner", "time_limit", "cages"):
+            raise ConfigError(f"{where}: verify.{k} is not a key of verify"
+                              f"{_near(str(k), ('planner', 'time_limit', 'cages'))}")
+    planner = verify.get("planner", ebcs.DEFAULTS["verify_planner"])
+    if planner not in ebcs.VERIFY_PLANNERS:
+        raise ConfigError(f"{where}: verify.planner '{planner}' is not one of "
+                          f"{', '.join(ebcs.VERIFY_PLANNERS)}")
+    tl = _num(where, verify.get("time_limit", 5), "verify.time_limit")
+    if tl <= 0:
+        raise ConfigError(f"{where}: verify.time_limit must be positive")
+    cages = verify.get("cages", 1)
+    if isinstance(cages, bool) or not isinstance(cages, int) or cages < 0:
+        raise ConfigError(f"{where}: verify.cages must be a whole number >= 0 (0: all)")
+    return {"planner": planner, "time_limit": tl, "cages": cages}
 
 
 def _first_index(set_name, grids):
