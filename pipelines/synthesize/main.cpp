@@ -146,21 +146,10 @@ std::vector<ebcs::CellRun> read_cells_file(const std::string& path,
   return cells;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Synthesize energy-bounded caging grasps of a planar part", "ebcs-synthesize"};
-  ebcs::CommonOptions common;
-  ebcs::add_common_options(app, common);
-  // Which options are lengths and which defaults follow the scene (issue 31): a part in
-  // metres and one in millimetres get the same cages, k times the energies.
-  app.footer(app.get_footer() +
-             "\nUnits: lengths (--eps, --theta-scale, --rotation-center, the shapes) are in the "
-             "input files' units; energies (--min-energy, escape energies) are force x length. "
-             "Left out, --eps, --theta-scale and --min-energy are relative to the scene (rho, "
-             "the pose box), recorded in summary.json (parameters.relative_defaults).");
-  ebcs::SynthesizeOptions o;
-  std::vector<double> rotation_center;
+// The run's options: inputs, output, sampling, refinement, directions, the field, carving and
+// persistence (into `o`; "x,y" of --rotation-center into `rotation_center`).
+DirectionOptions add_run_options(CLI::App& app, ebcs::SynthesizeOptions& o,
+                                 std::vector<double>& rotation_center) {
   // Paths from a --config file are relative to its folder (ebcs::path_option).
   ebcs::path_option(app, app.add_option("--part,-p", o.part_file,
                                         "Part: WKT polygon/multipolygon or OBJ/OFF/STL mesh"))
@@ -191,7 +180,7 @@ int main(int argc, char** argv) {
                                "With --refine: seconds for the rounds (0: no limit)")
                     ->capture_default_str(),
                 NumberRange::at_least(0));
-  const DirectionOptions direction_options = add_direction_options(app, o);
+  DirectionOptions directions = add_direction_options(app, o);
   number_option(app.add_option("--force-bound,-F", o.force_bound, "Force bound F of P = F d.(x, y)")
                     ->capture_default_str(),
                 NumberRange::above(0));
@@ -212,54 +201,63 @@ int main(int argc, char** argv) {
   app.add_flag("--force", o.force,
                "Redo every stage even if its file matches, and run even if the memory estimate "
                "for --samples exceeds the available memory");
+  return directions;
+}
+
+// How the run treats its folder (what is written, a second writer) and what follows the run.
+struct FolderAndAfter {
   bool no_filtration_files = false;
-  app.add_flag("--no-filtration-files", no_filtration_files,
-               "Write no filtration-k.h5 for the directions computed (cages are enough for a "
-               "rerun to reuse a direction); an earlier one for such a direction is removed");
   std::string lock_mode = "wait";
-  app.add_option("--lock", lock_mode,
-                 "When another run is writing --out: wait for it, or fail naming its pid")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"wait", "fail"}));
   bool verify = false;
   ebcs::VerifyOptions vo;
-  app.add_flag("--verify", verify,
-               "Prove an upper bound per cage by a checked escape path (ebcs-verify) afterwards; "
-               "exit 4 if one breaks a lower bound");
-  CLI::Option* verify_planner =
-      app.add_option("--verify-planner", vo.planner, "With --verify: the planner")
-          ->capture_default_str()
-          ->check(CLI::IsMember(ebcs::verify_planner_names()));
-  CLI::Option* verify_time = number_option(
-      app.add_option("--verify-time-limit", vo.time_limit, "With --verify: seconds per cage")
-          ->capture_default_str(),
-      NumberRange::above(0));
-  CLI::Option* verify_cages =
-      number_option(app.add_option("--verify-cages", vo.cages,
-                                   "With --verify: the first N cages of each direction (0: all)")
-                        ->capture_default_str(),
-                    NumberRange::at_least(0).integer());
+  CLI::Option *verify_planner = nullptr, *verify_time = nullptr, *verify_cages = nullptr;
   bool render = false;
   int render_top = 3;
-  app.add_flag("--render", render, "Draw the cages and write report.html (ebcs-render) afterwards");
-  CLI::Option* render_top_option =
-      number_option(app.add_option("--render-top", render_top,
-                                   "With --render: cages drawn per direction (-1: all)")
-                        ->capture_default_str(),
-                    NumberRange::at_least(-1).integer());
+  CLI::Option* render_top_option = nullptr;
   std::string cells_file;
-  ebcs::path_option(
-      app, app.add_option("--cells", cells_file,
-                          "Several direction sets from one complex: a JSON file of cells "
-                          "{\"cells\": [{\"out\": DIR, \"args\": [direction options]}]}, each "
-                          "written as its own summary.json and cages.csv (uniform sampling; "
-                          "--out holds the shared stage files and cells.json)"));
-  bool broken = false;
-  const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
-    o.quiet = common.quiet;
-    o.lock = ebcs::parse_lock_mode(lock_mode);
-    o.filtration_files = !no_filtration_files;
-    o.keep_lock = true;  // held through --verify and --render, released at exit
+
+  void add(CLI::App& app) {
+    using ebcs::number_option;
+    using ebcs::NumberRange;
+    app.add_flag("--no-filtration-files", no_filtration_files,
+                 "Write no filtration-k.h5 for the directions computed (cages are enough for a "
+                 "rerun to reuse a direction); an earlier one for such a direction is removed");
+    app.add_option("--lock", lock_mode,
+                   "When another run is writing --out: wait for it, or fail naming its pid")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"wait", "fail"}));
+    app.add_flag("--verify", verify,
+                 "Prove an upper bound per cage by a checked escape path (ebcs-verify) afterwards; "
+                 "exit 4 if one breaks a lower bound");
+    verify_planner =
+        app.add_option("--verify-planner", vo.planner, "With --verify: the planner")
+            ->capture_default_str()
+            ->check(CLI::IsMember(ebcs::verify_planner_names()));
+    verify_time = number_option(
+        app.add_option("--verify-time-limit", vo.time_limit, "With --verify: seconds per cage")
+            ->capture_default_str(),
+        NumberRange::above(0));
+    verify_cages =
+        number_option(app.add_option("--verify-cages", vo.cages,
+                                     "With --verify: the first N cages of each direction (0: all)")
+                          ->capture_default_str(),
+                      NumberRange::at_least(0).integer());
+    app.add_flag("--render", render, "Draw the cages and write report.html (ebcs-render) afterwards");
+    render_top_option =
+        number_option(app.add_option("--render-top", render_top,
+                                     "With --render: cages drawn per direction (-1: all)")
+                          ->capture_default_str(),
+                      NumberRange::at_least(-1).integer());
+    ebcs::path_option(
+        app, app.add_option("--cells", cells_file,
+                            "Several direction sets from one complex: a JSON file of cells "
+                            "{\"cells\": [{\"out\": DIR, \"args\": [direction options]}]}, each "
+                            "written as its own summary.json and cages.csv (uniform sampling; "
+                            "--out holds the shared stage files and cells.json)"));
+  }
+
+  // The combinations that make no sense, refused before anything is read or written.
+  void check() const {
     if (no_filtration_files && render)
       throw ebcs::UsageError(
           "--no-filtration-files cannot go with --render: the pictures of a cage's void read "
@@ -268,36 +266,70 @@ int main(int argc, char** argv) {
       throw ebcs::UsageError("--render-top needs --render (it says how many cages to draw)");
     for (const CLI::Option* opt : {verify_planner, verify_time, verify_cages})
       if (opt->count() > 0 && !verify) throw ebcs::UsageError(opt->get_name() + " needs --verify");
+  }
+};
+
+// --verify and --render on the run folder just written; true if a bound broke (exit 4).
+bool after_run(const ebcs::SynthesizeOptions& o, FolderAndAfter& f, bool quiet) {
+  bool broken = false;
+  if (f.verify) {
+    f.vo.run_dir = o.out_dir;
+    f.vo.quiet = quiet;
+    ebcs::VerifyResult v = ebcs::run_verify(f.vo);
+    ebcs::merge_verify_into_run(o.out_dir, v);
+    std::cout << ebcs::verify_table(v);
+    for (const std::string& m : v.broken) std::cerr << "ebcs-synthesize: " << m << "\n";
+    broken = !v.broken.empty();
+  }
+  if (f.render) render_run(o.out_dir, f.render_top, quiet);
+  return broken;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Synthesize energy-bounded caging grasps of a planar part", "ebcs-synthesize"};
+  ebcs::CommonOptions common;
+  ebcs::add_common_options(app, common);
+  // Which options are lengths and which defaults follow the scene (issue 31): a part in
+  // metres and one in millimetres get the same cages, k times the energies.
+  app.footer(app.get_footer() +
+             "\nUnits: lengths (--eps, --theta-scale, --rotation-center, the shapes) are in the "
+             "input files' units; energies (--min-energy, escape energies) are force x length. "
+             "Left out, --eps, --theta-scale and --min-energy are relative to the scene (rho, "
+             "the pose box), recorded in summary.json (parameters.relative_defaults).");
+  ebcs::SynthesizeOptions o;
+  std::vector<double> rotation_center;
+  const DirectionOptions direction_options = add_run_options(app, o, rotation_center);
+  FolderAndAfter f;
+  f.add(app);
+  bool broken = false;
+  const int rc = ebcs::run_cli(app, common, argc, argv, [&] {
+    f.check();
+    o.quiet = common.quiet;
+    o.lock = ebcs::parse_lock_mode(f.lock_mode);
+    o.filtration_files = !f.no_filtration_files;
+    o.keep_lock = true;  // held through --verify and --render, released at exit
     if (rotation_center.size() == 2)
       o.rotation_center = ebcs::Vec2{rotation_center[0], rotation_center[1]};
     // Given on the command line or in the config file: validate_options refuses the ones
     // that do not fit the mode, before anything is read or written.
     direction_options.record_given(o);
-    if (!cells_file.empty()) {
+    if (!f.cells_file.empty()) {
       if (direction_options.any_given())
         throw ebcs::UsageError(
             "--cells gives each cell its directions; --mode, --direction, --directions, "
             "--angle-limit, --center and --angles cannot be given with it");
-      if (verify || render)
+      if (f.verify || f.render)
         throw ebcs::UsageError("--verify and --render work on one run folder, not with --cells");
-      const ebcs::CellsResult r =
-          ebcs::run_synthesis_cells(o, read_cells_file(cells_file, o));
+      const ebcs::CellsResult r = ebcs::run_synthesis_cells(o, read_cells_file(f.cells_file, o));
       std::cout << ebcs::cells_table(r);
       return;
     }
     ebcs::SynthesizeResult r = ebcs::run_synthesis(o);
     std::cout << ebcs::cage_table(r, o.top);  // the results: on stdout, --quiet or not
     ebcs::note(common.quiet, "results in " + o.out_dir + "/summary.json and cages.csv");
-    if (verify) {
-      vo.run_dir = o.out_dir;
-      vo.quiet = common.quiet;
-      ebcs::VerifyResult v = ebcs::run_verify(vo);
-      ebcs::merge_verify_into_run(o.out_dir, v);
-      std::cout << ebcs::verify_table(v);
-      for (const std::string& m : v.broken) std::cerr << "ebcs-synthesize: " << m << "\n";
-      broken = !v.broken.empty();
-    }
-    if (render) render_run(o.out_dir, render_top, common.quiet);
+    broken = after_run(o, f, common.quiet);
   });
   // A checked escape path below a printed lower bound: exit 4 (docs/formats.md, ebcs-verify).
   if (rc == 0 && broken) return ebcs::kExitBrokenBound;
