@@ -298,6 +298,182 @@ class Carver {
 
 }  // namespace
 
+namespace {
+
+// The search of one direction's cages for their escape passages (carve_escape_passages): the
+// state one cage's search keeps (the tetrahedra it visited and at what level, the regions
+// found closed, the queue of triangles by value) and the steps it takes.
+class EscapeSearch {
+ public:
+  EscapeSearch(const Complex& c, Filtration& f, const std::vector<double>& escape, Carver& carver,
+               const CarveOptions& o, CarveReport& report)
+      : c_(c),
+        f_(f),
+        escape_(escape),
+        carver_(carver),
+        o_(o),
+        report_(report),
+        visited_(c.num_tetrahedra(), 0),
+        reach_(c.num_tetrahedra(), -kInf),
+        closed_(c.num_tetrahedra(), -kInf) {}
+
+  // From the cage's tetrahedron, the lowest triangles first, up to where its component joins
+  // the outside: carves the passages at or above its escape level.
+  void carve_cage(const Cage& cage);
+
+ private:
+  // (value quantized to the tolerance, triangle, value): values that differ by rounding only
+  // are popped by index.
+  using Entry = std::tuple<double, int32_t, double>;
+  Entry entry(double v, int32_t tr) const { return Entry{near_tie_key(v, carver_.tolerance()), tr, v}; }
+  void visit(int32_t t, double at);
+  void restart(const Cage& cage);
+  bool cut_ways(int32_t from, int32_t goal, double below, int ways, int64_t& used,
+                const std::vector<uint8_t>* within = nullptr);
+  void clear();
+
+  const Complex& c_;
+  Filtration& f_;
+  const std::vector<double>& escape_;
+  Carver& carver_;
+  const CarveOptions& o_;
+  CarveReport& report_;
+  std::vector<uint8_t> visited_;
+  // reach_[t]: for a visited t, the highest triangle value on the search's way to it from the
+  // cage (the level at which that way lets the cage's component reach t).
+  std::vector<double> reach_;
+  // closed_[t]: t has no way out through triangles below this (-inf: not known).
+  std::vector<double> closed_;
+  std::vector<int32_t> visited_list_, closed_list_, reached_;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
+  int64_t way_budget_ = 0;
+};
+
+void EscapeSearch::visit(int32_t t, double at) {
+  visited_[size_t(t)] = 1;
+  reach_[size_t(t)] = at;
+  visited_list_.push_back(t);
+  for (const int32_t tr : c_.tetrahedron_triangles[size_t(t)])
+    queue_.push(entry(f_.value[2][size_t(tr)], tr));
+}
+
+void EscapeSearch::restart(const Cage& cage) {
+  for (const int32_t t : visited_list_) visited_[size_t(t)] = 0, reach_[size_t(t)] = -kInf;
+  visited_list_.clear();
+  queue_ = decltype(queue_)();
+  visit(cage.tetrahedron, -kInf);
+}
+
+void EscapeSearch::clear() {
+  for (const int32_t t : visited_list_) visited_[size_t(t)] = 0, reach_[size_t(t)] = -kInf;
+  visited_list_.clear();
+  for (const int32_t t : closed_list_) closed_[size_t(t)] = -kInf;
+  closed_list_.clear();
+}
+
+// Cutting ways: the shortest way from tetrahedron `from` to `goal` through triangles of value
+// below `below` (a breadth-first search of the dual graph) is carved, triangle by triangle; if
+// that lifts one of them to `below` or more the way is cut, and the next is tried. Returns true
+// if no such way is left. Walls of Z that the samples' balls do not seal are crossed by such
+// ways below the level, where the bottleneck search alone never carves (the simplex certificate
+// can seal them). The searches for ways share one budget of visited tetrahedra per cage, so
+// that their cost stays bounded whatever the complex (a search past it counts as a way that
+// stands); `reached_` gets the tetrahedra reachable from `from` when none is left.
+bool EscapeSearch::cut_ways(int32_t from, int32_t goal, double below, int ways, int64_t& used,
+                            const std::vector<uint8_t>* within) {
+  for (int way = 0; way < ways; ++way) {
+    const int64_t limit = std::min(o_.tetrahedra_per_cage, way_budget_);
+    if (limit <= 0) return false;
+    size_t seen = 0;
+    const std::vector<int32_t> path =
+        way_to(c_, f_, from, goal, below, size_t(limit), reached_, seen, within);
+    way_budget_ -= int64_t(seen);
+    report_.way_tetrahedra += int64_t(seen);
+    if (path.empty()) return true;
+    if (path[0] < 0) return false;  // the search's limit: take it as open
+    bool cut = false;
+    for (const int32_t tr : path) {
+      if (carver_.free_probe(size_t(tr)) < below) continue;  // carving cannot cut it here
+      if (used >= o_.carves_per_cage) return false;
+      ++used;
+      // Again while it rises: each carve lifts the edges that cap it then.
+      while (carver_.carve_triangle_and_edges(size_t(tr)) && f_.value[2][size_t(tr)] < below) {
+      }
+      if (f_.value[2][size_t(tr)] >= below) {
+        cut = true;
+        break;
+      }
+    }
+    if (!cut) return false;  // a way that carving keeps
+  }
+  return false;
+}
+
+void EscapeSearch::carve_cage(const Cage& cage) {
+  const double level = cage.escape_level;
+  way_budget_ = o_.way_tetrahedra_per_cage;
+  restart(cage);
+  int64_t carves = 0;
+  int restarts = 0;
+  while (!queue_.empty()) {
+    const auto [key, tr, v] = queue_.top();
+    queue_.pop();
+    const double now = f_.value[2][size_t(tr)];
+    if (v != now) {  // raised since it was queued (values only rise)
+      queue_.push(entry(now, tr));
+      continue;
+    }
+    const int32_t a = c_.triangle_cofaces[size_t(tr)][0], b = c_.triangle_cofaces[size_t(tr)][1];
+    const bool in_a = a != kOutside && visited_[size_t(a)];
+    const bool in_b = b != kOutside && visited_[size_t(b)];
+    if (in_a && in_b) continue;
+    if (v >= level - carver_.tolerance() && v != kInf && carves < o_.carves_per_cage) {
+      ++carves;
+      if (carver_.carve_triangle_and_edges(size_t(tr))) {
+        queue_.push(entry(f_.value[2][size_t(tr)], tr));
+        continue;
+      }
+    }
+    const int32_t next = in_a ? b : a, here = in_a ? a : b;
+    const double crossing = std::max(level, v);
+    // Where the search ends: the outside, or a region that joined the outside below the level
+    // (by more than rounding), before carving, whose ways out below the level of this crossing
+    // (a way below that one leaves the cage's escape at it) carving cannot all cut. (If it
+    // cuts them all, the region is closed, and the search goes on through it.)
+    bool end = next == kOutside;
+    if (!end && escape_[size_t(next)] < level - carver_.tolerance() &&
+        closed_[size_t(next)] < crossing) {
+      if (cut_ways(next, kOutside, crossing - carver_.tolerance(), o_.ways_per_region, carves)) {
+        for (const int32_t t : reached_) closed_[size_t(t)] = crossing, closed_list_.push_back(t);
+      } else {
+        end = true;
+      }
+    }
+    // Ways in: the cage's component reaches `here` (the tetrahedron this side of the crossing)
+    // at `route`, through the triangles on the search's way to it or any other way below that.
+    // Walls of Z may separate the two inside the component as well: if carving cuts every way
+    // in below the route's level, this crossing no longer bounds the escape there, and the
+    // search starts again from the cage (with the raised values).
+    if (end) {
+      const double route = std::max(reach_[size_t(here)], v);
+      if (restarts < o_.restarts_per_cage && here != cage.tetrahedron && route != kInf &&
+          cut_ways(here, cage.tetrahedron, route + carver_.tolerance(), o_.ways_in_per_restart,
+                   carves, &visited_)) {
+        ++restarts;
+        ++report_.restarts;
+        restart(cage);
+        continue;
+      }
+      break;
+    }
+    if (v == kInf || visited_list_.size() >= size_t(o_.tetrahedra_per_cage)) break;
+    visit(next, std::max(reach_[size_t(here)], v));
+  }
+  clear();
+}
+
+}  // namespace
+
 CarveReport carve_escape_passages(const Complex& c, Filtration& f, const CollisionChecker& checker,
                                   const RadiusRule& rule, const CarveOptions& o) {
   CarveReport report;
@@ -307,21 +483,8 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;
   const DirectionCages found = extract_cages(c, f, pr, checker, co);
-  const std::vector<double>& escape = pr.voids.escape_level;
-
   Carver carver(c, f, checker, rule, o, report);
-  std::vector<uint8_t> visited(c.num_tetrahedra(), 0);
-  // reach[t]: for a visited t, the highest triangle value on the search's way to it from the
-  // cage (the level at which that way lets the cage's component reach t).
-  std::vector<double> reach(c.num_tetrahedra(), -kInf);
-  // closed[t]: t has no way out through triangles below this (-inf: not known).
-  std::vector<double> closed(c.num_tetrahedra(), -kInf);
-  std::vector<int32_t> visited_list, closed_list, reached;
-  // (value quantized to the tolerance, triangle, value): values that differ by rounding only
-  // are popped by index.
-  using Entry = std::tuple<double, int32_t, double>;
-  const double q = carver.tolerance();
-  auto entry = [q](double v, int32_t tr) { return Entry{near_tie_key(v, q), tr, v}; };
+  EscapeSearch search(c, f, pr.voids.escape_level, carver, o, report);
   for (const Cage& cage : found.cages) {
     if (report.cages >= o.cages) break;
     if (!std::isfinite(cage.escape_level) || cage.tetrahedron < 0) continue;
@@ -330,121 +493,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
     // on whichever the rounding ranks first.
     if (!(cage.escape_energy > carver.tolerance())) continue;
     ++report.cages;
-    const double level = cage.escape_level;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-    auto visit = [&](int32_t t, double at) {
-      visited[size_t(t)] = 1;
-      reach[size_t(t)] = at;
-      visited_list.push_back(t);
-      for (const int32_t tr : c.tetrahedron_triangles[size_t(t)])
-        queue.push(entry(f.value[2][size_t(tr)], tr));
-    };
-    auto restart = [&] {
-      for (const int32_t t : visited_list) visited[size_t(t)] = 0, reach[size_t(t)] = -kInf;
-      visited_list.clear();
-      queue = decltype(queue)();
-      visit(cage.tetrahedron, -kInf);
-    };
-    restart();
-    int64_t carves = 0;
-    // Cutting ways: the shortest way from tetrahedron `from` to `goal` through triangles of
-    // value below `below` (a breadth-first search of the dual graph) is carved, triangle by
-    // triangle; if that lifts one of them to `below` or more the way is cut, and the next is
-    // tried. Returns true if no such way is left. Walls of Z that the samples' balls do not
-    // seal are crossed by such ways below the level, where the bottleneck search alone never
-    // carves (the simplex certificate can seal them). The searches for ways share one budget
-    // of visited tetrahedra per cage, so that their cost stays bounded whatever the complex
-    // (a search past it counts as a way that stands); `reached` gets the tetrahedra reachable
-    // from `from` when none is left.
-    int64_t way_budget = o.way_tetrahedra_per_cage;
-    auto cut_ways = [&](int32_t from, int32_t goal, double below, int ways, int64_t& used,
-                        const std::vector<uint8_t>* within = nullptr) {
-      for (int way = 0; way < ways; ++way) {
-        const int64_t limit = std::min(o.tetrahedra_per_cage, way_budget);
-        if (limit <= 0) return false;
-        size_t seen = 0;
-        const std::vector<int32_t> path =
-            way_to(c, f, from, goal, below, size_t(limit), reached, seen, within);
-        way_budget -= int64_t(seen);
-        report.way_tetrahedra += int64_t(seen);
-        if (path.empty()) return true;
-        if (path[0] < 0) return false;  // the search's limit: take it as open
-        bool cut = false;
-        for (const int32_t tr : path) {
-          if (carver.free_probe(size_t(tr)) < below) continue;  // carving cannot cut it here
-          if (used >= o.carves_per_cage) return false;
-          ++used;
-          // Again while it rises: each carve lifts the edges that cap it then.
-          while (carver.carve_triangle_and_edges(size_t(tr)) && f.value[2][size_t(tr)] < below) {
-          }
-          if (f.value[2][size_t(tr)] >= below) {
-            cut = true;
-            break;
-          }
-        }
-        if (!cut) return false;  // a way that carving keeps
-      }
-      return false;
-    };
-    int restarts = 0;
-    while (!queue.empty()) {
-      const auto [key, tr, v] = queue.top();
-      queue.pop();
-      const double now = f.value[2][size_t(tr)];
-      if (v != now) {  // raised since it was queued (values only rise)
-        queue.push(entry(now, tr));
-        continue;
-      }
-      const int32_t a = c.triangle_cofaces[size_t(tr)][0], b = c.triangle_cofaces[size_t(tr)][1];
-      const bool in_a = a != kOutside && visited[size_t(a)];
-      const bool in_b = b != kOutside && visited[size_t(b)];
-      if (in_a && in_b) continue;
-      if (v >= level - carver.tolerance() && v != kInf && carves < o.carves_per_cage) {
-        ++carves;
-        if (carver.carve_triangle_and_edges(size_t(tr))) {
-          queue.push(entry(f.value[2][size_t(tr)], tr));
-          continue;
-        }
-      }
-      const int32_t next = in_a ? b : a, here = in_a ? a : b;
-      const double crossing = std::max(level, v);
-      // Where the search ends: the outside, or a region that joined the outside below the
-      // level (by more than rounding), before carving, whose ways out below the level of this
-      // crossing (a way below that one leaves the cage's escape at it) carving cannot all
-      // cut. (If it cuts them all, the region is closed, and the search goes on through it.)
-      bool end = next == kOutside;
-      if (!end && escape[size_t(next)] < level - carver.tolerance() &&
-          closed[size_t(next)] < crossing) {
-        if (cut_ways(next, kOutside, crossing - carver.tolerance(), o.ways_per_region, carves)) {
-          for (const int32_t t : reached) closed[size_t(t)] = crossing, closed_list.push_back(t);
-        } else {
-          end = true;
-        }
-      }
-      // Ways in: the cage's component reaches `here` (the tetrahedron this side of the
-      // crossing) at `route`, through the triangles on the search's way to it or any other
-      // way below that. Walls of Z may separate the two inside the component as well: if
-      // carving cuts every way in below the route's level, this crossing no longer bounds the
-      // escape there, and the search starts again from the cage (with the raised values).
-      if (end) {
-        const double route = std::max(reach[size_t(here)], v);
-        if (restarts < o.restarts_per_cage && here != cage.tetrahedron && route != kInf &&
-            cut_ways(here, cage.tetrahedron, route + carver.tolerance(), o.ways_in_per_restart,
-                     carves, &visited)) {
-          ++restarts;
-          ++report.restarts;
-          restart();
-          continue;
-        }
-        break;
-      }
-      if (v == kInf || visited_list.size() >= size_t(o.tetrahedra_per_cage)) break;
-      visit(next, std::max(reach[size_t(here)], v));
-    }
-    for (const int32_t t : visited_list) visited[size_t(t)] = 0, reach[size_t(t)] = -kInf;
-    visited_list.clear();
-    for (const int32_t t : closed_list) closed[size_t(t)] = -kInf;
-    closed_list.clear();
+    search.carve_cage(cage);
   }
   const std::vector<int64_t> changed = carver.changed();
   report.simplices = int64_t(changed.size());
