@@ -19,18 +19,19 @@ def summary_without_run_details(s):
     return {k: v for k, v in s.items() if k not in RUN_DEPENDENT}
 
 
-@pytest.mark.parametrize("cli_args,kwargs", [
-    ([], {}),
-    (["--mode", "push", "--directions", "3", "--angle-limit", "30"],
+@pytest.mark.parametrize("samples,cli_args,kwargs", [
+    (SMALL, [], {}),
+    (SMALL, ["--mode", "push", "--directions", "3", "--angle-limit", "30"],
      {"mode": "push", "directions": 3, "angle_limit": 30}),
-    (["--refine", "0", "--min-energy", "0.2", "--carve-cages", "1"],
+    (8000, ["--refine", "0", "--min-energy", "0.2", "--carve-cages", "1"],
      {"refine": 0, "min_energy": 0.2, "carve_cages": 1}),
 ])
-def test_same_files_as_the_cli(tmp_path, cli_args, kwargs):
+def test_same_files_as_the_cli(tmp_path, samples, cli_args, kwargs):
     cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
-    run_cli("--part", PART, "--gripper", GRIPPER, "--samples", SMALL, "--seed", 3,
+    run_cli("--part", PART, "--gripper", GRIPPER, "--samples", samples, "--seed", 3,
             "--threads", 1, "--out", cli_dir, "--quiet", *cli_args)
-    r = ebcs.synthesize(PART, GRIPPER, samples=SMALL, seed=3, threads=1, out=py_dir, **kwargs)
+    r = ebcs.synthesize(PART, GRIPPER, samples=samples, seed=3, threads=1, out=py_dir, **kwargs)
+    assert r.cages, "a case with cages compares more than the header"
     assert (py_dir / "cages.csv").read_bytes() == (cli_dir / "cages.csv").read_bytes()
     assert r.csv == (cli_dir / "cages.csv").read_text()
     a = json.loads((cli_dir / "summary.json").read_text())
