@@ -14,27 +14,12 @@
 #include "common/io/samples_file.h"
 #include "common/io/verify_file.h"
 #include "pipelines/python/bindings.h"
+#include "pipelines/python/records.h"
 
 namespace py = pybind11;
 
 namespace ebcs::python {
 namespace {
-
-template <class T>
-py::array_t<T> vector_array(const std::vector<T>& v) {
-  py::array_t<T> a{py::ssize_t(v.size())};
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-template <class T, size_t N>
-py::array_t<T> rows_array(const std::vector<std::array<T, N>>& v) {
-  py::array_t<T> a({py::ssize_t(v.size()), py::ssize_t(N)});
-  T* out = a.mutable_data();
-  for (const auto& row : v)
-    for (size_t k = 0; k < N; ++k) *out++ = row[k];
-  return a;
-}
 
 py::dict geometry_dict(const EmbeddedGeometry& g) {
   py::dict d;
@@ -133,49 +118,7 @@ py::dict cages_dict(const CagesFile& f) {
   d["format"] = kCagesFormat;
   d["version"] = kCagesFormatVersion;
   py::list dirs;
-  for (const DirectionCages& x : f.directions) {
-    py::dict e;
-    e["angle_deg"] = x.angle_deg;
-    e["force"] = x.force;
-    std::vector<double> birth, death;
-    std::vector<uint8_t> status;
-    std::vector<int32_t> birth_triangle, death_tetrahedron;
-    for (size_t i = 0; i < x.pairs.size(); ++i) {
-      birth.push_back(x.pairs[i].birth);
-      death.push_back(x.pairs[i].death);
-      birth_triangle.push_back(x.pairs[i].birth_triangle);
-      death_tetrahedron.push_back(x.pairs[i].death_tetrahedron);
-      status.push_back(uint8_t(x.status[i]));
-    }
-    e["birth"] = vector_array(birth);
-    e["death"] = vector_array(death);
-    e["birth_triangle"] = vector_array(birth_triangle);
-    e["death_tetrahedron"] = vector_array(death_tetrahedron);
-    e["status"] = vector_array(status);
-    e["zero_persistence_pairs"] = x.zero_persistence_pairs;
-    e["pruned_cages"] = x.pruned_cages;
-    e["best_pruned_energy"] = x.best_pruned_energy;
-    py::list cages;
-    for (const Cage& c : x.cages) {
-      py::dict r;
-      r["pair"] = c.pair;
-      r["tetrahedron"] = c.tetrahedron;
-      r["escape_event"] = c.escape_event;
-      r["x"] = c.pose.x;
-      r["y"] = c.pose.y;
-      r["theta_deg"] = c.pose.theta * 180.0 / M_PI;
-      r["potential"] = c.potential;
-      r["escape_level"] = c.escape_level;
-      r["escape_energy"] = c.escape_energy;
-      r["paper_energy"] = c.paper_energy;
-      r["void_tetrahedra"] = c.void_tetrahedra;
-      r["void_volume"] = c.void_volume;
-      r["reachable"] = c.reachable;
-      cages.append(r);
-    }
-    e["cages"] = cages;
-    dirs.append(e);
-  }
+  for (const DirectionCages& x : f.directions) dirs.append(direction_cages_dict(x));
   d["directions"] = dirs;
   d["parameters"] = f.parameters;
   d["filtration_content_sha256"] = f.filtration_content_sha256;
@@ -191,35 +134,7 @@ py::dict verify_dict(const VerifyFile& f) {
   d["format"] = kVerifyFormat;
   d["version"] = kVerifyFormatVersion;
   py::list dirs;
-  for (const VerifiedDirection& x : f.directions) {
-    py::dict e;
-    e["angle_deg"] = x.angle_deg;
-    e["force"] = x.force;
-    e["cages_file"] = x.cages_file;
-    py::list cages;
-    for (const VerifiedCage& c : x.cages) {
-      py::dict r;
-      r["cage_index"] = c.cage_index;
-      r["x"] = c.pose.x;
-      r["y"] = c.pose.y;
-      r["theta_deg"] = c.pose.theta * 180.0 / M_PI;
-      r["potential"] = c.potential;
-      r["escape_energy"] = c.escape_energy;
-      r["found"] = c.found;
-      r["escape_level_upper"] = c.escape_level_upper;
-      r["escape_energy_upper"] = c.escape_energy_upper;
-      r["broken"] = c.broken;
-      r["seconds"] = c.seconds;
-      r["planner"] = c.planner;
-      std::vector<std::array<double, 3>> path;
-      for (const Pose& p : c.path) path.push_back({p.x, p.y, p.theta});
-      r["path"] = rows_array(path);
-      r["path_length"] = c.path_length;
-      cages.append(r);
-    }
-    e["cages"] = cages;
-    dirs.append(e);
-  }
+  for (const VerifiedDirection& x : f.directions) dirs.append(verified_direction_dict(x));
   d["directions"] = dirs;
   d["parameters"] = f.parameters;
   d["tolerance"] = f.tolerance;

@@ -13,6 +13,7 @@
 #include "common/util/json_number.h"
 #include "pipelines/python/bindings.h"
 #include "pipelines/python/observer.h"
+#include "pipelines/python/records.h"
 #include "pipelines/synthesize/summary.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "pipelines/verify/verify.h"
@@ -133,46 +134,6 @@ SynthesizeOptions options_from(const std::string& part, const std::string& gripp
   return o;
 }
 
-py::dict cage_dict(const Cage& c) {
-  py::dict d;
-  d["x"] = c.pose.x;
-  d["y"] = c.pose.y;
-  d["theta_deg"] = c.pose.theta * 180.0 / M_PI;
-  d["escape_energy"] = c.escape_energy;
-  d["paper_energy"] = c.paper_energy;
-  d["void_tetrahedra"] = c.void_tetrahedra;
-  d["void_volume"] = c.void_volume;
-  d["potential"] = c.potential;
-  d["reachable"] = c.reachable;
-  d["escape_level"] = c.escape_level;
-  d["pair"] = c.pair;
-  return d;
-}
-
-py::dict direction_dict(const DirectionCages& d) {
-  py::dict out;
-  out["angle_deg"] = d.angle_deg;
-  out["force"] = d.force;
-  py::list cages;
-  for (const Cage& c : d.cages) cages.append(cage_dict(c));
-  out["cages"] = cages;
-  const size_t n = d.pairs.size();
-  py::array_t<double> birth{py::ssize_t(n)}, death{py::ssize_t(n)};
-  py::array_t<uint8_t> status{py::ssize_t(n)};
-  for (size_t i = 0; i < n; ++i) {
-    birth.mutable_at(py::ssize_t(i)) = d.pairs[i].birth;
-    death.mutable_at(py::ssize_t(i)) = d.pairs[i].death;
-    status.mutable_at(py::ssize_t(i)) = uint8_t(d.status[i]);
-  }
-  out["birth"] = birth;
-  out["death"] = death;
-  out["status"] = status;
-  out["zero_persistence_pairs"] = d.zero_persistence_pairs;
-  out["pruned_cages"] = d.pruned_cages;
-  out["best_pruned_energy"] = d.best_pruned_energy;
-  return out;
-}
-
 py::dict result_dict(const SynthesizeResult& r) {
   py::dict out;
   out["out_dir"] = r.out_dir;
@@ -180,7 +141,7 @@ py::dict result_dict(const SynthesizeResult& r) {
   out["cages_csv"] = cages_csv(r);
   out["table"] = cage_table(r, 5);
   py::list directions;
-  for (const DirectionCages& d : r.cages.directions) directions.append(direction_dict(d));
+  for (const DirectionCages& d : r.cages.directions) directions.append(direction_cages_dict(d));
   out["directions"] = directions;
   out["ranking"] = r.ranking;
   out["warnings"] = r.warnings;
@@ -233,31 +194,8 @@ void register_synthesis(py::module_& m) {
           });
           py::dict out;
           py::list directions;
-          for (const VerifiedDirection& d : v.file.directions) {
-            py::dict dd;
-            dd["angle_deg"] = d.angle_deg;
-            dd["cages_file"] = d.cages_file;
-            py::list rows;
-            for (const VerifiedCage& c : d.cages) {
-              py::dict row;
-              row["cage_index"] = c.cage_index;
-              row["x"] = c.pose.x;
-              row["y"] = c.pose.y;
-              row["theta_deg"] = c.pose.theta * 180.0 / M_PI;
-              row["potential"] = c.potential;
-              row["escape_energy"] = c.escape_energy;
-              row["found"] = c.found;
-              row["escape_level_upper"] = c.escape_level_upper;
-              row["escape_energy_upper"] = c.escape_energy_upper;
-              row["broken"] = c.broken;
-              row["seconds"] = c.seconds;
-              row["planner"] = c.planner;
-              row["path_length"] = c.path_length;
-              rows.append(row);
-            }
-            dd["cages"] = rows;
-            directions.append(dd);
-          }
+          for (const VerifiedDirection& d : v.file.directions)
+            directions.append(verified_direction_dict(d));
           out["directions"] = directions;
           out["json"] = v.json;
           out["broken"] = v.broken;
