@@ -73,15 +73,23 @@ def _time_panel(ax, rows, stages, groups):
             groups[gid] = {"data-series": label, "data-stage": st, "data-threads": t,
                            "data-points": len(pts)}
             values += [p[1] - lw for p, lw in zip(pts, lower)] + [p[1] + p[2] for p in pts]
-    span = _log_span(values)
-    if span is None:
-        _no_data(ax, "no stage times")
+    if not _log_y(ax, values, "no stage times"):
         return
-    figures.log_axis(ax, "y", *span)
-    ax.set_ylim(*span)
     ax.set_ylabel("seconds (mean, sd bars)")
     ax.set_title("time by stage")
     ax.legend(fontsize=7, ncol=2 if len(groups) > 5 else 1)
+
+
+def _log_y(ax, values, empty_text):
+    """A log y axis with round ticks over `values`; False (and the panel says `empty_text`)
+    when there is nothing to draw."""
+    span = _log_span(values)
+    if span is None:
+        _no_data(ax, empty_text)
+        return False
+    figures.log_axis(ax, "y", *span)
+    ax.set_ylim(*span)
+    return True
 
 
 def _memory_panel(ax, rows, groups):
@@ -100,12 +108,8 @@ def _memory_panel(ax, rows, groups):
         line.set_gid(gid)
         groups[gid] = {"data-series": label, "data-threads": t, "data-points": len(pts)}
         values += [p[1] for p in pts]
-    span = _log_span(values)
-    if span is None:
-        _no_data(ax, "no memory figures")
+    if not _log_y(ax, values, "no memory figures"):
         return
-    figures.log_axis(ax, "y", *span)
-    ax.set_ylim(*span)
     ax.set_ylabel("MB")
     ax.set_title("peak memory of a job")
     ax.legend(fontsize=7)
