@@ -26,20 +26,8 @@ def _placed(result, cage):
 
 def _rotation_center(result):
     # summary.json records the rotation centre the run used (in the part file's coordinates).
-    rc = result.summary.get("parameters", {}).get("rotation_center")
-    if isinstance(rc, (list, tuple)) and len(rc) == 2:
-        return float(rc[0]), float(rc[1])
-    # The area centroid (the default rotation centre).
-    total, sx, sy = 0.0, 0.0, 0.0
-    for ext, holes in result.part.polygons:
-        for r, sign in [(ext, 1)] + [(h, 1) for h in holes]:
-            x, y = np.asarray(r)[:, 0], np.asarray(r)[:, 1]
-            x1, y1 = np.roll(x, -1), np.roll(y, -1)
-            c = x * y1 - x1 * y
-            total += c.sum() / 2
-            sx += ((x + x1) * c).sum() / 6
-            sy += ((y + y1) * c).sum() / 6
-    return sx / total, sy / total
+    x, y = result.summary["parameters"]["rotation_center"]
+    return float(x), float(y)
 
 
 def _patch(rings, **style):
