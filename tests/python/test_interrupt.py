@@ -38,12 +38,19 @@ def test_ctrl_c_stops_a_200k_run_and_leaves_no_folder(tmp_path, delay):
     assert not (tmp_path / "new").exists()
 
 
-def test_ctrl_c_without_a_folder_leaves_no_temporary_one():
+def test_ctrl_c_without_a_folder_leaves_no_temporary_one(tmp_path, monkeypatch):
+    # A private temporary folder: the other Python tests, run beside this one by ctest -j,
+    # make ebcs-run-* folders of their own in the shared one.
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     pattern = os.path.join(tempfile.gettempdir(), "ebcs-run-*")
-    before = set(glob.glob(pattern))
+    assert glob.glob(pattern) == []
+    kept = ebcs.synthesize(PART, GRIPPER, samples=2000, seed=1, threads=1)
+    assert len(glob.glob(pattern)) == 1  # the pattern sees a run's folder while it lives
+    del kept
+    assert glob.glob(pattern) == []
     latency = interrupted_after(0.8)
     assert latency < 2.0
-    assert set(glob.glob(pattern)) == before
+    assert glob.glob(pattern) == []
 
 
 def test_an_existing_folder_keeps_what_it_had(tmp_path):

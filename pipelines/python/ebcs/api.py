@@ -107,6 +107,7 @@ def synthesize(part, gripper, *, out=None, threads: int = 0, progress=None,
         g, gripper_file = _input_file(gripper, "gripper", out_dir)
         raw = _ebcs.synthesize(part_file, gripper_file, out_dir, options, callback, verbose,
                                threads)
+        result = make_result(raw, p, g, folder)
     except BaseException:
         # Nothing of a failed or interrupted run stays where there was nothing before: the
         # folders it made go (a folder that existed keeps what it had; every stage file is
@@ -119,7 +120,7 @@ def synthesize(part, gripper, *, out=None, threads: int = 0, progress=None,
     finally:
         if close:
             close()
-    return make_result(raw, p, g, folder)
+    return result
 
 
 def _missing_folders(path: str) -> list:
