@@ -42,6 +42,8 @@ enum class PairStatus : uint8_t {
 constexpr uint8_t kMaxPairStatus = 6;
 const char* pair_status_name(PairStatus s);
 
+// Its fields are listed once, in common/cages/cage_fields.h: a new field goes there too (the
+// cages file, summary.json, cages.csv and Python follow).
 struct Cage {
   int32_t pair = -1;         // index into the direction's pairs
   int32_t tetrahedron = -1;  // of the void, where the pose was found (before the descent)

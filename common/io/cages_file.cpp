@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/cages/cage_fields.h"
 #include "common/io/hdf5_file.h"
+#include "common/io/record_columns.h"
 #include "common/io/provenance.h"
 #include "common/util/sha256.h"
 #include "common/io/stage_file.h"
@@ -68,35 +70,7 @@ void write_cages(const std::string& path, const CagesFile& cf) {
           p.set_attr("status_codes",
                      "0 cage, 2 no-free-candidate, 3 below-min-energy, "
                      "4 unreachable, 5 duplicate-pose, 6 same-escape");
-          std::vector<double> pose, pot, esc_level, esc, paper, vol;
-          std::vector<int32_t> pair, tet;
-          std::vector<int64_t> size, event;
-          std::vector<uint8_t> reach;
-          for (const Cage& c : d.cages) {
-            pose.insert(pose.end(), {c.pose.x, c.pose.y, c.pose.theta});
-            pot.push_back(c.potential);
-            esc_level.push_back(c.escape_level);
-            esc.push_back(c.escape_energy);
-            paper.push_back(c.paper_energy);
-            vol.push_back(c.void_volume);
-            pair.push_back(c.pair);
-            tet.push_back(c.tetrahedron);
-            size.push_back(c.void_tetrahedra);
-            event.push_back(c.escape_event);
-            reach.push_back(c.reachable);
-          }
-          h5::Group c = g.create_group("cages");
-          c.write("pose", pose, 3);
-          c.write("potential", pot);
-          c.write("escape_level", esc_level);
-          c.write("escape_energy", esc);
-          c.write("paper_energy", paper);
-          c.write("void_volume", vol);
-          c.write("pair", pair);
-          c.write("tetrahedron", tet);
-          c.write("void_tetrahedra", size);
-          c.write("escape_event", event);
-          c.write("reachable", reach);
+          write_columns(g.create_group("cages"), cage_fields(), d.cages);
         }
       });
 }
@@ -148,44 +122,24 @@ CagesFile read_cages(const std::string& path) {
       d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
       d.status.push_back(PairStatus(st[i]));
     }
-    h5::Group c = g.open_group("cages");
-    auto pose = c.read_double("pose", 3);
-    auto pot = c.read_double("potential"), esc_level = c.read_double("escape_level");
-    auto esc = c.read_double("escape_energy"), paper = c.read_double("paper_energy");
-    auto vol = c.read_double("void_volume");
-    auto pair = c.read_int32("pair"), tet = c.read_int32("tetrahedron");
-    auto size = c.read_int64("void_tetrahedra");
-    auto event = c.read_int64("escape_event");
-    auto reach = c.read_uint8("reachable");
-    const size_t m = pot.size();
-    RowCheck(path, dir + "cages/", m)("pose", pose.size() / 3)("escape_level", esc_level.size())(
-        "escape_energy", esc.size())("paper_energy", paper.size())("void_volume", vol.size())(
-        "pair", pair.size())("tetrahedron", tet.size())("void_tetrahedra", size.size())(
-        "escape_event", event.size())("reachable", reach.size());
+    d.cages = read_columns<Cage>(g.open_group("cages"), cage_fields(), path, dir + "cages/");
+    const size_t m = d.cages.size();
     const ValueCheck cg(path, dir + "cages/");
-    cg.poses("pose", pose)
-        .finite("potential", pot)
-        .finite_or_inf("escape_level", esc_level)
-        .finite_or_inf("paper_energy", paper)
-        .non_negative("void_volume", vol)
-        .index("pair", pair, 0, int64_t(d.pairs.size()))
-        .index("tetrahedron", tet, 0, INT32_MAX)
-        .index("void_tetrahedra", size, 0, INT64_MAX)
-        .flag("reachable", reach);
-    // Listed cages passed the --min-energy pruning (>= 0); a complete cage has +inf.
-    cg.each(
-        "escape_energy", esc, [](double v) { return v >= 0; }, ">= 0 or +inf");
     for (size_t i = 0; i < m; ++i) {
+      const Cage& c = d.cages[i];
+      if (c.pair >= int64_t(d.pairs.size()))
+        cg.fail("pair", i, 1, std::to_string(c.pair),
+                ("in [0, " + std::to_string(d.pairs.size()) + ")").c_str());
       // The escape event is a triangle (>= 0) for an escape at a finite level, else -1 - t.
-      if ((event[i] >= 0) != (esc_level[i] != INFINITY))
-        cg.fail("escape_event", i, 1, std::to_string(event[i]),
-                esc_level[i] == INFINITY ? "< 0: the cage is complete (escape_level +inf)"
-                                         : ">= 0: the escape level is finite");
+      if ((c.escape_event >= 0) != (c.escape_level != INFINITY))
+        cg.fail("escape_event", i, 1, std::to_string(c.escape_event),
+                c.escape_level == INFINITY ? "< 0: the cage is complete (escape_level +inf)"
+                                           : ">= 0: the escape level is finite");
     }
     {
       // No two cages of a direction share an escape event (C is small: a sort is fine).
       std::vector<std::pair<int64_t, size_t>> events;
-      for (size_t i = 0; i < m; ++i) events.push_back({event[i], i});
+      for (size_t i = 0; i < m; ++i) events.push_back({d.cages[i].escape_event, i});
       std::sort(events.begin(), events.end());
       for (size_t j = 1; j < events.size(); ++j)
         if (events[j].first == events[j - 1].first)
@@ -195,21 +149,6 @@ CagesFile read_cages(const std::string& path) {
               ("unlike row " + std::to_string(std::min(events[j].second, events[j - 1].second)) +
                "'s: one cage per escape event")
                   .c_str());
-    }
-    for (size_t i = 0; i < m; ++i) {
-      Cage cg;
-      cg.pose = {pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]};
-      cg.potential = pot[i];
-      cg.escape_level = esc_level[i];
-      cg.escape_energy = esc[i];
-      cg.paper_energy = paper[i];
-      cg.void_volume = vol[i];
-      cg.pair = pair[i];
-      cg.tetrahedron = tet[i];
-      cg.void_tetrahedra = size[i];
-      cg.escape_event = event[i];
-      cg.reachable = reach[i];
-      d.cages.push_back(cg);
     }
     cf.directions.push_back(std::move(d));
   }

@@ -12,6 +12,8 @@
 
 namespace ebcs {
 
+// Its fields are listed once, in common/verify/verified_cage_fields.h: a new field goes there
+// too (the verify file, verify.json and Python follow).
 struct VerifiedCage {
   int64_t cage_index = 0;  // row of the direction's cages in its cages file (rank - 1)
   Pose pose;

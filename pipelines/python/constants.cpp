@@ -4,6 +4,7 @@
 // the renderer read these through ebcs.constants; a test compares them with their C++ owners.
 #include <pybind11/stl.h>
 
+#include "common/cages/cage_fields.h"
 #include "common/cages/cages.h"
 #include "common/collision/collision_checker.h"
 #include "common/io/cages_file.h"
@@ -14,6 +15,7 @@
 #include "common/util/errors.h"
 #include "common/util/resources.h"
 #include "pipelines/python/bindings.h"
+#include "pipelines/python/records.h"
 #include "pipelines/synthesize/memory_model.h"
 #include "pipelines/synthesize/synthesize.h"
 #include "stages/sample/sample_stage.h"
@@ -28,6 +30,7 @@ void register_constants(py::module_& m) {
   py::dict status;
   for (uint8_t s = 0; s <= kMaxPairStatus; ++s) status[py::int_(s)] = pair_status_name(PairStatus(s));
   m.attr("PAIR_STATUS") = status;
+  m.attr("CAGE_COLUMNS") = report_dtype<Cage>(cage_fields());
   m.attr("VERIFY_PLANNERS") = py::tuple(py::cast(verify_planner_names()));
   py::dict formats;
   formats["samples"] = py::make_tuple(kSamplesFormat, kSamplesFormatVersion);

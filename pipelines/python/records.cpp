@@ -2,7 +2,9 @@
 
 #include <pybind11/stl.h>
 
+#include "common/cages/cage_fields.h"
 #include "common/util/json_number.h"
+#include "common/verify/verified_cage_fields.h"
 
 namespace py = pybind11;
 
@@ -11,40 +13,16 @@ namespace {
 
 py::dict cage_dict(const Cage& c) {
   py::dict r;
-  r["pair"] = c.pair;
-  r["tetrahedron"] = c.tetrahedron;
-  r["escape_event"] = c.escape_event;
-  r["x"] = c.pose.x;
-  r["y"] = c.pose.y;
-  r["theta_deg"] = degrees(c.pose.theta);
-  r["potential"] = c.potential;
-  r["escape_level"] = c.escape_level;
-  r["escape_energy"] = c.escape_energy;
-  r["paper_energy"] = c.paper_energy;
-  r["void_tetrahedra"] = c.void_tetrahedra;
-  r["void_volume"] = c.void_volume;
-  r["reachable"] = c.reachable;
+  all_fields(cage_fields(), c, DictSink{r});
   return r;
 }
 
 py::dict verified_cage_dict(const VerifiedCage& c) {
   py::dict r;
-  r["cage_index"] = c.cage_index;
-  r["x"] = c.pose.x;
-  r["y"] = c.pose.y;
-  r["theta_deg"] = degrees(c.pose.theta);
-  r["potential"] = c.potential;
-  r["escape_energy"] = c.escape_energy;
-  r["found"] = c.found;
-  r["escape_level_upper"] = c.escape_level_upper;
-  r["escape_energy_upper"] = c.escape_energy_upper;
-  r["broken"] = c.broken;
-  r["seconds"] = c.seconds;
-  r["planner"] = c.planner;
+  all_fields(verified_cage_fields(), c, DictSink{r});
   std::vector<std::array<double, 3>> path;
   for (const Pose& p : c.path) path.push_back({p.x, p.y, p.theta});
   r["path"] = rows_array(path);
-  r["path_length"] = c.path_length;
   return r;
 }
 

@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <array>
+#include <type_traits>
 #include <vector>
 
 #include "common/cages/cages.h"
+#include "common/util/field_table.h"
 #include "common/verify/verified_cages.h"
 
 namespace ebcs::python {
@@ -28,6 +30,31 @@ pybind11::array_t<T> rows_array(const std::vector<std::array<T, N>>& v) {
   for (const auto& row : v)
     for (size_t k = 0; k < N; ++k) *out++ = row[k];
   return a;
+}
+
+// A record's fields (its field table, common/util/field_table.h) as dict items, numbers as
+// Python numbers, flags as bools.
+struct DictSink {
+  pybind11::dict& out;
+  template <class V>
+  void operator()(const char* name, const TableColumn&, const V& v) {
+    out[name] = v;
+  }
+};
+
+// The numpy type of each reported column of a table: (name, "f8" | "i8" | "?" | "O") pairs.
+template <class Record, class Table>
+pybind11::tuple report_dtype(const Table& table) {
+  pybind11::list columns;
+  report_fields(table, Record{}, [&](const char* name, const TableColumn&, const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    const char* type = std::is_same_v<V, bool>             ? "?"
+                       : std::is_floating_point_v<V>        ? "f8"
+                       : std::is_integral_v<V>              ? "i8"
+                                                            : "O";
+    columns.append(pybind11::make_tuple(name, type));
+  });
+  return pybind11::tuple(columns);
 }
 
 // One direction's diagram (birth, death, birth_triangle, death_tetrahedron, status arrays and

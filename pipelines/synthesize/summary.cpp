@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/cages/cage_fields.h"
 #include "common/cages/ranking.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
@@ -15,17 +16,10 @@ namespace ebcs {
 namespace {
 
 
+// The reported fields of the cage table, in its order (common/cages/cage_fields.h).
 Json cage_json(const Cage& c) {
-  Json j;
-  j["x"] = json_number(c.pose.x);
-  j["y"] = json_number(c.pose.y);
-  j["theta_deg"] = json_number(degrees(c.pose.theta));
-  j["escape_energy"] = json_number(c.escape_energy);
-  j["paper_energy"] = json_number(c.paper_energy);
-  j["void_tetrahedra"] = c.void_tetrahedra;
-  j["void_volume"] = json_number(c.void_volume);
-  j["potential"] = json_number(c.potential);
-  j["reachable"] = c.reachable;
+  Json j = Json::object();
+  report_fields(cage_fields(), c, JsonSink{j});
   return j;
 }
 
@@ -145,22 +139,18 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
 }
 
 std::string cages_csv(const SynthesizeResult& res) {
-  std::ostringstream csv;
-  csv << "direction_rank,angle_deg,cage_rank,x,y,theta_deg,escape_energy,paper_energy,"
-         "void_tetrahedra,void_volume,potential,reachable\n";
+  std::string csv = "direction_rank,angle_deg,cage_rank";
+  for (const std::string& name : report_column_names<Cage>(cage_fields())) csv += "," + name;
+  csv += "\n";
   for (size_t r = 0; r < res.ranking.size(); ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     for (size_t i = 0; i < d.cages.size(); ++i) {
-      const Cage& c = d.cages[i];
-      csv << r + 1 << "," << number_text(d.angle_deg) << "," << i + 1 << ","
-          << number_text(c.pose.x) << "," << number_text(c.pose.y) << ","
-          << number_text(degrees(c.pose.theta)) << "," << number_text(c.escape_energy) << ","
-          << number_text(c.paper_energy) << "," << c.void_tetrahedra << ","
-          << number_text(c.void_volume) << "," << number_text(c.potential) << ","
-          << (c.reachable ? 1 : 0) << "\n";
+      csv += std::to_string(r + 1) + "," + number_text(d.angle_deg) + "," + std::to_string(i + 1);
+      report_fields(cage_fields(), d.cages[i], CsvSink{csv});
+      csv += "\n";
     }
   }
-  return csv.str();
+  return csv;
 }
 
 std::string no_cage_warning(const SynthesizeOptions& o,
@@ -209,10 +199,10 @@ std::string cage_table(const SynthesizeResult& res, int top) {
   char buf[256];
   // Lengths and energies with significant digits (%g), not fixed decimals: a part in metres
   // prints its poses as well as one in millimetres.
-  std::snprintf(buf, sizeof buf, "%-5s %9s %5s %10s %10s %10s %14s %14s %9s %s\n", "rank", "angle",
-                "cage", "x", "y", "theta_deg", "escape_energy", "paper_energy", "void_tets",
-                "reachable");
-  s << buf;
+  std::snprintf(buf, sizeof buf, "%-5s %9s %5s", "rank", "angle", "cage");
+  std::string header = buf;
+  report_fields(cage_fields(), Cage{}, TableSink{header, true});
+  s << header << "\n";
   for (size_t r = 0; r < res.ranking.size(); ++r) {
     const DirectionCages& d = res.cages.directions[res.ranking[r]];
     if (d.cages.empty()) {
@@ -222,12 +212,10 @@ std::string cage_table(const SynthesizeResult& res, int top) {
       continue;
     }
     for (size_t i = 0; i < d.cages.size() && int(i) < top; ++i) {
-      const Cage& c = d.cages[i];
-      std::snprintf(buf, sizeof buf,
-                    "%-5zu %9.3f %5zu %10.5g %10.5g %10.3f %14.6g %14.6g %9lld %s\n", r + 1,
-                    d.angle_deg, i + 1, c.pose.x, c.pose.y, degrees(c.pose.theta), c.escape_energy,
-                    c.paper_energy, (long long)c.void_tetrahedra, c.reachable ? "yes" : "no");
-      s << buf;
+      std::snprintf(buf, sizeof buf, "%-5zu %9.3f %5zu", r + 1, d.angle_deg, i + 1);
+      std::string row = buf;
+      report_fields(cage_fields(), d.cages[i], TableSink{row});
+      s << row << "\n";
     }
   }
   return s.str();

@@ -23,6 +23,7 @@
 #include "common/util/text.h"
 #include "common/util/timer.h"
 #include "common/verify/checked_motion.h"
+#include "common/verify/verified_cage_fields.h"
 #include "common/verify/lattice_planner.h"
 #include "pipelines/verify/ompl_planner.h"
 
@@ -196,17 +197,12 @@ std::string verify_json(const VerifyOptions& o, const VerifyResult& res) {
     for (const VerifiedCage& c : d.cages) {
       Json cj;
       cj["cage_rank"] = c.cage_index + 1;
-      cj["x"] = json_number(c.pose.x);
-      cj["y"] = json_number(c.pose.y);
-      cj["theta_deg"] = json_number(degrees(c.pose.theta));
-      cj["potential"] = json_number(c.potential);
-      cj["escape_energy"] = json_number(c.escape_energy);
-      cj["escape_energy_upper"] = c.found ? json_number(c.escape_energy_upper) : Json("none");
-      cj["planner"] = c.planner;
-      cj["seconds"] = json_number(c.seconds);
+      report_fields(verified_cage_fields(), c, JsonSink{cj});
       cj["path_poses"] = c.path.size();
-      cj["path_length"] = c.found ? json_number(c.path_length) : Json(nullptr);
-      cj["broken"] = c.broken;
+      if (!c.found) {  // the places keep their order; no path: no upper bound, no length
+        cj["escape_energy_upper"] = "none";
+        cj["path_length"] = nullptr;
+      }
       dj["cages"].push_back(std::move(cj));
     }
     j["directions"].push_back(std::move(dj));

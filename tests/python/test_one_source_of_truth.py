@@ -103,3 +103,18 @@ def test_every_executable_that_samples_has_the_same_sampling_options():
     for f in flags:
         assert f in sample and f in synth, f
         assert sample[f] == synth[f], (f, sample[f], synth[f])
+
+
+def test_the_cage_fields_come_from_the_cpp_field_table(tmp_path):
+    from dataclasses import fields
+    from conftest import GRIPPER, PART
+    r = ebcs.synthesize(PART, GRIPPER, samples=3000, seed=1, out=tmp_path / "run", threads=1)
+    header = (tmp_path / "run" / "cages.csv").read_text().splitlines()[0].split(",")
+    assert [name for name, _ in ebcs.CAGE_FIELDS] == header
+    declared = [f.name for f in fields(ebcs.Cage)]
+    assert declared[:len(header)] == header, "ebcs.Cage's attributes are cages.csv's columns"
+    assert r.cages_array().dtype.names == tuple(header)
+    # The reader's dicts hold every field of the table, the unreported ones too.
+    cages = ebcs.read_cages(str(tmp_path / "run" / "cages-0.h5"))["directions"][0]["cages"]
+    assert cages and set(header[3:]) | {"escape_level", "escape_event", "pair",
+                                        "tetrahedron"} == set(cages[0])

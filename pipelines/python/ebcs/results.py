@@ -12,11 +12,10 @@ import numpy as np
 
 from . import _ebcs
 
-# The columns of cages.csv, in its order (docs/formats.md), and their numpy types.
-CAGE_FIELDS = (("direction_rank", "i8"), ("angle_deg", "f8"), ("cage_rank", "i8"), ("x", "f8"),
-               ("y", "f8"), ("theta_deg", "f8"), ("escape_energy", "f8"),
-               ("paper_energy", "f8"), ("void_tetrahedra", "i8"), ("void_volume", "f8"),
-               ("potential", "f8"), ("reachable", "?"))
+# The columns of cages.csv, in its order (docs/formats.md), and their numpy types: the rank
+# columns, then the cage's reported fields from the C++ field table (common/cages/cage_fields.h).
+CAGE_FIELDS = (("direction_rank", "i8"), ("angle_deg", "f8"), ("cage_rank", "i8")) + \
+    tuple(_ebcs.CAGE_COLUMNS)
 
 
 @dataclass(frozen=True)
@@ -143,11 +142,8 @@ def make_result(raw: dict, part, gripper, folder=None) -> Result:
             # The CSV's text is what the CLI prints; the C++ doubles behind it are exact.
             cages.append(Cage(direction_rank=int(row["direction_rank"]),
                               angle_deg=float(d["angle_deg"]), cage_rank=int(row["cage_rank"]),
-                              x=c["x"], y=c["y"], theta_deg=c["theta_deg"],
-                              escape_energy=c["escape_energy"], paper_energy=c["paper_energy"],
-                              void_tetrahedra=int(c["void_tetrahedra"]),
-                              void_volume=c["void_volume"], potential=c["potential"],
-                              reachable=bool(c["reachable"]), escape_level=c["escape_level"]))
+                              escape_level=c["escape_level"],
+                              **{name: c[name] for name, _ in _ebcs.CAGE_COLUMNS}))
         dirs.append(Direction(angle_deg=d["angle_deg"], rank=rank, cages=cages,
                               birth=d["birth"], death=d["death"], status=d["status"],
                               zero_persistence_pairs=d["zero_persistence_pairs"],
