@@ -68,7 +68,7 @@ void register_constants(py::module_& m) {
   m.def("push_angles",
         [](int directions, double angle_limit, double center) {
           SynthesizeOptions o;
-          o.mode = "push";
+          o.mode = ForceMode::kPush;
           o.directions = directions;
           o.angle_limit = angle_limit;
           o.center = center;

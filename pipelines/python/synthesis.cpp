@@ -60,7 +60,7 @@ const std::map<std::string, Setter>& synthesize_setters() {
       {"refine", [](auto& o, auto v) { o.refine = int(as_integer(v, "refine")); }},
       {"refine_first_fraction", [](auto& o, auto v) { o.refine_first_fraction = as<double>(v, "refine_first_fraction"); }},
       {"time_budget", [](auto& o, auto v) { o.time_budget = as<double>(v, "time_budget"); }},
-      {"mode", [](auto& o, auto v) { o.mode = as<std::string>(v, "mode"); }},
+      {"mode", [](auto& o, auto v) { o.mode = parse_force_mode(as<std::string>(v, "mode"), "mode"); }},
       {"direction", [](auto& o, auto v) { o.direction = as<double>(v, "direction"); o.given.direction = true; }},
       {"directions", [](auto& o, auto v) { o.directions = int(as_integer(v, "directions")); o.given.directions = true; }},
       {"angle_limit", [](auto& o, auto v) { o.angle_limit = as<double>(v, "angle_limit"); o.given.angle_limit = true; }},

@@ -28,8 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kModes[2] = {"gravity", "push"};
-
 // The cell's options: the run's, with the cell's direction options.
 SynthesizeOptions cell_options(const SynthesizeOptions& base, const CellRun& cell) {
   SynthesizeOptions o = base;
@@ -49,14 +47,12 @@ SynthesizeOptions cell_options(const SynthesizeOptions& base, const CellRun& cel
 // and what was computed for it.
 struct Direction {
   double angle_deg = 0;
-  bool mode[2] = {false, false};
+  bool mode[kForceModes] = {false, false};
   std::string filtration_file, filtration_hash;
-  std::string cages_file[2], cages_hash[2];
-  DirectionCages cages[2];
+  std::string cages_file[kForceModes], cages_hash[kForceModes];
+  DirectionCages cages[kForceModes];
   std::map<std::string, double> timings;
 };
-
-int mode_index(const std::string& mode) { return mode == "push" ? 1 : 0; }
 
 }  // namespace
 
@@ -98,15 +94,16 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
         dirs.back().angle_deg = a;
         it = dirs.end() - 1;
       }
-      it->mode[mode_index(opts[i].mode)] = true;
+      it->mode[int(opts[i].mode)] = true;
       index[i].push_back(size_t(it - dirs.begin()));
     }
   }
   for (size_t k = 0; k < dirs.size(); ++k) {
     const std::string d = "-d" + std::to_string(k) + ".h5";
     if (base.filtration_files) dirs[k].filtration_file = "filtration" + d;
-    for (int m = 0; m < 2; ++m)
-      if (dirs[k].mode[m]) dirs[k].cages_file[m] = std::string("cages-") + kModes[m] + d;
+    for (int m = 0; m < kForceModes; ++m)
+      if (dirs[k].mode[m])
+        dirs[k].cages_file[m] = std::string("cages-") + force_mode_name(ForceMode(m)) + d;
   }
   {
     std::vector<std::string> names = {"samples.h5", "complex.h5", "cells.json",
@@ -176,10 +173,10 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
     if (!d.filtration_file.empty()) write_filtration(dir + "/" + d.filtration_file, ff);
     d.timings["filtration"] = tf.seconds();
     Timer tp;
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < kForceModes; ++m) {
       if (!d.mode[m]) continue;
       SynthesizeOptions mo = base;
-      mo.mode = kModes[m];
+      mo.mode = ForceMode(m);
       CagesFile cf = direction_cages(complex, ff.directions[0], *checker,
                                      persistence_options(mo), d.filtration_hash);
       d.cages_hash[m] = cages_content_sha256(cf);
@@ -210,15 +207,15 @@ CellsResult run_synthesis_cells(const SynthesizeOptions& given,
     dj["filtration"] = d.filtration_file.empty() ? Json(nullptr) : Json(d.filtration_file);
     Json& c = dj["cages"];
     c = Json::object();
-    for (int m = 0; m < 2; ++m)
-      if (d.mode[m]) c[kModes[m]] = d.cages_file[m];
+    for (int m = 0; m < kForceModes; ++m)
+      if (d.mode[m]) c[force_mode_name(ForceMode(m))] = d.cages_file[m];
     manifest["directions"].push_back(std::move(dj));
   }
   manifest["cells"] = Json::array();
   add_total_timings(out.timings, total.seconds());
   for (size_t i = 0; i < opts.size(); ++i) {
     const SynthesizeOptions& o = opts[i];
-    const int m = mode_index(o.mode);
+    const int m = int(o.mode);
     SynthesizeResult r;
     r.out_dir = o.out_dir;
     r.cages.parameters = persistence_parameter_text(persistence_options(o));

@@ -70,9 +70,12 @@ DirectionOptions add_direction_options(CLI::App& app, ebcs::SynthesizeOptions& o
   using ebcs::number_option;
   using ebcs::NumberRange;
   DirectionOptions d;
-  d.mode = app.add_option("--mode", o.mode, "gravity (one direction) or push (several, with reachability)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"gravity", "push"}));
+  // Parsed once, here (common/persistence/force_mode.h); inside, only the enum is compared.
+  d.mode = app.add_option_function<std::string>(
+                  "--mode", [&o](const std::string& name) { o.mode = ebcs::parse_force_mode(name); },
+                  "gravity (one direction) or push (several, with reachability)")
+               ->default_str(ebcs::force_mode_name(o.mode))
+               ->check(CLI::IsMember({"gravity", "push"}));
   d.direction =
       number_option(app.add_option("--direction", o.direction,
                                    "Gravity: uphill direction, degrees from +x (90: down)")

@@ -24,10 +24,8 @@ void validate_options(const SynthesizeOptions& o) {
   if (o.part_file.empty()) throw UsageError("--part is required");
   if (o.gripper_file.empty()) throw UsageError("--gripper is required");
   if (o.out_dir.empty()) throw UsageError("--out is required");
-  if (o.mode != "gravity" && o.mode != "push")
-    throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
   const bool spaced = o.given.directions || o.given.angle_limit || o.given.center;
-  if (o.mode == "gravity") {
+  if (o.mode == ForceMode::kGravity) {
     if (!o.angles.empty())
       throw UsageError("--angles is for --mode push; gravity has one direction, --direction");
     if (spaced)
@@ -54,7 +52,7 @@ void validate_options(const SynthesizeOptions& o) {
       if (same_direction(o.angles[i], o.angles[j]))
         throw UsageError("--angles names the same direction twice (" + format_number(o.angles[j]) +
                          " and " + format_number(o.angles[i]) + ")");
-  if (o.mode == "push" && o.angles.empty() && o.directions > 1 && o.angle_limit == 0)
+  if (o.mode == ForceMode::kPush && o.angles.empty() && o.directions > 1 && o.angle_limit == 0)
     throw UsageError("--directions " + std::to_string(o.directions) +
                      " with --angle-limit 0 names the same direction " +
                      std::to_string(o.directions) +
@@ -77,8 +75,7 @@ void validate_options(const SynthesizeOptions& o) {
 }
 
 std::vector<double> synthesis_angles(const SynthesizeOptions& o) {
-  if (o.mode == "gravity") return {o.direction};
-  if (o.mode != "push") throw UsageError("--mode must be gravity or push, got '" + o.mode + "'");
+  if (o.mode == ForceMode::kGravity) return {o.direction};
   if (!o.angles.empty()) return o.angles;
   if (o.directions < 1)
     throw UsageError("--directions must be an integer >= 1, got " + std::to_string(o.directions));

@@ -50,7 +50,7 @@ PersistenceStageOptions persistence_options(const SynthesizeOptions& o) {
   PersistenceStageOptions po;
   po.engine = o.engine;
   po.min_energy = o.min_energy;
-  po.push = o.mode == "push";
+  po.push = o.mode == ForceMode::kPush;
   return po;
 }
 

@@ -59,7 +59,7 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
     rel = Json::object();
     for (const auto& [name, rule] : o.relative_defaults) rel[name] = rule;
   }
-  p["mode"] = o.mode;
+  p["mode"] = force_mode_name(o.mode);
   p["force_bound"] = json_number(o.force_bound);
   p["refine"] = o.refine;
   p["carve_cages"] = o.carve_cages;

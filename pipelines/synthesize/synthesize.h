@@ -13,6 +13,7 @@
 #include "common/io/output_folder.h"
 #include "common/cages/cages.h"
 #include "common/collision/collision_checker.h"
+#include "common/persistence/force_mode.h"
 #include "common/io/samples_file.h"
 #include "common/lift/lift.h"
 #include "common/persistence/filtration.h"
@@ -44,7 +45,7 @@ struct SynthesizeOptions {
   double time_budget = 0;
   // Directions: gravity uses `direction`; push uses `angles` if given, else M directions
   // evenly spaced over [center - limit, center + limit].
-  std::string mode = "gravity";  // or "push"
+  ForceMode mode = ForceMode::kGravity;
   double direction = kDefaultDirectionDeg;
   int directions = kDefaultPushDirections;
   double angle_limit = kDefaultPushAngleLimit, center = kDefaultPushCenter;

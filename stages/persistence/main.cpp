@@ -4,6 +4,7 @@
 #include "common/io/output_folder.h"
 #include "common/util/cli.h"
 #include "common/util/progress.h"
+#include "common/persistence/force_mode.h"
 #include "stages/persistence/persistence_stage.h"
 
 int main(int argc, char** argv) {
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   return ebcs::run_cli(app, common, argc, argv, [&] {
     // A folder or an unwritable place: exit 2 now, not after the work.
     ebcs::check_output_file("--output", out);
-    o.push = mode == "push";
+    o.push = ebcs::parse_force_mode(mode) == ebcs::ForceMode::kPush;
     o.quiet = common.quiet;  // a progress line per direction
     ebcs::ProgressStep reading(common.quiet, "reading " + complex_in, "reading");
     ebcs::ComplexFile c = ebcs::read_complex(complex_in);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/collision/collision_checker.h"
+#include "common/persistence/force_mode.h"
 #include "common/collision/scene_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
@@ -17,7 +18,7 @@ namespace ebcs {
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o) {
   return {{"engine", o.engine},
           {"min_energy", exact_text(o.min_energy)},
-          {"mode", o.push ? "push" : "gravity"}};
+          {"mode", force_mode_name(o.push ? ForceMode::kPush : ForceMode::kGravity)}};
 }
 
 PersistenceStageOptions resolved_persistence_options(PersistenceStageOptions o, double rho,

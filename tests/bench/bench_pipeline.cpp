@@ -84,7 +84,7 @@ ebcs::SynthesizeResult synth(const std::string& part, int64_t n, const std::stri
   o.gripper_file = jaw_path();
   o.out_dir = out;
   o.samples = n;
-  o.mode = mode;
+  o.mode = ebcs::parse_force_mode(mode);
   o.force = true;
   return ebcs::run_synthesis(o);
 }
