@@ -5,6 +5,7 @@
 // (test_sample_soundness).
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/collision/collision_checker.h"
 #include "common/lift/lift.h"
@@ -19,6 +20,8 @@ struct RadiusRule {
   bool per_piece = true;   // "support" (default): each piece's own rotation bound
 };
 
+// The --radius-bound names, the default first.
+inline std::vector<std::string> radius_bound_names() { return {"support", "rho"}; }
 // "support" or "rho" (--radius-bound); throws std::invalid_argument otherwise.
 inline bool radius_rule_per_piece(const std::string& radius_bound) {
   if (radius_bound == "support") return true;

@@ -10,4 +10,8 @@ PersistenceCheck parse_persistence_engine(const std::string& name) {
   throw UsageError("--engine must be union-find or phat, got '" + name + "'");
 }
 
+const char* persistence_engine_name(PersistenceCheck check) {
+  return check == PersistenceCheck::kPhat ? "phat" : "union-find";
+}
+
 }  // namespace ebcs

@@ -65,5 +65,8 @@ std::vector<PersistencePair> phat_pairs(const Complex& complex, const Filtration
 enum class PersistenceCheck { kNone, kPhat };
 constexpr const char* kDefaultPersistenceEngine = "union-find";
 PersistenceCheck parse_persistence_engine(const std::string& name);
+inline std::vector<std::string> persistence_engine_names() { return {"union-find", "phat"}; }
+// The name --engine, summary.json and the cages file parameters give it.
+const char* persistence_engine_name(PersistenceCheck check);
 
 }  // namespace ebcs

@@ -9,6 +9,8 @@
 #include <functional>
 #include <map>
 
+#include "common/collision/certified_radius.h"
+#include "common/collision/collision_checker.h"
 #include "common/util/errors.h"
 #include "common/util/json_number.h"
 #include "pipelines/python/bindings.h"
@@ -75,7 +77,7 @@ const std::map<std::string, Setter>& synthesize_setters() {
          o.min_energy = as<double>(v, "min_energy");
          check_number("--min-energy", o.min_energy, NumberRange::at_least(0));
        }},
-      {"engine", [](auto& o, auto v) { o.engine = as<std::string>(v, "engine"); }},
+      {"engine", [](auto& o, auto v) { o.engine = parse_persistence_engine(as<std::string>(v, "engine")); }},
       {"nu", [](auto& o, auto v) { o.nu = as<double>(v, "nu"); }},
       {"eps", [](auto& o, auto v) {
          o.eps = as<double>(v, "eps");
@@ -100,18 +102,18 @@ const std::map<std::string, Setter>& synthesize_setters() {
 
 // The CLI's value checks that CLI11 does before validate_options (the set of a word option).
 void check_words(const SynthesizeOptions& o) {
+  // The names from their owners (common/collision): the backends and radius bounds there are.
   auto member = [](const std::string& flag, const std::string& v,
-                   std::initializer_list<const char*> allowed) {
+                   const std::vector<std::string>& allowed) {
     std::string list;
-    for (const char* a : allowed) {
+    for (const std::string& a : allowed) {
       if (v == a) return;
-      list += std::string(list.empty() ? "" : ", ") + a;
+      list += (list.empty() ? "" : ", ") + a;
     }
     throw UsageError(flag + " must be one of " + list + ", got '" + v + "'");
   };
-  member("--engine", o.engine, {"union-find", "phat"});
-  member("--depth-backend", o.depth_backend, {"exact", "libccd"});
-  member("--radius-bound", o.radius_bound, {"support", "rho"});
+  member("--depth-backend", o.depth_backend, depth_backend_names());
+  member("--radius-bound", o.radius_bound, radius_bound_names());
 }
 
 SynthesizeOptions options_from(const std::string& part, const std::string& gripper,

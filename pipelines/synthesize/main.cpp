@@ -75,7 +75,7 @@ DirectionOptions add_direction_options(CLI::App& app, ebcs::SynthesizeOptions& o
                   "--mode", [&o](const std::string& name) { o.mode = ebcs::parse_force_mode(name); },
                   "gravity (one direction) or push (several, with reachability)")
                ->default_str(ebcs::force_mode_name(o.mode))
-               ->check(CLI::IsMember({"gravity", "push"}));
+               ->check(CLI::IsMember(ebcs::force_mode_names()));
   d.direction =
       number_option(app.add_option("--direction", o.direction,
                                    "Gravity: uphill direction, degrees from +x (90: down)")
@@ -195,9 +195,11 @@ DirectionOptions add_run_options(CLI::App& app, ebcs::SynthesizeOptions& o,
   number_option(
       app.add_option("--min-energy", o.min_energy, ebcs::kMinEnergyHelp),
       NumberRange::at_least(0));
-  app.add_option("--engine", o.engine, "H2 engine: union-find or phat")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"union-find", "phat"}));
+  app.add_option_function<std::string>(
+         "--engine", [&o](const std::string& name) { o.engine = ebcs::parse_persistence_engine(name); },
+         "H2 engine: union-find or phat")
+      ->default_str(ebcs::kDefaultPersistenceEngine)
+      ->check(CLI::IsMember(ebcs::persistence_engine_names()));
   number_option(app.add_option("--top", o.top, "Cages per direction in the printed table")
                     ->capture_default_str(),
                 NumberRange::at_least(0).integer());

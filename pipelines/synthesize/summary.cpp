@@ -63,7 +63,7 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["force_bound"] = json_number(o.force_bound);
   p["refine"] = o.refine;
   p["carve_cages"] = o.carve_cages;
-  p["engine"] = o.engine;
+  p["engine"] = persistence_engine_name(o.engine);
   p["depth_backend"] = o.depth_backend;
   p["radius_bound"] = o.radius_bound;
   Json& c = s["complex"];

@@ -54,7 +54,7 @@ struct SynthesizeOptions {
   // Escape carving of each direction's best cages (common/cages/escape_carving.h); 0: none.
   int carve_cages = kDefaultCarveCages;
   // Persistence and cages.
-  std::string engine = kDefaultPersistenceEngine;
+  PersistenceCheck engine = PersistenceCheck::kNone;  // --engine, parsed where it comes in
   double min_energy = kDefaultMinEnergy;  // u_t; kDefaultMinEnergy: relative to the scene
   // The defaults that resolve_scene_defaults (steps.h) took relative to the scene: name ->
   // its rule (summary.json "relative_defaults").

@@ -20,15 +20,17 @@ int main(int argc, char** argv) {
       app, app.add_option("filtration", filtration_in, "Filtration file from ebcs-filtration"))
       ->required();
   ebcs::path_option(app, app.add_option("-o,--output", out, "Output cages file (.h5)"))->required();
-  app.add_option("--engine", o.engine, "H2 engine: union-find (fast) or phat (reference)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"union-find", "phat"}));
+  app.add_option_function<std::string>(
+         "--engine", [&o](const std::string& name) { o.engine = ebcs::parse_persistence_engine(name); },
+         "H2 engine: union-find (fast) or phat (reference)")
+      ->default_str(ebcs::kDefaultPersistenceEngine)
+      ->check(CLI::IsMember(ebcs::persistence_engine_names()));
   ebcs::number_option(
       app.add_option("--min-energy", o.min_energy, ebcs::kMinEnergyHelp),
       ebcs::NumberRange::at_least(0));
   app.add_option("--mode", mode, "gravity, or push (check reachability along the direction)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"gravity", "push"}));
+      ->check(CLI::IsMember(ebcs::force_mode_names()));
   return ebcs::run_cli(app, common, argc, argv, [&] {
     // A folder or an unwritable place: exit 2 now, not after the work.
     ebcs::check_output_file("--output", out);

@@ -16,7 +16,7 @@
 namespace ebcs {
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o) {
-  return {{"engine", o.engine},
+  return {{"engine", persistence_engine_name(o.engine)},
           {"min_energy", exact_text(o.min_energy)},
           {"mode", force_mode_name(o.push ? ForceMode::kPush : ForceMode::kGravity)}};
 }
@@ -36,7 +36,7 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
                                          const PersistenceStageOptions& o,
                                          std::map<std::string, double>* timings) {
   Timer t;
-  const PersistenceCheck check = parse_persistence_engine(o.engine);
+  const PersistenceCheck check = o.engine;
   PersistenceResult r = union_find_persistence(c.complex, f);
   double t_uf = t.seconds();
   if (check == PersistenceCheck::kPhat) {

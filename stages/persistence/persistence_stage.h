@@ -14,7 +14,7 @@
 namespace ebcs {
 
 struct PersistenceStageOptions {
-  std::string engine = kDefaultPersistenceEngine;
+  PersistenceCheck engine = PersistenceCheck::kNone;  // --engine, parsed where it comes in
   // u_t; kDefaultMinEnergy: relative to the scene (common/cages/cages.h), resolved by
   // resolved_persistence_options from the complex's rho and the direction's force.
   double min_energy = kDefaultMinEnergy;

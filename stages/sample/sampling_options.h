@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/collision/certified_radius.h"
+#include "common/collision/collision_checker.h"
 #include "common/sampling/sampling.h"
 #include "common/util/cli.h"
 
@@ -57,12 +59,12 @@ inline void add_sampling_options(CLI::App& app, const SamplingFlags& f) {
                 NumberRange::at_least(0));
   app.add_option("--depth-backend", *f.depth_backend, "Penetration depth: exact or libccd")
       ->capture_default_str()
-      ->check(CLI::IsMember({"exact", "libccd"}));
+      ->check(CLI::IsMember(ebcs::depth_backend_names()));
   app.add_option("--radius-bound", *f.radius_bound,
                  "Ball radius bound: support (per-piece rotation bound, tighter) or rho "
                  "(depth / sqrt(1 + rho^2/s^2))")
       ->capture_default_str()
-      ->check(CLI::IsMember({"support", "rho"}));
+      ->check(CLI::IsMember(ebcs::radius_bound_names()));
   number_option(app.add_option("--rotation-center", *f.rotation_center,
                                "Part rotation centre x,y (default: area centroid)")
                     ->expected(2)
