@@ -30,6 +30,7 @@ find_package(TBB REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)  # --config files (common/util/cli_config.cpp)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # nlohmann-json (header-only): summary.json, verify.json; found here for a clear error if missing.
 find_package(nlohmann_json 3.2 REQUIRED)

@@ -27,7 +27,7 @@ install(EXPORT ebcsTargets NAMESPACE ebcs:: DESTINATION ${EBCS_INSTALL_CMAKEDIR}
 foreach(dir common stages pipelines)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${EBCS_INSTALL_INCLUDEDIR}/${dir}
     FILES_MATCHING PATTERN "*.h"
-    PATTERN "cli.h" EXCLUDE PATTERN "sampling_options.h" EXCLUDE PATTERN "sweep" EXCLUDE
+    PATTERN "cli*.h" EXCLUDE PATTERN "sampling_options.h" EXCLUDE PATTERN "sweep" EXCLUDE
     PATTERN "python" EXCLUDE PATTERN "render" EXCLUDE)
 endforeach()
 

@@ -54,7 +54,7 @@ function(ebcs_add_layer name)
 endfunction()
 
 set(EBCS_LAYERS util geometry lift collision complex persistence verify cages sampling io)
-ebcs_add_layer(util EXCLUDE ".*/cli\\.cpp$" PUBLIC_LIBS Threads::Threads PRIVATE_LIBS OpenSSL::Crypto)
+ebcs_add_layer(util EXCLUDE ".*/cli(_[a-z]+)?\\.cpp$" PUBLIC_LIBS Threads::Threads PRIVATE_LIBS OpenSSL::Crypto)
 ebcs_add_layer(geometry DEPS util PRIVATE_LIBS CGAL::CGAL)
 ebcs_add_layer(lift DEPS geometry)
 ebcs_add_layer(collision DEPS geometry lift PRIVATE_LIBS CGAL::CGAL PkgConfig::CCD)
@@ -92,8 +92,11 @@ add_library(ebcs::common ALIAS ebcs_common)
 set_property(GLOBAL APPEND PROPERTY EBCS_EXPORTED_TARGETS ebcs_common)
 
 # The command-line helpers (CLI11): executables only; not installed.
-add_library(ebcs_cli STATIC ${CMAKE_CURRENT_SOURCE_DIR}/util/cli.cpp)
-target_link_libraries(ebcs_cli PUBLIC ebcs_util CLI11::CLI11 PRIVATE TBB::tbb)
+# cli.cpp: the shared flags and process set-up; cli_config.cpp: --config files on toml++;
+# cli_messages.cpp: what a refused command line is told.
+add_library(ebcs_cli STATIC ${CMAKE_CURRENT_SOURCE_DIR}/util/cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/util/cli_config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/util/cli_messages.cpp)
+target_link_libraries(ebcs_cli PUBLIC ebcs_util CLI11::CLI11 PRIVATE TBB::tbb tomlplusplus::tomlplusplus)
 
 if(EBCS_SANITIZE)
   # CGAL's Arrangement_2 iterators (used by the Boolean set operations) downcast DCEL records in

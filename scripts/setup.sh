@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-          libtbb-dev libccd-dev libeigen3-dev libphat-dev libhdf5-dev libcli11-dev libssl-dev
+          libtbb-dev libccd-dev libeigen3-dev libphat-dev libhdf5-dev libcli11-dev libtomlplusplus-dev libssl-dev
           libgtest-dev libbenchmark-dev libompl-dev nlohmann-json3-dev python3
           snakemake python3-yaml python3-jsonschema python3-h5py
           pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest

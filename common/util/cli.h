@@ -1,6 +1,6 @@
 #pragma once
 // The conventions every executable shares: --help, --version, --threads, --quiet,
-// --config FILE (CLI11's TOML config: every option can live in a file under configs/; paths
+// --config FILE (a TOML file read with toml++, cli_config.h: every option can live in a file under configs/; paths
 // in it are relative to it, see path_option), and the documented exit codes (0 ok, 2 usage,
 // 3 bad input, 1 other failure).
 #include <CLI/CLI.hpp>

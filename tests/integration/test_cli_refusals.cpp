@@ -147,6 +147,10 @@ TEST(CliRefusals, ConfigErrorsNameFileLineKeyAndSuggest) {
   expect_refused(test::bin_path("ebcs-gripper") + " --config " + q(cfg),
                  cfg + ":3: unknown key 'jaw-hieght' (did you mean 'jaw-height'?)", out);
   EXPECT_FALSE(fs::exists(dir.file("x.wkt")));
+  // Not TOML at all: the file, the line and the column (toml++'s reading).
+  test::write_file(cfg, "samples = 2000\nnu = = 0.9\n");
+  expect_refused(synth() + " -o " + q(out) + " --config " + q(cfg), cfg + ":2:", out);
+  expect_refused(synth() + " -o " + q(out) + " --config " + q(cfg), "not valid TOML", out);
 }
 
 nlohmann::json summary(const std::string& dir) {

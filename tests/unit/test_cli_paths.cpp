@@ -125,6 +125,56 @@ TEST(ConfigPaths, SubcommandSections) {
   EXPECT_EQ(label, "made.wkt");
 }
 
+// The config files are read by toml++ (common/util/cli_config.cpp), as TOML is written: a '#'
+// inside a quoted value is the value's, a value may span lines, a comment may follow it.
+TEST(ConfigToml, ValuesAsTomlMeansThem) {
+  test::TempDir a;
+  const std::string cfg = a.file("tool.toml");
+  test::write_file(cfg,
+                   "name = \"run #3\"  # a comment after the value\n"
+                   "part = '/abs/with # hash.wkt'\n");
+  Tool t;
+  parse(t.app, {"--config", cfg});
+  EXPECT_EQ(t.name, "run #3");
+  EXPECT_EQ(t.part, "/abs/with # hash.wkt");
+
+  CLI::App app{"test tool", "tool"};
+  CommonOptions common;
+  add_common_options(app, common);
+  std::vector<double> angles;
+  double nu = 0;
+  bool flag = false;
+  app.add_option("--angles", angles);
+  app.add_option("--nu", nu);
+  app.add_flag("--flag", flag);
+  test::write_file(cfg, "angles = [\n  60,   # the first\n  90.5,\n]\nnu = 1.1\nflag = true\n");
+  parse(app, {"--config", cfg});
+  EXPECT_EQ(angles, (std::vector<double>{60, 90.5}));
+  EXPECT_EQ(nu, 1.1);  // the file's double exactly
+  EXPECT_TRUE(flag);
+}
+
+// Not TOML: CLI::ConfigError naming the file, the line and the column (exit 2 in run_cli).
+TEST(ConfigToml, SyntaxErrorsNameFileLineAndColumn) {
+  test::TempDir a;
+  const std::string cfg = a.file("tool.toml");
+  for (const auto& [text, where] :
+       std::vector<std::pair<std::string, std::string>>{{"name = \"x\"\npart = = 2\n", ":2:"},
+                                                        {"name = \"x\"\nname = \"y\"\n", ":2:"},
+                                                        {"\n\nname = \"unclosed\n", ":3:"}}) {
+    test::write_file(cfg, text);
+    Tool t;
+    try {
+      parse(t.app, {"--config", cfg});
+      ADD_FAILURE() << "parsed: " << text;
+    } catch (const CLI::ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(cfg + where, 0), 0u) << m;
+      EXPECT_NE(m.find("not valid TOML"), std::string::npos) << m;
+    }
+  }
+}
+
 TEST(ConfigPaths, PathOptionNeedsTheCommonOptions) {
   CLI::App app{"bare", "bare"};
   std::string p;
