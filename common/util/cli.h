@@ -1,8 +1,8 @@
 #pragma once
 // The conventions every executable shares: --help, --version, --threads, --quiet,
-// --config FILE (a TOML file read with toml++, cli_config.h: every option can live in a file under configs/; paths
-// in it are relative to it, see path_option), and the documented exit codes (0 ok, 2 usage,
-// 3 bad input, 1 other failure).
+// --config FILE (a TOML file, read with toml++ in cli_config.cpp: every option can live in a
+// file under configs/; paths in it are relative to it, see path_option), and the documented
+// exit codes (0 ok, 1 other failure, 2 usage, 3 bad input, 4 a broken lower bound).
 #include <CLI/CLI.hpp>
 
 #include "common/util/errors.h"  // NumberRange, UsageError
