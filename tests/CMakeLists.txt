@@ -1,4 +1,5 @@
-# tests/unit/test_*.cpp: fast library tests, also built and run under ASan+UBSan.
+# tests/unit/<layer>/test_*.cpp: fast library tests, grouped by the layer of common/ they test
+# (labelled unit and unit.<layer>: ctest -L unit.geometry), also built and run under ASan+UBSan.
 # tests/integration/test_*.cpp: tests that run the executables or larger pipelines (Release).
 # Each file is its own GoogleTest executable, so a change rebuilds one test.
 find_package(GTest REQUIRED)
@@ -13,9 +14,11 @@ function(ebcs_test_link_extras name src)
 endfunction()
 
 function(ebcs_add_tests kind)
-  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/test_*.cpp)
+  file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/test_*.cpp)
   foreach(src ${test_sources})
     get_filename_component(name ${src} NAME_WE)
+    file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR}/${kind} ${src})
+    get_filename_component(group ${rel} DIRECTORY)
     add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ebcs_common GTest::gtest GTest::gtest_main)
@@ -34,6 +37,14 @@ function(ebcs_add_tests kind)
       list(APPEND props TIMEOUT 300)  # its runs once hung; each also has its own timeout
     endif()
     gtest_discover_tests(${name} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
+    if(group)
+      # The layer's label beside the kind's (a list does not pass through PROPERTIES above):
+      # set on the discovered tests after gtest's include file has added them.
+      set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+      file(WRITE ${labels_file}
+        "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${kind};${kind}.${group}\")\nendif()\n")
+      set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+    endif()
   endforeach()
 endfunction()
 

@@ -31,7 +31,7 @@ struct PaddedTriangulationInput {
   int slabs = 2;
   // Classify with CGAL::Fixed_alpha_shape_3 over the whole padded triangulation (the slow
   // reference) instead of the direct classification of the owned simplices only. Both use
-  // the same exact predicates and give identical flags (tests/unit/test_alpha_classification).
+  // the same exact predicates and give identical flags (tests/unit/complex/test_alpha_classification).
   bool reference_alpha_shape = false;
 };
 

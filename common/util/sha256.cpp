@@ -1,5 +1,5 @@
 // SHA-256 (FIPS 180-4) through OpenSSL's EVP interface: about 7x the former hand-written
-// implementation on CPUs with SHA instructions, with the same digests (tests/unit/test_sha256.cpp).
+// implementation on CPUs with SHA instructions, with the same digests (tests/unit/util/test_sha256.cpp).
 #include "common/util/sha256.h"
 
 #include <openssl/evp.h>

@@ -8,7 +8,9 @@ there and fails, naming the file, the line and the include, on:
 - a stages/<stage> file that includes another stage or any pipeline (stages depend on common/
   only);
 - a pipelines/<tool> file that includes another tool, except where pipelines/CMakeLists.txt
-  links that tool's library into it (PIPELINE_DEPS below, checked against that file).
+  links that tool's library into it (PIPELINE_DEPS below, checked against that file);
+- a unit test that is not grouped by layer: tests/unit/<layer>/test_*.cpp, <layer> a layer,
+  and the test includes a header of its layer (what it tests; other includes make fixtures).
 Usage: check_layers.py [SOURCE_DIR]
 """
 import os
@@ -62,6 +64,26 @@ def sources(top):
                 yield os.path.join(dirpath, f)
 
 
+def unit_test_groups(deps):
+    problems = []
+    unit = os.path.join(ROOT, "tests", "unit")
+    for dirpath, _, files in os.walk(unit):
+        for f in sorted(files):
+            if not (f.startswith("test_") and f.endswith(".cpp")):
+                continue
+            rel = os.path.relpath(os.path.join(dirpath, f), ROOT)
+            group = os.path.relpath(dirpath, unit)
+            if group == "." or os.sep in group or group not in deps:
+                problems.append(f"{rel}: a unit test lives in tests/unit/<layer>/, <layer> one of "
+                                f"{', '.join(deps)}")
+                continue
+            text = open(os.path.join(dirpath, f), encoding="utf-8", errors="replace").read()
+            if not re.search(rf'^\s*#\s*include\s+"common/{group}/', text, re.M):
+                problems.append(f"{rel}: includes no common/{group} header: is it in the folder "
+                                f"of the layer it tests?")
+    return problems
+
+
 def main():
     deps, reach = layer_order()
     problems = []
@@ -89,6 +111,7 @@ def main():
                 else:
                     if kind == "pipelines" and unit != own and unit not in PIPELINE_DEPS.get(own, ()):
                         problems.append(f"{where}: pipelines/{own} does not link pipelines/{unit}")
+    problems += unit_test_groups(deps)
     # The pipeline rule above must be what pipelines/CMakeLists.txt links.
     cm = open(os.path.join(ROOT, "pipelines", "CMakeLists.txt")).read() + \
         open(os.path.join(ROOT, "pipelines", "python", "CMakeLists.txt")).read()

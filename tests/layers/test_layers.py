@@ -1,6 +1,6 @@
 """The layer-order check (check_layers.py) passes on this tree and fails on an upward
-include, a stage that includes another stage, and a pipeline that includes one it does not
-link."""
+include, a stage that includes another stage, a pipeline that includes one it does not
+link, and a unit test outside the folder of the layer it tests."""
 import os
 import shutil
 import subprocess
@@ -50,6 +50,17 @@ class Layers(unittest.TestCase):
         p = self.bad_tree("pipelines/verify/x.cpp", "pipelines/synthesize/synthesize.h")
         self.assertEqual(p.returncode, 1)
         self.assertIn("pipelines/verify does not link pipelines/synthesize", p.stdout)
+
+    def test_a_unit_test_outside_its_layer_fails(self):
+        p = self.bad_tree("tests/unit/test_loose.cpp", "common/geometry/shape.h")
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("tests/unit/test_loose.cpp: a unit test lives in tests/unit/<layer>/",
+                      p.stdout)
+        p = self.bad_tree("tests/unit/io/test_misplaced.cpp", "common/geometry/shape.h")
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("tests/unit/io/test_misplaced.cpp: includes no common/io header", p.stdout)
+        p = self.bad_tree("tests/unit/geometry/test_placed.cpp", "common/geometry/shape.h")
+        self.assertEqual(p.returncode, 0, p.stdout)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@
 
 #include "common/collision/collision_checker.h"
 #include "common/collision/depth_backends.h"
-#include "unit/collision_test_util.h"
+#include "support/collision_test_util.h"
 
 namespace ebcs {
 namespace {

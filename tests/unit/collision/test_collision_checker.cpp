@@ -11,7 +11,7 @@
 #include "common/collision/depth_backends.h"
 #include "common/geometry/shape_io.h"
 #include "support/test_support.h"
-#include "unit/collision_test_util.h"
+#include "support/collision_test_util.h"
 
 namespace ebcs {
 namespace {

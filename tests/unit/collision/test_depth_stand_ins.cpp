@@ -13,7 +13,7 @@
 #include "common/geometry/shape_io.h"
 #include "common/sampling/sampling.h"
 #include "support/test_support.h"
-#include "unit/collision_test_util.h"
+#include "support/collision_test_util.h"
 
 namespace ebcs {
 namespace {

@@ -14,7 +14,7 @@
 #include "common/verify/descent.h"
 #include "common/verify/lattice_planner.h"
 #include "support/test_support.h"
-#include "unit/collision_test_util.h"
+#include "support/collision_test_util.h"
 
 namespace ebcs {
 namespace {

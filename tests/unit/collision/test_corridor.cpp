@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "common/collision/collision_checker.h"
-#include "unit/collision_test_util.h"
+#include "support/collision_test_util.h"
 
 namespace ebcs {
 namespace {
