@@ -300,20 +300,25 @@ class BadConfigs(unittest.TestCase):
         self.refused(small_config(parts=["nothing-*.wkt"]), "matches no part file")
 
     def test_negative_samples(self):
-        self.refused(small_config(samples=[-5]), "samples: -5 is not a whole number >= 1")
+        self.refused(small_config(samples=[-5]), "samples[0] must be a whole number >= 1, not -5")
+        self.refused(small_config(samples=[100, 100]), "samples lists a value twice")
+        self.refused(small_config(samples="many"),
+                     "samples must be a whole number >= 1 or a list of them, not 'many'")
 
     def test_malformed_angle_list(self):
         cfg = small_config()
         cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": "60,90"}
-        self.refused(cfg, "angles must be a non-empty list of numbers")
+        self.refused(cfg, "direction_sets[1].angles must be a list, not '60,90'")
         cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60, "x"]}
+        self.refused(cfg, "direction_sets[1].angles[1] must be a number, not 'x'")
+        cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60, float("inf")]}
         self.refused(cfg, "each angle must be a finite number")
         cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60, 60]}
         self.refused(cfg, "lists a direction twice")
         cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angles": [60], "directions": 3}
         self.refused(cfg, "'angles' cannot be given together with 'directions'")
         cfg["direction_sets"][1] = {"name": "p", "mode": "push", "angle_limit": 200}
-        self.refused(cfg, "angle_limit must be in [0, 180)")
+        self.refused(cfg, "direction_sets[1].angle_limit must be a number in [0, 180), not 200")
 
     def test_empty_grid(self):
         self.refused(small_config(parts=[]), "the grid is empty")
@@ -362,7 +367,29 @@ class BadConfigs(unittest.TestCase):
         self.refused(cfg, "'angles' does not fit mode gravity")
 
     def test_job_size(self):
-        self.refused(small_config(job_size="tiny"), "job_size")
+        self.refused(small_config(job_size="tiny"),
+                     "job_size must be one of auto, stage, run, not 'tiny'")
+
+    def test_structure_is_the_schemas(self):
+        # Each from the schema (ebcs_sweep/schema.py), in the words of the config's keys.
+        cfg = small_config()
+        del cfg["samples"]
+        self.refused(cfg, "sweep.yaml: missing key 'samples'")
+        cfg = small_config()
+        del cfg["grippers"]
+        self.refused(cfg, "missing key 'grippers' (or give 'grids')")
+        cfg = small_config()
+        cfg["direction_sets"][0]["mode"] = "pusch"
+        self.refused(cfg, "direction_sets[0].mode must be one of gravity, push, not 'pusch' "
+                     "(did you mean 'push'?)")
+        cfg = small_config()
+        cfg["direction_sets"][0]["angel_limit"] = 3
+        self.refused(cfg, "direction_sets[0]: unknown key 'angel_limit' (did you mean 'angle_limit'?)")
+        self.refused(small_config(verify={"planer": "lattice"}),
+                     "verify: unknown key 'planer' (did you mean 'planner'?)")
+        self.refused(small_config(verify={"time_limit": 0}), "verify.time_limit must be a number > 0")
+        self.refused(small_config(render="yes"), "render must be true or false, not 'yes'")
+        self.refused(small_config(cells_per_job=0), "cells_per_job must be a whole number >= 1, not 0")
 
     def test_not_yaml(self):
         self.refused(None, "not valid YAML (line 3", text="name: x\nparts: [a, b\n")
@@ -397,9 +424,9 @@ class SweepVerify(unittest.TestCase):
 
     def test_bad_verify_options(self):
         BadConfigs.refused(self, small_config(verify={"planer": "lattice"}),
-                           "verify.planer is not a key of verify (did you mean 'planner'?)")
+                           "verify: unknown key 'planer' (did you mean 'planner'?)")
         BadConfigs.refused(self, small_config(verify={"planner": "astar"}),
-                           "verify.planner 'astar' is not one of")
+                           "verify.planner must be one of lattice, rrtstar")
 
 
 class Failures(unittest.TestCase):

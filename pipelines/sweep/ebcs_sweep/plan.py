@@ -6,7 +6,6 @@ way. Paths in the config are relative to the config file's folder.
 """
 from __future__ import annotations
 
-import difflib
 import glob
 import itertools
 import math
@@ -18,8 +17,9 @@ from dataclasses import dataclass, field
 import ebcs
 
 
-class ConfigError(Exception):
-    """A sweep config that cannot run; the message names the file and the key."""
+# The structure (keys, types, ranges, choices) is the schema's (schema.py): build_plan checks
+# it first, so what follows reads only meaning.
+from .schema import ConfigError, check_schema, near, schema_path  # noqa: F401 (ebcs-sweep, Snakefile)
 
 
 # ebcs-synthesize options (long names) that a sweep may set under `options:`, and the stage
@@ -59,10 +59,6 @@ GENERATOR_PARAMS = {
     "discs": {"radius", "centers", "centres", "ring", "ring_radius", "phase", "segments"},
 }
 GRID_KEYS = ("parts", "grippers", "direction_sets")
-TOP_KEYS = {"name", "parts", "grippers", "direction_sets", "grids", "samples", "seeds", "threads",
-            "job_size", "time_limit_min",
-            "options", "keep_intermediates", "render", "verify", "cells_per_job", "mem_mb_per_sample",
-            "ebcs_bin", "config_dir", "cluster"}
 DEFAULT_THREADS = 2
 # Job sizing (`job_size: auto|stage|run`). A `run` job computes a whole run (part x gripper x
 # samples x seed x threads: sampling, triangulation, every direction of every set, every cell
@@ -76,7 +72,6 @@ DEFAULT_THREADS = 2
 # CLUSTER_STAGE_JOBS_FROM samples on, where the stage DAG spreads one large run's directions
 # over several nodes. A stage DAG also redoes only new directions after a config change.
 CLUSTER_STAGE_JOBS_FROM = 200_000
-JOB_SIZES = ("auto", "stage", "run")
 # On a cluster, the cells one submitted job holds when the config sets no cells_per_job and
 # every run is small (whole runs are packed up to it; otherwise a run is a job of its own).
 DEFAULT_CLUSTER_CELLS_PER_JOB = 50
@@ -256,11 +251,6 @@ class Plan:
         return int(max(self.mem_mb(samples) * parallel, estimate))
 
 
-def _near(word, choices):
-    m = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.5)
-    return f" (did you mean '{m[0]}'?)" if m else ""
-
-
 def _stem(path: str) -> str:
     base = os.path.basename(path)
     return base.rsplit(".", 1)[0] if "." in base else base
@@ -305,16 +295,10 @@ def _as_list(v):
 
 
 def build_plan(config: dict, config_file: str, config_dir: str | None = None) -> Plan:
-    """Checks `config` (already parsed YAML) and expands it. Raises ConfigError."""
+    """Checks `config` (already parsed YAML) against the schema, then what it means, and
+    expands it. Raises ConfigError."""
     where = config_file
-    if not isinstance(config, dict):
-        raise ConfigError(f"{where}: a sweep config is a mapping of keys (name, parts, ...)")
-    for k in config:
-        if k not in TOP_KEYS:
-            raise ConfigError(f"{where}: unknown key '{k}'{_near(k, TOP_KEYS)}")
-    for k in ("name", "samples"):
-        if k not in config:
-            raise ConfigError(f"{where}: missing key '{k}'")
+    check_schema(config, config_file)
     cdir = os.path.abspath(config_dir or config.get("config_dir") or os.path.dirname(config_file) or ".")
     r = _GridReader(where, cdir)
     grids = r.grids(config)
@@ -324,14 +308,10 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     threads = _int_list(config, where, "threads", [DEFAULT_THREADS], 1)
     tlim, job_size = _job_settings(config, where)
     options, refine, first_fraction = _synthesize_options(config, where)
-    keep, render = _flag(config, where, "keep_intermediates", False), _flag(config, where, "render", True)
+    keep, render = config.get("keep_intermediates", False), config.get("render", True)
     verify = _verify(config, where)
     cpj = config.get("cells_per_job", 1)
-    if isinstance(cpj, bool) or not isinstance(cpj, int) or cpj < 1:
-        raise ConfigError(f"{where}: cells_per_job must be a whole number >= 1")
     mps = _num(where, config.get("mem_mb_per_sample", DEFAULT_MEM_MB_PER_SAMPLE), "mem_mb_per_sample")
-    if mps <= 0:
-        raise ConfigError(f"{where}: mem_mb_per_sample must be positive")
     return Plan(name=str(config["name"]), config_file=os.path.abspath(config_file), config_dir=cdir,
                 parts=r.parts, part_display=r.part_display, grippers=r.grippers, sets=sets,
                 samples=samples, seeds=seeds, threads=threads, options=options,
@@ -361,33 +341,18 @@ class _GridReader:
                     raise ConfigError(f"{where}: '{k}' cannot be given together with 'grids' "
                                       f"(give each grid its own '{k}')")
             raw_grids = config["grids"]
-            if not isinstance(raw_grids, list) or not raw_grids:
-                raise ConfigError(f"{where}: grids: the grid is empty (no grid)")
         else:
-            for k in GRID_KEYS:
-                if k not in config:
-                    raise ConfigError(f"{where}: missing key '{k}'")
             raw_grids = [{k: config[k] for k in GRID_KEYS}]
         grids = []
         for i, g in enumerate(raw_grids):
             w = f"{where}: grids[{i}]" if "grids" in config else where
-            if not isinstance(g, dict):
-                raise ConfigError(f"{w} must be a mapping {{parts:, grippers:, direction_sets:}}")
-            for k in g:
-                if k not in GRID_KEYS:
-                    raise ConfigError(f"{w}: unknown key '{k}'{_near(str(k), GRID_KEYS)}")
-            for k in GRID_KEYS:
-                if k not in g:
-                    raise ConfigError(f"{w}: missing key '{k}'")
             grids.append((self.grid_parts(w, g["parts"]), self.grid_grippers(w, g["grippers"]),
                           self.grid_sets(w, g["direction_sets"])))
         return grids
 
     def grid_parts(self, where, entries):
         names = []
-        for i, entry in enumerate(_as_list(entries)):
-            if not isinstance(entry, str) or not entry:
-                raise ConfigError(f"{where}: parts[{i}] must be a file name or a glob")
+        for i, entry in enumerate(entries):
             for p in _expand_paths(f"{where}: parts[{i}]", entry, self.cdir, "part"):
                 name = _stem(p)
                 if name in self.parts and self.parts[name] != p:
@@ -396,8 +361,6 @@ class _GridReader:
                 self.parts[name] = p
                 self.part_display[name] = os.path.relpath(p, self.cdir) if not os.path.isabs(entry) else p
                 names.append(name)
-        if not names:
-            raise ConfigError(f"{where}: parts: the grid is empty (no part)")
         return names
 
     def grid_grippers(self, where, entries):
@@ -412,11 +375,9 @@ class _GridReader:
             self.grippers.setdefault(g.name, g)
             names.append(g.name)
 
-        for i, entry in enumerate(_as_list(entries)):
+        for i, entry in enumerate(entries):
             for g in self.gripper_entry(where, i, entry):
                 add_gripper(i, g)
-        if not names:
-            raise ConfigError(f"{where}: grippers: the grid is empty (no gripper)")
         return names
 
     def gripper_entry(self, where, i, entry):
@@ -426,18 +387,12 @@ class _GridReader:
             return [Gripper(name=_stem(p), path=p,
                             display=os.path.relpath(p, self.cdir) if not os.path.isabs(entry) else p)
                     for p in _expand_paths(f"{where}: grippers[{i}]", entry, self.cdir, "gripper")]
-        if not isinstance(entry, dict) or "generator" not in entry:
-            raise ConfigError(f"{where}: grippers[{i}] must be a file name or "
-                              "{generator: parallel-jaw|discs, ...}")
         gen = entry["generator"]
-        if gen not in GENERATOR_PARAMS:
-            raise ConfigError(f"{where}: grippers[{i}].generator '{gen}' is not one of "
-                              f"{', '.join(sorted(GENERATOR_PARAMS))}{_near(str(gen), GENERATOR_PARAMS)}")
         params = {k: v for k, v in entry.items() if k not in ("generator", "name")}
         for k in params:
             if k not in GENERATOR_PARAMS[gen]:
                 raise ConfigError(f"{where}: grippers[{i}]: '{k}' is not a parameter of the "
-                                  f"{gen} generator{_near(k, GENERATOR_PARAMS[gen])} "
+                                  f"{gen} generator{near(k, GENERATOR_PARAMS[gen])} "
                                   f"(its parameters: {', '.join(sorted(GENERATOR_PARAMS[gen]))})")
         keys = list(params)
         values = []
@@ -466,8 +421,6 @@ class _GridReader:
         return out
 
     def grid_sets(self, where, dsets):
-        if not isinstance(dsets, list) or not dsets:
-            raise ConfigError(f"{where}: direction_sets: the grid is empty (no direction set)")
         names = []
         for i, ds in enumerate(dsets):
             names.append(self.grid_set(where, i, ds, names))
@@ -475,20 +428,11 @@ class _GridReader:
 
     def grid_set(self, where, i, ds, names):
         w = f"{where}: direction_sets[{i}]"
-        if not isinstance(ds, dict):
-            raise ConfigError(f"{w} must be a mapping {{name:, mode:, ...}}")
-        name, mode = ds.get("name"), ds.get("mode")
-        if not name:
-            raise ConfigError(f"{w}: missing key 'name'")
+        name, mode = ds["name"], ds["mode"]
         if name in names:
             raise ConfigError(f"{w}: two direction sets are named '{name}'")
         w = f"{where}: direction_sets[{i}] ('{name}')"
-        if mode == "gravity":
-            new = _gravity_set(w, name, ds)
-        elif mode == "push":
-            new = _push_set(w, name, ds)
-        else:
-            raise ConfigError(f"{w}: mode must be gravity or push, not {mode!r}")
+        new = _gravity_set(w, name, ds) if mode == "gravity" else _push_set(w, name, ds)
         old = self.sets.pop(name, None)
         if old is not None and (old.mode, old.angles) != (new.mode, new.angles):
             raise ConfigError(f"{w}: two direction sets are named '{name}' (another grid "
@@ -514,21 +458,13 @@ def _push_set(w, name, ds):
         for k in ("directions", "angle_limit", "center"):
             if k in ds:
                 raise ConfigError(f"{w}: 'angles' cannot be given together with '{k}'")
-        angles = ds["angles"]
-        if not isinstance(angles, list) or not angles:
-            raise ConfigError(f"{w}: angles must be a non-empty list of numbers, "
-                              "e.g. [60, 90, 120]")
-        angles = [_num(w, a, "each angle") for a in angles]
+        angles = [_num(w, a, "each angle") for a in ds["angles"]]
         if len(set(angles)) != len(angles):
             raise ConfigError(f"{w}: angles lists a direction twice")
         return DirectionSet(name, "push", angles, [
             "--mode", "push", "--angles", ",".join(number_text(a) for a in angles)])
     m = ds.get("directions", ebcs.DEFAULTS["directions"])
-    if isinstance(m, bool) or not isinstance(m, int) or m < 1:
-        raise ConfigError(f"{w}: directions must be a whole number >= 1, not {m!r}")
     lim = _num(w, ds.get("angle_limit", ebcs.DEFAULTS["angle_limit"]), "angle_limit")
-    if not 0 <= lim < 180:
-        raise ConfigError(f"{w}: angle_limit must be in [0, 180), not {number_text(lim)}")
     if m > 1 and lim == 0:
         raise ConfigError(f"{w}: {m} directions over angle_limit 0 are all the same direction")
     c = _num(w, ds.get("center", ebcs.DEFAULTS["center"]), "center")
@@ -538,26 +474,11 @@ def _push_set(w, name, ds):
 
 
 def _int_list(config, where, key, default, minimum):
-    vs = _as_list(config.get(key, default))
-    if not vs:
-        raise ConfigError(f"{where}: {key}: the grid is empty")
-    for v in vs:
-        if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-            raise ConfigError(f"{where}: {key}: {v!r} is not a whole number >= {minimum}")
-    if len(set(vs)) != len(vs):
-        raise ConfigError(f"{where}: {key} lists a value twice")
-    return vs
+    return _as_list(config.get(key, default))  # whole numbers >= minimum, each once: the schema
 
 
 def _job_settings(config, where):
-    tlim = config.get("time_limit_min")
-    if tlim is not None and (isinstance(tlim, bool) or not isinstance(tlim, int) or tlim < 1):
-        raise ConfigError(f"{where}: time_limit_min must be a whole number of minutes >= 1")
-    job_size = config.get("job_size", "auto")
-    if job_size not in JOB_SIZES:
-        raise ConfigError(f"{where}: job_size must be one of {', '.join(JOB_SIZES)}, not "
-                          f"{job_size!r}{_near(str(job_size), JOB_SIZES)}")
-    return tlim, job_size
+    return config.get("time_limit_min"), config.get("job_size", "auto")
 
 
 def _synthesize_options(config, where):
@@ -565,8 +486,6 @@ def _synthesize_options(config, where):
     the refine first fraction as text or None)."""
     options = {}
     raw = config.get("options") or {}
-    if not isinstance(raw, dict):
-        raise ConfigError(f"{where}: options must be a mapping of ebcs-synthesize options")
     refine, first_fraction = 0, None
     for k, v in raw.items():
         key = str(k).lstrip("-")
@@ -592,19 +511,12 @@ def _synthesize_options(config, where):
                               f"(use {SWEEP_OWNED[key]})")
         if key not in STAGE_OF_OPTION:
             raise ConfigError(f"{where}: options.{key} is not an ebcs-synthesize option a sweep "
-                              f"can set{_near(key, STAGE_OF_OPTION)}")
+                              f"can set{near(key, STAGE_OF_OPTION)}")
         options[key] = _option_text(where, key, v)
     if first_fraction is not None and refine == 0:
         raise ConfigError(f"{where}: options.refine-first-fraction needs options.refine >= 1 "
                           "(the sweep samples uniformly otherwise)")
     return options, refine, first_fraction
-
-
-def _flag(config, where, key, default):
-    v = config.get(key, default)
-    if not isinstance(v, bool):
-        raise ConfigError(f"{where}: {key} must be true or false")
-    return v
 
 
 def _verify(config, where):
@@ -614,22 +526,9 @@ def _verify(config, where):
         verify = {}
     if verify is False or verify is None:
         return None
-    if not isinstance(verify, dict):
-        raise ConfigError(f"{where}: verify must be true, false or {{planner:, time_limit:, cages:}}")
-    for k in verify:
-        if k not in ("planner", "time_limit", "cages"):
-            raise ConfigError(f"{where}: verify.{k} is not a key of verify"
-                              f"{_near(str(k), ('planner', 'time_limit', 'cages'))}")
     planner = verify.get("planner", ebcs.DEFAULTS["verify_planner"])
-    if planner not in ebcs.VERIFY_PLANNERS:
-        raise ConfigError(f"{where}: verify.planner '{planner}' is not one of "
-                          f"{', '.join(ebcs.VERIFY_PLANNERS)}")
     tl = _num(where, verify.get("time_limit", 5), "verify.time_limit")
-    if tl <= 0:
-        raise ConfigError(f"{where}: verify.time_limit must be positive")
     cages = verify.get("cages", 1)
-    if isinstance(cages, bool) or not isinstance(cages, int) or cages < 0:
-        raise ConfigError(f"{where}: verify.cages must be a whole number >= 0 (0: all)")
     return {"planner": planner, "time_limit": tl, "cages": cages}
 
 
@@ -658,21 +557,3 @@ def load_yaml(path: str):
         raise ConfigError(f"{path}: not valid YAML{at}: {getattr(e, 'problem', e)}") from None
 
 
-def schema_path() -> str:
-    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        "schema", "sweep.schema.yaml")
-
-
-def check_schema(config, config_file: str):
-    """The same schema Snakemake's `validate` applies, with a message naming the key."""
-    import jsonschema
-    import yaml
-    with open(schema_path()) as f:
-        schema = yaml.safe_load(f)
-    v = jsonschema.Draft7Validator(schema)
-    errors = sorted(v.iter_errors(config), key=lambda e: list(e.absolute_path))
-    if errors:
-        e = errors[0]
-        where = ".".join(str(p) if not isinstance(p, int) else f"[{p}]" for p in e.absolute_path)
-        where = where.replace(".[", "[")
-        raise ConfigError(f"{config_file}: {where or 'top level'}: {e.message}")

@@ -1,7 +1,8 @@
-# The sweep config (configs/sweeps/*.yaml), checked by Snakemake's `validate` and by
-# ebcs-sweep before any job runs. Keys as documented in README.md ("Sweeps"); add keys,
-# never rename them. Semantic checks that a schema cannot say (files exist, unique names,
-# a non-empty grid, options that ebcs-synthesize knows) live in ebcs_sweep/plan.py.
+# The sweep config (configs/sweeps/*.yaml): its structure (keys, types, ranges, choices), the
+# one owner of it. Checked by Snakemake's `validate` and by ebcs_sweep/schema.py (messages that
+# name the key) before ebcs_sweep/plan.py reads what it means. Keys as documented in README.md
+# ("Sweeps"); add keys, never rename them. What a schema cannot say (files exist, names are
+# unique, a direction set's keys fit its mode, options ebcs-synthesize knows) is plan.py's.
 $schema: "http://json-schema.org/draft-07/schema#"
 type: object
 additionalProperties: false
@@ -33,15 +34,15 @@ properties:
   samples:
     oneOf:
       - {type: integer, minimum: 1}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 1}}
   seeds:
     oneOf:
       - {type: integer, minimum: 0}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+      - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
   threads:
     oneOf:
       - {type: integer, minimum: 1}
-      - {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 1}}
   options:
     type: object
     additionalProperties:
