@@ -23,15 +23,10 @@ Json cage_json(const Cage& c) {
   return j;
 }
 
-}  // namespace
-
-std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
-                         const SynthesizeResult& res) {
+// summary.json "parameters": what the run was asked and what it resolved.
+Json parameters_json(const SynthesizeOptions& o, const ComplexFile& complex) {
   const EmbeddedGeometry& g = complex.geometry;
-  Json s;
-  s["tool"] = "ebcs-synthesize";
-  s["version"] = EBCS_VERSION;
-  Json& p = s["parameters"];
+  Json p;
   p["part"] = o.part_file;
   p["gripper"] = o.gripper_file;
   p["part_file_sha256"] = g.part_file_sha256;
@@ -66,7 +61,11 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   p["engine"] = persistence_engine_name(o.engine);
   p["depth_backend"] = o.depth_backend;
   p["radius_bound"] = o.radius_bound;
-  Json& c = s["complex"];
+  return p;
+}
+
+Json complex_json(const SynthesizeOptions& o, const ComplexFile& complex) {
+  Json c;
   const std::array<int64_t, 4> rows = complex_rows(complex);
   c["vertices"] = rows[0];
   c["edges"] = rows[1];
@@ -76,7 +75,12 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   c["hidden_samples"] = complex.hidden_samples;
   c["hidden_fraction"] =
       json_number(o.samples > 0 ? double(complex.hidden_samples) / double(o.samples) : 0.0);
-  s["directions"] = Json::array();
+  return c;
+}
+
+// The ranked directions, each with its best cage, its files and its cages.
+Json directions_json(const SynthesizeResult& res) {
+  Json out = Json::array();
   for (size_t r = 0; r < res.ranking.size(); ++r) {
     const size_t k = res.ranking[r];
     const DirectionCages& d = res.cages.directions[k];
@@ -87,8 +91,39 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
     dj["files"] = {{"filtration", res.runs[k].filtration_file}, {"cages", res.runs[k].cages_file}};
     dj["cages"] = Json::array();
     for (const Cage& cage : d.cages) dj["cages"].push_back(cage_json(cage));
-    s["directions"].push_back(std::move(dj));
+    out.push_back(std::move(dj));
   }
+  return out;
+}
+
+// "refinement": what the adaptive rounds did. best_energy has one value per round measured
+// before that round's samples, then the final.
+Json refinement_json(const SynthesizeOptions& o, const SynthesizeResult& res) {
+  const RefinementRecord& r = res.refinement;
+  Json j;
+  j["rounds"] = o.refine;
+  j["first_fraction"] = json_number(o.refine_first_fraction);
+  j["samples_per_round"] = r.samples_per_round;
+  j["attempts_per_round"] = r.attempts_per_round;
+  j["targets_per_round"] = r.targets_per_round;
+  j["best_energy"] = Json::array();
+  for (double e : r.best_energy_per_round) j["best_energy"].push_back(json_number(e));
+  const DirectionCages* top = res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
+  const Cage* b = top ? best_cage(*top) : nullptr;
+  j["best_energy"].push_back(b ? json_number(b->escape_energy) : Json(nullptr));
+  return j;
+}
+
+}  // namespace
+
+std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
+                         const SynthesizeResult& res) {
+  Json s;
+  s["tool"] = "ebcs-synthesize";
+  s["version"] = EBCS_VERSION;
+  s["parameters"] = parameters_json(o, complex);
+  s["complex"] = complex_json(o, complex);
+  s["directions"] = directions_json(res);
   const DirectionCages* top = res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
   if (top && best_cage(*top)) {
     Json b;
@@ -116,23 +151,9 @@ std::string summary_json(const SynthesizeOptions& o, const ComplexFile& complex,
   Json& sf = s["stage_files"];
   sf = Json::object();
   for (const auto& [name, hash] : res.stage_hashes) sf[name] = {{"content_sha256", hash}};
-  // "refinement": what the adaptive rounds did (absent for uniform sampling and reused samples).
-  // best_energy has one value per round measured before that round's samples, then the final.
-  if (o.refine > 0 && !res.refinement.samples_per_round.empty()) {
-    const RefinementRecord& r = res.refinement;
-    Json& j = s["refinement"];
-    j["rounds"] = o.refine;
-    j["first_fraction"] = json_number(o.refine_first_fraction);
-    j["samples_per_round"] = r.samples_per_round;
-    j["attempts_per_round"] = r.attempts_per_round;
-    j["targets_per_round"] = r.targets_per_round;
-    j["best_energy"] = Json::array();
-    for (double e : r.best_energy_per_round) j["best_energy"].push_back(json_number(e));
-    const DirectionCages* top0 =
-        res.ranking.empty() ? nullptr : &res.cages.directions[res.ranking[0]];
-    const Cage* b = top0 ? best_cage(*top0) : nullptr;
-    j["best_energy"].push_back(b ? json_number(b->escape_energy) : Json(nullptr));
-  }
+  // "refinement": absent for uniform sampling and reused samples.
+  if (o.refine > 0 && !res.refinement.samples_per_round.empty())
+    s["refinement"] = refinement_json(o, res);
   Json& t = s["timings_s"];
   for (const auto& [k, v] : res.timings) t[k] = json_number(v);
   return s.dump(2) + "\n";
