@@ -169,13 +169,91 @@ void complex_step(const SynthesizeOptions& o, const SampleSet& samples, const st
 // Filtration and persistence per direction, directions in parallel; each direction holds only
 // its own order while it runs. Fills res.cages.directions and res.runs in angle order.
 // `checked`: complex_step's reuse check of each direction's cages file (empty: not made).
+// What every direction of directions_step shares.
+struct DirectionWork {
+  const SynthesizeOptions& o;
+  const ComplexFile& complex;
+  const std::shared_future<void>& complex_written;
+  const PersistenceStageOptions& po;
+  const std::string& complex_hash;
+  const CollisionChecker& checker;
+  SharedWalls& walls;
+  SummaryGuard& guard;
+};
+
+// Direction k: its cages file reused (`checked`, or the reuse check here), else its
+// filtration reused or computed (and written while persistence runs), then its persistence.
+DirectionCages one_direction(const DirectionWork& w, size_t k, double angle,
+                             std::optional<CagesFile>* checked, DirectionRun& run) {
+  const SynthesizeOptions& o = w.o;
+  run.angle_deg = angle;
+  run.filtration_file = direction_file("filtration", k);
+  run.cages_file = direction_file("cages", k);
+  const std::string fpath = o.out_dir + "/" + run.filtration_file,
+                    cpath = o.out_dir + "/" + run.cages_file;
+  const std::string fhash =
+      filtration_content_sha256(w.complex_hash, {angle}, o.force_bound, o.carve_cages);
+  CagesFile cages;
+  if (!checked) {
+    run.persistence_reused = reusable_cages(o, k, angle, w.complex_hash, cages);
+  } else if ((run.persistence_reused = checked->has_value())) {
+    cages = std::move(**checked);
+  }
+  run.filtration_content_sha256 = fhash;
+  if (run.persistence_reused) {
+    run.cages_content_sha256 = cages_content_sha256(cages);
+    run.filtration_reused = true;
+    return std::move(cages.directions[0]);
+  }
+  // complex_step read the arrays when its check found a direction to compute.
+  if (!w.complex.arrays_read)
+    throw std::logic_error("directions_step: the complex's arrays were not read");
+  FiltrationFile ff;
+  run.filtration_reused = try_reuse(o.force, fpath, [&] {
+    ff = read_filtration(fpath);
+    if (!filtration_reusable(ff, w.complex_hash, angle, o.force_bound, o.carve_cages))
+      return false;
+    check_filtration_matches(fpath, 0, ff.directions[0], w.complex.complex);
+    return true;
+  });
+  // The filtration file is written while persistence runs (both only read `ff`).
+  std::future<void> filtration_write;
+  if (!run.filtration_reused) {
+    Timer t;
+    ff = direction_filtration(w.complex, o, angle, w.walls.get());
+    if (w.complex_written.valid()) w.complex_written.get();  // rethrows its error
+    w.guard.before_change();
+    if (o.filtration_files) {
+      filtration_write =
+          std::async(std::launch::async, [fpath, &ff] { write_filtration(fpath, ff); });
+    } else {
+      // Not written (summary.json still names it and its content hash: a run's summary does
+      // not depend on what it keeps). An earlier file of this name belongs to other inputs
+      // (it was not reusable), so it goes rather than lie beside the new cages.
+      std::error_code ec;
+      fs::remove(fpath, ec);
+      if (ec) throw std::runtime_error(fpath + ": cannot remove the earlier file: " + ec.message());
+    }
+    run.timings["filtration"] = t.seconds();
+  }
+  Timer t;
+  CagesFile out = direction_cages(w.complex, ff.directions[0], w.checker, w.po, fhash);
+  if (filtration_write.valid()) filtration_write.get();  // its error, if any, is the run's
+  ff = FiltrationFile();
+  run.cages_content_sha256 = cages_content_sha256(out);
+  if (w.complex_written.valid()) w.complex_written.get();  // (a reused filtration did not wait)
+  w.guard.before_change();
+  write_cages(cpath, out);
+  run.timings["persistence"] = t.seconds();
+  return std::move(out.directions[0]);
+}
+
 void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
                      const std::shared_future<void>& complex_written,
                      std::vector<std::optional<CagesFile>>& checked,
                      const std::vector<double>& angles, SynthesizeResult& res,
                      SummaryGuard& guard) {
   const PersistenceStageOptions po = persistence_options(o);
-  const auto persistence_parameters = persistence_parameter_text(po);
   const std::string complex_hash = complex_content_sha256(complex);
   res.stage_hashes["complex.h5"] = complex_hash;
   auto checker = make_checker(complex.geometry);
@@ -189,70 +267,11 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
   SharedWalls walls(complex);  // computed by the first direction that needs a filtration
+  const DirectionWork work{o, complex, complex_written, po, complex_hash, *checker, walls, guard};
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
     checkpoint();  // a stop request (common/util/run_observer.h), on the caller's thread
-    DirectionRun& run = res.runs[k];
-    run.angle_deg = angles[k];
-    run.filtration_file = direction_file("filtration", k);
-    run.cages_file = direction_file("cages", k);
-    const std::string fpath = o.out_dir + "/" + run.filtration_file,
-                      cpath = o.out_dir + "/" + run.cages_file;
-    const std::string fhash = filtration_content_sha256(complex_hash, {angles[k]}, o.force_bound, o.carve_cages);
-    CagesFile cages;
-    if (checked.empty()) {
-      run.persistence_reused = reusable_cages(o, k, angles[k], complex_hash, cages);
-    } else if ((run.persistence_reused = checked[k].has_value())) {
-      cages = std::move(*checked[k]);
-    }
-    run.filtration_content_sha256 = fhash;
-    if (run.persistence_reused) {
-      run.cages_content_sha256 = cages_content_sha256(cages);
-      per[k] = std::move(cages.directions[0]);
-      run.filtration_reused = true;
-    } else {
-      // complex_step read the arrays when its check found a direction to compute.
-      if (!complex.arrays_read)
-        throw std::logic_error("directions_step: the complex's arrays were not read");
-      FiltrationFile ff;
-      run.filtration_reused = try_reuse(o.force, fpath, [&] {
-        ff = read_filtration(fpath);
-        if (!filtration_reusable(ff, complex_hash, angles[k], o.force_bound, o.carve_cages))
-          return false;
-        check_filtration_matches(fpath, 0, ff.directions[0], complex.complex);
-        return true;
-      });
-      // The filtration file is written while persistence runs (both only read `ff`).
-      std::future<void> filtration_write;
-      if (!run.filtration_reused) {
-        Timer t;
-        ff = direction_filtration(complex, o, angles[k], walls.get());
-        if (complex_written.valid()) complex_written.get();  // rethrows its error
-        guard.before_change();
-        if (o.filtration_files) {
-          filtration_write =
-              std::async(std::launch::async, [fpath, &ff] { write_filtration(fpath, ff); });
-        } else {
-          // Not written (summary.json still names it and its content hash: a run's summary
-          // does not depend on what it keeps). An earlier file of this name belongs to other
-          // inputs (it was not reusable), so it goes rather than lie beside the new cages.
-          std::error_code ec;
-          fs::remove(fpath, ec);
-          if (ec)
-            throw std::runtime_error(fpath + ": cannot remove the earlier file: " + ec.message());
-        }
-        run.timings["filtration"] = t.seconds();
-      }
-      Timer t;
-      CagesFile out = direction_cages(complex, ff.directions[0], *checker, po, fhash);
-      if (filtration_write.valid()) filtration_write.get();  // its error, if any, is the run's
-      ff = FiltrationFile();
-      run.cages_content_sha256 = cages_content_sha256(out);
-      if (complex_written.valid()) complex_written.get();  // (a reused filtration did not wait)
-      guard.before_change();
-      write_cages(cpath, out);
-      run.timings["persistence"] = t.seconds();
-      per[k] = std::move(out.directions[0]);
-    }
+    per[k] = one_direction(work, k, angles[k], checked.empty() ? nullptr : &checked[k],
+                           res.runs[k]);
     const int64_t d = ++done;
     std::lock_guard<std::mutex> lock(bar_mutex);
     bar.update(d);
@@ -267,7 +286,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
                                          [](const DirectionRun& r) { return r.filtration_reused; });
   res.reused["persistence"] = std::all_of(
       res.runs.begin(), res.runs.end(), [](const DirectionRun& r) { return r.persistence_reused; });
-  res.cages.parameters = persistence_parameters;
+  res.cages.parameters = persistence_parameter_text(po);
 }
 
 // A rerun with fewer directions leaves filtration-k.h5 / cages-k.h5 with k >= M from the
