@@ -75,6 +75,80 @@ void write_cages(const std::string& path, const CagesFile& cf) {
       });
 }
 
+namespace {
+
+// A direction's compact diagram (the pairs with positive persistence, their status, the counts).
+void read_diagram(const h5::Group& p, const std::string& path, const std::string& dir,
+                  DirectionCages& d) {
+  auto bt = p.read_int32("birth_triangle"), dt = p.read_int32("death_tetrahedron");
+  auto bv = p.read_double("birth"), dv = p.read_double("death");
+  auto st = p.read_uint8("status");
+  RowCheck(path, dir + "diagram/", bt.size())("death_tetrahedron", dt.size())("birth", bv.size())(
+      "death", dv.size())("status", st.size());
+  d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
+  d.best_pruned_energy = p.attr_double("best_pruned_energy");
+  d.pruned_cages = p.attr_int("pruned_cages");
+  const ValueCheck dg(path, dir + "diagram/");
+  dg.attr("zero_persistence_pairs", d.zero_persistence_pairs, rule::count, ">= 0");
+  dg.attr("pruned_cages", d.pruned_cages, rule::count, ">= 0");
+  dg.attr(
+      "best_pruned_energy", d.best_pruned_energy,
+      [](double v) { return std::isfinite(v) || v == -INFINITY; }, "finite or -inf (none)");
+  // Each triangle gives birth at most once, so sorted by birth triangle is increasing.
+  dg.index("birth_triangle", bt, 0, INT32_MAX).increasing("birth_triangle", bt);
+  dg.index("death_tetrahedron", dt, 0, INT32_MAX);
+  dg.finite_or_inf("birth", bv).finite("death", dv);
+  for (size_t i = 0; i < bt.size(); ++i)
+    if (!(bv[i] > dv[i]))  // zero-persistence pairs are only counted, never rows
+      dg.fail("birth", i, 1, format_number(bv[i]),
+              ("above its death " + format_number(dv[i]) + ": positive persistence").c_str());
+  dg.each(
+      "status", st,
+      [](uint8_t v) {
+        return v <= kMaxPairStatus && PairStatus(v) != PairStatus::kZeroPersistence;
+      },
+      "a pair status: 0 or 2..6 (1, zero persistence, is never a row)");
+  for (size_t i = 0; i < bt.size(); ++i) {
+    d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
+    d.status.push_back(PairStatus(st[i]));
+  }
+}
+
+// A direction's ranked cages (the cage table's columns) and what ties them to its diagram.
+void read_direction_cages(const h5::Group& g, const std::string& path, const std::string& dir,
+                          DirectionCages& d) {
+  d.cages = read_columns<Cage>(g.open_group("cages"), cage_fields(), path, dir + "cages/");
+  const size_t m = d.cages.size();
+  const ValueCheck cg(path, dir + "cages/");
+  for (size_t i = 0; i < m; ++i) {
+    const Cage& c = d.cages[i];
+    if (c.pair >= int64_t(d.pairs.size()))
+      cg.fail("pair", i, 1, std::to_string(c.pair),
+              ("in [0, " + std::to_string(d.pairs.size()) + ")").c_str());
+    // The escape event is a triangle (>= 0) for an escape at a finite level, else -1 - t.
+    if ((c.escape_event >= 0) != (c.escape_level != INFINITY))
+      cg.fail("escape_event", i, 1, std::to_string(c.escape_event),
+              c.escape_level == INFINITY ? "< 0: the cage is complete (escape_level +inf)"
+                                         : ">= 0: the escape level is finite");
+  }
+  {
+    // No two cages of a direction share an escape event (C is small: a sort is fine).
+    std::vector<std::pair<int64_t, size_t>> events;
+    for (size_t i = 0; i < m; ++i) events.push_back({d.cages[i].escape_event, i});
+    std::sort(events.begin(), events.end());
+    for (size_t j = 1; j < events.size(); ++j)
+      if (events[j].first == events[j - 1].first)
+        cg.fail(
+            "escape_event", std::max(events[j].second, events[j - 1].second), 1,
+            std::to_string(events[j].first),
+            ("unlike row " + std::to_string(std::min(events[j].second, events[j - 1].second)) +
+             "'s: one cage per escape event")
+                .c_str());
+  }
+}
+
+}  // namespace
+
 CagesFile read_cages(const std::string& path) {
   h5::File f = h5::File::open(path, kCagesFormat, kCagesFormatVersion);
   CagesFile cf;
@@ -82,74 +156,15 @@ CagesFile read_cages(const std::string& path) {
   ValueCheck(path).attr("num_directions", n, rule::count, ">= 0");
   for (int64_t k = 0; k < n; ++k) {
     h5::Group g = f.open_group("directions/" + std::to_string(k));
+    const std::string dir = "directions/" + std::to_string(k) + "/";
     DirectionCages d;
     d.angle_deg = g.attr_double("angle_deg");
     d.force = g.attr_double("force");
-    ValueCheck(path, "directions/" + std::to_string(k) + "/")
+    ValueCheck(path, dir)
         .attr("angle_deg", d.angle_deg, rule::finite, "finite")
         .attr("force", d.force, rule::positive, "> 0 and finite");
-    h5::Group p = g.open_group("diagram");
-    auto bt = p.read_int32("birth_triangle"), dt = p.read_int32("death_tetrahedron");
-    auto bv = p.read_double("birth"), dv = p.read_double("death");
-    auto st = p.read_uint8("status");
-    const std::string dir = "directions/" + std::to_string(k) + "/";
-    RowCheck(path, dir + "diagram/", bt.size())("death_tetrahedron", dt.size())("birth", bv.size())(
-        "death", dv.size())("status", st.size());
-    d.zero_persistence_pairs = p.attr_int("zero_persistence_pairs");
-    d.best_pruned_energy = p.attr_double("best_pruned_energy");
-    d.pruned_cages = p.attr_int("pruned_cages");
-    const ValueCheck dg(path, dir + "diagram/");
-    dg.attr("zero_persistence_pairs", d.zero_persistence_pairs, rule::count, ">= 0");
-    dg.attr("pruned_cages", d.pruned_cages, rule::count, ">= 0");
-    dg.attr(
-        "best_pruned_energy", d.best_pruned_energy,
-        [](double v) { return std::isfinite(v) || v == -INFINITY; }, "finite or -inf (none)");
-    // Each triangle gives birth at most once, so sorted by birth triangle is increasing.
-    dg.index("birth_triangle", bt, 0, INT32_MAX).increasing("birth_triangle", bt);
-    dg.index("death_tetrahedron", dt, 0, INT32_MAX);
-    dg.finite_or_inf("birth", bv).finite("death", dv);
-    for (size_t i = 0; i < bt.size(); ++i)
-      if (!(bv[i] > dv[i]))  // zero-persistence pairs are only counted, never rows
-        dg.fail("birth", i, 1, format_number(bv[i]),
-                ("above its death " + format_number(dv[i]) + ": positive persistence").c_str());
-    dg.each(
-        "status", st,
-        [](uint8_t v) {
-          return v <= kMaxPairStatus && PairStatus(v) != PairStatus::kZeroPersistence;
-        },
-        "a pair status: 0 or 2..6 (1, zero persistence, is never a row)");
-    for (size_t i = 0; i < bt.size(); ++i) {
-      d.pairs.push_back({bt[i], dt[i], bv[i], dv[i]});
-      d.status.push_back(PairStatus(st[i]));
-    }
-    d.cages = read_columns<Cage>(g.open_group("cages"), cage_fields(), path, dir + "cages/");
-    const size_t m = d.cages.size();
-    const ValueCheck cg(path, dir + "cages/");
-    for (size_t i = 0; i < m; ++i) {
-      const Cage& c = d.cages[i];
-      if (c.pair >= int64_t(d.pairs.size()))
-        cg.fail("pair", i, 1, std::to_string(c.pair),
-                ("in [0, " + std::to_string(d.pairs.size()) + ")").c_str());
-      // The escape event is a triangle (>= 0) for an escape at a finite level, else -1 - t.
-      if ((c.escape_event >= 0) != (c.escape_level != INFINITY))
-        cg.fail("escape_event", i, 1, std::to_string(c.escape_event),
-                c.escape_level == INFINITY ? "< 0: the cage is complete (escape_level +inf)"
-                                           : ">= 0: the escape level is finite");
-    }
-    {
-      // No two cages of a direction share an escape event (C is small: a sort is fine).
-      std::vector<std::pair<int64_t, size_t>> events;
-      for (size_t i = 0; i < m; ++i) events.push_back({d.cages[i].escape_event, i});
-      std::sort(events.begin(), events.end());
-      for (size_t j = 1; j < events.size(); ++j)
-        if (events[j].first == events[j - 1].first)
-          cg.fail(
-              "escape_event", std::max(events[j].second, events[j - 1].second), 1,
-              std::to_string(events[j].first),
-              ("unlike row " + std::to_string(std::min(events[j].second, events[j - 1].second)) +
-               "'s: one cage per escape event")
-                  .c_str());
-    }
+    read_diagram(g.open_group("diagram"), path, dir, d);
+    read_direction_cages(g, path, dir, d);
     cf.directions.push_back(std::move(d));
   }
   Provenance prov = read_provenance(f);
