@@ -286,28 +286,31 @@ std::string verify_table(const VerifyResult& r) {
   return out.str();
 }
 
-void merge_verify_into_run(const std::string& run_dir, const VerifyResult& result) {
-  namespace fs = std::filesystem;
-  const std::string summary_path = (fs::path(run_dir) / "summary.json").string();
-  const std::string csv_path = (fs::path(run_dir) / "cages.csv").string();
-  auto slurp = [](const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot read");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// (direction rank, cage rank) -> the verified cage's record in verify.json.
+using VerifiedByRank = std::map<std::pair<int64_t, int64_t>, const Json*>;
+
+// u+ as verify.json has it: a number, or "none" when no path was found.
+const Json& upper_bound(const Json& verified_cage) {
+  return verified_cage.at("escape_energy_upper");
+}
+
+// summary.json: u+ (and the planner and its time) per verified cage, per direction's best and
+// for the run's best; a "verify" block. Earlier verify columns are replaced, never stacked.
+void merge_summary(const std::string& summary_path, const Json& verified,
+                   const VerifiedByRank& by_rank, const VerifyResult& result) {
   Json summary = Json::parse(slurp(summary_path), nullptr, false);
   if (summary.is_discarded() || !summary.contains("directions"))
     throw InputError(summary_path + ": not a summary.json of ebcs-synthesize");
-  const Json verified = Json::parse(result.json);
-  // (direction rank, cage rank) -> the verified cage's record.
-  std::map<std::pair<int64_t, int64_t>, const Json*> by_rank;
-  for (const Json& d : verified["directions"])
-    for (const Json& c : d["cages"])
-      by_rank[{d["rank"].get<int64_t>(), c["cage_rank"].get<int64_t>()}] = &c;
-  // u+ as verify.json has it: a number, or "none" when no path was found.
-  auto upper = [](const Json& c) { return c.at("escape_energy_upper"); };
   for (Json& d : summary["directions"]) {
     const int64_t rank = d["rank"].get<int64_t>();
     int64_t i = 0;
@@ -317,7 +320,7 @@ void merge_verify_into_run(const std::string& run_dir, const VerifyResult& resul
       auto it = by_rank.find({rank, i});
       if (it == by_rank.end()) continue;
       const Json& v = *it->second;
-      c["escape_energy_upper"] = upper(v);
+      c["escape_energy_upper"] = upper_bound(v);
       c["verify_planner"] = v.at("planner");
       c["verify_seconds"] = v.at("seconds");
     }
@@ -339,8 +342,11 @@ void merge_verify_into_run(const std::string& run_dir, const VerifyResult& resul
   vj["broken"] = result.broken.size();
   vj["file"] = "verify.h5";
   write_text_atomically(summary_path, summary.dump(2) + "\n");
+}
 
-  // cages.csv: one more column, matched by (direction_rank, cage_rank).
+// cages.csv: one more column, escape_energy_upper, matched by (direction_rank, cage_rank); an
+// earlier run's column is replaced.
+void merge_csv(const std::string& csv_path, const VerifiedByRank& by_rank) {
   std::istringstream in(slurp(csv_path));
   std::string line, out;
   bool header = true;
@@ -364,20 +370,26 @@ void merge_verify_into_run(const std::string& run_dir, const VerifyResult& resul
     if (f.size() >= 3) {
       auto it = by_rank.find({std::stoll(f[0]), std::stoll(f[2])});
       if (it != by_rank.end()) {
-        const Json& v = *it->second;
-        const Json u = upper(v);
-        if (u.is_string()) {
-          value = u.get<std::string>();
-        } else {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%.10g", u.get<double>());
-          value = buf;
-        }
+        const Json& u = upper_bound(*it->second);
+        value = u.is_string() ? u.get<std::string>() : number_text(u.get<double>());
       }
     }
     out += line + "," + value + "\n";
   }
   write_text_atomically(csv_path, out);
+}
+
+}  // namespace
+
+void merge_verify_into_run(const std::string& run_dir, const VerifyResult& result) {
+  namespace fs = std::filesystem;
+  const Json verified = Json::parse(result.json);
+  VerifiedByRank by_rank;
+  for (const Json& d : verified["directions"])
+    for (const Json& c : d["cages"])
+      by_rank[{d["rank"].get<int64_t>(), c["cage_rank"].get<int64_t>()}] = &c;
+  merge_summary((fs::path(run_dir) / "summary.json").string(), verified, by_rank, result);
+  merge_csv((fs::path(run_dir) / "cages.csv").string(), by_rank);
 }
 
 }  // namespace ebcs
