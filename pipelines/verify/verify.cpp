@@ -195,11 +195,17 @@ std::string verify_json(const VerifyOptions& o, const VerifyResult& res) {
     dj["cages_file"] = d.cages_file;
     dj["cages"] = Json::array();
     for (const VerifiedCage& c : d.cages) {
+      // The reported fields of the verified cage table, with the rank first and the path's
+      // pose count before its length (docs/formats.md).
+      Json fields = Json::object();
+      report_fields(verified_cage_fields(), c, JsonSink{fields});
       Json cj;
       cj["cage_rank"] = c.cage_index + 1;
-      report_fields(verified_cage_fields(), c, JsonSink{cj});
-      cj["path_poses"] = c.path.size();
-      if (!c.found) {  // the places keep their order; no path: no upper bound, no length
+      for (const auto& item : fields.items()) {
+        if (item.key() == "path_length") cj["path_poses"] = c.path.size();
+        cj[item.key()] = item.value();
+      }
+      if (!c.found) {  // no path: no upper bound, no length (the places keep their order)
         cj["escape_energy_upper"] = "none";
         cj["path_length"] = nullptr;
       }
