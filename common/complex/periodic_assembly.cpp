@@ -144,6 +144,11 @@ namespace {
 // The steps of assemble_periodic_complex over one set of owned cells and matched faces; each
 // fills its part of `cx` (and the indices the later steps use), buckets in parallel.
 struct Assembly {
+  Assembly(const std::vector<RawCell>& cells, const MatchedFaces& faces,
+           const std::vector<int32_t>& rank_to_vertex, int32_t num_samples, Complex& cx)
+      : cells(cells), faces(faces), rank_to_vertex(rank_to_vertex), num_samples(num_samples),
+        cx(cx) {}
+
   const std::vector<RawCell>& cells;
   const MatchedFaces& faces;
   const std::vector<int32_t>& rank_to_vertex;
