@@ -6,6 +6,7 @@
 #include "common/io/provenance.h"
 #include "common/util/sha256.h"
 #include "common/io/stage_file.h"
+#include "common/sampling/sample_columns.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,9 +14,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <type_traits>
 #include "common/util/errors.h"
 
 namespace ebcs {
+
+static void write_sample_columns(const h5::File& f, const SampleSet& s);
 
 std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
   std::map<std::string, std::string> text = {{"samples", std::to_string(s.params.samples)},
@@ -40,8 +44,17 @@ std::map<std::string, std::string> sampling_parameter_text(const SampleSet& s) {
 // concatenation, as before, without copying the arrays).
 std::string samples_content_sha256(const SampleSet& s) {
   Sha256 h;
-  for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.depth, &s.radius})
-    h.update(v->data(), v->size() * sizeof(double));
+  // The hashed columns of the table, in its order: x, y, theta, depth, radius.
+  for_each_field(sample_columns(), [&](const auto& c) {
+    using C = std::decay_t<decltype(c)>;
+    if constexpr (std::is_same_v<C, SamplePoseColumns>) {
+      for (const std::vector<double>* v : {&(s.*c.x), &(s.*c.y), &(s.*c.theta)})
+        h.update(v->data(), v->size() * sizeof(double));
+    } else if (c.hashed) {
+      const auto& v = s.*c.member;
+      h.update(v.data(), v.size() * sizeof(v[0]));
+    }
+  });
   std::string text;
   for (const auto& [k, v] : sampling_parameter_text(s)) text += k + "=" + v + "\n";
   h.update(text);
@@ -53,19 +66,7 @@ void write_samples(const std::string& path, const SampleSet& s) {
   params["content_sha256"] = samples_content_sha256(s);
   write_stage_file(path, kSamplesFormat, kSamplesFormatVersion, "ebcs-sample", s.threads, params,
                    s.timings, [&](h5::File& f) {
-                     std::vector<double> poses(3 * s.size());
-                     for (size_t i = 0; i < s.size(); ++i) {
-                       poses[3 * i] = s.x[i];
-                       poses[3 * i + 1] = s.y[i];
-                       poses[3 * i + 2] = s.theta[i];
-                     }
-                     f.write("poses", poses, 3);
-                     f.write("depth", s.depth);
-                     f.write("radius", s.radius);
-                     f.write("attempt", s.attempt);
-                     f.write("round", s.round.size() == s.size()
-                                          ? s.round
-                                          : std::vector<int32_t>(s.size(), 0));
+                     write_sample_columns(f, s);
 
                      write_geometry(f, s.geometry);
 
@@ -103,6 +104,29 @@ void write_samples(const std::string& path, const SampleSet& s) {
                    });
 }
 
+// The per-sample columns of the table (sample_columns), in its order.
+static void write_sample_columns(const h5::File& f, const SampleSet& s) {
+  for_each_field(sample_columns(), [&](const auto& c) {
+    using C = std::decay_t<decltype(c)>;
+    if constexpr (std::is_same_v<C, SamplePoseColumns>) {
+      std::vector<double> poses(3 * s.size());
+      for (size_t i = 0; i < s.size(); ++i) {
+        poses[3 * i] = (s.*c.x)[i];
+        poses[3 * i + 1] = (s.*c.y)[i];
+        poses[3 * i + 2] = (s.*c.theta)[i];
+      }
+      f.write(c.name, poses, 3);
+    } else {
+      const auto& v = s.*c.member;
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      if (c.zero_when_empty && v.size() != s.size())
+        f.write(c.name, std::vector<T>(s.size(), T(0)));
+      else
+        f.write(c.name, v);
+    }
+  });
+}
+
 // The seed is text (the full 64-bit range); std::stoull alone would take "12abc" or throw
 // std::invalid_argument (exit 1) on "abc".
 static uint64_t parse_seed(const std::string& path, const std::string& text) {
@@ -120,7 +144,16 @@ static uint64_t parse_seed(const std::string& path, const std::string& text) {
 static void check_samples(const std::string& path, const SampleSet& s,
                           const std::vector<double>& poses) {
   const ValueCheck data(path);
-  data.poses("poses", poses).non_negative("depth", s.depth).non_negative("radius", s.radius);
+  data.poses("poses", poses);
+  // Each column's rule (sample_columns); the attempts' and rounds' rules follow.
+  for_each_field(sample_columns(), [&](const auto& c) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, SamplePoseColumns>) {
+      using T = typename std::decay_t<decltype(s.*c.member)>::value_type;
+      if constexpr (std::is_same_v<T, double>) {
+        if (c.rule == FieldRule::kNonNegative) data.non_negative(c.name, s.*c.member);
+      }
+    }
+  });
   // Kept samples in increasing attempt index, each below the attempts made.
   data.index("attempt", s.attempt, 0, s.attempts).increasing("attempt", s.attempt);
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -158,27 +191,49 @@ static void check_samples(const std::string& path, const SampleSet& s,
             "in [0, 1]");
 }
 
+// The per-sample columns of the table: every one with the poses' rows; a zero_when_empty column
+// absent from the file (older ebcs versions wrote no "round": all uniform) is all 0. The
+// values are checked with the rest (check_samples), so `poses` keeps the file's N x 3 array.
+static void read_sample_columns(const h5::File& f, const std::string& path, SampleSet& s,
+                                std::vector<double>& poses) {
+  size_t n = 0;
+  for_each_field(sample_columns(), [&](const auto& c) {
+    using C = std::decay_t<decltype(c)>;
+    if constexpr (std::is_same_v<C, SamplePoseColumns>) {
+      poses = f.read_double(c.name, 3);
+      n = poses.size() / 3;
+      for (auto* v : {&(s.*c.x), &(s.*c.y), &(s.*c.theta)}) v->resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        (s.*c.x)[i] = poses[3 * i];
+        (s.*c.y)[i] = poses[3 * i + 1];
+        (s.*c.theta)[i] = poses[3 * i + 2];
+      }
+    } else {
+      auto& v = s.*c.member;
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      if (c.zero_when_empty && !f.has(c.name)) {
+        v.assign(n, T(0));
+        return;
+      }
+      if constexpr (std::is_same_v<T, double>)
+        v = f.read_double(c.name);
+      else if constexpr (std::is_same_v<T, int64_t>)
+        v = f.read_int64(c.name);
+      else
+        v = f.read_int32(c.name);
+    }
+  });
+  for_each_field(sample_columns(), [&](const auto& c) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, SamplePoseColumns>)
+      require_rows(path, c.name, (s.*c.member).size(), n);
+  });
+}
+
 SampleSet read_samples(const std::string& path) {
   h5::File f = h5::File::open(path, kSamplesFormat, kSamplesFormatVersion);
   SampleSet s;
-  std::vector<double> poses = f.read_double("poses", 3);
-  size_t n = poses.size() / 3;
-  s.x.resize(n);
-  s.y.resize(n);
-  s.theta.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    s.x[i] = poses[3 * i];
-    s.y[i] = poses[3 * i + 1];
-    s.theta[i] = poses[3 * i + 2];
-  }
-  s.depth = f.read_double("depth");
-  s.radius = f.read_double("radius");
-  s.attempt = f.read_int64("attempt");
-  // "round" (adaptive refinement) is absent from files of earlier ebcs versions: all uniform.
-  s.round = f.has("round") ? f.read_int32("round") : std::vector<int32_t>(n, 0);
-  RowCheck(path, "", n)("depth", s.depth.size())("radius", s.radius.size())("attempt",
-                                                                            s.attempt.size())(
-      "round", s.round.size());
+  std::vector<double> poses;
+  read_sample_columns(f, path, s, poses);
 
   s.geometry = read_geometry(f);
 

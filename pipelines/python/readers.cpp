@@ -14,6 +14,7 @@
 #include "common/io/samples_file.h"
 #include "common/io/verify_file.h"
 #include "pipelines/python/bindings.h"
+#include "common/sampling/sample_columns.h"
 #include "pipelines/python/records.h"
 
 namespace py = pybind11;
@@ -40,13 +41,17 @@ py::dict samples_dict(const SampleSet& s) {
   py::dict d;
   d["format"] = kSamplesFormat;
   d["version"] = kSamplesFormatVersion;
-  d["x"] = vector_array(s.x);
-  d["y"] = vector_array(s.y);
-  d["theta"] = vector_array(s.theta);
-  d["depth"] = vector_array(s.depth);
-  d["radius"] = vector_array(s.radius);
-  d["attempt"] = vector_array(s.attempt);
-  d["round"] = vector_array(s.round);
+  // The per-sample columns of the table (common/sampling/sample_columns.h); the poses as x, y
+  // and theta.
+  for_each_field(sample_columns(), [&](const auto& c) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(c)>, SamplePoseColumns>) {
+      d["x"] = vector_array(s.*c.x);
+      d["y"] = vector_array(s.*c.y);
+      d["theta"] = vector_array(s.*c.theta);
+    } else {
+      d[c.name] = vector_array(s.*c.member);
+    }
+  });
   d["parameters"] = sampling_parameter_text(s);
   d["geometry"] = geometry_dict(s.geometry);
   d["box"] = py::make_tuple(s.box.xmin, s.box.ymin, s.box.xmax, s.box.ymax);

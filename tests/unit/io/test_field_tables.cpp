@@ -19,11 +19,14 @@
 #include "common/io/cages_file.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/stage_file.h"
+#include "common/io/samples_file.h"
 #include "common/io/verify_file.h"
+#include "common/sampling/sample_columns.h"
 #include "common/util/json_number.h"
 #include "common/verify/verified_cage_fields.h"
 #include "pipelines/synthesize/summary.h"
 #include "pipelines/synthesize/synthesize.h"
+#include "stages/sample/sample_stage.h"
 #include "support/test_support.h"
 
 namespace ebcs {
@@ -213,6 +216,64 @@ TEST(FieldTables, VerifyReaderRefusesEachFieldAgainstItsRule) {
     }
   });
   EXPECT_GE(checked, 7);
+}
+
+// The samples' columns (common/sampling/sample_columns.h): the file's datasets at its root are
+// exactly the table's, each with one row per sample, and read back equal; a column against its
+// rule is refused by name; the content hash covers the hashed columns and no other.
+TEST(FieldTables, SamplesFileHoldsExactlyTheColumnTable) {
+  test::TempDir dir;
+  SampleStageOptions so;
+  so.part_file = test::data_path("scenes/cup/part.wkt");
+  so.gripper_file = test::data_path("scenes/cup/gripper.wkt");
+  so.samples = 500;
+  so.quiet = true;
+  SampleSet s = run_sample_stage(so);
+  write_samples(dir.file("s.h5"), s);
+  std::vector<std::string> want;
+  {
+    h5::File f = h5::File::open(dir.file("s.h5"), kSamplesFormat, kSamplesFormatVersion);
+    for_each_field(sample_columns(), [&](const auto& c) {
+      want.push_back(c.name);
+      const std::vector<uint64_t> shape = f.shape(c.name);
+      ASSERT_FALSE(shape.empty()) << c.name;
+      EXPECT_EQ(shape[0], s.size()) << c.name;
+    });
+    std::vector<std::string> datasets;
+    for (const std::string& name : f.child_names()) {
+      try {
+        f.shape(name);
+        datasets.push_back(name);
+      } catch (const std::exception&) {  // a group (geometry, parameters, ...), not a column
+      }
+    }
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(datasets, want) << "the samples file's root datasets";
+  }
+  const SampleSet back = read_samples(dir.file("s.h5"));
+  EXPECT_EQ(back.x, s.x);
+  EXPECT_EQ(back.theta, s.theta);
+  EXPECT_EQ(back.depth, s.depth);
+  EXPECT_EQ(back.radius, s.radius);
+  EXPECT_EQ(back.attempt, s.attempt);
+  EXPECT_EQ(samples_content_sha256(back), samples_content_sha256(s));
+
+  SampleSet bad = s;
+  bad.radius[3] = -1;
+  write_samples(dir.file("bad.h5"), bad);
+  try {
+    read_samples(dir.file("bad.h5"));
+    ADD_FAILURE() << "a negative radius was read";
+  } catch (const InvalidValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos) << e.what();
+  }
+  // Hashed columns change the hash; the others (attempt, round) do not.
+  SampleSet other = s;
+  other.depth[0] += 1e-9;
+  EXPECT_NE(samples_content_sha256(other), samples_content_sha256(s));
+  other = s;
+  other.round.assign(s.size(), 1);
+  EXPECT_EQ(samples_content_sha256(other), samples_content_sha256(s));
 }
 
 std::vector<std::string> split(const std::string& line, char sep) {
