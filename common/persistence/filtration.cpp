@@ -311,37 +311,48 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
   for (int d = 0; d < 4; ++d)
     for (const double v : value[d]) ++start[bucket(v) + 1];
   for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  // Scatter (key, id) pairs; the scatter is sequential and stable, so each bucket holds its
-  // ids ascending.
-  std::unique_ptr<OrderItem[]> items(new OrderItem[total]);
+  // Scatter the ids; the scatter is sequential and stable, so each bucket holds its ids
+  // ascending. Then each bucket is sorted on (key, id) in a buffer of its own: the (key, id)
+  // pairs of one bucket at a time per thread, not of every simplex at once (16 bytes a simplex
+  // beside the order's 8 and the values' 8 was the filtration stage's peak: 0.8 GB at 2,000,000
+  // samples).
+  std::vector<int64_t> order(total);
   {
     std::vector<size_t> cursor(start.begin(), start.end() - 1);
     for (int d = 0; d < 4; ++d)
-      for (size_t i = 0; i < value[d].size(); ++i) {
-        const double v = value[d][i];
-        items[cursor[bucket(v)]++] = {decreasing_key(v), SimplexId::make(d, int64_t(i))};
-      }
+      for (size_t i = 0; i < value[d].size(); ++i)
+        order[cursor[bucket(value[d][i])]++] = SimplexId::make(d, int64_t(i));
   }
+  auto value_of = [&](int64_t id) {
+    return value[SimplexId::dim(id)][size_t(SimplexId::index(id))];
+  };
   tbb::parallel_for(tbb::blocked_range<size_t>(0, num_buckets + 1, 16),
                     [&](const tbb::blocked_range<size_t>& r) {
+                      std::vector<OrderItem> items;
                       for (size_t k = r.begin(); k != r.end(); ++k) {
-                        OrderItem* lo = items.get() + start[k];
-                        OrderItem* hi = items.get() + start[k + 1];
+                        int64_t* lo = order.data() + start[k];
+                        int64_t* hi = order.data() + start[k + 1];
                         if (hi - lo < 2) continue;
-                        bool sorted = true;  // all-equal keys (ids ascending) are already sorted
-                        for (OrderItem* it = lo + 1; it != hi && sorted; ++it)
-                          sorted = !(*it < *(it - 1));
+                        // All-equal keys (ids ascending; the +inf bucket) are already sorted:
+                        // checked without a buffer.
+                        bool sorted = true;
+                        OrderItem prev{decreasing_key(value_of(*lo)), *lo};
+                        for (int64_t* it = lo + 1; it != hi && sorted; ++it) {
+                          const OrderItem cur{decreasing_key(value_of(*it)), *it};
+                          sorted = !(cur < prev);
+                          prev = cur;
+                        }
                         if (sorted) continue;
-                        if (hi - lo > (1 << 16))
-                          tbb::parallel_sort(lo, hi);
+                        items.resize(size_t(hi - lo));
+                        for (int64_t* it = lo; it != hi; ++it)
+                          items[size_t(it - lo)] = {decreasing_key(value_of(*it)), *it};
+                        if (items.size() > (1 << 16))
+                          tbb::parallel_sort(items.begin(), items.end());
                         else
-                          std::sort(lo, hi);
+                          std::sort(items.begin(), items.end());
+                        for (size_t j = 0; j < items.size(); ++j) lo[j] = items[j].id;
                       }
-                    });
-  std::vector<int64_t> order(total);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 1 << 14),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t p = r.begin(); p != r.end(); ++p) order[p] = items[p].id;
+                      std::vector<OrderItem>().swap(items);
                     });
   return order;
 }
