@@ -461,26 +461,25 @@ void reorder_changed(Filtration& f, std::vector<int64_t> changed) {
       throw std::invalid_argument("reorder_changed: a simplex out of range");
     is_changed[d][size_t(SimplexId::index(id))] = 1;
   }
-  std::vector<int64_t> rest;
-  rest.reserve(f.order.size());
-  for (const int64_t id : f.order)
-    if (!is_changed[SimplexId::dim(id)][size_t(SimplexId::index(id))]) rest.push_back(id);
-  if (rest.size() + changed.size() != f.order.size())
+  // In place (the order is the largest array of the stage; a copy of it, or two, was the
+  // filtration stage's peak): the others, still sorted, move to the front, then the changed
+  // ones are merged in from the back. The same order as a merge into a new vector.
+  std::vector<int64_t>& order = f.order;
+  const size_t total = order.size();
+  size_t rest = 0;
+  for (size_t p = 0; p < total; ++p)
+    if (!is_changed[SimplexId::dim(order[p])][size_t(SimplexId::index(order[p]))])
+      order[rest++] = order[p];
+  if (rest + changed.size() != total)
     throw std::invalid_argument("reorder_changed: a changed simplex is not in the order");
-  std::vector<int64_t> out;
-  out.reserve(f.order.size());
-  size_t from = 0;
-  for (const OrderItem& m : moved) {
-    // The first of the rest that comes after m.
-    const auto at = std::upper_bound(rest.begin() + std::ptrdiff_t(from), rest.end(), m,
-                                     [&](const OrderItem& a, int64_t id) { return a < item(id); });
-    const size_t to = size_t(at - rest.begin());
-    out.insert(out.end(), rest.begin() + std::ptrdiff_t(from), rest.begin() + std::ptrdiff_t(to));
-    out.push_back(m.id);
-    from = to;
+  size_t k = total, i = rest, j = moved.size();
+  while (j > 0) {
+    // Of the last of the others and the last changed one, the later in the order goes last.
+    if (i > 0 && moved[j - 1] < item(order[i - 1]))
+      order[--k] = order[--i];
+    else
+      order[--k] = moved[--j].id;
   }
-  out.insert(out.end(), rest.begin() + std::ptrdiff_t(from), rest.end());
-  f.order = std::move(out);
 }
 
 std::array<double, 2> potential_gradient(double angle_deg, double force) {

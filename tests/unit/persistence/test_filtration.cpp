@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -169,6 +170,44 @@ TEST(Filtration, RejectsBadInput) {
   broken = f;
   broken.order.pop_back();
   EXPECT_THROW(filtration_positions(broken), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ebcs
+
+namespace ebcs {
+namespace {
+
+// reorder_changed (in place: the others to the front, the changed merged in from the back)
+// gives the order a full sort gives, for few changes (the merge) and many (the re-sort), with
+// ties, +inf and changes to the first and last places.
+TEST(ReorderChanged, EqualsAFullSort) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    Filtration f;
+    const size_t sizes[4] = {50, 300, 500, 200};
+    std::uniform_int_distribution<int> level(0, trial % 2 ? 20 : 100000);  // ties when coarse
+    for (int d = 0; d < 4; ++d) {
+      f.value[d].resize(sizes[d]);
+      for (double& v : f.value[d]) v = level(rng) % 17 == 0 ? std::numeric_limits<double>::infinity() : level(rng);
+    }
+    sort_filtration(f);
+    const size_t total = f.order.size();
+    const size_t changes = trial < 30 ? 1 + size_t(trial) % 12 : total / 8;  // merge / re-sort
+    std::vector<int64_t> changed;
+    for (size_t c = 0; c < changes; ++c) {
+      const int64_t id = c == 0 ? f.order.front() : c == 1 ? f.order.back()
+                                                          : f.order[rng() % total];
+      f.value[SimplexId::dim(id)][size_t(SimplexId::index(id))] =
+          rng() % 5 == 0 ? std::numeric_limits<double>::infinity() : double(level(rng));
+      changed.push_back(id);
+      if (c % 3 == 0) changed.push_back(id);  // named twice
+    }
+    Filtration full = f;
+    sort_filtration(full);
+    reorder_changed(f, changed);
+    ASSERT_EQ(f.order, full.order) << "trial " << trial;
+  }
 }
 
 }  // namespace
