@@ -29,9 +29,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A component's list of tetrahedra; 8 bytes, so a Death is 16 and an Escape 24 (there is one
+// of each per union: tens of bytes a sample at the persistence stage's peak).
 struct Run {
-  int32_t head;  // first tetrahedron of the run (-1: empty)
-  int64_t count;
+  int32_t head;   // first tetrahedron of the run (-1: empty)
+  int32_t count;  // < 2^31: the tetrahedra are (checked below)
 };
 
 struct Death {
@@ -88,7 +90,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   nodes[size_t(outside)].size = 1;
   nodes[size_t(outside)].oldest_position = int64_t(order.size());  // enters first, at -inf
 
+  // Every union is a death (the younger component dies): at most nt of the nt + 1 nodes,
+  // reserved at once (grown by doubling, the vector held up to three times that as it moved).
   std::vector<Death> deaths;
+  deaths.reserve(nt);
   std::vector<Escape> escapes;
   // The components of the free complement (finite values), taken once, when the sweep
   // reaches the +inf simplices (those in A) or ends: which never-escaping component each
