@@ -330,22 +330,20 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
                     [&](const tbb::blocked_range<size_t>& r) {
                       std::vector<OrderItem> items;
                       for (size_t k = r.begin(); k != r.end(); ++k) {
+                        // Bucket 0 holds the +inf values: equal keys, ids ascending from the
+                        // scatter, so already sorted (and often the largest bucket).
+                        if (k == 0) continue;
                         int64_t* lo = order.data() + start[k];
                         int64_t* hi = order.data() + start[k + 1];
                         if (hi - lo < 2) continue;
-                        // All-equal keys (ids ascending; the +inf bucket) are already sorted:
-                        // checked without a buffer.
-                        bool sorted = true;
-                        OrderItem prev{decreasing_key(value_of(*lo)), *lo};
-                        for (int64_t* it = lo + 1; it != hi && sorted; ++it) {
-                          const OrderItem cur{decreasing_key(value_of(*it)), *it};
-                          sorted = !(cur < prev);
-                          prev = cur;
+                        items.resize(size_t(hi - lo));
+                        bool sorted = true;  // all-equal keys (ids ascending) need no sort
+                        for (int64_t* it = lo; it != hi; ++it) {
+                          const size_t j = size_t(it - lo);
+                          items[j] = {decreasing_key(value_of(*it)), *it};
+                          sorted = sorted && (j == 0 || !(items[j] < items[j - 1]));
                         }
                         if (sorted) continue;
-                        items.resize(size_t(hi - lo));
-                        for (int64_t* it = lo; it != hi; ++it)
-                          items[size_t(it - lo)] = {decreasing_key(value_of(*it)), *it};
                         if (items.size() > (1 << 16))
                           tbb::parallel_sort(items.begin(), items.end());
                         else
