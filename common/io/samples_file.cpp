@@ -4,6 +4,7 @@
 #include "common/io/embedded_geometry.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/provenance.h"
+#include "common/io/record_columns.h"
 #include "common/util/sha256.h"
 #include "common/io/stage_file.h"
 #include "common/sampling/sample_columns.h"
@@ -147,12 +148,8 @@ static void check_samples(const std::string& path, const SampleSet& s,
   data.poses("poses", poses);
   // Each column's rule (sample_columns); the attempts' and rounds' rules follow.
   for_each_field(sample_columns(), [&](const auto& c) {
-    if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, SamplePoseColumns>) {
-      using T = typename std::decay_t<decltype(s.*c.member)>::value_type;
-      if constexpr (std::is_same_v<T, double>) {
-        if (c.rule == FieldRule::kNonNegative) data.non_negative(c.name, s.*c.member);
-      }
-    }
+    if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, SamplePoseColumns>)
+      detail::check_column(data, c.name, c.rule, s.*c.member);
   });
   // Kept samples in increasing attempt index, each below the attempts made.
   data.index("attempt", s.attempt, 0, s.attempts).increasing("attempt", s.attempt);
@@ -215,12 +212,7 @@ static void read_sample_columns(const h5::File& f, const std::string& path, Samp
         v.assign(n, T(0));
         return;
       }
-      if constexpr (std::is_same_v<T, double>)
-        v = f.read_double(c.name);
-      else if constexpr (std::is_same_v<T, int64_t>)
-        v = f.read_int64(c.name);
-      else
-        v = f.read_int32(c.name);
+      v = detail::read_column<T>(f, c.name, 1);
     }
   });
   for_each_field(sample_columns(), [&](const auto& c) {
