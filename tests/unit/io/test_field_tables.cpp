@@ -88,6 +88,34 @@ void expect_equal_records(const Table& table, const Record& a, const Record& b) 
   });
 }
 
+// For every field of `table` with a rule some value breaks: two rows from make_rows(), the
+// second's field set to that value, written by write(file, rows) and read by read(file), which
+// must refuse it naming the field. Returns how many fields were refused.
+template <class Record, class Table, class Make, class Write, class Read>
+int refused_fields(const Table& table, Make make_rows, Write write, Read read) {
+  test::TempDir dir;
+  int checked = 0;
+  for_each_field(table, [&](const auto& field) {
+    using T = std::decay_t<decltype(std::declval<Record>().*(field.member))>;
+    const std::optional<T> bad = breaking<T>(field.rule);
+    if (!bad) return;
+    std::vector<Record> rows = make_rows();
+    rows[1].*(field.member) = *bad;
+    const std::string file = dir.file(std::string(field.name) + ".h5");
+    write(file, rows);
+    try {
+      read(file);
+      ADD_FAILURE() << field.name << ": a value against its rule was read";
+    } catch (const InvalidValueError& e) {
+      EXPECT_NE(std::string(e.what()).find("directions/0/cages/" + std::string(field.name)),
+                std::string::npos)
+          << e.what();
+      ++checked;
+    }
+  });
+  return checked;
+}
+
 Cage sample_cage(int i) {
   Cage c;
   c.pair = i;
@@ -129,26 +157,12 @@ TEST(FieldTables, CagesFileHoldsExactlyTheTableAndReadsItBack) {
 }
 
 TEST(FieldTables, CagesReaderRefusesEachFieldAgainstItsRule) {
-  test::TempDir dir;
-  int checked = 0;
-  for_each_field(cage_fields(), [&](const auto& field) {
-    using T = std::decay_t<decltype(std::declval<Cage>().*(field.member))>;
-    const std::optional<T> bad = breaking<T>(field.rule);
-    if (!bad) return;
-    std::vector<Cage> cages = {sample_cage(0), sample_cage(1)};
-    cages[1].*(field.member) = *bad;
-    const std::string file = dir.file(std::string(field.name) + ".h5");
-    write_cages(file, cages_file_with(cages));
-    try {
-      read_cages(file);
-      ADD_FAILURE() << field.name << ": a value against its rule was read";
-    } catch (const InvalidValueError& e) {
-      EXPECT_NE(std::string(e.what()).find("directions/0/cages/" + std::string(field.name)),
-                std::string::npos)
-          << e.what();
-      ++checked;
-    }
-  });
+  const int checked = refused_fields<Cage>(
+      cage_fields(), [] { return std::vector<Cage>{sample_cage(0), sample_cage(1)}; },
+      [](const std::string& f, const std::vector<Cage>& rows) {
+        write_cages(f, cages_file_with(rows));
+      },
+      [](const std::string& f) { read_cages(f); });
   EXPECT_GE(checked, 8);  // every field with a refusable rule
 }
 
@@ -195,26 +209,13 @@ TEST(FieldTables, VerifyFileHoldsExactlyTheTableAndReadsItBack) {
 }
 
 TEST(FieldTables, VerifyReaderRefusesEachFieldAgainstItsRule) {
-  test::TempDir dir;
-  int checked = 0;
-  for_each_field(verified_cage_fields(), [&](const auto& field) {
-    using T = std::decay_t<decltype(std::declval<VerifiedCage>().*(field.member))>;
-    const std::optional<T> bad = breaking<T>(field.rule);
-    if (!bad) return;
-    std::vector<VerifiedCage> cages = {sample_verified(0, true), sample_verified(1, true)};
-    cages[1].*(field.member) = *bad;
-    const std::string file = dir.file(std::string(field.name) + ".h5");
-    write_verify(file, verify_file_with(cages));
-    try {
-      read_verify(file);
-      ADD_FAILURE() << field.name << ": a value against its rule was read";
-    } catch (const InvalidValueError& e) {
-      EXPECT_NE(std::string(e.what()).find("directions/0/cages/" + std::string(field.name)),
-                std::string::npos)
-          << e.what();
-      ++checked;
-    }
-  });
+  const int checked = refused_fields<VerifiedCage>(
+      verified_cage_fields(),
+      [] { return std::vector<VerifiedCage>{sample_verified(0, true), sample_verified(1, true)}; },
+      [](const std::string& f, const std::vector<VerifiedCage>& rows) {
+        write_verify(f, verify_file_with(rows));
+      },
+      [](const std::string& f) { read_verify(f); });
   EXPECT_GE(checked, 7);
 }
 
