@@ -303,10 +303,11 @@ def build_plan(config: dict, config_file: str, config_dir: str | None = None) ->
     r = _GridReader(where, cdir)
     grids = r.grids(config)
     sets = dict(sorted(r.sets.items(), key=lambda kv: _first_index(kv[0], grids)))
-    samples = _int_list(config, where, "samples", None, 1)
-    seeds = _int_list(config, where, "seeds", [1], 0)
-    threads = _int_list(config, where, "threads", [DEFAULT_THREADS], 1)
-    tlim, job_size = _job_settings(config, where)
+    # Whole numbers in range, each once: the schema's.
+    samples = _as_list(config["samples"])
+    seeds = _as_list(config.get("seeds", [1]))
+    threads = _as_list(config.get("threads", [DEFAULT_THREADS]))
+    tlim, job_size = config.get("time_limit_min"), config.get("job_size", "auto")
     options, refine, first_fraction = _synthesize_options(config, where)
     keep, render = config.get("keep_intermediates", False), config.get("render", True)
     verify = _verify(config, where)
@@ -471,14 +472,6 @@ def _push_set(w, name, ds):
     return DirectionSet(name, "push", push_angles(m, lim, c), [
         "--mode", "push", "--directions", str(m), "--angle-limit", number_text(lim),
         "--center", number_text(c)])
-
-
-def _int_list(config, where, key, default, minimum):
-    return _as_list(config.get(key, default))  # whole numbers >= minimum, each once: the schema
-
-
-def _job_settings(config, where):
-    return config.get("time_limit_min"), config.get("job_size", "auto")
 
 
 def _synthesize_options(config, where):
