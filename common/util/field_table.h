@@ -99,24 +99,23 @@ struct ColumnTraits<std::string> {
   }
 };
 
-// Walks a record's reported fields in the table's order: sink(name, table_column, value) for
-// each report column, value a number, a bool or a string.
+// Walks a record's fields in the table's order (the reported ones only, or all: the Python
+// dicts): sink(name, table_column, value) for each column, value a number, a bool or a string.
 template <class Table, class Record, class Sink>
-void report_fields(const Table& table, const Record& record, Sink&& sink) {
+void walk_fields(const Table& table, const Record& record, bool reported_only, Sink&& sink) {
   for_each_field(table, [&](const auto& f) {
-    if (!f.reported) return;
+    if (reported_only && !f.reported) return;
     using T = std::decay_t<decltype(record.*(f.member))>;
     ColumnTraits<T>::report(sink, f.name, f.table, record.*(f.member));
   });
 }
-
-// Every field of a record, reported or not (the Python dicts): the same walk without the filter.
+template <class Table, class Record, class Sink>
+void report_fields(const Table& table, const Record& record, Sink&& sink) {
+  walk_fields(table, record, true, sink);
+}
 template <class Table, class Record, class Sink>
 void all_fields(const Table& table, const Record& record, Sink&& sink) {
-  for_each_field(table, [&](const auto& f) {
-    using T = std::decay_t<decltype(record.*(f.member))>;
-    ColumnTraits<T>::report(sink, f.name, f.table, record.*(f.member));
-  });
+  walk_fields(table, record, false, sink);
 }
 
 // The report column names, in order (the CSV header, the Python dtype).
