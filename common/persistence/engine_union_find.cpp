@@ -29,10 +29,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A component's list of tetrahedra; 8 bytes, so a Death is 16 and an Escape 24 (there is one
-// of each per union: tens of bytes a sample at the persistence stage's peak).
+// A component's list of tetrahedra as recorded at a union: during the sweep `head` is its
+// first tetrahedron (-1: empty); once the lists are flattened it becomes the run's start in
+// the flat list. 8 bytes, so a Death is 16 and an Escape 12 (there is one of each per union,
+// about one per tetrahedron: they were the persistence stage's largest arrays).
 struct Run {
-  int32_t head;   // first tetrahedron of the run (-1: empty)
+  int32_t head;   // first tetrahedron, then the run's start in `flat`
   int32_t count;  // < 2^31: the tetrahedra are (checked below)
 };
 
@@ -42,22 +44,23 @@ struct Death {
   Run run;
 };
 
+// A component joining the outside's; its level is the triangle's value (+inf: never joined
+// at a finite level).
 struct Escape {
   Run run;
-  double level;
-  int32_t triangle;  // whose entry joined the run's component to the outside's
+  int32_t triangle;
 };
 
-// One node per 3-cell; the fields other than parent describe the component while the node is a
-// root. One cache line holds all a union needs.
+// One node per 3-cell; the fields other than parent describe the component while the node is
+// a root. 24 bytes: the oldest 3-cell is order[oldest_position] (the outside node's position
+// is order.size()), and the number of tetrahedra in the list is size less one if the
+// component holds the outside node.
 struct Node {
   int32_t parent;
-  int32_t size;    // union-by-size rank; 0: not entered yet
-  int32_t oldest;  // the component's oldest 3-cell (the outside node if it holds it)
-  int32_t head;    // list of the component's tetrahedra (-1: empty)
+  int32_t size;  // 3-cells in the component (union by size); 0: not entered yet
+  int32_t head;  // list of the component's tetrahedra (-1: empty)
   int32_t tail;
-  int32_t count;            // number of tetrahedra in the list
-  int64_t oldest_position;  // filtration position of `oldest`: larger = older in the sweep
+  int64_t oldest_position;  // filtration position of the oldest 3-cell: larger = older
 };
 
 int32_t find_root(std::vector<Node>& nodes, int32_t x) {
@@ -67,6 +70,11 @@ int32_t find_root(std::vector<Node>& nodes, int32_t x) {
     x = up;
   }
   return x;
+}
+
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
 }
 
 }  // namespace
@@ -83,18 +91,30 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   const int32_t outside = int32_t(nt);  // node of the outside 3-cell
   const size_t num_nodes = nt + 1;
   const std::vector<int64_t>& order = filtration.order;
+  const int64_t outside_position = int64_t(order.size());  // enters first, at -inf
+  // The oldest 3-cell of a component, and the tetrahedra in its list.
+  auto oldest = [&](const Node& n) {
+    return n.oldest_position == outside_position
+               ? outside
+               : int32_t(SimplexId::index(order[size_t(n.oldest_position)]));
+  };
+  auto count = [&](const Node& n) {
+    return n.size - (n.oldest_position == outside_position ? 1 : 0);
+  };
 
   std::vector<Node> nodes(num_nodes);
-  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, int32_t(i), -1, -1, 0, -1};
+  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, -1, -1, -1};
   std::vector<int32_t> next(nt, -1);
   nodes[size_t(outside)].size = 1;
-  nodes[size_t(outside)].oldest_position = int64_t(order.size());  // enters first, at -inf
+  nodes[size_t(outside)].oldest_position = outside_position;
 
-  // Every union is a death (the younger component dies): at most nt of the nt + 1 nodes,
-  // reserved at once (grown by doubling, the vector held up to three times that as it moved).
+  // Every union is a death (the younger component dies), and at most one escape: at most nt
+  // of each, reserved at once (a reservation costs no memory until it is written; grown by
+  // doubling, the escapes held up to three times their size as they moved).
   std::vector<Death> deaths;
   deaths.reserve(nt);
   std::vector<Escape> escapes;
+  escapes.reserve(nt);
   // The components of the free complement (finite values), taken once, when the sweep
   // reaches the +inf simplices (those in A) or ends: which never-escaping component each
   // cell is in.
@@ -108,7 +128,8 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         continue;
       }
       const int32_t r = find_root(nodes, int32_t(t));
-      if (nodes[size_t(r)].oldest != outside) caged_component[t] = nodes[size_t(r)].oldest;
+      if (nodes[size_t(r)].oldest_position != outside_position)
+        caged_component[t] = oldest(nodes[size_t(r)]);
     }
   };
   for (size_t p = order.size(); p-- > 0;) {
@@ -125,7 +146,6 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       Node& n = nodes[size_t(index)];
       n.size = 1;
       n.head = n.tail = int32_t(index);
-      n.count = 1;
       n.oldest_position = int64_t(p);
     } else if (dim == 2) {
       if (index < 0 || size_t(index) >= nf)
@@ -148,10 +168,9 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         std::swap(ra, rb);
       Node& a = nodes[size_t(ra)];
       Node& b = nodes[size_t(rb)];
-      const Run run{b.head, b.count};
-      deaths.push_back({int32_t(index), b.oldest, run});
-      if (a.oldest == outside)
-        escapes.push_back({run, filtration.value[2][size_t(index)], int32_t(index)});
+      const Run run{b.head, count(b)};
+      deaths.push_back({int32_t(index), oldest(b), run});
+      if (a.oldest_position == outside_position) escapes.push_back({run, int32_t(index)});
       // The union: b's list spliced after a's, a's age.
       Node u = a;
       if (u.head < 0) {
@@ -161,7 +180,6 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         next[size_t(u.tail)] = b.head;
         u.tail = b.tail;
       }
-      u.count += b.count;
       u.size += b.size;
       if (a.size >= b.size) {
         b.parent = ra;
@@ -178,46 +196,55 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
   if (!caged_taken) take_caged_components();
 
-  // Flatten the final lists: every recorded run is contiguous in `flat`.
+  // Flatten the final lists: every recorded run is contiguous in `flat`. Each run's head
+  // becomes its start there, and the lists are let go before the result is made (the result's
+  // arrays and the sweep's were, together, the stage's peak).
   std::vector<int32_t> flat;
   flat.reserve(nt);
-  std::vector<int64_t> where(nt, -1);
-  for (size_t r = 0; r < num_nodes; ++r) {
-    if (nodes[r].parent != int32_t(r)) continue;
-    for (int32_t t = nodes[r].head; t >= 0; t = next[size_t(t)]) {
-      where[size_t(t)] = int64_t(flat.size());
-      flat.push_back(t);
+  {
+    std::vector<int32_t> where(nt, -1);
+    for (size_t r = 0; r < num_nodes; ++r) {
+      if (nodes[r].parent != int32_t(r)) continue;
+      for (int32_t t = nodes[r].head; t >= 0; t = next[size_t(t)]) {
+        where[size_t(t)] = int32_t(flat.size());
+        flat.push_back(t);
+      }
     }
+    if (flat.size() != nt)
+      throw std::logic_error("union-find engine: lost tetrahedra in the lists");
+    release(nodes);
+    release(next);
+    auto to_start = [&](Run& run) { run.head = run.head < 0 ? 0 : where[size_t(run.head)]; };
+    for (Death& d : deaths) to_start(d.run);
+    for (Escape& e : escapes) to_start(e.run);
   }
-  if (flat.size() != nt)
-    throw std::logic_error("union-find engine: lost tetrahedra in the lists");
-  auto run_begin = [&](const Run& run) {
-    return run.head < 0 ? int64_t(0) : where[size_t(run.head)];
-  };
 
   PersistenceResult result;
   VoidStructure& voids = result.voids;
   voids.escape_level.assign(nt, kInf);
   voids.escape_triangle.assign(nt, -1);
   for (const Escape& e : escapes) {
-    const int64_t b = run_begin(e.run);
-    const int32_t tri = e.level == kInf ? -1 : e.triangle;
+    const double level = filtration.value[2][size_t(e.triangle)];
+    const int32_t tri = level == kInf ? -1 : e.triangle;
     for (int64_t k = 0; k < e.run.count; ++k) {
-      const size_t t = size_t(flat[size_t(b + k)]);
-      voids.escape_level[t] = e.level;
+      const size_t t = size_t(flat[size_t(e.run.head + k)]);
+      voids.escape_level[t] = level;
       voids.escape_triangle[t] = tri;
     }
   }
+  release(escapes);
   voids.caged_component = std::move(caged_component);
 
   // Pairs sorted by birth triangle (each triangle kills at most once).
-  std::vector<int32_t> death_of_triangle(nf, -1);
-  for (size_t i = 0; i < deaths.size(); ++i)
-    death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
   std::vector<int32_t> by_triangle;
-  by_triangle.reserve(deaths.size());
-  for (const int32_t i : death_of_triangle)
-    if (i >= 0) by_triangle.push_back(i);
+  {
+    std::vector<int32_t> death_of_triangle(nf, -1);
+    for (size_t i = 0; i < deaths.size(); ++i)
+      death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);
+    by_triangle.reserve(deaths.size());
+    for (const int32_t i : death_of_triangle)
+      if (i >= 0) by_triangle.push_back(i);
+  }
   result.pairs.resize(deaths.size());
   voids.void_offsets.resize(deaths.size() + 1);
   voids.void_offsets[0] = 0;
@@ -235,8 +262,8 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t i = r.begin(); i != r.end(); ++i) {
                         const Death& d = deaths[size_t(by_triangle[i])];
-                        const int64_t b = run_begin(d.run);
-                        std::copy(flat.begin() + b, flat.begin() + b + d.run.count,
+                        std::copy(flat.begin() + d.run.head,
+                                  flat.begin() + d.run.head + d.run.count,
                                   voids.void_tetrahedra.begin() + voids.void_offsets[i]);
                       }
                     });
