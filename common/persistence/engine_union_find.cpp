@@ -132,7 +132,28 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         caged_component[t] = oldest(nodes[size_t(r)]);
     }
   };
+  // The sweep reads the triangles' cofaces, the cells' nodes and the values in filtration
+  // order, all over memory: they are prefetched a few steps ahead (the cofaces further, so
+  // that their nodes can be fetched from them).
+  constexpr size_t kAhead = 32;
+  auto prefetch_far = [&](size_t q) {
+    const int d = SimplexId::dim(order[q]);
+    const size_t i = size_t(SimplexId::index(order[q]));
+    if (d == 2 && i < nf) __builtin_prefetch(&complex.triangle_cofaces[i]);
+    if (d >= 2 && i < filtration.value[size_t(d)].size())
+      __builtin_prefetch(&filtration.value[size_t(d)][i]);
+  };
+  auto prefetch_near = [&](size_t q) {
+    const int d = SimplexId::dim(order[q]);
+    const size_t i = size_t(SimplexId::index(order[q]));
+    if (d == 3 && i < nt) __builtin_prefetch(&nodes[i], 1);
+    if (d != 2 || i >= nf) return;
+    for (const int32_t cell : complex.triangle_cofaces[i])
+      if (cell >= 0 && size_t(cell) < nt) __builtin_prefetch(&nodes[size_t(cell)], 1);
+  };
   for (size_t p = order.size(); p-- > 0;) {
+    if (p >= kAhead) prefetch_far(p - kAhead);
+    if (p >= kAhead / 2) prefetch_near(p - kAhead / 2);
     const int dim = SimplexId::dim(order[p]);
     const int64_t index = SimplexId::index(order[p]);
     if (!caged_taken && dim >= 2 && index >= 0 &&
