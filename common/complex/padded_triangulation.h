@@ -68,7 +68,9 @@ struct PaddedTriangulation {
 // depend on insertion order, so this equals inserting everything afresh).
 class PaddedTriangulator {
  public:
-  explicit PaddedTriangulator(const PaddedTriangulationInput& input);  // inserts input.padding
+  // Inserts input.padding. Reads the points of `input` where they are: it must outlive the
+  // triangulator.
+  explicit PaddedTriangulator(const PaddedTriangulationInput& input);
   ~PaddedTriangulator();
   PaddedTriangulator(const PaddedTriangulator&) = delete;
   PaddedTriangulator& operator=(const PaddedTriangulator&) = delete;

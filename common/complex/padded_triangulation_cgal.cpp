@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 #include <utility>
 
 #include "common/complex/omitted_copies.h"
@@ -319,9 +321,8 @@ bool orthosphere(const std::array<std::array<double, 3>, 4>& p, const std::array
   return std::isfinite(radius2);
 }
 
-// What one chunk of cells contributes to the extraction.
+// What one chunk of cells contributes to the extraction, beside its cells.
 struct ChunkResult {
-  std::vector<RawCell> cells;
   int64_t finite = 0, failing = 0;
   double padding_needed = 0;
   bool degenerate = false;
@@ -334,57 +335,103 @@ struct Window {
   bool owns(double z) const { return z >= a && z < b; }
 };
 
-// Owned cells of the window (with their in-A flags from the classifier), the padding check,
-// and the window's base vertices. Cells are processed in fixed chunks of CGAL's cell order on
-// all threads, each with its own classifier, and concatenated in chunk order, so the result
-// does not depend on the thread count. make_classifier() gives a classifier; vertices are
-// classified on one thread (CGAL's incident_cells marks cells as it visits them).
-template <class Tr, class MakeClassifier>
-void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win,
-             const OmittedCopies& omitted, MakeClassifier make_classifier,
-             PaddedTriangulation& out) {
-  using Cell_handle = typename Tr::Cell_handle;
-  const double L = in.period, wmax = omitted.max_weight();
+// Cells are processed in fixed chunks of CGAL's cell order: chunk k is the kChunk cells from
+// its first one on.
+constexpr size_t kChunk = 8192;
+
+template <class Tr>
+std::vector<typename Tr::All_cells_iterator> chunk_starts(const Tr& tr) {
+  std::vector<typename Tr::All_cells_iterator> starts;
+  size_t n = 0;
+  for (auto it = tr.all_cells_begin(); it != tr.all_cells_end(); ++it, ++n)
+    if (n % kChunk == 0) starts.push_back(it);
+  return starts;
+}
+
+// Cell c's vertices in rank order (by (rank, shift); the infinite vertex last) into rc.rank,
+// rc.shift and local (position in rank order -> CGAL index); false if the cell is not owned
+// by the window (its lowest-rank vertex unshifted and in the window's part of the period).
+// `degenerate`: two vertices are copies of one point.
+template <class Tr>
+bool owned_cell(const Tr& tr, typename Tr::Cell_handle c, const PaddedTriangulationInput& in,
+                const Window& win, RawCell& rc, std::array<int, 4>& local, bool& degenerate) {
   const auto vkey = [&](typename Tr::Vertex_handle v) {
     return tr.is_infinite(v) ? (int64_t(kInfiniteRank) << 8)
                              : (int64_t(v->info().base) << 8) + (v->info().shift + 128);
   };
+  std::array<std::pair<int64_t, int>, 4> order;
+  for (int j = 0; j < 4; ++j) order[j] = {vkey(c->vertex(j)), j};
+  const auto lowest = *std::min_element(order.begin(), order.end());
+  const auto low = c->vertex(lowest.second);
+  if (tr.is_infinite(low) || low->info().shift != 0 ||
+      !win.owns(in.position[low->info().base][2]))
+    return false;
+  std::sort(order.begin(), order.end());
+  degenerate = false;
+  for (int j = 0; j < 4; ++j) {
+    local[j] = order[j].second;
+    auto v = c->vertex(local[j]);
+    if (tr.is_infinite(v)) {
+      rc.rank[j] = kInfiniteRank;
+      rc.shift[j] = 0;
+    } else {
+      rc.rank[j] = v->info().base;
+      rc.shift[j] = v->info().shift;
+    }
+    if (j > 0 && rc.rank[j] == rc.rank[j - 1]) degenerate = true;
+  }
+  return true;
+}
+
+// The cells each chunk of the window extracts (owned, and not degenerate): the first pass,
+// so that every slab's cells can be written straight into one array.
+template <class Tr>
+std::vector<int64_t> owned_per_chunk(const Tr& tr, const PaddedTriangulationInput& in,
+                                     const Window& win) {
+  const auto starts = chunk_starts(tr);
+  std::vector<int64_t> count(starts.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, starts.size(), 1),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t k = r.begin(); k != r.end(); ++k) {
+                        auto it = starts[k];
+                        RawCell rc;
+                        std::array<int, 4> local;
+                        bool degenerate = false;
+                        for (size_t i = 0; i < kChunk && it != tr.all_cells_end(); ++i, ++it)
+                          if (owned_cell(tr, it, in, win, rc, local, degenerate) && !degenerate)
+                            ++count[k];
+                      }
+                    });
+  return count;
+}
+
+// Owned cells of the window (with their in-A flags from the classifier), the padding check,
+// and the window's base vertices. The chunks run on all threads, each with its own
+// classifier; chunk k writes its cells at cells[offset[k]...] (offset from owned_per_chunk's
+// counts), so the result does not depend on the thread count. make_classifier() gives a
+// classifier; vertices are classified on one thread (CGAL's incident_cells marks cells as it
+// visits them).
+template <class Tr, class MakeClassifier>
+void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win,
+             const OmittedCopies& omitted, MakeClassifier make_classifier,
+             PaddedTriangulation& out, RawCell* cells, const std::vector<int64_t>& offset) {
+  using Cell_handle = typename Tr::Cell_handle;
+  const double L = in.period, wmax = omitted.max_weight();
   static const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
-  std::vector<Cell_handle> all;
-  all.reserve(tr.number_of_cells());
-  for (auto it = tr.all_cells_begin(); it != tr.all_cells_end(); ++it) all.push_back(it);
-  constexpr size_t kChunk = 8192;
-  std::vector<ChunkResult> chunks((all.size() + kChunk - 1) / kChunk);
+  const auto starts = chunk_starts(tr);
+  if (offset.size() != starts.size() + 1)
+    throw std::logic_error("extract: the chunks changed between the passes");
+  std::vector<ChunkResult> chunks(starts.size());
 
-  const auto process = [&](Cell_handle c, auto& cl, ChunkResult& o) {
+  // Writes the cell at `at` if it is owned and not degenerate; returns whether it did.
+  const auto process = [&](Cell_handle c, auto& cl, ChunkResult& o, RawCell* at) {
     const bool infinite = tr.is_infinite(c);
     if (!infinite) ++o.finite;
-    // Local vertex order by (rank, shift); the infinite vertex sorts last.
-    std::array<std::pair<int64_t, int>, 4> order;
-    for (int j = 0; j < 4; ++j) order[j] = {vkey(c->vertex(j)), j};
-    const auto lowest = *std::min_element(order.begin(), order.end());
-    // Owned: the lowest-rank vertex is unshifted and in this triangulation's part of the period.
-    const auto low = c->vertex(lowest.second);
-    if (tr.is_infinite(low) || low->info().shift != 0 ||
-        !win.owns(in.position[low->info().base][2]))
-      return;
-    std::sort(order.begin(), order.end());
     RawCell rc;
-    std::array<int, 4> local;  // position in rank order -> CGAL index
+    std::array<int, 4> local;
     bool degenerate = false;
-    for (int j = 0; j < 4; ++j) {
-      local[j] = order[j].second;
-      auto v = c->vertex(local[j]);
-      if (tr.is_infinite(v)) {
-        rc.rank[j] = kInfiniteRank;
-        rc.shift[j] = 0;
-      } else {
-        rc.rank[j] = v->info().base;
-        rc.shift[j] = v->info().shift;
-      }
-      if (j > 0 && rc.rank[j] == rc.rank[j - 1]) degenerate = true;
-    }
+    if (!owned_cell(tr, c, in, win, rc, local, degenerate)) return false;
     if (!infinite) {
       const bool frame_only = rc.rank[0] >= in.num_samples;
       rc.cell_in_alpha = cl.cell(c);
@@ -423,7 +470,7 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win
         o.degenerate = true;
       }
     }
-    if (degenerate) return;
+    if (degenerate) return false;
     for (int j = 0; j < 4; ++j) {
       // Facets with the infinite vertex (rank order: it is last) are EXTERIOR.
       if (j != 3 && rc.rank[3] == kInfiniteRank) continue;
@@ -433,25 +480,28 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win
       if (rc.rank[kEdge[e][1]] == kInfiniteRank) continue;
       if (cl.edge(c, local[kEdge[e][0]], local[kEdge[e][1]])) rc.edge_in_alpha |= 1 << e;
     }
-    o.cells.push_back(rc);
+    *at = rc;
+    return true;
   };
 
+  std::atomic<bool> miscounted{false};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks.size(), 1),
                     [&](const tbb::blocked_range<size_t>& r) {
                       auto cl = make_classifier();
                       for (size_t k = r.begin(); k != r.end(); ++k) {
                         ChunkResult& o = chunks[k];
-                        const size_t end = std::min(all.size(), (k + 1) * kChunk);
-                        o.cells.reserve((end - k * kChunk) * 3 / 4);
-                        for (size_t i = k * kChunk; i < end; ++i) process(all[i], cl, o);
+                        RawCell* at = cells + offset[k];
+                        RawCell* const stop = cells + offset[k + 1];
+                        auto it = starts[k];
+                        for (size_t i = 0; i < kChunk && it != tr.all_cells_end(); ++i, ++it) {
+                          RawCell scratch;
+                          if (process(it, cl, o, at < stop ? at : &scratch)) ++at;
+                        }
+                        if (at != stop) miscounted = true;
                       }
                     });
-  size_t total = 0;
-  for (const ChunkResult& o : chunks) total += o.cells.size();
-  out.cells.reserve(total);
-  for (ChunkResult& o : chunks) {
-    out.cells.insert(out.cells.end(), o.cells.begin(), o.cells.end());
-    std::vector<RawCell>().swap(o.cells);
+  if (miscounted) throw std::logic_error("extract: a chunk's cells differ from its count");
+  for (const ChunkResult& o : chunks) {
     out.finite_cells_total += o.finite;
     out.cells_failing_padding += o.failing;
     out.padding_needed = std::max(out.padding_needed, o.padding_needed);
@@ -551,15 +601,19 @@ class DirectSlab {
     for (auto v = rt_.finite_vertices_begin(); v != rt_.finite_vertices_end(); ++v)
       if (v->info().shift == 0) present[v->info().base] = 1;
   }
+  std::vector<int64_t> count(const PaddedTriangulationInput& in, const Window& win) const {
+    return owned_per_chunk(rt_, in, win);
+  }
   void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
-               PaddedTriangulation& out) {
+               PaddedTriangulation& out, RawCell* cells, const std::vector<int64_t>& offset) {
     // The classifier's cached flags belong to one attempt (new cells start cleared).
     if (extracted_)
       for (auto c = rt_.all_cells_begin(); c != rt_.all_cells_end(); ++c) c->info().bits = 0;
     extracted_ = true;
     ::ebcs::extract(
         rt_, in, win, omitted,
-        [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out);
+        [&] { return DirectClassifier<RtSeq>(rt_, &out.base_vertex_in_alpha); }, out, cells,
+        offset);
   }
 
  private:
@@ -579,19 +633,28 @@ class ReferenceSlab {
     for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
       if (v->info().shift == 0) present[v->info().base] = 1;
   }
-  void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
-               PaddedTriangulation& out) {
+  // The alpha shape is built by count() and kept until extract() is done with it.
+  std::vector<int64_t> count(const PaddedTriangulationInput& in, const Window& win) {
     RtRef rt;
     for (const auto& b : batches_) rt.insert(b.begin(), b.end());
     Timer t_alpha;
-    Alpha alpha(rt, 0);
-    out.alpha_seconds = t_alpha.seconds();
+    alpha_ = std::make_unique<Alpha>(rt, 0);
+    alpha_seconds_ = t_alpha.seconds();
+    return owned_per_chunk(*alpha_, in, win);
+  }
+  void extract(const PaddedTriangulationInput& in, const Window& win, const OmittedCopies& omitted,
+               PaddedTriangulation& out, RawCell* cells, const std::vector<int64_t>& offset) {
+    out.alpha_seconds = alpha_seconds_;
+    const Alpha& alpha = *alpha_;
     ::ebcs::extract(
-        alpha, in, win, omitted, [&] { return ReferenceClassifier(alpha); }, out);
+        alpha, in, win, omitted, [&] { return ReferenceClassifier(alpha); }, out, cells, offset);
+    alpha_.reset();
   }
 
  private:
   std::vector<std::vector<CopyPoint>> batches_;
+  std::unique_ptr<Alpha> alpha_;
+  double alpha_seconds_ = 0;
 };
 
 }  // namespace
@@ -603,15 +666,17 @@ struct PaddedTriangulator::Impl {
   virtual PaddedTriangulation extract() = 0;
 
   explicit Impl(const PaddedTriangulationInput& input)
-      : in(input), omitted(input.position, input.weight, input.period) {
-    in.padding = 0;  // nothing inserted yet
-    in.slabs = std::max(1, input.slabs);
-  }
+      : in(input), slabs(std::max(1, input.slabs)),
+        omitted(input.position, input.weight, input.period) {}
   Window window(int s, double pad) const {
-    return {in.period * s / in.slabs, in.period * (s + 1) / in.slabs, pad};
+    return {in.period * s / slabs, in.period * (s + 1) / slabs, pad};
   }
 
-  PaddedTriangulationInput in;  // in.padding: the current padding
+  // The caller's points, read where they are (a copy was 32 bytes a point for as long as the
+  // triangulation lived); in.padding and in.slabs are the caller's first request only.
+  const PaddedTriangulationInput& in;
+  double padding = 0;  // the current padding (nothing inserted yet)
+  int slabs = 1;
   OmittedCopies omitted;
   int64_t points_inserted = 0;
   double insert_seconds = 0;
@@ -624,7 +689,7 @@ namespace {
 template <class Slab>
 class SlabbedImpl final : public PaddedTriangulator::Impl {
  public:
-  explicit SlabbedImpl(const PaddedTriangulationInput& input) : Impl(input), slabs_(in.slabs) {}
+  explicit SlabbedImpl(const PaddedTriangulationInput& input) : Impl(input), slabs_(size_t(slabs)) {}
 
   // The first growth inserts each slab's own part of the base period, then (once it is known
   // which of those points are hidden) the padding bands without the hidden points: a point
@@ -647,7 +712,7 @@ class SlabbedImpl final : public PaddedTriangulator::Impl {
       hidden_.assign(in.position.size(), 0);
       for (size_t i = 0; i < present.size(); ++i) hidden_[i] = !present[i];
     }
-    const double from = points_inserted == 0 ? 0 : in.padding;
+    const double from = points_inserted == 0 ? 0 : this->padding;
     tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
       const Window w0 = window(s, from), w1 = window(s, padding);
       const auto points =
@@ -656,22 +721,40 @@ class SlabbedImpl final : public PaddedTriangulator::Impl {
       count[s] += int64_t(points.size());
     });
     for (int64_t c : count) points_inserted += c;
-    in.padding = padding;
+    this->padding = padding;
     insert_seconds += t.seconds();
   }
 
   PaddedTriangulation extract() override {
     Timer t;
-    std::vector<PaddedTriangulation> part(slabs_.size());
-    tbb::parallel_for(0, int(slabs_.size()), [&](int s) {
+    // Two passes over every slab: the cells each chunk extracts are counted, then written
+    // straight into one array (in slab and chunk order). Extracting into pieces and
+    // concatenating them held the cells twice: the triangulation stage's peak.
+    const size_t ns = slabs_.size();
+    std::vector<std::vector<int64_t>> offset(ns);
+    tbb::parallel_for(0, int(ns), [&](int s) {
+      offset[size_t(s)] = slabs_[size_t(s)].count(in, window(s, padding));
+    });
+    int64_t total = 0;
+    for (auto& o : offset) {  // counts -> offsets into the one array
+      o.push_back(0);
+      for (int64_t& x : o) {
+        const int64_t c = x;
+        x = total;
+        total += c;
+      }
+    }
+    std::vector<RawCell> cells(static_cast<size_t>(total));
+    std::vector<PaddedTriangulation> part(ns);
+    tbb::parallel_for(0, int(ns), [&](int s) {
       part[s].base_vertex_present.assign(in.position.size(), 0);
       part[s].base_vertex_in_alpha.assign(in.position.size(), 0);
-      slabs_[s].extract(in, window(s, in.padding), omitted, part[s]);
+      slabs_[s].extract(in, window(s, padding), omitted, part[s], cells.data(), offset[s]);
     });
     PaddedTriangulation out = std::move(part[0]);
+    out.cells = std::move(cells);
     for (size_t s = 1; s < part.size(); ++s) {
       const PaddedTriangulation& p = part[s];
-      out.cells.insert(out.cells.end(), p.cells.begin(), p.cells.end());
       for (size_t i = 0; i < p.base_vertex_present.size(); ++i) {
         out.base_vertex_present[i] |= p.base_vertex_present[i];
         out.base_vertex_in_alpha[i] |= p.base_vertex_in_alpha[i];
@@ -708,12 +791,12 @@ PaddedTriangulator::PaddedTriangulator(const PaddedTriangulationInput& input) {
 PaddedTriangulator::~PaddedTriangulator() = default;
 
 void PaddedTriangulator::extend_padding(double padding) {
-  if (padding > impl_->in.padding) impl_->grow(padding);
+  if (padding > impl_->padding) impl_->grow(padding);
 }
 
 PaddedTriangulation PaddedTriangulator::extract() { return impl_->extract(); }
 
-double PaddedTriangulator::padding() const { return impl_->in.padding; }
+double PaddedTriangulator::padding() const { return impl_->padding; }
 
 PaddedTriangulation triangulate_padded(const PaddedTriangulationInput& input) {
   return PaddedTriangulator(input).extract();

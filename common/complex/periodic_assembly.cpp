@@ -144,13 +144,14 @@ namespace {
 // The steps of assemble_periodic_complex over one set of owned cells and matched faces; each
 // fills its part of `cx` (and the indices the later steps use), buckets in parallel.
 struct Assembly {
-  Assembly(const std::vector<RawCell>& cells, const MatchedFaces& faces,
+  Assembly(std::vector<RawCell>& cells, MatchedFaces& faces,
            const std::vector<int32_t>& rank_to_vertex, int32_t num_samples, Complex& cx)
       : cells(cells), faces(faces), rank_to_vertex(rank_to_vertex), num_samples(num_samples),
         cx(cx) {}
 
-  const std::vector<RawCell>& cells;
-  const MatchedFaces& faces;
+  // Let go of as soon as no later step reads them (release_cells, release_faces).
+  std::vector<RawCell>& cells;
+  MatchedFaces& faces;
   const std::vector<int32_t>& rank_to_vertex;
   int32_t num_samples;
   Complex& cx;
@@ -263,6 +264,17 @@ struct Assembly {
     });
     edge_index = prefix(edge_count);
     const size_t E = size_t(edge_index.back());
+    // The unique records, packed: each bucket's start is its first edge's index (the
+    // deduplicated array held six records a cell until the boundary relations were done).
+    {
+      std::vector<uint64_t> packed(E);
+      for_each_bucket(nb, [&](int32_t b) {
+        std::copy(edge_rec.begin() + edge_offset[b], edge_rec.begin() + edge_offset[b] + edge_count[b],
+                  packed.begin() + edge_index[b]);
+      });
+      edge_rec.swap(packed);
+      edge_offset = edge_index;
+    }
     cx.edges.resize(E);
     cx.edge_shift.resize(E);
     cx.edge_in_alpha.resize(E);
@@ -279,6 +291,14 @@ struct Assembly {
       }
     });
     if (hidden_endpoint) throw std::runtime_error("periodic triangulation: edge to a hidden vertex");
+  }
+
+  void release_cells() { std::vector<RawCell>().swap(cells); }
+  void release_faces() {
+    std::vector<FaceRecord>().swap(faces.records);
+    std::vector<int64_t>().swap(faces.offset);
+    std::vector<uint64_t>().swap(edge_rec);
+    std::vector<int32_t>().swap(cell_to_tet);
   }
 
   void boundary_relations() {
@@ -312,15 +332,20 @@ struct Assembly {
 
 }  // namespace
 
-void assemble_periodic_complex(const std::vector<RawCell>& cells, const MatchedFaces& faces,
+void assemble_periodic_complex(std::vector<RawCell>&& cells, MatchedFaces&& faces,
                                const std::vector<int32_t>& rank_to_vertex, int32_t num_samples,
                                Complex& cx) {
   if (!faces.consistent) throw std::logic_error("assemble_periodic_complex: faces not matched");
+  // The inputs are let go of step by step, so that the complex grows into their memory: the
+  // cells once the tetrahedra and edges are out, the faces (and the edge records and the cell
+  // map) once the triangles and the boundary relations are.
   Assembly a{cells, faces, rank_to_vertex, num_samples, cx};
   a.tetrahedra();  // the owned finite cells
-  a.triangles();   // with their cofaces and the tetrahedra's triangles
   a.edges();
+  a.release_cells();
+  a.triangles();  // with their cofaces and the tetrahedra's triangles
   a.boundary_relations();
+  a.release_faces();
 }
 
 }  // namespace ebcs

@@ -41,8 +41,9 @@ MatchedFaces match_faces(const std::vector<RawCell>& cells, int32_t num_ranks);
 // Tetrahedra, triangles (with cofaces), edges and the boundary relations of the complex, in
 // canonical order. rank_to_vertex maps a rank to its complex vertex (-1: hidden);
 // ranks >= num_samples are frame points, whose simplices are never in A. Vertices must
-// already be in cx.
-void assemble_periodic_complex(const std::vector<RawCell>& cells, const MatchedFaces& faces,
+// already be in cx. Takes the cells and faces over and lets go of them as it goes (they are
+// the size of the complex).
+void assemble_periodic_complex(std::vector<RawCell>&& cells, MatchedFaces&& faces,
                                const std::vector<int32_t>& rank_to_vertex, int32_t num_samples,
                                Complex& cx);
 

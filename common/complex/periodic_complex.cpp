@@ -75,9 +75,13 @@ Attempt triangulate_with_enough_padding(PaddedTriangulationInput& in, int32_t nu
   double padding = options.initial_padding_fraction * L;
   in.padding = padding;
   Timer ta;
-  // Freed on return, as soon as the cells are out, so that the assembly reuses its memory.
+  // Freed as soon as cells are out whose padding suffices, so that the face matching and the
+  // assembly reuse its memory (the triangulation and the faces at once were the stage's
+  // peak). Should those faces not match, the next attempt triangulates afresh with the wider
+  // padding: the regular triangulation of the same points, inserted in other batches.
   auto tri = std::make_unique<PaddedTriangulator>(in);
   for (int attempt = 0;; ++attempt) {
+    if (!tri) tri = std::make_unique<PaddedTriangulator>(in);
     att = Attempt();
     att.raw = tri->extract();
     rep.timings["cgal_insert"] = att.raw.insert_seconds;  // all insertions so far
@@ -91,9 +95,11 @@ Attempt triangulate_with_enough_padding(PaddedTriangulationInput& in, int32_t nu
           "its own shifted copy (raise --theta-scale or the sample count)");
     }
     if (att.raw.padding_sufficient) {
+      tri.reset();
       Timer tf;
       att.faces = match_faces(att.raw.cells, num_base);
       rep.timings["faces"] += tf.seconds();
+      if (attempt < options.failed_face_matches_for_tests) att.faces.consistent = false;
       if (att.faces.consistent) break;
     }
     if (padding >= 2 * L)
@@ -109,7 +115,10 @@ Attempt triangulate_with_enough_padding(PaddedTriangulationInput& in, int32_t nu
     // padding grows, so at least a 1.5x step), capped at two whole periods. Only the copies
     // of the wider band are inserted.
     padding = std::min(std::max(1.5 * padding, 1.1 * att.raw.padding_needed), 2 * L);
-    tri->extend_padding(padding);
+    if (tri)
+      tri->extend_padding(padding);
+    else
+      in.padding = padding;
   }
   rep.timings["triangulation"] = ta.seconds();
   rep.padding = padding;
@@ -179,12 +188,13 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
     double rr = radius[rank_to_sample[r]];
     in.weight.push_back(rr * rr);
   }
+  std::vector<std::array<double, 3>>().swap(lifted);  // in.position holds them now
 
   rep.frame_points = add_frame_points(in, box, L, options);
   const int32_t num_base = int32_t(in.position.size());
   rep.timings["lift"] = t.seconds();
 
-  const Attempt att = triangulate_with_enough_padding(in, num_base, L, options, rep);
+  Attempt att = triangulate_with_enough_padding(in, num_base, L, options, rep);
 
   Timer tb;
   Complex cx;
@@ -194,7 +204,8 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   const std::vector<int32_t> rank_to_vertex =
       add_vertices(in, att, rank_to_sample, n, num_base, cx, rep);
 
-  assemble_periodic_complex(att.raw.cells, att.faces, rank_to_vertex, int32_t(n), cx);
+  assemble_periodic_complex(std::move(att.raw.cells), std::move(att.faces), rank_to_vertex,
+                            int32_t(n), cx);
   rep.timings["assemble"] = tb.seconds();
 
   rep.euler_whole = cx.euler_characteristic();

@@ -51,6 +51,9 @@ struct PeriodicComplexOptions {
   // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
   // not depend on it.
   int slabs = 2;
+  // Tests only: the first this many face matches count as failed, so that the path that
+  // triangulates afresh with a wider padding (periodic_complex.cpp) is exercised.
+  int failed_face_matches_for_tests = 0;
 };
 
 struct PeriodicComplexReport {

@@ -186,6 +186,22 @@ TEST(PeriodicComplex, GrownPaddingEqualsAWidePaddingFromTheStart) {
   EXPECT_EQ(thin.euler_whole, 0);
 }
 
+// Cells whose padding suffices but whose faces do not match are triangulated afresh with a
+// wider padding (the first triangulation is freed before the faces are matched): the same
+// complex as one attempt.
+TEST(PeriodicComplex, FreshTriangulationAfterAFaceMismatchGivesTheSameComplex) {
+  Points p = random_balls(2000, 7);
+  PeriodicComplexOptions o;
+  PeriodicComplexReport once, again;
+  const Complex a = build_periodic_complex(p.x, p.y, p.theta, p.r, kScale, kBox, o, &once);
+  o.failed_face_matches_for_tests = 1;
+  const Complex b = build_periodic_complex(p.x, p.y, p.theta, p.r, kScale, kBox, o, &again);
+  EXPECT_EQ(once.padding_attempts, 1);
+  EXPECT_EQ(again.padding_attempts, 2);
+  EXPECT_GT(again.padding, once.padding);
+  expect_same(a, b, true);
+}
+
 // The period cut into 1, 2 or 3 slabs triangulated separately: the same complex.
 TEST(PeriodicComplex, SlabsDoNotChangeTheComplex) {
   const Points p = random_balls(2500, 9);
