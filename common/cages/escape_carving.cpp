@@ -128,7 +128,7 @@ class Carver {
   Carver(const Complex& c, Filtration& f, const CollisionChecker& checker, const RadiusRule& rule,
          const CarveOptions& o, CarveReport& report)
       : c_(c), f_(f), checker_(checker), rule_(rule), o_(o), report_(report),
-        radius_(cover_radii(c)), on_edge_(edge_triangles(c)),
+        radius_(cover_radii(c)),
         certifier_(checker, rule, report.certificate_evaluations) {
     const auto g = potential_gradient(f.angle_deg, f.force);
     gn_ = std::hypot(g[0], g[1]);
@@ -172,7 +172,7 @@ class Carver {
     // Edges first: the triangle's bound need not go above its edges' values (its value is
     // their min), which is where its branch and bound then stops.
     for (const int32_t e : c_.triangle_edges[t])
-      if (f_.value[1][size_t(e)] <= before + tol_ && carve(1, size_t(e))) raise_edge(size_t(e));
+      if (f_.value[1][size_t(e)] <= before + tol_ && carve(1, size_t(e), t)) raise_edge(size_t(e));
     carve(2, t);
     f_.value[2][t] = triangle_value(t);
     return f_.value[2][t] > before + tol_;
@@ -197,20 +197,27 @@ class Carver {
     return v;
   }
 
+  // The triangles on edge e (it is carved from triangle t, one of them), found once: walked
+  // around the edge (the whole complex's table of them was 12 bytes a triangle beside the
+  // persistence that carving holds).
+  const std::vector<int32_t>& triangles_on(size_t e, size_t t) {
+    auto [it, fresh] = on_edge_.try_emplace(int32_t(e));
+    if (fresh) it->second = triangles_around_edge(c_, int32_t(e), int32_t(t));
+    return it->second;
+  }
+
   // Edge e's raw bound rose: its value and those of the carved triangles on it follow.
   void raise_edge(size_t e) {
     double v = carved_.at(SimplexId::make(1, int64_t(e))).raw;
     for (const int32_t u : c_.edges[e]) v = std::min(v, f_.value[0][size_t(u)]);
     f_.value[1][e] = std::max(f_.value[1][e], v);
-    for (int64_t j = on_edge_.start[e]; j < on_edge_.start[e + 1]; ++j) {
-      const size_t t = size_t(on_edge_.triangle[size_t(j)]);
-      if (carved_.count(SimplexId::make(2, int64_t(t)))) f_.value[2][t] = triangle_value(t);
-    }
+    for (const int32_t t : on_edge_.at(int32_t(e)))
+      if (carved_.count(SimplexId::make(2, int64_t(t)))) f_.value[2][size_t(t)] = triangle_value(size_t(t));
   }
 
   // One carve of simplex (dim, i), dim 1 or 2: up to balls_per_carve certified balls where its
-  // bound is decided; true if its raw bound rose.
-  bool carve(int dim, size_t i) {
+  // bound is decided; true if its raw bound rose. An edge is carved from triangle `via` on it.
+  bool carve(int dim, size_t i, size_t via = 0) {
     Carved& s = carved_[SimplexId::make(dim, int64_t(i))];
     if (s.carves == 0)  // its filtration value: at most its own bound, so a sound start
       s.raw = s.original = f_.value[size_t(dim)][i];
@@ -226,10 +233,12 @@ class Carver {
     double pot[3];
     corners(dim, i, lifted, pot);
     CoverBalls balls;
-    if (dim == 1)
-      edge_cover_balls(c_, radius_, on_edge_, i, balls);
-    else
+    if (dim == 1) {
+      const std::vector<int32_t>& on = triangles_on(i, via);
+      edge_cover_balls(c_, radius_, on.data(), on.size(), i, balls);
+    } else {
       triangle_cover_balls(c_, radius_, i, balls);
+    }
     for (size_t k = 0; k < s.radius.size(); ++k) balls.add(s.centre[k], s.radius[k]);
     CoverCertifier* cert = o_.certify ? &certifier_ : nullptr;
     certifier_.forget();
@@ -287,7 +296,7 @@ class Carver {
   const CarveOptions& o_;
   CarveReport& report_;
   const std::vector<double> radius_;
-  const EdgeTriangles on_edge_;
+  std::unordered_map<int32_t, std::vector<int32_t>> on_edge_;  // triangles_on, by edge
   std::vector<double> potential_;
   double gn_ = 0;
   double tol_ = 0;

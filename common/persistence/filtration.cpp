@@ -382,14 +382,57 @@ EdgeTriangles edge_triangles(const Complex& complex) {
   return out;
 }
 
+std::vector<int32_t> triangles_around_edge(const Complex& complex, int32_t e, int32_t t0) {
+  const size_t nt = complex.num_triangles(), n3 = complex.num_tetrahedra();
+  auto on_e = [&](int32_t t) {
+    const auto& te = complex.triangle_edges[size_t(t)];
+    return te[0] == e || te[1] == e || te[2] == e;
+  };
+  if (t0 < 0 || size_t(t0) >= nt || !on_e(t0))
+    throw std::invalid_argument("triangles_around_edge: the first triangle is not on the edge");
+  std::vector<int32_t> out{t0};
+  // Each tetrahedron on e holds exactly two triangles on e: from one, the other, and on
+  // through that one's other coface. A walk that comes back to t0 went round a cycle.
+  bool closed = false;
+  for (int side = 0; side < 2 && !closed; ++side) {
+    int32_t t = t0, cell = complex.triangle_cofaces[size_t(t0)][size_t(side)];
+    while (cell != kOutside) {
+      if (cell < 0 || size_t(cell) >= n3)
+        throw std::invalid_argument("triangles_around_edge: a coface out of range");
+      int32_t next = -1;
+      for (const int32_t u : complex.tetrahedron_triangles[size_t(cell)])
+        if (u != t && u >= 0 && size_t(u) < nt && on_e(u)) next = u;
+      if (next < 0) throw std::invalid_argument("triangles_around_edge: a tetrahedron without the edge");
+      if (next == t0) {
+        closed = true;
+        break;
+      }
+      if (out.size() > nt) throw std::invalid_argument("triangles_around_edge: no end");
+      out.push_back(next);
+      const auto& cf = complex.triangle_cofaces[size_t(next)];
+      cell = cf[0] == cell ? cf[1] : cf[0];
+      t = next;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
                       const EdgeTriangles& on_edge, size_t e, CoverBalls& balls) {
+  const int64_t first = on_edge.start[e];
+  edge_cover_balls(complex, radius, on_edge.triangle.data() + first,
+                   size_t(on_edge.start[e + 1] - first), e, balls);
+}
+
+void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
+                      const int32_t* triangles, size_t count, size_t e, CoverBalls& balls) {
   const auto& ev = complex.edges[e];
   const auto& es = complex.edge_shift[e];
   balls.add(shifted_vertex_position(complex, ev[0], es[0]), radius[size_t(ev[0])]);
   balls.add(shifted_vertex_position(complex, ev[1], es[1]), radius[size_t(ev[1])]);
-  for (int64_t j = on_edge.start[e]; j < on_edge.start[e + 1]; ++j) {
-    const size_t t = size_t(on_edge.triangle[size_t(j)]);
+  for (size_t j = 0; j < count; ++j) {
+    const size_t t = size_t(triangles[j]);
     int offset = 0;
     if (!shift_offset(complex.triangles[t], complex.triangle_shift[t], ev, es, offset)) continue;
     for (size_t k = 0; k < 3; ++k) {

@@ -152,12 +152,21 @@ struct EdgeTriangles {
   std::vector<int32_t> triangle;
 };
 EdgeTriangles edge_triangles(const Complex& complex);
+// The triangles on edge e, ascending (as edge_triangles lists them), found by walking around
+// the edge from triangle t0 (one of them) through the tetrahedra: for the few edges escape
+// carving works on, without the whole table (12 bytes a triangle). The triangles on an edge
+// form a cycle through their cofaces, or a path whose two ends reach the outside cell; both
+// are walked. Throws std::invalid_argument if t0 is not on e or an index is out of range.
+std::vector<int32_t> triangles_around_edge(const Complex& complex, int32_t e, int32_t t0);
 // The balls kCovered subtracts from edge e (its vertices' and those of every vertex of a
 // triangle on it) and from triangle t (its vertices' and the fourth vertices of the
 // tetrahedra on either side), placed in the simplex's frame, appended to `balls`. The
 // triangle's returns false on a coface index out of range.
 void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
                       const EdgeTriangles& on_edge, size_t e, CoverBalls& balls);
+// The same from the triangles on e as a list (triangles_around_edge).
+void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
+                      const int32_t* triangles, size_t count, size_t e, CoverBalls& balls);
 bool triangle_cover_balls(const Complex& complex, const std::vector<double>& radius, size_t t,
                           CoverBalls& balls);
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/complex/periodic_complex.h"
 #include "common/persistence/filtration.h"
 #include "support/filtration_reference.h"
 #include "support/synthetic_complex.h"
@@ -181,6 +182,49 @@ namespace {
 // reorder_changed (in place: the others to the front, the changed merged in from the back)
 // gives the order a full sort gives, for few changes (the merge) and many (the re-sort), with
 // ties, +inf and changes to the first and last places.
+// The walk around an edge finds the triangles the whole table lists, on interior edges (a
+// cycle of cofaces) and on the hull (a path between two ends at the outside cell), in a
+// Delaunay complex and in a periodic one.
+TEST(TrianglesAroundEdge, EqualTheTable) {
+  std::vector<Complex> complexes;
+  for (uint64_t seed = 1; seed <= 3; ++seed) complexes.push_back(random_complex(300, seed, false));
+  {
+    std::mt19937_64 g(4);
+    std::uniform_real_distribution<double> u(-2, 2), t(0, 2 * 3.14159265358979323846 * 0.5);
+    std::vector<double> x, y, theta, r;
+    for (int i = 0; i < 1500; ++i) {
+      x.push_back(u(g)), y.push_back(u(g)), theta.push_back(t(g) / 0.5), r.push_back(1e-4);
+    }
+    complexes.push_back(
+        build_periodic_complex(x, y, theta, r, 0.5, BBox{-2.5, -2.5, 2.5, 2.5}, {}));
+  }
+  int64_t hull = 0, interior = 0;
+  for (const Complex& c : complexes) {
+    const EdgeTriangles table = edge_triangles(c);
+    for (size_t e = 0; e < c.num_edges(); ++e) {
+      const std::vector<int32_t> listed(table.triangle.begin() + table.start[e],
+                                        table.triangle.begin() + table.start[e + 1]);
+      ASSERT_FALSE(listed.empty());
+      for (const int32_t t0 : {listed.front(), listed.back()})
+        ASSERT_EQ(triangles_around_edge(c, int32_t(e), t0), listed) << "edge " << e;
+      bool outside = false;
+      for (const int32_t t : listed)
+        outside = outside || c.triangle_cofaces[size_t(t)][0] == kOutside;
+      ++(outside ? hull : interior);
+    }
+    // A triangle not on the edge is refused.
+    for (int32_t t = 0; size_t(t) < c.num_triangles(); ++t) {
+      const auto& te = c.triangle_edges[size_t(t)];
+      if (te[0] != 0 && te[1] != 0 && te[2] != 0) {
+        EXPECT_THROW(triangles_around_edge(c, 0, t), std::invalid_argument);
+        break;
+      }
+    }
+  }
+  EXPECT_GT(hull, 0);
+  EXPECT_GT(interior, 1000);
+}
+
 TEST(ReorderChanged, EqualsAFullSort) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 40; ++trial) {
