@@ -252,7 +252,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   std::vector<size_t> live;
   for (size_t i = 0; i < np; ++i)
     if (pr.pairs[i].birth > pr.pairs[i].death) live.push_back(i);  // not zero (nor inf == inf)
-  out.zero_persistence_pairs = int64_t(np - live.size());
+  out.zero_persistence_pairs = int64_t(np - live.size()) + pr.zero_persistence_pairs;
   out.pairs.reserve(live.size());
   for (size_t i : live) out.pairs.push_back(pr.pairs[i]);
   out.status.assign(live.size(), PairStatus::kZeroPersistence);

@@ -487,7 +487,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
                                   const RadiusRule& rule, const CarveOptions& o) {
   CarveReport report;
   if (o.cages <= 0) return report;
-  const PersistenceResult pr = union_find_persistence(c, f);
+  const PersistenceResult pr = union_find_persistence(c, f, PersistencePairs::kPositive);
   CageOptions co;
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;

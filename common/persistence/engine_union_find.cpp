@@ -79,7 +79,8 @@ void release(std::vector<T>& v) {
 
 }  // namespace
 
-PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration) {
+PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration,
+                                         PersistencePairs keep) {
   const size_t nt = complex.num_tetrahedra();
   const size_t nf = complex.num_triangles();
   if (filtration.value[2].size() != nf || filtration.value[3].size() != nt)
@@ -113,6 +114,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   // doubling, the escapes held up to three times their size as they moved).
   std::vector<Death> deaths;
   deaths.reserve(nt);
+  int64_t zero_pairs = 0;  // left out (PersistencePairs::kPositive)
   std::vector<Escape> escapes;
   escapes.reserve(nt);
   // The components of the free complement (finite values), taken once, when the sweep
@@ -190,7 +192,13 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       Node& a = nodes[size_t(ra)];
       Node& b = nodes[size_t(rb)];
       const Run run{b.head, count(b)};
-      deaths.push_back({int32_t(index), oldest(b), run});
+      const int32_t dying = oldest(b);
+      // Zero persistence (as extract_cages tells a void: not birth > death).
+      if (keep == PersistencePairs::kAll ||
+          filtration.value[2][size_t(index)] > filtration.value[3][size_t(dying)])
+        deaths.push_back({int32_t(index), dying, run});
+      else
+        ++zero_pairs;
       if (a.oldest_position == outside_position) escapes.push_back({run, int32_t(index)});
       // The union: b's list spliced after a's, a's age.
       Node u = a;
@@ -241,6 +249,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   }
 
   PersistenceResult result;
+  result.zero_persistence_pairs = zero_pairs;
   VoidStructure& voids = result.voids;
   voids.escape_level.assign(nt, kInf);
   voids.escape_triangle.assign(nt, -1);
@@ -256,9 +265,16 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   release(escapes);
   voids.caged_component = std::move(caged_component);
 
-  // Pairs sorted by birth triangle (each triangle kills at most once).
+  // Pairs sorted by birth triangle (each triangle kills at most once): by a table of the
+  // triangles when most kill, by a sort of the few otherwise (the positive pairs alone).
   std::vector<int32_t> by_triangle;
-  {
+  if (deaths.size() * 8 < nf) {
+    by_triangle.resize(deaths.size());
+    for (size_t i = 0; i < deaths.size(); ++i) by_triangle[i] = int32_t(i);
+    std::sort(by_triangle.begin(), by_triangle.end(), [&](int32_t a, int32_t b) {
+      return deaths[size_t(a)].triangle < deaths[size_t(b)].triangle;
+    });
+  } else {
     std::vector<int32_t> death_of_triangle(nf, -1);
     for (size_t i = 0; i < deaths.size(); ++i)
       death_of_triangle[size_t(deaths[i].triangle)] = int32_t(i);

@@ -50,10 +50,20 @@ struct VoidStructure {
 struct PersistenceResult {
   std::vector<PersistencePair> pairs;  // sorted by birth_triangle
   VoidStructure voids;
+  // Pairs of zero persistence (birth == death, +inf == +inf included) left out of `pairs`
+  // and of the void structure (PersistencePairs::kPositive); 0 when all are kept.
+  int64_t zero_persistence_pairs = 0;
 };
 
+// Which pairs union_find_persistence keeps: all (what PHAT's are compared with), or only those
+// of positive persistence, the voids (birth > death, which is all extract_cages and the
+// refinement read). Most pairs are of zero persistence (at 200k samples about three in four):
+// keeping only the others spares their records and voids, tens of bytes a tetrahedron.
+enum class PersistencePairs { kAll, kPositive };
+
 // The pairs and the void structure, by the union-find sweep (engine_union_find.cpp).
-PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration);
+PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration,
+                                         PersistencePairs keep = PersistencePairs::kAll);
 
 // The pairs alone, by PHAT's twist reduction (engine_phat.cpp), sorted by birth_triangle: the
 // reference cross-check of union_find_persistence.

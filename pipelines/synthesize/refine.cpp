@@ -76,7 +76,8 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       for (double angle : angles) {
         const Filtration f =
             make_filtration(complex.complex, angle, force, FiltrationValues::kCovered, &walls);
-        const PersistenceResult pr = union_find_persistence(complex.complex, f);
+        const PersistenceResult pr =
+            union_find_persistence(complex.complex, f, PersistencePairs::kPositive);
         const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, co);
         if (const Cage* b = best_cage(d)) best = std::max(best, b->escape_energy);
         const auto t = refinement_targets(complex.complex, f, pr, d, o.targets);

@@ -37,7 +37,10 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
                                          std::map<std::string, double>* timings) {
   Timer t;
   const PersistenceCheck check = o.engine;
-  PersistenceResult r = union_find_persistence(c.complex, f);
+  // All pairs only for the comparison with PHAT's; the cages need the voids alone.
+  PersistenceResult r = union_find_persistence(
+      c.complex, f,
+      check == PersistenceCheck::kPhat ? PersistencePairs::kAll : PersistencePairs::kPositive);
   double t_uf = t.seconds();
   if (check == PersistenceCheck::kPhat) {
     Timer tp;

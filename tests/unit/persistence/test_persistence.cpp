@@ -214,6 +214,44 @@ TEST(PersistenceEngines, VoidStructureMatchesBruteForce) {
   EXPECT_GT(cages, 0u);
 }
 
+// Keeping the positive pairs only: exactly the kAll pairs of positive persistence, in order,
+// with the same voids, and the same escape structure; the others counted.
+TEST(PersistenceEngines, PositivePairsAreTheVoidsOfAllPairs) {
+  size_t kept = 0, dropped = 0;
+  for (const Case& cs : random_cases()) {
+    for (const double angle : {17.0, 90.0, 241.5}) {
+      const Filtration f = make_filtration(cs.complex, angle, 1.0);
+      const PersistenceResult all = union_find_persistence(cs.complex, f);
+      const PersistenceResult pos =
+          union_find_persistence(cs.complex, f, PersistencePairs::kPositive);
+      SCOPED_TRACE(cs.name + " angle " + std::to_string(angle));
+      EXPECT_EQ(all.zero_persistence_pairs, 0);
+      std::vector<PersistencePair> expected;
+      std::vector<std::vector<int32_t>> voids;
+      for (size_t i = 0; i < all.pairs.size(); ++i) {
+        if (!(all.pairs[i].birth > all.pairs[i].death)) continue;
+        expected.push_back(all.pairs[i]);
+        voids.emplace_back(all.voids.void_tetrahedra.begin() + all.voids.void_offsets[i],
+                           all.voids.void_tetrahedra.begin() + all.voids.void_offsets[i + 1]);
+      }
+      expect_same_pairs(pos.pairs, expected, "positive pairs");
+      ASSERT_EQ(pos.voids.void_offsets.size(), expected.size() + 1);
+      for (size_t i = 0; i < expected.size(); ++i)
+        ASSERT_EQ(std::vector<int32_t>(pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i],
+                                       pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i + 1]),
+                  voids[i]) << "void " << i;
+      EXPECT_EQ(pos.zero_persistence_pairs, int64_t(all.pairs.size() - expected.size()));
+      EXPECT_EQ(pos.voids.escape_level, all.voids.escape_level);
+      EXPECT_EQ(pos.voids.escape_triangle, all.voids.escape_triangle);
+      EXPECT_EQ(pos.voids.caged_component, all.voids.caged_component);
+      kept += expected.size();
+      dropped += size_t(pos.zero_persistence_pairs);
+    }
+  }
+  EXPECT_GT(kept, 40u);
+  EXPECT_GT(dropped, 1000u);
+}
+
 // Grid helpers: vertex (i, j, k) of grid_points(n).
 struct GridIndex {
   int n;
