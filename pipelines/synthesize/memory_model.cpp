@@ -7,25 +7,26 @@ namespace ebcs {
 
 // Peak resident memory (maximum resident set size of /usr/bin/time -v; scripts/bench_memory.py),
 // measured on data/parts/obj1.wkt in data/grippers/parallel_jaw_fig5.wkt, --threads 2,
-// Release build, the defaults (no filtration files written), after the filtration order and
-// the union-find persistence stopped holding copies (issue 30's session):
+// Release build, the defaults, after the triangulation stage and the union-find persistence
+// stopped holding their inputs beside their outputs (issue 29's second session):
 //
 //   samples                      200 000    2 000 000   10 000 000   slope
-//   ebcs-synthesize, gravity     332 MiB    2426 MiB    10874 MiB    1220 / 1107 bytes/sample
-//   ebcs-synthesize, push (5     510 MiB    3828 MiB                 1933 bytes/sample
+//   ebcs-synthesize, gravity     271 MiB    1897 MiB     8837 MiB     890 / 910 bytes/sample
+//   ebcs-synthesize, push (5     387 MiB    2753 MiB                 1300 bytes/sample
 //     directions, 2 at a time)
 //
 // The peak grows about linearly with the samples (the complex holds a roughly fixed number of
 // simplices per sample, the persistence of a direction a fixed amount per simplex) on a base of
 // about 100 MiB (the executable, CGAL, HDF5, the first pass's buffers). Each direction running
-// at the same time adds about 710 bytes/sample. The constants sit a little above the gravity
-// slope (1250) and the push one (+800), so the estimate is within 1.11x of these peaks (never
-// 1.25x off: issue 29) and runs that fit are not refused.
+// at the same time adds 450-600 bytes/sample. The peak varies by up to 8% between runs of the
+// same inputs (how the two threads' allocations interleave in the heap), so the constants sit a
+// little above the slopes (960, and 500 for each further direction): the estimate is within
+// 1.12x of these peaks (never 1.25x off: issue 29), and runs that fit are not refused.
 namespace {
 constexpr double kMiB = 1024.0 * 1024;
 constexpr double kSynthesizeBaseBytes = 120 * kMiB;
-constexpr double kSynthesizeBytesPerSample = 1250;           // one direction at a time
-constexpr double kPerParallelDirectionBytesPerSample = 800;  // each further one
+constexpr double kSynthesizeBytesPerSample = 960;            // one direction at a time
+constexpr double kPerParallelDirectionBytesPerSample = 500;  // each further one
 }  // namespace
 
 uint64_t synthesize_peak_bytes(int64_t samples, int parallel_directions) {
