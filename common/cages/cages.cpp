@@ -229,6 +229,179 @@ void drop_zero_persistence_pairs(DirectionCages& d) {
   }
 }
 
+namespace {
+
+void check_void_structure(const Complex& c, const PersistenceResult& pr, const char* who) {
+  const auto& voids = pr.voids;
+  if (voids.void_offsets.size() != pr.pairs.size() + 1 ||
+      voids.escape_level.size() != c.num_tetrahedra() ||
+      voids.escape_triangle.size() != c.num_tetrahedra() ||
+      voids.caged_component.size() != c.num_tetrahedra())
+    throw std::invalid_argument(std::string(who) +
+                                ": the persistence engine gave no void structure "
+                                "(use the union-find engine)");
+}
+
+// Void i of pr (pair i, kept as pair k): its cage at the lowest free pose found, if any, with
+// its status (kNoFreeCandidate when none). `cand`: work space.
+struct VoidCage {
+  bool found = false;
+  Cage cage;
+  PairStatus status = PairStatus::kNoFreeCandidate;
+};
+VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResult& pr,
+                   const CollisionChecker& checker, const CageOptions& o,
+                   const std::array<double, 2>& g, size_t i, size_t k,
+                   std::vector<std::pair<double, int32_t>>& cand) {
+  const auto& voids = pr.voids;
+  const PersistencePair& p = pr.pairs[i];
+  const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
+  cand.clear();
+  double volume = 0;
+  for (int64_t j = b; j < e; ++j) {
+    int32_t t = voids.void_tetrahedra[j];
+    volume += tetrahedron_volume(c, t);
+    if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
+    Pose q = tetrahedron_centroid_pose(c, t);
+    cand.push_back({g[0] * q.x + g[1] * q.y, t});
+  }
+  std::sort(cand.begin(), cand.end());
+  VoidCage out;
+  const FreePose low = lowest_free_pose(c, cand, checker, g);
+  if (low.tetrahedron < 0) return out;
+  const int32_t t = low.tetrahedron;
+  const Pose q = low.pose;
+  Cage& cg = out.cage;
+  cg.pair = int32_t(k);
+  cg.tetrahedron = t;
+  cg.pose = q;
+  cg.potential = low.potential;
+  cg.escape_level = voids.escape_level[t];
+  cg.escape_event = voids.escape_triangle[t] >= 0 ? int64_t(voids.escape_triangle[t])
+                                                  : -1 - int64_t(voids.caged_component[t]);
+  cg.escape_energy = cg.escape_level - low.potential;
+  cg.paper_energy = p.birth - low.potential;
+  cg.void_tetrahedra = e - b;
+  cg.void_volume = volume;
+  if (o.push_reachability && cg.escape_energy >= o.min_energy) {  // pruned ones need no check
+    // The part must get there by a straight translation along the push direction from far
+    // ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
+    // collision-free (checked exactly on the swept polygon).
+    const double a = f.angle_deg * M_PI / 180.0;
+    cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
+  }
+  out.found = true;
+  out.status = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
+               : cg.reachable                      ? PairStatus::kCage
+                                                   : PairStatus::kUnreachable;
+  return out;
+}
+
+// The pairs of positive persistence, the voids (as drop_zero_persistence_pairs keeps them, in
+// order), by their index in pr.
+std::vector<size_t> live_pairs(const PersistenceResult& pr) {
+  std::vector<size_t> live;
+  for (size_t i = 0; i < pr.pairs.size(); ++i)
+    if (pr.pairs[i].birth > pr.pairs[i].death) live.push_back(i);  // not zero (nor inf == inf)
+  return live;
+}
+
+// One cage per escape event, in rank order (see extract_cages), from `ranked` (sorted by
+// cage_ranks_before); status, if given, gets kDuplicatePose and kSameEscape for those left out.
+std::vector<Cage> one_per_escape(const Complex& c, const std::vector<Cage>& ranked,
+                                 std::vector<PairStatus>* status) {
+  std::vector<uint8_t> used(c.num_tetrahedra(), 0);
+  std::vector<int64_t> events;
+  events.reserve(ranked.size());
+  for (const Cage& cg : ranked) events.push_back(cg.escape_event);
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
+  std::vector<uint8_t> event_used(events.size(), 0);
+  std::vector<Cage> out;
+  for (const Cage& cg : ranked) {
+    const size_t ev =
+        size_t(std::lower_bound(events.begin(), events.end(), cg.escape_event) - events.begin());
+    if (used[cg.tetrahedron]) {
+      if (status) (*status)[cg.pair] = PairStatus::kDuplicatePose;
+      continue;
+    }
+    used[cg.tetrahedron] = 1;
+    if (event_used[ev]) {
+      if (status) (*status)[cg.pair] = PairStatus::kSameEscape;
+      continue;
+    }
+    event_used[ev] = 1;
+    out.push_back(cg);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Cage> best_cages(const Complex& c, const Filtration& f, const PersistenceResult& pr,
+                             const CollisionChecker& checker, const CageOptions& o, size_t count,
+                             double above) {
+  if (o.push_reachability)
+    throw std::invalid_argument("best_cages: ranks by escape energy alone (no push reachability)");
+  check_void_structure(c, pr, "best_cages");
+  const auto g = potential_gradient(f.angle_deg, f.force);
+  const auto& voids = pr.voids;
+  const std::vector<size_t> live = live_pairs(pr);
+  // Each void's bound: its highest escape level less its candidates' lowest vertex potential
+  // (-inf: no candidate, never a cage).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> bound(live.size(), -kInf);
+  tbb::parallel_for(size_t(0), live.size(), [&](size_t k) {
+    const size_t i = live[k];
+    double level = -kInf, lowest = kInf;
+    for (int64_t j = voids.void_offsets[i]; j < voids.void_offsets[i + 1]; ++j) {
+      const int32_t t = voids.void_tetrahedra[j];
+      level = std::max(level, voids.escape_level[size_t(t)]);
+      if (c.tetrahedron_in_alpha[size_t(t)]) continue;
+      for (int v = 0; v < 4; ++v) {
+        const auto x = lifted_vertex(c, t, v);
+        lowest = std::min(lowest, g[0] * x[0] + g[1] * x[1]);
+      }
+    }
+    if (lowest < kInf) bound[k] = level - lowest;
+  });
+  std::vector<size_t> order(live.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return bound[a] > bound[b] || (bound[a] == bound[b] && a < b);
+  });
+  auto qualifies = [&](const Cage& cg) {
+    return std::isfinite(cg.escape_level) && cg.escape_energy > above;
+  };
+  std::vector<Cage> ranked, chosen;
+  size_t next = 0, batch = 64;
+  while (next < order.size() && bound[order[next]] > -kInf) {
+    const size_t end = std::min(order.size(), next + batch);
+    std::vector<VoidCage> got(end - next);
+    tbb::parallel_for(tbb::blocked_range<size_t>(next, end, 4),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        std::vector<std::pair<double, int32_t>> cand;
+                        for (size_t j = r.begin(); j != r.end(); ++j)
+                          got[j - next] =
+                              void_cage(c, f, pr, checker, o, g, live[order[j]], order[j], cand);
+                      });
+    for (const VoidCage& v : got)
+      if (v.found && v.status == PairStatus::kCage) ranked.push_back(v.cage);
+    next = end;
+    batch *= 2;
+    std::sort(ranked.begin(), ranked.end(), cage_ranks_before);
+    chosen.clear();
+    for (const Cage& cg : one_per_escape(c, ranked, nullptr))
+      if (qualifies(cg) && chosen.size() < count) chosen.push_back(cg);
+    // No void left can rank before the last one chosen (its energy is at most its bound), or
+    // none left can qualify at all.
+    const double left = next < order.size() ? bound[order[next]] : -kInf;
+    if (chosen.size() == count && left < chosen.back().escape_energy) break;
+    if (!(left > above)) break;
+  }
+  return chosen;
+}
+
 DirectionCages extract_cages(const Complex& c, const Filtration& f, const PersistenceResult& pr,
                              const CollisionChecker& checker, const CageOptions& o) {
   DirectionCages out;
@@ -236,22 +409,14 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   out.force = f.force;
   const size_t np = pr.pairs.size();
   const auto g = potential_gradient(f.angle_deg, f.force);
-  const auto& voids = pr.voids;
-  if (voids.void_offsets.size() != np + 1 || voids.escape_level.size() != c.num_tetrahedra() ||
-      voids.escape_triangle.size() != c.num_tetrahedra() ||
-      voids.caged_component.size() != c.num_tetrahedra())
-    throw std::invalid_argument(
-        "extract_cages: the persistence engine gave no void structure "
-        "(use the union-find engine)");
+  check_void_structure(c, pr, "extract_cages");
 
   // Only pairs with positive persistence are voids; at 200k samples they are a few thousand
   // of about a million pairs, so they are kept (as drop_zero_persistence_pairs would keep
   // them, in order) before any per-void work space is made: a Cage per pair would be 100 MB
   // to allocate and clear for every direction. From here on a pair's index is its index
   // among the kept ones.
-  std::vector<size_t> live;
-  for (size_t i = 0; i < np; ++i)
-    if (pr.pairs[i].birth > pr.pairs[i].death) live.push_back(i);  // not zero (nor inf == inf)
+  const std::vector<size_t> live = live_pairs(pr);
   out.zero_persistence_pairs = int64_t(np - live.size()) + pr.zero_persistence_pairs;
   out.pairs.reserve(live.size());
   for (size_t i : live) out.pairs.push_back(pr.pairs[i]);
@@ -262,52 +427,9 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
       tbb::blocked_range<size_t>(0, live.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<std::pair<double, int32_t>> cand;
         for (size_t k = r.begin(); k != r.end(); ++k) {
-          const size_t i = live[k];  // the void's index in pr
-          const PersistencePair& p = pr.pairs[i];
-          const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
-          cand.clear();
-          double volume = 0;
-          for (int64_t k = b; k < e; ++k) {
-            int32_t t = voids.void_tetrahedra[k];
-            volume += tetrahedron_volume(c, t);
-            if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
-            Pose q = tetrahedron_centroid_pose(c, t);
-            cand.push_back({g[0] * q.x + g[1] * q.y, t});
-          }
-          std::sort(cand.begin(), cand.end());
-          out.status[k] = PairStatus::kNoFreeCandidate;
-          const FreePose low = lowest_free_pose(c, cand, checker, g);
-          if (low.tetrahedron >= 0) {
-            const int32_t t = low.tetrahedron;
-            const Pose q = low.pose;
-            const double potential = low.potential;
-            Cage cg;
-            cg.pair = int32_t(k);
-            cg.tetrahedron = t;
-            cg.pose = q;
-            cg.potential = potential;
-            cg.escape_level = voids.escape_level[t];
-            cg.escape_event = voids.escape_triangle[t] >= 0
-                                  ? int64_t(voids.escape_triangle[t])
-                                  : -1 - int64_t(voids.caged_component[t]);
-            cg.escape_energy = cg.escape_level - potential;
-            cg.paper_energy = p.birth - potential;
-            cg.void_tetrahedra = e - b;
-            cg.void_volume = volume;
-            if (o.push_reachability &&
-                cg.escape_energy >= o.min_energy) {  // pruned ones need no check
-              // The part must get there by a straight translation along the push direction from
-              // far ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
-              // collision-free (checked exactly on the swept polygon).
-              const double a = f.angle_deg * M_PI / 180.0;
-              cg.reachable = checker.corridor_free(q, Vec2{std::cos(a), std::sin(a)});
-            }
-            found[k] = cg;
-            has[k] = 1;
-            out.status[k] = !(cg.escape_energy >= o.min_energy) ? PairStatus::kBelowMinEnergy
-                            : cg.reachable                      ? PairStatus::kCage
-                                                                : PairStatus::kUnreachable;
-          }
+          VoidCage v = void_cage(c, f, pr, checker, o, g, live[k], k, cand);
+          out.status[k] = v.status;
+          if (v.found) found[k] = v.cage, has[k] = 1;
         }
       });
   std::vector<Cage> ranked;
@@ -328,28 +450,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   // level is the same), then the paper energy and the pair. Nested voids can even pick the
   // same candidate tetrahedron (the same pose): kDuplicatePose; other members of a listed
   // group: kSameEscape. Values are never changed, only rows left out of the ranking.
-  std::vector<uint8_t> used(c.num_tetrahedra(), 0);
-  std::vector<int64_t> events;
-  events.reserve(ranked.size());
-  for (const Cage& cg : ranked) events.push_back(cg.escape_event);
-  std::sort(events.begin(), events.end());
-  events.erase(std::unique(events.begin(), events.end()), events.end());
-  std::vector<uint8_t> event_used(events.size(), 0);
-  for (const Cage& cg : ranked) {
-    const size_t ev =
-        size_t(std::lower_bound(events.begin(), events.end(), cg.escape_event) - events.begin());
-    if (used[cg.tetrahedron]) {
-      out.status[cg.pair] = PairStatus::kDuplicatePose;
-      continue;
-    }
-    used[cg.tetrahedron] = 1;
-    if (event_used[ev]) {
-      out.status[cg.pair] = PairStatus::kSameEscape;
-      continue;
-    }
-    event_used[ev] = 1;
-    out.cages.push_back(cg);
-  }
+  out.cages = one_per_escape(c, ranked, &out.status);
   if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.pairs, out.cages);
   return out;
 }

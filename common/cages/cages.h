@@ -130,4 +130,15 @@ DirectionCages extract_cages(const Complex& complex, const Filtration& filtratio
                              const PersistenceResult& persistence, const CollisionChecker& checker,
                              const CageOptions& options);
 
+// The first `count` cages of extract_cages(...).cages (before any descent) that have a finite
+// escape level and an escape energy above `above`, in that order (fewer if there are fewer):
+// what escape carving starts from, without finding every void's pose. A void's escape energy
+// is at most its highest escape level less the lowest vertex potential of its tetrahedra
+// outside A (a free pose of a tetrahedron lies above its lowest vertex), so voids are taken in
+// decreasing order of that bound, in growing batches, until none left can rank before the
+// count-th (or qualify at all). Ranks by energy: options.push_reachability must be off.
+std::vector<Cage> best_cages(const Complex& complex, const Filtration& filtration,
+                             const PersistenceResult& persistence, const CollisionChecker& checker,
+                             const CageOptions& options, size_t count, double above);
+
 }  // namespace ebcs

@@ -491,16 +491,14 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
   CageOptions co;
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;
-  const DirectionCages found = extract_cages(c, f, pr, checker, co);
+  // The best cages with a finite escape level. A pocket whose bottom is no lower than its rim
+  // (energy <= 0, up to rounding) is sampling noise, and there are many of nearly equal
+  // energy: carving them would spend the search on whichever the rounding ranks first.
+  const std::vector<Cage> best =
+      best_cages(c, f, pr, checker, co, size_t(o.cages), rounding_tolerance(f));
   Carver carver(c, f, checker, rule, o, report);
   EscapeSearch search(c, f, pr.voids.escape_level, carver, o, report);
-  for (const Cage& cage : found.cages) {
-    if (report.cages >= o.cages) break;
-    if (!std::isfinite(cage.escape_level) || cage.tetrahedron < 0) continue;
-    // A pocket whose bottom is no lower than its rim (energy <= 0, up to rounding) is sampling
-    // noise, and there are many of nearly equal energy: carving them would spend the search
-    // on whichever the rounding ranks first.
-    if (!(cage.escape_energy > carver.tolerance())) continue;
+  for (const Cage& cage : best) {
     ++report.cages;
     search.carve_cage(cage);
   }

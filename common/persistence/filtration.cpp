@@ -222,14 +222,17 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
           // Above its edges' values the bound is lowered back to them (a fully covered
           // triangle, kFullyCovered, can rise above its highest vertex's potential).
           double stop_at = kInf;
-          for (size_t k = 0; k < 3; ++k) {
-            // Indices checked by fill_dimension and raise_covered_edges.
+          // Indices checked by fill_dimension and raise_covered_edges.
+          for (size_t k = 0; k < 3; ++k)
             stop_at = std::min(stop_at, f.value[1][size_t(complex.triangle_edges[i][k])]);
+          // Most triangles stop here: their corners are read only after (they are all over
+          // memory).
+          if (!(value < stop_at)) continue;
+          for (size_t k = 0; k < 3; ++k) {
             const int32_t u = complex.triangles[i][k];
             pot[k] = potential[size_t(u)];
             lifted[k] = shifted_vertex_position(complex, u, complex.triangle_shift[i][k]);
           }
-          if (!(value < stop_at)) continue;
           CoverBalls balls;
           if (!triangle_cover_balls(complex, radius, i, balls)) bad = true;
           value = std::max(value, covered_triangle_bound(lifted, pot, balls, gn, stop_at));

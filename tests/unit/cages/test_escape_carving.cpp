@@ -291,5 +291,52 @@ TEST(EscapeCarving, RefusesANegativeCount) {
   EXPECT_THROW(run_filtration_stage(s.complex, o), std::invalid_argument);
 }
 
+// best_cages is the prefix of extract_cages' listing that carving walks: the first `count`
+// cages with a finite escape level and an energy above the threshold, found without every
+// void's pose. Several scenes, directions, counts and thresholds (0 and one that only the
+// best cages pass).
+TEST(BestCages, ArePrefixOfTheListing) {
+  int compared = 0, nonempty = 0;
+  for (const Scene* s : {&jaw_scene(), &thin_wall_scene(), &glued_scene()}) {
+    const Complex& c = s->complex.complex;
+    for (const double angle : {90.0, 60.0, 135.0}) {
+      const Filtration f = make_filtration(c, angle, 1.0);
+      const PersistenceResult r = union_find_persistence(c, f, PersistencePairs::kPositive);
+      CageOptions co;
+      co.min_energy = -std::numeric_limits<double>::infinity();
+      co.descend = false;
+      const DirectionCages all = extract_cages(c, f, r, *s->checker, co);
+      const double top = all.cages.empty() ? 0.0 : all.cages.front().escape_energy;
+      for (const double above : {0.0, rounding_tolerance(f), std::isfinite(top) ? 0.5 * top : 1.0}) {
+        for (const size_t count : {size_t(1), size_t(3), size_t(10), size_t(40), size_t(200)}) {
+          std::vector<Cage> expected;
+          for (const Cage& cg : all.cages)
+            if (expected.size() < count && std::isfinite(cg.escape_level) &&
+                cg.escape_energy > above)
+              expected.push_back(cg);
+          const std::vector<Cage> got = best_cages(c, f, r, *s->checker, co, count, above);
+          ASSERT_EQ(got.size(), expected.size()) << angle << " " << above << " " << count;
+          for (size_t k = 0; k < got.size(); ++k) {
+            EXPECT_EQ(got[k].pair, expected[k].pair);
+            EXPECT_EQ(got[k].tetrahedron, expected[k].tetrahedron);
+            EXPECT_EQ(got[k].escape_energy, expected[k].escape_energy);
+            EXPECT_EQ(got[k].escape_event, expected[k].escape_event);
+          }
+          ++compared;
+          nonempty += !got.empty();
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 135);
+  EXPECT_GT(nonempty, 50);
+  CageOptions push;
+  push.push_reachability = true;
+  const Scene& s = jaw_scene();
+  const Filtration f = make_filtration(s.complex.complex, 90, 1.0);
+  const PersistenceResult r = union_find_persistence(s.complex.complex, f);
+  EXPECT_THROW(best_cages(s.complex.complex, f, r, *s.checker, push, 3, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ebcs
