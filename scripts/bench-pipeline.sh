@@ -4,7 +4,7 @@
 # CGAL regular triangulation of the same lifted points (obj1, parallel jaw; target <= 2x) and
 # peak RSS (target <= 1 GB); (b) one direction end to end for obj1..obj7 with per-stage times
 # (paper ~170 s single-threaded; target <= 5 s on 2 cores); (c) union-find vs PHAT twist on the
-# same filtration (target >= 10x); (d) push with M = 5 vs one direction (target <= 1.6x);
+# same filtration (target >= 10x); (d) push with M = 5 vs one direction, best of 3 each (target <= 1.4x);
 # (e) ebcs-synthesize as a cold process (one direction, every file written) vs the bare
 # triangulation of the same samples (target <= 2.5x). Measures, never asserts.
 # Usage: scripts/bench-pipeline.sh [samples=200000] [parts=obj1,...,obj7] [sections=abcde]

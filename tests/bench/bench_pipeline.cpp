@@ -5,7 +5,7 @@
 //   (b) one direction end to end for obj1..obj7 in the parallel jaw, per-stage times
 //       (paper: ~170 s single-threaded at s = 200k; target <= 5 s on 2 cores);
 //   (c) persistence: union-find vs PHAT twist on the same filtration (target >= 10x);
-//   (d) push with M = 5 directions vs one direction, total time (target <= 1.6x);
+//   (d) push with M = 5 directions vs one direction, total time, best of 3 each (target <= 1.4x);
 //   (e) `ebcs-synthesize` as a cold process (the executable, one direction, every file
 //       written) vs bare CGAL regular triangulation of the same samples, obj1 (target <= 2.5x);
 //       also without escape carving (--carve-cages 0) and with one refinement round.
@@ -187,7 +187,6 @@ int main(int argc, char** argv) {
   }
   obj1_complex = ComplexFile();
 
-  double obj1_one_direction = 0;
   if (sections.find('b') != std::string::npos) {
     std::printf(
         "\n(b) one direction end to end, s = %lld, %d threads (paper: ~170 s single-threaded; "
@@ -202,7 +201,6 @@ int main(int argc, char** argv) {
       const SynthesizeResult r = synth(p, n, dir.path, "gravity");
       const double wall = since(t0);
       sum += wall;
-      if (p == "obj1") obj1_one_direction = wall;
       const DirectionCages& d = r.cages.directions.at(0);
       std::printf("    %-6s %9.2f %9.2f %9.2f %9.2f %9.2f %9.4g %7zu %9.0f\n", p.c_str(),
                   get(r.timings, "sampling"), get(r.timings, "triangulation"),
@@ -216,20 +214,26 @@ int main(int argc, char** argv) {
   }
 
   if (sections.find('d') != std::string::npos) {
-    TempDir d1, d5;
-    if (obj1_one_direction == 0) {
-      const auto t0 = Clock::now();
+    // Best of three for each, one after the other (this machine is shared: single runs of
+    // either varied by 25%).
+    double t1 = 1e300, t5 = 1e300;
+    SynthesizeResult r;
+    for (int rep = 0; rep < 3; ++rep) {
+      TempDir d1, d5;
+      auto t0 = Clock::now();
       synth("obj1", n, d1.path, "gravity");
-      obj1_one_direction = since(t0);
+      t1 = std::min(t1, since(t0));
+      t0 = Clock::now();
+      SynthesizeResult r5 = synth("obj1", n, d5.path, "push");
+      const double t = since(t0);
+      if (t < t5) t5 = t, r = std::move(r5);
     }
-    const auto t0 = Clock::now();
-    const SynthesizeResult r = synth("obj1", n, d5.path, "push");
-    const double t5 = since(t0);
     std::printf(
         "\n(d) push, obj1, s = %lld: M = 5 directions %.2f s (filtration %.2f, persistence %.2f "
-        "summed over directions) vs one direction %.2f s: %.2fx (target <= 1.6x)\n",
-        (long long)n, t5, get(r.timings, "filtration"), get(r.timings, "persistence"),
-        obj1_one_direction, t5 / obj1_one_direction);
+        "summed over directions) vs one direction %.2f s, best of 3 each: %.2fx (target <= "
+        "1.4x)\n",
+        (long long)n, t5, get(r.timings, "filtration"), get(r.timings, "persistence"), t1,
+        t5 / t1);
     std::printf("    ranking:");
     for (size_t k : r.ranking) {
       const DirectionCages& d = r.cages.directions[k];
