@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Part size against stage time (issue 29; prints, never asserts). obj1 with its edges cut into
-more vertices (the same outline: the new vertices lie on its edges, so the cages are the same up
-to rounding), 100, 1,000 and 8,000 vertices by default, in the parallel jaw, gravity and push,
-at one sample count: every stage's time from summary.json, side by side, and each stage's time
-at the largest part over the smallest (target: within 3x).
+"""Part size against stage time (issue 29; prints, never asserts). obj1 with each edge turned
+into a shallow arc of more vertices (as a CAD export tessellates curves; the arcs bulge out by
+1% of their edge's length, so the part is obj1 up to that), 100, 1,000 and 8,000 vertices by
+default, in the parallel jaw, gravity and push, at one sample count: every stage's time from
+summary.json, side by side, and each stage's time at the largest part over the smallest
+(target: within 3x). --straight cuts the edges without bending them (collinear vertices).
 
 Usage: scripts/bench_part_size.py [--vertices 100 1000 8000] [--samples 8000] [--threads 2]
        [--modes gravity push]
@@ -30,8 +31,10 @@ def outline(path):
     return pts[:-1] if pts[0] == pts[-1] else pts
 
 
-def densified(pts, n):
-    """The outline with n vertices: each edge cut into pieces in proportion to its length."""
+def densified(pts, n, bulge=0.01):
+    """The outline with n vertices: each edge cut into pieces in proportion to its length, the
+    new vertices moved outward onto a parabola through the edge's ends, `bulge` of its length
+    high in the middle."""
     m = len(pts)
     lengths = [math.dist(pts[i], pts[(i + 1) % m]) for i in range(m)]
     total = sum(lengths)
@@ -41,13 +44,18 @@ def densified(pts, n):
         if sum(cuts) >= extra:
             break
         cuts[i] += 1
+    area = sum(pts[i][0] * pts[(i + 1) % m][1] - pts[(i + 1) % m][0] * pts[i][1] for i in range(m))
+    side = 1.0 if area > 0 else -1.0  # counter-clockwise: the outside is on the right
     out = []
     for i in range(m):
         a, b = pts[i], pts[(i + 1) % m]
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        nx, ny = side * dy, -side * dx  # outward normal, the edge's length long
         k = cuts[i] + 1
         for j in range(k):
             t = j / k
-            out.append((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
+            h = 4 * bulge * t * (1 - t)
+            out.append((a[0] + t * dx + h * nx, a[1] + t * dy + h * ny))
     return out
 
 
@@ -62,10 +70,11 @@ def main():
     ap.add_argument("--samples", type=int, default=8000)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--modes", nargs="+", default=["gravity", "push"])
+    ap.add_argument("--straight", action="store_true", help="collinear new vertices, no arcs")
     a = ap.parse_args()
     base = outline(PART)
-    print(f"obj1 cut into more vertices, parallel jaw, {a.samples} samples, --threads {a.threads}"
-          " (seconds from summary.json)")
+    print(f"obj1 with {'straight' if a.straight else 'arc'} edges of more vertices, parallel jaw, "
+          f"{a.samples} samples, --threads {a.threads} (seconds from summary.json)")
     print(f"{'mode':8} {'vertices':>8} " + " ".join(f"{s:>13}" for s in STAGES) + "   best energy")
     with tempfile.TemporaryDirectory() as tmp:
         for mode in a.modes:
@@ -73,7 +82,7 @@ def main():
             for n in a.vertices:
                 part = os.path.join(tmp, f"part-{n}.wkt")
                 with open(part, "w") as f:
-                    f.write(wkt(densified(base, max(n, len(base)))))
+                    f.write(wkt(densified(base, max(n, len(base)), 0.0 if a.straight else 0.01)))
                 out = os.path.join(tmp, f"run-{mode}-{n}")
                 cmd = [os.path.join(BIN, "ebcs-synthesize"), "--part", part, "--gripper", GRIPPER,
                        "--samples", str(a.samples), "--mode", mode, "--threads", str(a.threads),

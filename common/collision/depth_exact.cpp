@@ -6,10 +6,12 @@
 // min(max_A n - min_B n, max_B n - min_A n), covers all of them and adds only directions whose
 // overlap is itself an upper bound on the depth, so the minimum is the depth.
 //
-// Two evaluations of the same formula. Small pairs (both <= kSmallPolygon vertices, every
-// pair the collision checker asks about, see collision_checker.h) project every vertex on
-// every normal: O(na nb), the reference, bit-for-bit what earlier versions printed. Larger
-// pairs use rotating calipers: walking the edges of one polygon in order turns its normal
+// Two evaluations of the same formula. Small pairs (at most kSmallPair vertices together:
+// the pieces of the paper's parts against those of its grippers) project every vertex on
+// every normal: O((na + nb)^2), the reference, bit-for-bit what earlier versions printed.
+// Larger pairs use rotating calipers (the checker's pieces of more than 64 vertices enter as
+// stand-ins of 64, collision_checker.h, whose pairs the quadratic way made the sampling of an
+// 8,000-vertex part 7x slower than that of a 100-vertex one): walking the edges of one polygon in order turns its normal
 // counter-clockwise, so the vertex of either polygon extreme along it only moves forward, and
 // four pointers find all extremes in O(na + nb) in all. No allocation either way. The
 // projections are in floating point, so the result carries a rounding error of a few ulps of
@@ -23,7 +25,9 @@
 namespace ebcs {
 namespace {
 
-constexpr size_t kSmallPolygon = 64;
+// Below it the quadratic scan costs no more than the calipers' start and climbs (measured
+// crossover: about 8 + 4 vertices; 64 + 4 is 5-6x slower than the calipers).
+constexpr size_t kSmallPair = 16;
 
 struct Extent {
   double lo, hi;
@@ -175,7 +179,7 @@ double exact_penetration_depth_linear(const Vec2* a, size_t na, const Vec2* b, s
 
 double exact_penetration_depth(const Vec2* a, size_t na, const Vec2* b, size_t nb,
                                Vec2* direction) {
-  if (na <= kSmallPolygon && nb <= kSmallPolygon)
+  if (na + nb <= kSmallPair)
     return exact_penetration_depth_quadratic(a, na, b, nb, direction);
   return exact_penetration_depth_linear(a, na, b, nb, direction);
 }

@@ -55,6 +55,30 @@ ConvexPiece stand_in(const ConvexPiece& p, size_t k = CollisionChecker::kMaxDept
   return make_piece(std::move(v));
 }
 
+// The depth takes the quadratic reference for pairs of at most 16 vertices together (the
+// paper's parts and grippers: their samples stay bit-for-bit), the calipers above (a 64-vertex
+// stand-in against a 4-vertex finger was 5-6x slower the quadratic way).
+TEST(DepthStandIns, SmallPairsTakeTheReferenceLargeOnesTheCalipers) {
+  std::mt19937_64 rng(29);
+  int small = 0, large = 0;
+  for (int i = 0; i < 300; ++i) {
+    const auto [a, b] = overlapping_pair(rng, i % 3 == 0 ? 64 : 9);
+    const Vec2* va = a.vertices.data();
+    const Vec2* vb = b.vertices.data();
+    const size_t na = a.vertices.size(), nb = b.vertices.size();
+    const double d = exact_penetration_depth(va, na, vb, nb);
+    if (na + nb <= 16) {
+      EXPECT_EQ(d, exact_penetration_depth_quadratic(va, na, vb, nb)) << na << " + " << nb;
+      ++small;
+    } else {
+      EXPECT_EQ(d, exact_penetration_depth_linear(va, na, vb, nb)) << na << " + " << nb;
+      ++large;
+    }
+  }
+  EXPECT_GT(small, 50);
+  EXPECT_GT(large, 50);
+}
+
 TEST(DepthStandIns, CalipersMatchQuadratic) {
   std::mt19937_64 rng(14);
   double worst = 0;
@@ -116,7 +140,9 @@ TEST(DepthStandIns, SubsetKeepsAreaAndCircumscribedContains) {
     ASSERT_LE(sub.size(), 64u);
     for (size_t k = 1; k < sub.size(); ++k) ASSERT_LT(sub[k - 1], sub[k]);
     const ConvexPiece in = stand_in(p);
-    if (p.vertices.size() > 64) EXPECT_GT(area(in.vertices), 0.99 * area(p.vertices)) << i;
+    if (p.vertices.size() > 64) {
+      EXPECT_GT(area(in.vertices), 0.99 * area(p.vertices)) << i;
+    }
     const double margin = 1e-9;
     const ConvexPiece out = make_piece(circumscribed_polygon(p.vertices, sub, margin));
     ASSERT_EQ(out.vertices.size(), sub.size()) << i;
