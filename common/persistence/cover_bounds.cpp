@@ -73,12 +73,53 @@ struct HigherBound {
   bool operator()(const Piece& a, const Piece& b) const { return a.bound > b.bound; }
 };
 
+// covered_triangle_bound's check for `known` (see the header): on each edge of the triangle
+// (A -> B in barycentric coordinates, from its lower end), the last corner at the depth limit
+// whose potential is at most known, and the chain of pieces along the edge that hold the
+// segment from it to the next corner: at every depth, the two corners of that piece's edge
+// must share no ball. corner(l1, l2) is the search's own corner (the same coordinates give
+// the same point, potential and balls, bit for bit: the subdivision's corners are dyadic).
+template <class MakeCorner>
+bool search_cannot_exceed(double known, int max_depth, MakeCorner&& corner) {
+  const int depth = std::clamp(max_depth, 0, 30);
+  const int64_t n = int64_t(1) << depth;
+  static constexpr double kEnd[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+  for (int e = 0; e < 3; ++e) {
+    const double* a = kEnd[e];
+    const double* b = kEnd[(e + 1) % 3];
+    auto at = [&](int64_t k, bool from_b) {
+      const double t = double(from_b ? n - k : k) / double(n);
+      return corner(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+    };
+    const bool from_b = corner(b[0], b[1]).potential < corner(a[0], a[1]).potential;
+    if (!(at(0, from_b).potential <= known)) continue;
+    // The last k (0 <= k < n) with a potential at most known, by bisection (any such k will
+    // do: the argument needs only that one).
+    int64_t lo = 0, hi = n;  // at(lo) <= known; at(hi) > known or hi == n
+    if (at(n, from_b).potential <= known) {
+      lo = n - 1;
+    } else {
+      while (hi - lo > 1) {
+        const int64_t mid = (lo + hi) / 2;
+        (at(mid, from_b).potential <= known ? lo : hi) = mid;
+      }
+    }
+    bool clean = true;
+    for (int d = depth; d >= 0 && clean; --d) {
+      const int64_t step = int64_t(1) << (depth - d), first = (lo / step) * step;
+      clean = !(at(first, from_b).balls & at(first + step, from_b).balls);
+    }
+    if (clean) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
                               const TriangleCoverBudget& budget, CoverPoint* argmin,
-                              CoverCertifier* certifier) {
+                              CoverCertifier* certifier, double known) {
   static_assert(CoverBalls::kMax <= 64, "Corner::balls is a 64-bit set");
   if (argmin) argmin->found = false;
   const double mag = magnitude(v, 3, balls);
@@ -114,6 +155,9 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
       if (inner.holds(balls, k, p.data())) q.balls |= uint64_t(1) << k;
     return q;
   };
+  if (!argmin && !certifier && known > -std::numeric_limits<double>::infinity() &&
+      search_cannot_exceed(known, budget.max_depth, corner))
+    return lowest - margin;
   thread_local std::vector<Corner> pool;
   thread_local std::vector<Piece> heap;
   pool.clear();

@@ -110,10 +110,23 @@ class CoverCertifier {
 // gradient_norm = |g|. Returns a value <= the minimum of P over the triangle minus the balls,
 // and never below min_k potential[k] by more than the rounding margin (callers take the max
 // with their other bounds).
+//
+// known: a lower bound the caller has already and takes the max with (make_filtration: the
+// ball-aware bound). Where the search cannot end above it, it is skipped (the plain bound,
+// min_k potential[k] less the margin, is returned: below known, so the caller's max is what
+// the whole search would have given, bit for bit). It cannot when, on one of the triangle's
+// edges, the piece at the subdivision's depth limit whose edge holds the last corner at or
+// below known, and every piece that holds that one, has two corners on the edge that no one
+// ball holds: none of them is ever dropped, so one of them is always in the search's heap,
+// with a lowest corner at or below known (up to rounding, which the margin covers). That is
+// up to 2 (depth + 1) corners against the balls, instead of the search's dozens; three in
+// four of the triangles make_filtration tries end so. Only without an argmin or a certifier
+// (escape carving's searches run whole).
 double covered_triangle_bound(const std::array<double, 3>* lifted, const double* potential,
                               const CoverBalls& balls, double gradient_norm, double stop_at,
                               const TriangleCoverBudget& budget = {}, CoverPoint* argmin = nullptr,
-                              CoverCertifier* certifier = nullptr);
+                              CoverCertifier* certifier = nullptr,
+                              double known = -std::numeric_limits<double>::infinity());
 
 // The same for the edge lifted[0] -> lifted[1].
 double covered_edge_bound(const std::array<double, 3>* lifted, const double* potential,

@@ -235,7 +235,8 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
           }
           CoverBalls balls;
           if (!triangle_cover_balls(complex, radius, i, balls)) bad = true;
-          value = std::max(value, covered_triangle_bound(lifted, pot, balls, gn, stop_at));
+          value = std::max(value, covered_triangle_bound(lifted, pot, balls, gn, stop_at, {},
+                                                         nullptr, nullptr, value));
         }
       });
   if (bad) throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");

@@ -243,6 +243,38 @@ TEST(CoveredTriangleBound, NeverAboveAFreePointAndCloseToTheMinimum) {
   EXPECT_GT(certified_covered, covered / 2) << certified_covered << " of " << covered;
 }
 
+// With a bound already known, the search is skipped only where it could not end above it:
+// max(known, bound) is the same, bit for bit, as with the whole search, for known values below,
+// at and above the triangle's potentials and at the ball-aware bound make_filtration passes.
+TEST(CoveredTriangleBound, AKnownBoundSkipsOnlySearchesThatCannotExceedIt) {
+  std::mt19937_64 rng(2929);
+  size_t cases = 0, skipped = 0, raised = 0;
+  for (int kind = 0; kind <= 4; ++kind)
+    for (int trial = 0; trial < 300; ++trial) {
+      std::array<double, 2> g;
+      const Triangle t = random_triangle(rng, kind, g);
+      const CoverBalls balls = t.balls();
+      const double gn = std::hypot(g[0], g[1]);
+      const double pmin = std::min({t.pot[0], t.pot[1], t.pot[2]});
+      const double pmax = std::max({t.pot[0], t.pot[1], t.pot[2]});
+      const double whole = covered_triangle_bound(t.v, t.pot, balls, gn, kInf);
+      const double cone = ball_aware_simplex_bound(t.v, t.pot, t.rad, 3, g);
+      for (const double known : {pmin - 1, pmin, cone, 0.5 * (pmin + pmax), pmax, whole,
+                                 std::nextafter(whole, -kInf)}) {
+        const double with =
+            covered_triangle_bound(t.v, t.pot, balls, gn, kInf, {}, nullptr, nullptr, known);
+        ASSERT_EQ(std::max(known, with), std::max(known, whole))
+            << "kind " << kind << " trial " << trial << " known " << known;
+        ++cases;
+        skipped += with != whole;
+        raised += whole > known;
+      }
+    }
+  // Not vacuous: many searches skipped, many that raise the value kept.
+  EXPECT_GT(skipped, 100u) << skipped << " of " << cases;
+  EXPECT_GT(raised, cases / 10) << raised << " of " << cases;
+}
+
 TEST(CoveredTriangleBound, TheGapOfAnEquilateralTriangle) {
   // Vertices (-1, 0), (1, 0), (0, sqrt 3) in the plane z = 0, P = y, radii 1.1 (under the
   // circumradius 2 / sqrt 3): the free gap's lowest point is where the two lower circles
