@@ -257,10 +257,8 @@ VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResul
   const PersistencePair& p = pr.pairs[i];
   const int64_t b = voids.void_offsets[i], e = voids.void_offsets[i + 1];
   cand.clear();
-  double volume = 0;
   for (int64_t j = b; j < e; ++j) {
     int32_t t = voids.void_tetrahedra[j];
-    volume += tetrahedron_volume(c, t);
     if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
     Pose q = tetrahedron_centroid_pose(c, t);
     cand.push_back({g[0] * q.x + g[1] * q.y, t});
@@ -282,7 +280,6 @@ VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResul
   cg.escape_energy = cg.escape_level - low.potential;
   cg.paper_energy = p.birth - low.potential;
   cg.void_tetrahedra = e - b;
-  cg.void_volume = volume;
   if (o.push_reachability && cg.escape_energy >= o.min_energy) {  // pruned ones need no check
     // The part must get there by a straight translation along the push direction from far
     // ahead of the gripper: the corridor q + t d, t >= 0, at fixed theta, must be
@@ -295,6 +292,14 @@ VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResul
                : cg.reachable                      ? PairStatus::kCage
                                                    : PairStatus::kUnreachable;
   return out;
+}
+
+// The lifted volume of void i of pr (only the listed cages report it).
+double void_volume(const Complex& c, const PersistenceResult& pr, size_t i) {
+  double volume = 0;
+  for (int64_t j = pr.voids.void_offsets[i]; j < pr.voids.void_offsets[i + 1]; ++j)
+    volume += tetrahedron_volume(c, pr.voids.void_tetrahedra[size_t(j)]);
+  return volume;
 }
 
 // The pairs of positive persistence, the voids (as drop_zero_persistence_pairs keeps them, in
@@ -451,6 +456,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   // same candidate tetrahedron (the same pose): kDuplicatePose; other members of a listed
   // group: kSameEscape. Values are never changed, only rows left out of the ranking.
   out.cages = one_per_escape(c, ranked, &out.status);
+  for (Cage& cg : out.cages) cg.void_volume = void_volume(c, pr, live[size_t(cg.pair)]);
   if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.pairs, out.cages);
   return out;
 }
