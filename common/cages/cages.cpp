@@ -358,8 +358,12 @@ std::vector<Cage> best_cages(const Complex& c, const Filtration& f, const Persis
   const auto g = potential_gradient(f.angle_deg, f.force);
   const auto& voids = pr.voids;
   const std::vector<size_t> live = live_pairs(pr);
-  // Each void's bound: its highest escape level less its candidates' lowest vertex potential
-  // (-inf: no candidate, never a cage).
+  // Each void's bound on the escape energy of a qualifying cage: its candidates' highest
+  // finite escape level less their lowest vertex potential (-inf: no candidate of finite
+  // level, never one that qualifies). Cages of an infinite level are left out: they rank
+  // before every finite one, but share neither a tetrahedron (a tetrahedron has one level) nor
+  // an escape event (a caged component, not a triangle) with one, so they change nothing of
+  // the finite ones' listing.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> bound(live.size(), -kInf);
   tbb::parallel_for(size_t(0), live.size(), [&](size_t k) {
@@ -367,8 +371,10 @@ std::vector<Cage> best_cages(const Complex& c, const Filtration& f, const Persis
     double level = -kInf, lowest = kInf;
     for (int64_t j = voids.void_offsets[i]; j < voids.void_offsets[i + 1]; ++j) {
       const int32_t t = voids.void_tetrahedra[j];
-      level = std::max(level, voids.escape_level[size_t(t)]);
-      if (c.tetrahedron_in_alpha[size_t(t)]) continue;
+      if (c.tetrahedron_in_alpha[size_t(t)]) continue;  // never a candidate
+      // Only a pose in a tetrahedron of finite escape level can qualify.
+      if (std::isfinite(voids.escape_level[size_t(t)]))
+        level = std::max(level, voids.escape_level[size_t(t)]);
       for (int v = 0; v < 4; ++v) {
         const auto x = lifted_vertex(c, t, v);
         lowest = std::min(lowest, g[0] * x[0] + g[1] * x[1]);
