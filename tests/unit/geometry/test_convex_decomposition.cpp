@@ -182,6 +182,30 @@ TEST(ConvexDecomposition, AllDataShapes) {
   }
 }
 
+// Edges cut at points exactly on them (a CAD export's cuts) give the pieces of the uncut
+// polygon: the cuts are taken out before the triangulation.
+TEST(ConvexDecomposition, EdgesCutExactlyGiveThePiecesOfTheUncutPolygon) {
+  const std::vector<std::string> uncut = {"POLYGON((0 0, 4 0, 4 1, 1 1, 1 4, 0 4))",
+                                          "POLYGON((0 0, 8 0, 8 8, 6 8, 6 2, 2 2, 2 8, 0 8))"};
+  const std::vector<std::string> cut = {
+      "POLYGON((0 0, 1 0, 2 0, 3 0, 4 0, 4 0.5, 4 1, 3 1, 2 1, 1 1, 1 2, 1 3, 1 4, 0.5 4, 0 4, "
+      "0 3, 0 2, 0 1))",
+      "POLYGON((0 0, 2 0, 4 0, 6 0, 8 0, 8 2, 8 4, 8 6, 8 8, 7 8, 6 8, 6 6, 6 4, 6 2, 5 2, 4 2, "
+      "3 2, 2 2, 2 4, 2 6, 2 8, 1 8, 0 8, 0 6, 0 4, 0 2))"};
+  for (size_t k = 0; k < uncut.size(); ++k) {
+    const auto a = convex_decomposition(valid(uncut[k]));
+    const auto b = convex_decomposition(valid(cut[k]));
+    ASSERT_EQ(a.size(), b.size()) << cut[k];
+    for (size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].vertices.size(), b[i].vertices.size()) << cut[k];
+      for (size_t j = 0; j < a[i].vertices.size(); ++j) {
+        EXPECT_EQ(a[i].vertices[j].x, b[i].vertices[j].x) << cut[k];
+        EXPECT_EQ(a[i].vertices[j].y, b[i].vertices[j].y) << cut[k];
+      }
+    }
+  }
+}
+
 TEST(ConvexDecomposition, ConvexPolygonIsOnePieceWithoutCollinearVertices) {
   Shape s = valid("POLYGON((0 0, 1 0, 2 0, 2 1, 2 2, 0 2))");
   auto pieces = convex_decomposition(s);
