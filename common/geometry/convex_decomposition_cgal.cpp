@@ -4,6 +4,7 @@
 // times the minimum number of convex pieces. Also prepare_shape.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include "common/geometry/cgal_kernel.h"
+#include "common/geometry/straight_vertices_cgal.h"
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -96,40 +97,16 @@ std::vector<Vec2> drop_collinear(const std::vector<Vec2>& v) {
   return out;
 }
 
-// A ring without its straight vertices: those that repeat a neighbour or lie exactly on the
-// segment between their neighbours (a validated ring has no folds, so a collinear vertex is
-// between them). The same point set: a CAD export that cuts an edge into many pieces is the
-// polygon without the cuts, whose triangulation merges into fewer, larger convex pieces (a
-// straight vertex is a corner of the triangulation, where the merges leave many small pieces:
-// obj1 with its edges cut into 1,000 vertices had the balls of a smaller part, 14% of its
-// samples hidden against 24%).
+// The ring as points, without its straight vertices (straight_vertices_cgal.h; a validated
+// ring has no folds, so a collinear vertex lies between its neighbours). The same point set:
+// a CAD export that cuts an edge into many pieces is the polygon without the cuts, whose
+// triangulation merges into fewer, larger convex pieces (a straight vertex is a corner of the
+// triangulation, where the merges leave many small pieces, and so smaller balls).
 std::vector<K::Point_2> without_straight_vertices(const Ring& r) {
-  auto removable = [](const K::Point_2& a, const K::Point_2& b, const K::Point_2& c) {
-    return a == b || b == c ||
-           (CGAL::orientation(a, b, c) == CGAL::COLLINEAR &&
-            CGAL::collinear_are_ordered_along_line(a, b, c));
-  };
-  std::vector<K::Point_2> out;
-  out.reserve(r.size());
-  for (const Vec2& v : r) {
-    const K::Point_2 p = kp(v);
-    if (!out.empty() && out.back() == p) continue;
-    while (out.size() >= 2 && removable(out[out.size() - 2], out.back(), p)) out.pop_back();
-    out.push_back(p);
-  }
-  bool changed = true;
-  while (changed && out.size() > 3) {
-    changed = false;
-    const size_t n = out.size();
-    if (removable(out[n - 2], out[n - 1], out[0])) {
-      out.pop_back();
-      changed = true;
-    } else if (removable(out[n - 1], out[0], out[1])) {
-      out.erase(out.begin());
-      changed = true;
-    }
-  }
-  return out;
+  std::vector<K::Point_2> pts;
+  pts.reserve(r.size());
+  for (const Vec2& v : r) pts.push_back(kp(v));
+  return cgal::without_straight_vertices(pts);
 }
 
 void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {

@@ -1,6 +1,7 @@
 // read_shape_file: WKT text, or a triangle mesh (.obj/.off/.stl) flattened to its silhouette in
 // the xy plane (the exact union of the projected faces, CGAL Boolean set operations on Epeck).
 #include "common/geometry/cgal_kernel.h"
+#include "common/geometry/straight_vertices_cgal.h"
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/STL.h>
@@ -40,37 +41,6 @@ std::string lower_extension(const std::string& path) {
   std::string ext = path.substr(dot + 1);
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   return ext;
-}
-
-// b can go: it repeats a or lies on the segment from a to c.
-bool removable(const EPoint& a, const EPoint& b, const EPoint& c) {
-  return a == b || b == c ||
-         (CGAL::orientation(a, b, c) == CGAL::COLLINEAR &&
-          CGAL::collinear_are_ordered_along_line(a, b, c));
-}
-
-// Removes duplicate and (exactly) collinear vertices of a closed ring, in linear time.
-std::vector<EPoint> simplify_ring(const std::vector<EPoint>& r) {
-  std::vector<EPoint> out;
-  out.reserve(r.size());
-  for (const EPoint& p : r) {
-    if (!out.empty() && out.back() == p) continue;
-    while (out.size() >= 2 && removable(out[out.size() - 2], out.back(), p)) out.pop_back();
-    out.push_back(p);
-  }
-  bool changed = true;
-  while (changed && out.size() >= 3) {
-    changed = false;
-    const size_t n = out.size();
-    if (removable(out[n - 2], out[n - 1], out[0])) {
-      out.pop_back();
-      changed = true;
-    } else if (removable(out[n - 1], out[0], out[1])) {
-      out.erase(out.begin());
-      changed = true;
-    }
-  }
-  return out;
 }
 
 Ring to_ring(const std::vector<EPoint>& pts) {
@@ -167,7 +137,7 @@ Shape read_mesh(const std::string& path, const std::string& ext, const std::stri
     }
     if (proj.size() < 3) continue;
     triangles += proj.size() - 2;
-    std::vector<EPoint> ring = simplify_ring(proj);
+    std::vector<EPoint> ring = cgal::without_straight_vertices(proj);
     if (ring.size() >= 3) {
       EPolygon poly(ring.begin(), ring.end());
       if (poly.is_simple()) {
@@ -209,9 +179,9 @@ Shape read_mesh(const std::string& path, const std::string& ext, const std::stri
     // the outline at a vertex (kept, so that validation names the problem).
     std::vector<Polygon> outlines;
     std::vector<Ring> holes;
-    for (auto& cycle : split_at_repeated_vertices(simplify_ring(points_of(
+    for (auto& cycle : split_at_repeated_vertices(cgal::without_straight_vertices(points_of(
              pwh.outer_boundary().vertices_begin(), pwh.outer_boundary().vertices_end())))) {
-      std::vector<EPoint> ring = simplify_ring(cycle);
+      std::vector<EPoint> ring = cgal::without_straight_vertices(cycle);
       if (ring.size() < 3) continue;
       if (EPolygon(ring.begin(), ring.end()).orientation() == CGAL::COUNTERCLOCKWISE)
         outlines.push_back({to_ring(ring), {}});
@@ -219,9 +189,9 @@ Shape read_mesh(const std::string& path, const std::string& ext, const std::stri
         holes.push_back(to_ring(ring));
     }
     for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
-      for (auto& cycle : split_at_repeated_vertices(
-               simplify_ring(points_of(h->vertices_begin(), h->vertices_end())))) {
-        std::vector<EPoint> ring = simplify_ring(cycle);
+      for (auto& cycle : split_at_repeated_vertices(cgal::without_straight_vertices(
+               points_of(h->vertices_begin(), h->vertices_end())))) {
+        std::vector<EPoint> ring = cgal::without_straight_vertices(cycle);
         if (ring.size() >= 3) holes.push_back(to_ring(ring));
       }
     if (outlines.empty()) continue;
