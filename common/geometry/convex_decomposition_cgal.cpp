@@ -71,29 +71,14 @@ bool not_reflex(Vec2 a, Vec2 b, Vec2 c) {
   return CGAL::orientation(kp(a), kp(b), kp(c)) != CGAL::RIGHT_TURN;
 }
 
-// Removes vertices lying exactly on the segment between their neighbours.
+// Removes vertices lying exactly on the segment between their neighbours (a convex piece's
+// ring: the same as the outline's simplification, which also drops repeats).
 std::vector<Vec2> drop_collinear(const std::vector<Vec2>& v) {
+  std::vector<K::Point_2> pts;
+  pts.reserve(v.size());
+  for (const Vec2& p : v) pts.push_back(kp(p));
   std::vector<Vec2> out;
-  out.reserve(v.size());
-  auto straight = [](Vec2 a, Vec2 b, Vec2 c) {
-    return CGAL::orientation(kp(a), kp(b), kp(c)) == CGAL::COLLINEAR;
-  };
-  for (const Vec2& p : v) {
-    while (out.size() >= 2 && straight(out[out.size() - 2], out.back(), p)) out.pop_back();
-    out.push_back(p);
-  }
-  bool changed = true;
-  while (changed && out.size() > 3) {
-    changed = false;
-    const size_t n = out.size();
-    if (straight(out[n - 2], out[n - 1], out[0])) {
-      out.pop_back();
-      changed = true;
-    } else if (straight(out[n - 1], out[0], out[1])) {
-      out.erase(out.begin());
-      changed = true;
-    }
-  }
+  for (const K::Point_2& p : cgal::without_straight_vertices(pts)) out.push_back({p.x(), p.y()});
   return out;
 }
 
