@@ -260,14 +260,8 @@ VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResul
   for (int64_t j = b; j < e; ++j) {
     int32_t t = voids.void_tetrahedra[j];
     if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
-    // The centroid's potential (x and y summed as tetrahedron_centroid_pose sums them; its
-    // theta is not needed to sort).
-    double x = 0, y = 0;
-    for (int k = 0; k < 4; ++k) {
-      const auto p = lifted_vertex(c, t, k);
-      x += 0.25 * p[0], y += 0.25 * p[1];
-    }
-    cand.push_back({g[0] * x + g[1] * y, t});
+    const Pose q = tetrahedron_centroid_pose(c, t);
+    cand.push_back({g[0] * q.x + g[1] * q.y, t});
   }
   std::sort(cand.begin(), cand.end());
   VoidCage out;
