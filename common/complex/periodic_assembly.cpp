@@ -149,7 +149,7 @@ struct Assembly {
       : cells(cells), faces(faces), rank_to_vertex(rank_to_vertex), num_samples(num_samples),
         cx(cx) {}
 
-  // Let go of as soon as no later step reads them (release_cells, release_faces).
+  // Let go of as soon as no later step reads them (release_cells, release_faces_and_records).
   std::vector<RawCell>& cells;
   MatchedFaces& faces;
   const std::vector<int32_t>& rank_to_vertex;
@@ -294,7 +294,7 @@ struct Assembly {
   }
 
   void release_cells() { std::vector<RawCell>().swap(cells); }
-  void release_faces() {
+  void release_faces_and_records() {
     std::vector<FaceRecord>().swap(faces.records);
     std::vector<int64_t>().swap(faces.offset);
     std::vector<uint64_t>().swap(edge_rec);
@@ -345,7 +345,7 @@ void assemble_periodic_complex(std::vector<RawCell>&& cells, MatchedFaces&& face
   a.release_cells();
   a.triangles();  // with their cofaces and the tetrahedra's triangles
   a.boundary_relations();
-  a.release_faces();
+  a.release_faces_and_records();
 }
 
 }  // namespace ebcs
