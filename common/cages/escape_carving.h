@@ -53,7 +53,10 @@ struct CarveOptions {
   int cages = kDefaultCarveCages;  // the best cages (by escape energy, one per escape event)
   int balls_per_carve = 8;         // certified balls added to a simplex in one carve
   int carves_per_simplex = 8;      // carves of one simplex (each after its value rose)
-  int64_t carves_per_cage = 20000;        // work limit of one cage's search
+  // Work limit of one cage's search. The walls of a thin cup (plates 1/300 of its width,
+  // scenes/thin-cup-0.02) take about 50,000 before the cage closes; 20,000 left it at 0.28
+  // of its truth at 400k samples.
+  int64_t carves_per_cage = 100000;
   int64_t tetrahedra_per_cage = 300000;   // tetrahedra one search may visit
   int ways_per_region = 64;  // ways out cut from one region that joined the outside below
   // Ways in: where the search ends, the ways from the cage to the crossing below its level

@@ -26,6 +26,22 @@ SimplexCertificate::SimplexCertificate(const CollisionChecker& checker, double t
     lambda_centre_.push_back(support_rotation_lipschitz(moved));
     centre_norm_.push_back(std::hypot(c.x, c.y));
   }
+  auto sides_of = [](const ConvexPiece& g) {
+    std::vector<HalfPlane> sides;
+    const size_t m = g.vertices.size();
+    for (size_t k = 0; k < m; ++k) {
+      const Vec2 a = g.vertices[k], e = g.vertices[(k + 1) % m] - a;
+      const double len = std::hypot(e.x, e.y);
+      if (!(len > 0)) continue;
+      const Vec2 n{e.y / len, -e.x / len};  // counter-clockwise: the interior is on the left
+      double lo = INFINITY;
+      for (const Vec2& v : g.vertices) lo = std::min(lo, dot(n, v));
+      sides.push_back({n, dot(n, a), lo});
+    }
+    return sides;
+  };
+  for (const ConvexPiece& g : checker.depth_gripper_pieces()) gripper_sides_.push_back(sides_of(g));
+  for (const ConvexPiece& p : pieces) part_sides_.push_back(sides_of(p));
 }
 
 void SimplexCertificate::evaluate(const std::array<double, 3>& lifted, Depths& out) const {
@@ -65,7 +81,20 @@ bool SimplexCertificate::certifies(const std::array<double, 3>* corners,
     }
     if (all) return true;
   }
+  for (const CollisionChecker::PairDepth& first : *depths[0]) {
+    bool all = true;
+    for (int k = 1; k < n && all; ++k) {
+      const Depths& d = *depths[k];
+      all = std::any_of(d.begin(), d.end(), [&](const CollisionChecker::PairDepth& p) {
+        return p.part == first.part && p.gripper == first.gripper;
+      });
+    }
+    if (all && axes_overlap_throughout(size_t(first.part), size_t(first.gripper), corners, n,
+                                       spread, position_error))
+      return true;
+  }
   return false;
 }
+
 
 }  // namespace ebcs

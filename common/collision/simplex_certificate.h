@@ -31,6 +31,32 @@
 // the part collides there. Each piece gets c = the centre of its bounding box, and E is the
 // smaller of that and the c = 0 bound.
 //
+// The second claim, per separating axis (simplex_certificate_axes.cpp), for the pairs the
+// first one leaves: a bar parallel to a plate, where the wall is thin only in a narrow band
+// of theta and lambda D / 2 exceeds every depth. Two convex polygons' interiors overlap when
+// their projections overlap (with positive length) on every edge normal of either one. On a
+// unit normal n of G (fixed in the gripper frame) the part's projection reaches past G's low
+// end at every pose of the simplex if one point p of P does there, and for a fixed p,
+// f(t, theta) = n . (t + R(theta) p) is affine in t plus a sinusoid of theta whose second
+// derivative is at most |p| in size. So over a convex combination of the corners (Taylor
+// about the combined angle, then Popoviciu: the angles' variance is at most D^2 / 4)
+//
+//   f(q) >= min_k f(q_k) - |p| D^2 / 8,
+//
+// second order in D where the depths' bound is first order. Each end of each axis gets its
+// own witness p (the best of P's vertices, the points of P's edges where two corners' values
+// cross, and for three corners the point where all three are equal), so a bar parallel to a
+// plate is certified across the whole thickness of the wall, where no single point of it
+// stays inside the plate (its two long sides witness the two ends of the plate's normal). On
+// a normal m of P (turning with the part) the witness is a point w of G, and
+// phi(t, theta) = m . R(theta)^T (w - t) has |phi_theta,theta| <= |w - t|, |phi_theta,t| <= 1
+// and no second derivative in t alone, so over the simplex it is within U D^2 / 8 + T D / 2
+// of the corners' combination (U the largest |w - t_k|, T the corners' largest translation
+// distance: sum l_k dtheta_k^2 <= D^2 / 4 and sum l_k |dt_k| |dtheta_k| <= T D / 2). A witness
+// computed in floating point may lie a few ulps off its polygon, which moves every value by
+// as little: far inside eps. Each bound also gets eps and the corners' position error times
+// 1 + lever / s (lever: |p| or U), as the depths do.
+//
 // Rounding: a corner's depth enters as d - eps (eps: the depth's rounding, as in the sample
 // radius rule), less the caller's bound on how far the computed corner is from the simplex's
 // true corner (a lifted distance r moves the pose by r in translation and r / s in theta:
@@ -61,10 +87,23 @@ class SimplexCertificate {
   // E for part piece i and theta spread D (see above), before the rounding margin.
   double rotation_error(size_t piece, double spread) const;
 
+  // The second claim for the pair (part piece, gripper piece) over these corners (the
+  // spread already widened for rounding).
+  bool axes_overlap_throughout(size_t part_piece, size_t gripper_piece,
+                               const std::array<double, 3>* corners, int n, double spread,
+                               double position_error) const;
+
  private:
   const CollisionChecker& checker_;
   double theta_scale_, eps_;
   std::vector<double> lambda_origin_, lambda_centre_, centre_norm_;
+  struct HalfPlane {
+    Vec2 n;   // unit outward normal
+    double b;   // the piece's largest value along n (its own edge's)
+    double lo;  // and its smallest
+  };
+  std::vector<std::vector<HalfPlane>> gripper_sides_;  // each depth gripper piece's edges
+  std::vector<std::vector<HalfPlane>> part_sides_;     // each depth part piece's (part frame)
 };
 
 }  // namespace ebcs

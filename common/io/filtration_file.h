@@ -17,16 +17,19 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // whole is +inf (cover_bounds.h, kFullyCovered); files that say "covered" gave it its highest
 // vertex potential, and are not reused (another rule, another content hash). "-walls": the
 // edges and triangles the simplex certificate puts wholly in the collision space from their
-// vertices' pair depths are +inf too (common/cages/certified_walls.h); "covered-inf" files
-// (without) are not reused.
-constexpr const char* kFiltrationValueRule = "covered-inf-walls";
+// vertices' pair depths are +inf too (common/cages/certified_walls.h); "-axes": the
+// certificate also has its separating-axes claim (simplex_certificate.h). Files of the rules
+// without ("covered-inf", "covered-inf-walls") are not reused.
+constexpr const char* kFiltrationValueRule = "covered-inf-walls-axes";
 // What escape carving does, recorded (and hashed) with carve_cages when carving is on:
-// "certified-ways-in-1024": it also drops the parts of a simplex that the simplex certificate
-// puts wholly in the collision space, cuts the ways out below the level of the regions its
-// search enters, and the ways in from where its search ends back to the cage, up to 1024 each
-// time (common/cages/escape_carving.h). Files of other rules ("certified-ways-in": up to 64
-// ways in; "certified-ways": no ways in; none: balls only) are not reused.
-constexpr const char* kCarvingRule = "certified-ways-in-1024";
+// "certified-axes-ways-in-1024": it also drops the parts of a simplex that the simplex
+// certificate (with its separating-axes claim) puts wholly in the collision space, cuts the
+// ways out below the level of the regions its search enters, and the ways in from where its
+// search ends back to the cage, up to 1024 each time, within 100,000 carves per cage
+// (common/cages/escape_carving.h). Files of other rules ("certified-ways-in-1024": no axes,
+// 20,000 carves; "certified-ways-in": up to 64 ways in; "certified-ways": no ways in; none:
+// balls only) are not reused.
+constexpr const char* kCarvingRule = "certified-axes-ways-in-1024";
 
 struct FiltrationFile {
   std::vector<Filtration> directions;

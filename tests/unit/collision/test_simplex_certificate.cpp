@@ -2,7 +2,8 @@
 // certifier hook (common/persistence/cover_bounds.h): a certified edge or triangle of poses
 // has no collision-free pose (dense points, exact checker) on random convex scenes; the
 // rotation term is needed (two colliding corners around a free middle are refused); and the
-// bounds drop exactly the pieces a certifier vouches for.
+// bounds drop exactly the pieces a certifier vouches for; the separating axes certify a thin
+// wall across its whole thickness and nothing with a free pose on thin random scenes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -168,6 +169,147 @@ TEST(SimplexCertificate, DifferentPairsAtTheCornersAreNotEnough) {
   const P3 same[2] = {{-1, 0, 0}, {-1.2, 0.3, 0}};
   for (int k = 0; k < 2; ++k) cert.evaluate(same[k], d[k]);
   EXPECT_TRUE(cert.certifies(same, dp, 2, 0));
+}
+
+// A bar 2 x t about the rotation centre, nearly parallel to a plate t thick (the thin cups of
+// issue 31): the collision space there is a wall 2 t thick at theta exactly parallel, wider
+// on either side. Corners spread across the wall at angles of both signs are certified by the
+// separating axes (each long side of the bar witnesses one side of the plate) though every
+// depth is below the depths' rotation term; corners that collide only because they are turned
+// (outside the wall's waist, around a free middle) are refused.
+TEST(SimplexCertificate, AxesCertifyAThinWallAcrossItsWholeThickness) {
+  const double t = 0.02, x0 = -3.01;  // the plate's centre line
+  const std::vector<ConvexPiece> part = {piece({{-1, -t / 2}, {1, -t / 2}, {1, t / 2}, {-1, t / 2}})};
+  const std::vector<ConvexPiece> gripper = {piece({{x0 - t / 2, -2.5}, {x0 + t / 2, -2.5}, {x0 + t / 2, 1}, {x0 - t / 2, 1}})};
+  const CollisionChecker checker(part, gripper);
+  const double s = std::sqrt(2.0), up = M_PI / 2;
+  const SimplexCertificate cert(checker, s, 1e-9);
+  auto at = [&](double e, double y, double delta) { return P3{x0 + e, y, s * (up + delta)}; };
+  // One corner parallel in the middle of the wall, two turned 0.04 either way: D = 0.08.
+  const P3 wall[3] = {at(0.012, 0, 0.04), at(-0.012, 0.03, -0.04), at(0.005, -0.03, 0)};
+  SimplexCertificate::Depths d[3];
+  const SimplexCertificate::Depths* dp[3] = {&d[0], &d[1], &d[2]};
+  for (int k = 0; k < 3; ++k) cert.evaluate(wall[k], d[k]);
+  for (int k = 0; k < 3; ++k) ASSERT_EQ(d[k].size(), 1u) << k;
+  EXPECT_LT(d[2][0].depth, cert.rotation_error(0, 0.08)) << "the depths alone cannot";
+  EXPECT_TRUE(cert.axes_overlap_throughout(0, 0, wall, 3, 0.08, 0));
+  EXPECT_TRUE(cert.certifies(wall, dp, 3, 0));
+  EXPECT_TRUE(all_in_collision(checker, wall, 3, s, 60));
+  // Turned both ways 0.03 at 0.03 off the centre line: each collides (the turned bar is
+  // 2 sin 0.03 + t cos 0.03 wide), the unturned middle does not.
+  const P3 turned[2] = {at(0.03, 0, 0.03), at(0.03, 0, -0.03)};
+  for (int k = 0; k < 2; ++k) {
+    cert.evaluate(turned[k], d[k]);
+    ASSERT_EQ(d[k].size(), 1u) << k;
+  }
+  const double l[2] = {0.5, 0.5};
+  EXPECT_FALSE(checker.in_collision(unlift(mix(turned, 2, l), s))) << "the setup needs a free middle";
+  EXPECT_FALSE(cert.certifies(turned, dp, 2, 0));
+  // The same two turned corners on one side of parallel form a wedge of the wall: certified.
+  const P3 wedge[2] = {at(0.03, 0, 0.03), at(0.025, 0.02, 0.025)};
+  for (int k = 0; k < 2; ++k) cert.evaluate(wedge[k], d[k]);
+  EXPECT_TRUE(cert.certifies(wedge, dp, 2, 0));
+  EXPECT_TRUE(all_in_collision(checker, wedge, 2, s, 600));
+}
+
+// Each second-order term of the separating axes, alone, refuses an edge whose corners collide
+// around a free middle, and only one axis separates there (so no other term can refuse it).
+// A diamond has diagonal normals only; the other shape is a big box.
+TEST(SimplexCertificate, EachTermOfTheAxesRefusesAFreeMiddle) {
+  auto diamond = [](Vec2 c, double r) {
+    return piece({{c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}, {c.x, c.y - r}});
+  };
+  auto refused = [](const CollisionChecker& checker, const P3 (&c)[2], double D) {
+    const SimplexCertificate cert(checker, 1, 1e-12);
+    SimplexCertificate::Depths d[2];
+    for (int k = 0; k < 2; ++k) {
+      cert.evaluate(c[k], d[k]);
+      EXPECT_EQ(d[k].size(), 1u) << "corner " << k << " must collide";
+    }
+    const double l[2] = {0.5, 0.5};
+    EXPECT_FALSE(checker.in_collision(unlift(mix(c, 2, l), 1))) << "the setup needs a free middle";
+    EXPECT_FALSE(cert.axes_overlap_throughout(0, 0, c, 2, D, 0));
+  };
+  const double R = 5;
+  {
+    // The part witness's |p| D^2 / 8: a diamond R from the rotation centre turned +-0.2 at a
+    // fixed translation, 0.05 inside the box x < 0 at both ends; the arc's middle is 0.1 to
+    // the right of the chord, out of the box (the box's normal +x alone separates).
+    const double dl = 0.2, c = 0.05;
+    const CollisionChecker checker({diamond({R, 0}, 0.01)}, {piece({{-10, -10}, {0, -10}, {0, 10}, {-10, 10}})});
+    const P3 e[2] = {{-c - R * std::cos(dl), 0, -dl}, {-c - R * std::cos(dl), 0, dl}};
+    refused(checker, e, 2 * dl);
+  }
+  {
+    // The gripper witness's U D^2 / 8: the part a box y < Y of its own frame, a gripper diamond
+    // R from the rotation centre; the part turns +-0.2 at a fixed translation, the diamond
+    // 0.04 inside at both ends and R (1 - cos 0.2) - 0.04 out of it in the middle (the part's
+    // normal +y alone separates).
+    const double dl = 0.2, c = 0.04, Y = R * std::cos(dl) + c;
+    const CollisionChecker checker({piece({{-10, -10}, {10, -10}, {10, Y}, {-10, Y}})}, {diamond({0, 0}, 0.01)});
+    // t = -(0, R): the diamond sits at R (sin theta, cos theta) in the part frame.
+    const P3 e[2] = {{0, -R, -dl}, {0, -R, dl}};
+    refused(checker, e, 2 * dl);
+  }
+  {
+    // The gripper witness's T D / 2: the same part, turned only +-0.02 but translated 10 apart,
+    // the diamond at (-+R, -c) in the part frame at the ends and at about (0, R sin 0.02 - c)
+    // in the middle (0.06 out).
+    const double dl = 0.02, c = 0.04;
+    const CollisionChecker checker({piece({{-10, -10}, {10, -10}, {10, 0}, {-10, 0}})}, {diamond({0, 0}, 0.01)});
+    auto pose = [&](double x, double th) {  // puts the gripper origin at (x, -c) of the part
+      const Vec2 t = -1.0 * Vec2{x * std::cos(th) + c * std::sin(th), x * std::sin(th) - c * std::cos(th)};
+      return P3{t.x, t.y, th};
+    };
+    const P3 e[2] = {pose(R, dl), pose(-R, -dl)};
+    refused(checker, e, 2 * dl);
+  }
+}
+
+// The separating-axes claim alone, on random thin bars against random thin plates at random
+// small angles between them, corners spread across the walls: no certified edge or triangle
+// has a free grid point, and both outcomes occur often.
+TEST(SimplexCertificate, AxesClaimOnThinScenesHoldsNoFreePose) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int certified = 0, refused = 0;
+  for (int scene = 0; scene < 30; ++scene) {
+    const double t = 0.01 + 0.04 * std::fabs(u(rng)), L = 0.5 + std::fabs(u(rng));
+    const Vec2 c{0.3 * u(rng), 0.1 * u(rng)};  // the bar off the rotation centre
+    const std::vector<ConvexPiece> part = {
+        piece({{c.x - L, c.y - t / 2}, {c.x + L, c.y - t / 2}, {c.x + L, c.y + t / 2}, {c.x - L, c.y + t / 2}})};
+    const double a = 0.3 * u(rng), w = 0.01 + 0.04 * std::fabs(u(rng));
+    const Vec2 dir{std::cos(a), std::sin(a)}, nrm{-std::sin(a), std::cos(a)};
+    auto corner = [&](double along, double across) { return along * dir + across * nrm; };
+    const std::vector<ConvexPiece> gripper = {piece({corner(-3, -w / 2), corner(3, -w / 2), corner(3, w / 2), corner(-3, w / 2)})};
+    const CollisionChecker checker(part, gripper);
+    const double s = 0.5 + 2 * std::fabs(u(rng));
+    const SimplexCertificate cert(checker, s, 1e-9);
+    for (int trial = 0; trial < 200; ++trial) {
+      const int n = trial % 2 ? 3 : 2;
+      P3 q[3];
+      bool colliding = true;
+      const double size = 0.005 + 0.1 * std::fabs(u(rng)), dth = 0.1 * std::fabs(u(rng));
+      const double th0 = a + 0.05 * u(rng);
+      const Vec2 base = corner(0.5 * u(rng), 0) - (Vec2{c.x * std::cos(th0) - c.y * std::sin(th0), c.x * std::sin(th0) + c.y * std::cos(th0)});
+      for (int k = 0; k < n && colliding; ++k) {
+        q[k] = {base.x + size * u(rng), base.y + size * u(rng), s * (th0 + dth * u(rng))};
+        colliding = checker.in_collision(unlift(q[k], s));
+      }
+      if (!colliding) continue;
+      double zmin = q[0][2], zmax = q[0][2];
+      for (int k = 1; k < n; ++k) zmin = std::min(zmin, q[k][2]), zmax = std::max(zmax, q[k][2]);
+      if (!cert.axes_overlap_throughout(0, 0, q, n, (zmax - zmin) / s * (1 + 1e-9), 0)) {
+        ++refused;
+        continue;
+      }
+      ++certified;
+      ASSERT_TRUE(all_in_collision(checker, q, n, s, n == 3 ? 40 : 400))
+          << "scene " << scene << " trial " << trial << ": a certified simplex has a free pose";
+    }
+  }
+  EXPECT_GT(certified, 300);
+  EXPECT_GT(refused, 200);
 }
 
 // A certifier for the half-space x < x0 (convex, so a piece is in it when its corners are).
