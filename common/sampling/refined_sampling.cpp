@@ -126,6 +126,13 @@ std::vector<RefinementTarget> thin_wall_targets(const PartFrame& part, const Pre
   for (size_t i = 0; i < m; ++i)
     if (thickness[i] < factor * spacing)
       out.push_back({{s.x[i], s.y[i], ts * s.theta[i]}, thickness[i]});
+  // The walls' waists from the geometry, where the samples show thin walls at all (the
+  // reference pairs have no face pair that thin from 6,000 samples: their samples are as
+  // they were).
+  if (out.empty()) return out;
+  const std::vector<RefinementTarget> faces =
+      facing_wall_targets(checker, ts, kFacingThinSpacings * spacing, factor * spacing);
+  out.insert(out.end(), faces.begin(), faces.end());
   return out;
 }
 

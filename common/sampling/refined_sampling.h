@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/cages/refinement_targets.h"
+#include "common/collision/collision_checker.h"
 #include "common/sampling/sampling.h"
 
 namespace ebcs {
@@ -34,14 +35,32 @@ std::vector<RefinementTarget> boundary_targets(const SampleSet& samples, double 
 // wall_thickness (CollisionChecker: how thick the collision space is across, at its pose) is
 // under `factor` x the samples' spacing h = (V / n)^(1/3) (V the collision space's lifted
 // volume, estimated from the acceptance rate) lies in a wall the balls cannot close, so it
-// gets a cube of half-width its thickness. Scale-free (h and the thickness are lengths of the
-// scene); deterministic (one answer per sample, in sample order). Empty when no sample is in
-// a thin wall, e.g. on every reference pair from about 100,000 samples but two.
+// gets a cube of half-width its thickness; when any does, the waists of the walls thinner
+// than kFacingThinSpacings x h that pieces make face to face follow (facing_wall_targets).
+// Scale-free (h and the thicknesses are lengths of the scene); deterministic (one answer per
+// sample, in sample order, then the faces in piece order). Empty when no sample is in a thin
+// wall, e.g. on every reference pair from about 100,000 samples but two.
 // 2, measured: the thin scenes close with 2 as with 3 (the 0.05 cup at 400,000: 526 thin
 // samples, 3.495; the stick cup at 50,000: 3.498; with 1.5 the 0.05 cup closes no void), and
 // on the reference pairs under 150,000 samples the worst seed stays within 0.015 of uniform
 // sampling's (3 marked more of their samples and cost up to 0.057).
 constexpr double kDefaultThinFactor = 2.0;
+
+// Targets tiling the thin walls that the geometry itself makes (common/sampling/
+// facing_walls.cpp): for each part piece turned face to face with a gripper piece, where the
+// two widths across the faces sum to under `thin`, cubes of half-width that sum along the
+// waist of the wall (the translations where the pieces overlap, centred across, spaced by it
+// along the faces), in rows of theta while turning keeps the wall under `limit`; only those
+// in collision and no deeper than limit / 2. Deterministic; at most max_targets.
+std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checker,
+                                                  double theta_scale, double thin, double limit,
+                                                  size_t max_targets = 200000);
+// `thin` for them, in samples' spacings: 0.6, measured. The faces of the 0.02- and 0.01-thick
+// cups are 0.26 and 0.18 of 2 spacings at 400,000 and 1,000,000 samples (they close with
+// these targets, not without); the reference pairs' facing pieces are at least 0.42 of it at
+// 12,500 and 50,000 samples, and tiling them cost obj6 in the Zymark 0.06 of its reference at
+// 12,500 (worst of six seeds) and obj4 in the Barrett 0.04 at 50,000.
+constexpr double kFacingThinSpacings = 0.6;
 std::vector<RefinementTarget> thin_wall_targets(const PartFrame& part, const PreparedShape& gripper,
                                                 const SampleSet& samples,
                                                 double factor = kDefaultThinFactor);

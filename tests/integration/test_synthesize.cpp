@@ -150,8 +150,10 @@ std::string obj1_jaw_args(const std::string& out, int64_t n, int seed = 1) {
 // ---------------------------------------------------------------------------------------
 // The analytic scenes of data/scenes (scene.toml holds each true escape energy).
 
-DirectionCages run_scene(const std::string& scene, int64_t samples, const std::string& out) {
+DirectionCages run_scene(const std::string& scene, int64_t samples, const std::string& out,
+                         uint64_t seed = SynthesizeOptions().seed) {
   SynthesizeOptions o;
+  o.seed = seed;
   o.part_file = test::data_path("scenes/" + scene + "/part.wkt");
   o.gripper_file = test::data_path("scenes/" + scene + "/gripper.wkt");
   o.out_dir = out;
@@ -208,23 +210,25 @@ TEST(Scenes, StickCupRefinesTowardTheBoundaryAndStaysABound) {
   EXPECT_GE(d.cages[0].escape_energy, 0.9 * 3.5);
 }
 
-// Issue 31's thin walls: the bar in the cup of plates 0.05 thick (data/scenes/thin-cup-0.05,
-// truth 3.5). Uniform sampling closes no void at 400,000 samples (nor at 1,000,000); the
-// default's round near thin walls (refined_sampling.h, thin_wall_targets) with the certified
-// walls (certified_walls.h) finds the cage at 0.9 of the truth or more, and stays a bound.
+// Issue 31's thin walls: the bar in the cup of plates 0.02 thick (data/scenes/thin-cup-0.02,
+// truth 3.5, plates 1/300 of the cup's width). Uniform sampling closes no void at 400,000
+// samples; the default's round near thin walls, with the targets that tile the walls' waists
+// from the geometry (refined_sampling.h, facing_wall_targets), the certificate's separating
+// axes and the certified walls, finds the cage at 0.9 of the truth or more, and stays a
+// bound. Seed 2: without the facing targets 0.894 of the truth (measured), with them 0.9999.
 TEST(Scenes, ThinCupFindsItsCageNearTheThinWalls) {
   test::TempDir dir;
-  const DirectionCages d = run_scene("thin-cup-0.05", 400000, dir.path());
-  ASSERT_FALSE(d.cages.empty()) << "no cage in the 0.05-thick cup at 400,000 samples";
+  const DirectionCages d = run_scene("thin-cup-0.02", 400000, dir.path(), 2);
+  ASSERT_FALSE(d.cages.empty()) << "no cage in the 0.02-thick cup at 400,000 samples";
   for (const Cage& c : d.cages)
     EXPECT_LE(c.escape_energy, 3.5 * (1 + 1e-12))
         << "ESCAPE ENERGY ABOVE THE TRUE VALUE at (" << c.pose.x << ", " << c.pose.y << ", "
         << c.pose.theta << ")";
-  std::printf("[scene thin-cup-0.05] best escape energy %.6g of 3.5\n", d.cages[0].escape_energy);
+  std::printf("[scene thin-cup-0.02] best escape energy %.6g of 3.5\n", d.cages[0].escape_energy);
   EXPECT_GE(d.cages[0].escape_energy, 0.9 * 3.5);
   const auto s = nlohmann::json::parse(test::read_file(dir.file("summary.json")));
-  EXPECT_GT(s.at("refinement").at("targets_per_round").at(0).get<int64_t>(), 0)
-      << "no sample in a thin wall";
+  EXPECT_GT(s.at("refinement").at("targets_per_round").at(0).get<int64_t>(), 2000)
+      << "the samples in thin walls and the walls' waists";
 }
 
 TEST(Scenes, RingSpinningIsACompleteCage) {

@@ -1,0 +1,107 @@
+// Thin walls of the collision space found from the geometry alone (issue 31): where a thin
+// part piece lies parallel to a thin gripper piece, face to face, the collision space is a wall
+// as thin as their two widths along the common normal, and only in a band of theta a few of
+// those widths over the part's length wide. A uniform pass puts a handful of samples there
+// (the 0.01-thick cup at 1,000,000: no void closes), and the targets from thin samples cover
+// only where those few landed; these targets tile the wall's waist itself.
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "common/lift/lift.h"
+#include "common/sampling/refined_sampling.h"
+
+namespace ebcs {
+namespace {
+
+struct Side {
+  Vec2 n;           // unit outward normal
+  double hi, lo;    // the piece's largest and smallest value along n
+};
+
+std::vector<Side> sides_of(const std::vector<Vec2>& v) {
+  std::vector<Side> out;
+  const size_t m = v.size();
+  for (size_t k = 0; k < m; ++k) {
+    const Vec2 e = v[(k + 1) % m] - v[k];
+    const double len = std::hypot(e.x, e.y);
+    if (!(len > 0)) continue;
+    const Vec2 n{e.y / len, -e.x / len};
+    double lo = INFINITY;
+    for (const Vec2& w : v) lo = std::min(lo, dot(n, w));
+    out.push_back({n, dot(n, v[k]), lo});
+  }
+  return out;
+}
+
+// Largest and smallest of d . w over the vertices.
+std::pair<double, double> extent(const std::vector<Vec2>& v, Vec2 d) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Vec2& w : v) lo = std::min(lo, dot(d, w)), hi = std::max(hi, dot(d, w));
+  return {lo, hi};
+}
+
+}  // namespace
+
+std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checker,
+                                                  double theta_scale, double thin, double limit,
+                                                  size_t max_targets) {
+  std::vector<RefinementTarget> out;
+  if (!(thin > 0) || !(limit >= thin) || !(theta_scale > 0)) return out;
+  const auto& part = checker.depth_part_pieces();
+  const auto& grip = checker.depth_gripper_pieces();
+  const std::vector<double>& lambda = checker.rotation_lipschitz();
+  // One wall per (part piece, gripper piece, theta): opposite faces of the two pieces give the
+  // same translations.
+  std::set<std::tuple<size_t, size_t, long long>> seen;
+  for (size_t i = 0; i < part.size(); ++i) {
+    const std::vector<Side> ps = sides_of(part[i].vertices);
+    for (size_t j = 0; j < grip.size(); ++j) {
+      const std::vector<Vec2>& g = grip[j].vertices;
+      for (const Side& gs : sides_of(g)) {
+        const double wg = gs.hi - gs.lo;
+        if (!(wg < thin)) continue;  // the gripper piece is thick across this face
+        for (const Side& p : ps) {
+          // theta that turns the part face's normal to -n: the faces parallel, facing.
+          double th = std::atan2(-gs.n.y, -gs.n.x) - std::atan2(p.n.y, p.n.x);
+          th = wrap_theta(th);
+          if (!seen.insert({i, j, std::llround(th * 1e9)}).second) continue;
+          const double c = std::cos(th), s = std::sin(th);
+          std::vector<Vec2> turned;
+          for (const Vec2& v : part[i].vertices) turned.push_back({c * v.x - s * v.y, s * v.x + c * v.y});
+          const Vec2 tau{-gs.n.y, gs.n.x};
+          const auto [pn_lo, pn_hi] = extent(turned, gs.n);
+          const double thick = (pn_hi - pn_lo) + wg;  // the wall's thickness at the waist
+          if (!(thick < thin)) continue;
+          const auto [pt_lo, pt_hi] = extent(turned, tau);
+          const auto [gt_lo, gt_hi] = extent(g, tau);
+          // Translations t = e n + u tau that overlap the pieces along n (e centred in the
+          // interval where they do) and along tau (u over all of it).
+          const double e = 0.5 * ((gs.lo - pn_hi) + (gs.hi - pn_lo));
+          const double u0 = gt_lo - pt_hi, u1 = gt_hi - pt_lo;
+          const int cols = int(std::clamp(std::ceil((u1 - u0) / thick), 1.0, double(max_targets)));
+          // Rows of theta 2 x thick apart (lifted) while turning keeps the wall under the
+          // limit: the part's width along n grows by at most 2 lambda |delta|.
+          const double band = (limit - thick) / (2 * std::max(lambda[i], 1e-300));
+          const int rows = std::min(8, int(std::floor(band * theta_scale / (2 * thick))));
+          for (int r = -rows; r <= rows; ++r)
+            for (int k = 0; k < cols; ++k) {
+              const double u = u0 + (u1 - u0) * (k + 0.5) / cols;
+              const Pose q{e * gs.n.x + u * tau.x, e * gs.n.y + u * tau.y,
+                           wrap_theta(th + r * 2 * thick / theta_scale)};
+              // Only where this is the wall: in collision, and no pair deeper than a thin
+              // wall's half (inside a thick region the uniform samples do).
+              const double d = checker.penetration_depth(q);
+              if (!(d > 0 && d <= 0.5 * limit)) continue;
+              out.push_back({lift(q, theta_scale), thick});
+              if (out.size() >= max_targets) return out;
+            }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ebcs
