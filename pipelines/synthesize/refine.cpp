@@ -26,7 +26,15 @@ RefineOptions default_refine_options(int64_t samples) {
   // From kBoundaryShareBelow the rest of the round is uniform: half the round near thin walls
   // keeps a 0.05-thick cup's cage at 400,000 (3.495 of 3.5; a quarter: 2.83), the whole round
   // cost obj6 in the Zymark 0.05 of the reference at 200,000 (worst of 6 seeds).
-  if (samples >= kBoundaryShareBelow) o.boundary_share_of_first = 0;
+  // From kHalfBoundaryFrom half the rest goes toward the boundary and half is uniform: with
+  // all of it toward the boundary the worst of six seeds lost 0.046 of the reference against
+  // uniform sampling (obj2 in the Barrett at 50,000) and 0.055 (obj6 in the Zymark at
+  // 100,000); with half, at most 0.005 at either count. Below it (25,000: obj7 in the Zymark
+  // 0.934 with half against 0.948 with all) all of it.
+  if (samples >= kBoundaryShareBelow)
+    o.boundary_share_of_first = 0;
+  else if (samples >= kHalfBoundaryFrom)
+    o.boundary_share_of_first = 0.5;
   return o;
 }
 

@@ -23,20 +23,22 @@ constexpr int kAutoRefineRounds = -1;
 constexpr double kAutoRefineFirstFraction = -1;
 // The default, chosen by the worst seed (scripts/bench_refine_seeds.py; docs/design.md,
 // "Adaptive refinement"): one first round, with 40% of the samples under 25,000 and 20% from
-// there, near thin walls and (under kBoundaryShareBelow) toward the collision boundary. On the 8
+// there, near thin walls and (under kBoundaryShareBelow) toward the collision boundary (half of
+// the rest from kHalfBoundaryFrom, all of it below). On the 8
 // reference pairs at 12,500-50,000 samples, seeds 1-6, its worst seed stays close to uniform
 // sampling's on every row and far above it where the uniform pass leaves the best cage open
 // (obj1 in the jaw at 12,500: 0.97 against 0.56), where the three cage rounds of earlier
 // versions lost up to 0.43 (0.554 against 0.987 at 25,000): a round that targets the cages it
 // has spends its samples on a minor cage when the best one is not closed yet. A first round
 // needs no analysis, so it costs about what the uniform samples it replaces cost.
-constexpr int64_t kLargerFirstPassFrom = 25000, kBoundaryShareBelow = 150000;
+constexpr int64_t kLargerFirstPassFrom = 25000, kHalfBoundaryFrom = 40000,
+                  kBoundaryShareBelow = 150000;
 int default_refine_rounds(int64_t samples);
 double default_refine_first_fraction(int64_t samples);
 struct RefineOptions;
 // The first round's shares by --samples (the rest of RefineOptions as declared): half near
 // thin walls (when the samples show one), the rest toward the boundary under
-// kBoundaryShareBelow and uniform from there.
+// kHalfBoundaryFrom, half of it from there, and uniform from kBoundaryShareBelow.
 RefineOptions default_refine_options(int64_t samples);
 constexpr double kDefaultRefineFirstFraction = 0.6;
 

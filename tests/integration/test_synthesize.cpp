@@ -428,6 +428,32 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
   }
 }
 
+// The worst seed of another row: obj2 in the Barrett hand at 50,000 samples, seed 5, where the
+// first round's rest all toward the collision boundary ended at 0.928 of the reference while a
+// uniform run reached 0.976 (its last 10,000 uniform samples close the best cage's passage,
+// the boundary's do not). From 40,000 samples half of the rest is uniform (refine.h,
+// kHalfBoundaryFrom): measured 0.980. The default must not fall below the uniform run by more
+// than noise.
+TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj2InTheBarrettHand) {
+  const double reference = 7.64;  // data/reference-energies.csv
+  test::TempDir dir;
+  auto best_of = [&](const std::string& out) {
+    const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+    return s.at("best").is_null() ? 0.0 : s.at("best").at("escape_energy").get<double>();
+  };
+  const std::string args = "-p " + test::data_path("parts/obj2.wkt") + " -g " +
+                           test::data_path("grippers/barrett_fig5.wkt") +
+                           " -n 50000 --seed 5 --threads 2 -o ";
+  auto r = synthesize(args + dir.file("default"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = synthesize(args + dir.file("uniform") + " --refine 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double bd = best_of(dir.file("default")), bu = best_of(dir.file("uniform"));
+  std::printf("[obj2 barrett 50000 seed 5] default %.4f, uniform %.4f of the reference\n",
+              bd / reference, bu / reference);
+  EXPECT_GE(bd, bu - 0.02 * reference);
+}
+
 // Escape carving (--carve-cages): recorded in the filtration file and summary.json; another
 // count redoes the filtration (not the samples: refinement rounds target the uncarved
 // passages), the same count reuses everything; 0 turns it off and never gives a higher energy.
@@ -437,10 +463,12 @@ TEST(Synthesize, DefaultRefinementRoundsFollowTheSampleCount) {
   EXPECT_EQ(default_refine_rounds(1), 1);
   EXPECT_EQ(default_refine_rounds(149999), 1);
   EXPECT_EQ(default_refine_rounds(2000000), 1);
-  // The round is half near thin walls (if any), the rest toward the boundary under 150,000
-  // and uniform from there.
+  // The round is half near thin walls (if any), the rest toward the boundary under 40,000,
+  // half of it under 150,000 and uniform from there.
+  EXPECT_EQ(default_refine_options(39999).boundary_share_of_first, 1.0);
+  EXPECT_EQ(default_refine_options(40000).boundary_share_of_first, 0.5);
   EXPECT_EQ(default_refine_options(149999).thin_share, 0.5);
-  EXPECT_EQ(default_refine_options(149999).boundary_share_of_first, 1.0);
+  EXPECT_EQ(default_refine_options(149999).boundary_share_of_first, 0.5);
   EXPECT_EQ(default_refine_options(150000).thin_share, 0.5);
   EXPECT_EQ(default_refine_options(150000).boundary_share_of_first, 0.0);
   EXPECT_EQ(default_refine_first_fraction(24999), 0.6);
