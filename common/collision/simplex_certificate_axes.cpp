@@ -83,7 +83,8 @@ bool SimplexCertificate::axes_overlap_throughout(size_t i, size_t j,
   Linear f[4], g[4];
   auto both_ends = [&](const std::vector<Vec2>& witnesses, double lo, double hi, auto margin) {
     for (int k = 0; k < n; ++k) g[k] = {{-f[k].a.x, -f[k].a.y}, -f[k].c};
-    return witness_exists(witnesses, f, n, lo, margin) && witness_exists(witnesses, g, n, -hi, margin);
+    return witness_exists(witnesses, f, n, lo, margin) &&
+           witness_exists(witnesses, g, n, -hi, margin);
   };
   // G's normals: the part's projection n . (t + R p), witnesses p of P.
   auto part_margin = [&](Vec2 p) {

@@ -16,8 +16,8 @@ namespace ebcs {
 namespace {
 
 struct Side {
-  Vec2 n;           // unit outward normal
-  double hi, lo;    // the piece's largest and smallest value along n
+  Vec2 n;         // unit outward normal
+  double hi, lo;  // the piece's largest and smallest value along n
 };
 
 std::vector<Side> sides_of(const std::vector<Vec2>& v) {
@@ -69,7 +69,8 @@ std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checke
           if (!seen.insert({i, j, std::llround(th * 1e9)}).second) continue;
           const double c = std::cos(th), s = std::sin(th);
           std::vector<Vec2> turned;
-          for (const Vec2& v : part[i].vertices) turned.push_back({c * v.x - s * v.y, s * v.x + c * v.y});
+          for (const Vec2& v : part[i].vertices)
+            turned.push_back({c * v.x - s * v.y, s * v.x + c * v.y});
           const Vec2 tau{-gs.n.y, gs.n.x};
           const auto [pn_lo, pn_hi] = extent(turned, gs.n);
           const double thick = (pn_hi - pn_lo) + wg;  // the wall's thickness at the waist

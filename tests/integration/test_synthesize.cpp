@@ -400,6 +400,12 @@ TEST(Synthesize, NoCageHintSaysWhatHappened) {
   EXPECT_EQ(s.at("parameters").at("relative_defaults").at("u_t"), "0.04 * rho * force_bound");
 }
 
+// The best escape energy a run folder's summary.json lists (0: none).
+double best_energy_in(const std::string& out) {
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  return s.at("best").is_null() ? 0.0 : s.at("best").at("escape_energy").get<double>();
+}
+
 // Issue 31's case: obj1 in the jaw at 12,500 samples, where the three cage rounds of earlier
 // versions ended at 0.55 of the reference (4.4 against 7.97), seeds 1 and 2, while a uniform
 // run of the same count reached 0.99: their first pass closed only a minor cage and every
@@ -408,10 +414,6 @@ TEST(Synthesize, NoCageHintSaysWhatHappened) {
 TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
   const double reference = 7.97;  // data/reference-energies.csv
   test::TempDir dir;
-  auto best_of = [&](const std::string& out) {
-    const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
-    return s.at("best").is_null() ? 0.0 : s.at("best").at("escape_energy").get<double>();
-  };
   for (int seed : {1, 2}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const std::string d = dir.file("default" + std::to_string(seed)),
@@ -420,7 +422,7 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     r = synthesize(obj1_jaw_args(u, 12500, seed) + " --refine 0 --threads 2");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const double bd = best_of(d), bu = best_of(u);
+    const double bd = best_energy_in(d), bu = best_energy_in(u);
     std::printf("[obj1 jaw 12500 seed %d] default %.4f, uniform %.4f of the reference\n", seed,
                 bd / reference, bu / reference);
     EXPECT_GE(bd, 0.9 * reference);
@@ -437,10 +439,6 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj1) {
 TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj2InTheBarrettHand) {
   const double reference = 7.64;  // data/reference-energies.csv
   test::TempDir dir;
-  auto best_of = [&](const std::string& out) {
-    const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
-    return s.at("best").is_null() ? 0.0 : s.at("best").at("escape_energy").get<double>();
-  };
   const std::string args = "-p " + test::data_path("parts/obj2.wkt") + " -g " +
                            test::data_path("grippers/barrett_fig5.wkt") +
                            " -n 50000 --seed 5 --threads 2 -o ";
@@ -448,7 +446,8 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj2InTheBarrettHand) 
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = synthesize(args + dir.file("uniform") + " --refine 0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const double bd = best_of(dir.file("default")), bu = best_of(dir.file("uniform"));
+  const double bd = best_energy_in(dir.file("default"));
+  const double bu = best_energy_in(dir.file("uniform"));
   std::printf("[obj2 barrett 50000 seed 5] default %.4f, uniform %.4f of the reference\n",
               bd / reference, bu / reference);
   EXPECT_GE(bd, bu - 0.02 * reference);

@@ -23,8 +23,9 @@ ConvexPiece rect(double x0, double y0, double x1, double y1) {
 
 // scenes/thin-cup-0.02: a bar 2 x 0.02 and a cup of three plates 0.02 thick.
 CollisionChecker thin_cup() {
-  return CollisionChecker({rect(-1, -0.01, 1, 0.01)},
-                          {rect(-3.02, -2.52, 3.02, -2.5), rect(-3.02, -2.5, -3, 1), rect(3, -2.5, 3.02, 1)});
+  return CollisionChecker(
+      {rect(-1, -0.01, 1, 0.01)},
+      {rect(-3.02, -2.52, 3.02, -2.5), rect(-3.02, -2.5, -3, 1), rect(3, -2.5, 3.02, 1)});
 }
 
 // theta's distance to the nearest multiple of pi / 2.
@@ -46,7 +47,8 @@ TEST(FacingWalls, TileTheWaistsOfTheThinCupsWalls) {
     EXPECT_NEAR(r.half_width, 0.04, 1e-12) << "the wall's thickness at its waist, 2 t";
     // Rows 2 x 0.04 apart in lifted theta, while the wall stays under the limit.
     EXPECT_LE(off_axis(q.theta), (limit - 0.04) / 2 + 1e-12);
-    if (std::fabs(q.y + 2.51) < 1e-9 && off_axis(q.theta) < 1e-12) ++floor, along_floor.push_back(q.x);
+    if (std::fabs(q.y + 2.51) < 1e-9 && off_axis(q.theta) < 1e-12)
+      ++floor, along_floor.push_back(q.x);
     if (std::fabs(q.x + 3.01) < 1e-9) ++left;
     if (std::fabs(q.x - 3.01) < 1e-9) ++right;
   }
@@ -57,7 +59,8 @@ TEST(FacingWalls, TileTheWaistsOfTheThinCupsWalls) {
   // cubes), over the whole length where the bar overlaps the plate.
   std::sort(along_floor.begin(), along_floor.end());
   along_floor.erase(std::unique(along_floor.begin(), along_floor.end()), along_floor.end());
-  for (size_t k = 1; k < along_floor.size(); ++k) EXPECT_LE(along_floor[k] - along_floor[k - 1], 0.04 + 1e-12);
+  for (size_t k = 1; k < along_floor.size(); ++k)
+    EXPECT_LE(along_floor[k] - along_floor[k - 1], 0.04 + 1e-12);
   EXPECT_LT(along_floor.front(), -3.5);
   EXPECT_GT(along_floor.back(), 3.5);
   // Deterministic.
