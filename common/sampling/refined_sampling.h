@@ -49,9 +49,9 @@ constexpr double kDefaultThinFactor = 2.0;
 // Targets tiling the thin walls that the geometry itself makes (common/sampling/
 // facing_walls.cpp): for each part piece turned face to face with a gripper piece, where the
 // two widths across the faces sum to under `thin`, cubes of half-width that sum along the
-// waist of the wall (the translations where the pieces overlap, centred across, spaced by it
-// along the faces), in rows of theta while turning keeps the wall under `limit`; only those
-// in collision and no deeper than limit / 2. Deterministic; at most max_targets.
+// waist of the wall (at theta parallel, over the translations where the pieces overlap,
+// centred across, spaced by it along the faces); only those in collision and no deeper than
+// limit / 2. Deterministic; at most max_targets.
 std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checker,
                                                   double theta_scale, double thin, double limit,
                                                   size_t max_targets = 200000);

@@ -45,8 +45,7 @@ TEST(FacingWalls, TileTheWaistsOfTheThinCupsWalls) {
     const Pose q = unlift(r.center, s);
     EXPECT_TRUE(checker.in_collision(q)) << q.x << " " << q.y << " " << q.theta;
     EXPECT_NEAR(r.half_width, 0.04, 1e-12) << "the wall's thickness at its waist, 2 t";
-    // Rows 2 x 0.04 apart in lifted theta, while the wall stays under the limit.
-    EXPECT_LE(off_axis(q.theta), (limit - 0.04) / 2 + 1e-12);
+    EXPECT_LT(off_axis(q.theta), 1e-12) << "the bar parallel to a plate";
     if (std::fabs(q.y + 2.51) < 1e-9 && off_axis(q.theta) < 1e-12)
       ++floor, along_floor.push_back(q.x);
     if (std::fabs(q.x + 3.01) < 1e-9) ++left;
@@ -55,8 +54,8 @@ TEST(FacingWalls, TileTheWaistsOfTheThinCupsWalls) {
   EXPECT_GT(floor, 100);
   EXPECT_GT(left, 50);
   EXPECT_GT(right, 50);
-  // Along the floor the unturned row is spaced by at most the thickness (no gap between
-  // cubes), over the whole length where the bar overlaps the plate.
+  // Along the floor the cubes are spaced by at most the thickness (no gap between them), over
+  // the whole length where the bar overlaps the plate.
   std::sort(along_floor.begin(), along_floor.end());
   along_floor.erase(std::unique(along_floor.begin(), along_floor.end()), along_floor.end());
   for (size_t k = 1; k < along_floor.size(); ++k)
