@@ -225,12 +225,8 @@ double CollisionChecker::wall_thickness(const Pose& q) const {
                                              b.vertices.size(), &u);
     if (d > best && (u.x != 0 || u.y != 0)) {
       auto width = [&](const ConvexPiece& p) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (const Vec2& v : p.vertices) {
-          const double t = v.x * u.x + v.y * u.y;
-          lo = std::min(lo, t), hi = std::max(hi, t);
-        }
-        return hi - lo;
+        const Projection w = projection(p.vertices, u);
+        return w.hi - w.lo;
       };
       best = d;
       thickness = width(a) + width(b);

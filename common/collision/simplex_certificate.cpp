@@ -26,22 +26,8 @@ SimplexCertificate::SimplexCertificate(const CollisionChecker& checker, double t
     lambda_centre_.push_back(support_rotation_lipschitz(moved));
     centre_norm_.push_back(std::hypot(c.x, c.y));
   }
-  auto sides_of = [](const ConvexPiece& g) {
-    std::vector<HalfPlane> sides;
-    const size_t m = g.vertices.size();
-    for (size_t k = 0; k < m; ++k) {
-      const Vec2 a = g.vertices[k], e = g.vertices[(k + 1) % m] - a;
-      const double len = std::hypot(e.x, e.y);
-      if (!(len > 0)) continue;
-      const Vec2 n{e.y / len, -e.x / len};  // counter-clockwise: the interior is on the left
-      double lo = INFINITY;
-      for (const Vec2& v : g.vertices) lo = std::min(lo, dot(n, v));
-      sides.push_back({n, dot(n, a), lo});
-    }
-    return sides;
-  };
-  for (const ConvexPiece& g : checker.depth_gripper_pieces()) gripper_sides_.push_back(sides_of(g));
-  for (const ConvexPiece& p : pieces) part_sides_.push_back(sides_of(p));
+  for (const ConvexPiece& g : checker.depth_gripper_pieces()) gripper_sides_.push_back(convex_sides(g.vertices));
+  for (const ConvexPiece& p : pieces) part_sides_.push_back(convex_sides(p.vertices));
 }
 
 void SimplexCertificate::evaluate(const std::array<double, 3>& lifted, Depths& out) const {
@@ -63,38 +49,34 @@ bool SimplexCertificate::certifies(const std::array<double, 3>* corners,
   // The spread in theta, widened for the corners' own rounding.
   const double spread = (zmax - zmin + 2 * position_error) / theta_scale_ * (1 + 1e-9);
   if (!std::isfinite(spread)) return false;
-  // Pairs are listed in ascending (part, gripper) order at every corner (pair_depths).
+  // Pairs are listed in ascending (part, gripper) order at every corner (pair_depths). One
+  // pass finds the pairs present at every corner and tries the depths' claim on each; the
+  // axes' claim, dearer, goes to those the depths leave, after every pair has had the first.
+  thread_local std::vector<const CollisionChecker::PairDepth*> shallow;
+  shallow.clear();
   for (const CollisionChecker::PairDepth& first : *depths[0]) {
     const size_t i = size_t(first.part);
     const double lambda = lambda_origin_[i];
     const double need = rotation_error(i, spread) * (1 + 1e-9) + eps_ +
                         position_error * (1 + lambda / theta_scale_);
-    bool all = first.depth > need;
-    for (int k = 1; k < n && all; ++k) {
+    bool present = true, deep = first.depth > need;
+    for (int k = 1; k < n && present; ++k) {
       const Depths& d = *depths[k];
       const auto it = std::lower_bound(
           d.begin(), d.end(), first, [](const CollisionChecker::PairDepth& a, const CollisionChecker::PairDepth& b) {
             return a.part != b.part ? a.part < b.part : a.gripper < b.gripper;
           });
-      all = it != d.end() && it->part == first.part && it->gripper == first.gripper &&
-            it->depth > need;
+      present = it != d.end() && it->part == first.part && it->gripper == first.gripper;
+      deep = deep && present && it->depth > need;
     }
-    if (all) return true;
+    if (deep) return true;
+    if (present) shallow.push_back(&first);
   }
-  for (const CollisionChecker::PairDepth& first : *depths[0]) {
-    bool all = true;
-    for (int k = 1; k < n && all; ++k) {
-      const Depths& d = *depths[k];
-      all = std::any_of(d.begin(), d.end(), [&](const CollisionChecker::PairDepth& p) {
-        return p.part == first.part && p.gripper == first.gripper;
-      });
-    }
-    if (all && axes_overlap_throughout(size_t(first.part), size_t(first.gripper), corners, n,
-                                       spread, position_error))
+  for (const CollisionChecker::PairDepth* p : shallow)
+    if (axes_overlap_throughout(size_t(p->part), size_t(p->gripper), corners, n, spread,
+                                position_error))
       return true;
-  }
   return false;
 }
-
 
 }  // namespace ebcs

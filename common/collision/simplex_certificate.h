@@ -97,13 +97,8 @@ class SimplexCertificate {
   const CollisionChecker& checker_;
   double theta_scale_, eps_;
   std::vector<double> lambda_origin_, lambda_centre_, centre_norm_;
-  struct HalfPlane {
-    Vec2 n;   // unit outward normal
-    double b;   // the piece's largest value along n (its own edge's)
-    double lo;  // and its smallest
-  };
-  std::vector<std::vector<HalfPlane>> gripper_sides_;  // each depth gripper piece's edges
-  std::vector<std::vector<HalfPlane>> part_sides_;     // each depth part piece's (part frame)
+  std::vector<std::vector<ConvexSide>> gripper_sides_;  // each depth gripper piece's edges
+  std::vector<std::vector<ConvexSide>> part_sides_;     // each depth part piece's (part frame)
 };
 
 }  // namespace ebcs

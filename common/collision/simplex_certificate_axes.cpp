@@ -91,11 +91,11 @@ bool SimplexCertificate::axes_overlap_throughout(size_t i, size_t j,
     const double r = std::hypot(p.x, p.y);
     return r * curve + rounding(r);
   };
-  for (const HalfPlane& h : gripper_sides_[j]) {
+  for (const ConvexSide& h : gripper_sides_[j]) {
     for (int k = 0; k < n; ++k)
       f[k] = {{at[k].c * h.n.x + at[k].s * h.n.y, -at[k].s * h.n.x + at[k].c * h.n.y},
               dot(h.n, at[k].t)};
-    if (!both_ends(part, h.lo, h.b, part_margin)) return false;
+    if (!both_ends(part, h.lo, h.hi, part_margin)) return false;
   }
   // P's normals: G's projection m . R^T (w - t), witnesses w of G.
   auto grip_margin = [&](Vec2 w) {
@@ -106,12 +106,12 @@ bool SimplexCertificate::axes_overlap_throughout(size_t i, size_t j,
     }
     return u * curve + reach * spread / 2 * (1 + 1e-9) + rounding(u);
   };
-  for (const HalfPlane& h : part_sides_[i]) {
+  for (const ConvexSide& h : part_sides_[i]) {
     for (int k = 0; k < n; ++k) {
       const Vec2 rm{at[k].c * h.n.x - at[k].s * h.n.y, at[k].s * h.n.x + at[k].c * h.n.y};
       f[k] = {rm, -dot(rm, at[k].t)};
     }
-    if (!both_ends(grip, h.lo, h.b, grip_margin)) return false;
+    if (!both_ends(grip, h.lo, h.hi, grip_margin)) return false;
   }
   return true;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Plain polygon types shared by every stage. Coordinates are doubles in the part's or gripper's
 // frame (cm-like units). Robust predicates live in the .cpp files that need them (CGAL's Epick).
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,39 @@ struct ConvexPiece {
   std::vector<Vec2> vertices;
   BBox box;
 };
+
+// The smallest and largest of d . v over points v (for a unit d: where they project on it).
+struct Projection {
+  double lo = 0, hi = 0;
+};
+inline Projection projection(const std::vector<Vec2>& points, Vec2 d) {
+  Projection p{INFINITY, -INFINITY};
+  for (const Vec2& v : points) {
+    const double t = dot(d, v);
+    p.lo = std::min(p.lo, t), p.hi = std::max(p.hi, t);
+  }
+  return p;
+}
+
+// One side of a convex polygon: its edge's unit outward normal n, with the polygon's
+// projection on n (hi: the edge's own value, n . its first vertex).
+struct ConvexSide {
+  Vec2 n;
+  double lo = 0, hi = 0;
+};
+// The sides of a counter-clockwise convex polygon, one per edge of positive length, in order.
+inline std::vector<ConvexSide> convex_sides(const std::vector<Vec2>& ccw) {
+  std::vector<ConvexSide> out;
+  const size_t m = ccw.size();
+  for (size_t k = 0; k < m; ++k) {
+    const Vec2 a = ccw[k], e = ccw[(k + 1) % m] - a;
+    const double len = std::hypot(e.x, e.y);
+    if (!(len > 0)) continue;
+    const Vec2 n{e.y / len, -e.x / len};  // the interior is on the left
+    out.push_back({n, projection(ccw, n).lo, dot(n, a)});
+  }
+  return out;
+}
 
 // A shape read, validated and decomposed once; what collision checking works on.
 struct PreparedShape {

@@ -13,36 +13,6 @@
 #include "common/sampling/refined_sampling.h"
 
 namespace ebcs {
-namespace {
-
-struct Side {
-  Vec2 n;         // unit outward normal
-  double hi, lo;  // the piece's largest and smallest value along n
-};
-
-std::vector<Side> sides_of(const std::vector<Vec2>& v) {
-  std::vector<Side> out;
-  const size_t m = v.size();
-  for (size_t k = 0; k < m; ++k) {
-    const Vec2 e = v[(k + 1) % m] - v[k];
-    const double len = std::hypot(e.x, e.y);
-    if (!(len > 0)) continue;
-    const Vec2 n{e.y / len, -e.x / len};
-    double lo = INFINITY;
-    for (const Vec2& w : v) lo = std::min(lo, dot(n, w));
-    out.push_back({n, dot(n, v[k]), lo});
-  }
-  return out;
-}
-
-// Largest and smallest of d . w over the vertices.
-std::pair<double, double> extent(const std::vector<Vec2>& v, Vec2 d) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const Vec2& w : v) lo = std::min(lo, dot(d, w)), hi = std::max(hi, dot(d, w));
-  return {lo, hi};
-}
-
-}  // namespace
 
 std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checker,
                                                   double theta_scale, double thin, double limit,
@@ -55,13 +25,13 @@ std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checke
   // same translations.
   std::set<std::tuple<size_t, size_t, long long>> seen;
   for (size_t i = 0; i < part.size(); ++i) {
-    const std::vector<Side> ps = sides_of(part[i].vertices);
+    const std::vector<ConvexSide> ps = convex_sides(part[i].vertices);
     for (size_t j = 0; j < grip.size(); ++j) {
       const std::vector<Vec2>& g = grip[j].vertices;
-      for (const Side& gs : sides_of(g)) {
+      for (const ConvexSide& gs : convex_sides(g)) {
         const double wg = gs.hi - gs.lo;
         if (!(wg < thin)) continue;  // the gripper piece is thick across this face
-        for (const Side& p : ps) {
+        for (const ConvexSide& p : ps) {
           // theta that turns the part face's normal to -n: the faces parallel, facing.
           double th = std::atan2(-gs.n.y, -gs.n.x) - std::atan2(p.n.y, p.n.x);
           th = wrap_theta(th);
@@ -71,11 +41,11 @@ std::vector<RefinementTarget> facing_wall_targets(const CollisionChecker& checke
           for (const Vec2& v : part[i].vertices)
             turned.push_back({c * v.x - s * v.y, s * v.x + c * v.y});
           const Vec2 tau{-gs.n.y, gs.n.x};
-          const auto [pn_lo, pn_hi] = extent(turned, gs.n);
+          const auto [pn_lo, pn_hi] = projection(turned, gs.n);
           const double thick = (pn_hi - pn_lo) + wg;  // the wall's thickness at the waist
           if (!(thick < thin)) continue;
-          const auto [pt_lo, pt_hi] = extent(turned, tau);
-          const auto [gt_lo, gt_hi] = extent(g, tau);
+          const auto [pt_lo, pt_hi] = projection(turned, tau);
+          const auto [gt_lo, gt_hi] = projection(g, tau);
           // Translations t = e n + u tau that overlap the pieces along n (e centred in the
           // interval where they do) and along tau (u over all of it).
           const double e = 0.5 * ((gs.lo - pn_hi) + (gs.hi - pn_lo));
