@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/cages/centroid_tests.h"
 #include "common/lift/lift.h"
 #include "common/verify/checked_motion.h"
 #include "common/verify/descent.h"
@@ -58,7 +59,8 @@ struct FreePose {
 };
 
 FreePose lowest_free_pose(const Complex& c, const std::vector<std::pair<double, int32_t>>& cand,
-                          const CollisionChecker& checker, const std::array<double, 2>& g) {
+                          const CollisionChecker& checker, const std::array<double, 2>& g,
+                          const CentroidTests* centroids) {
   constexpr int kBisections = 10;
   constexpr double kBackOff = 0.9;
   constexpr size_t kAfterFirst = 48;  // tetrahedra examined after the first free one
@@ -78,8 +80,8 @@ FreePose lowest_free_pose(const Complex& c, const std::vector<std::pair<double, 
     for (int k = 0; k < 4; ++k)
       lowest_vertex = std::min(lowest_vertex, g[0] * v[k][0] + g[1] * v[k][1]);
     if (best.tetrahedron >= 0 && !(lowest_vertex < best.potential)) continue;
-    const Pose qc = unlift(centre, c.theta_scale);
-    if (checker.in_collision(qc)) continue;
+    const Pose qc = unlift(centre, c.theta_scale);  // tetrahedron_centroid_pose(c, t)
+    if (centroids ? centroids->in_collision(t, qc) : checker.in_collision(qc)) continue;
     auto consider = [&](const Pose& q) {
       const double p = g[0] * q.x + g[1] * q.y;
       if (best.tetrahedron < 0 || p < best.potential) best = {t, q, p};
@@ -260,12 +262,18 @@ VoidCage void_cage(const Complex& c, const Filtration& f, const PersistenceResul
   for (int64_t j = b; j < e; ++j) {
     int32_t t = voids.void_tetrahedra[j];
     if (c.tetrahedron_in_alpha[t]) continue;  // inside A: in collision
-    const Pose q = tetrahedron_centroid_pose(c, t);
-    cand.push_back({g[0] * q.x + g[1] * q.y, t});
+    // The potential of tetrahedron_centroid_pose(c, t), whose x and y are these sums (its
+    // theta, wrapped, is not needed here).
+    double x = 0, y = 0;
+    for (int k = 0; k < 4; ++k) {
+      const auto p = lifted_vertex(c, t, k);
+      x += 0.25 * p[0], y += 0.25 * p[1];
+    }
+    cand.push_back({g[0] * x + g[1] * y, t});
   }
   std::sort(cand.begin(), cand.end());
   VoidCage out;
-  const FreePose low = lowest_free_pose(c, cand, checker, g);
+  const FreePose low = lowest_free_pose(c, cand, checker, g, o.centroid_tests);
   if (low.tetrahedron < 0) return out;
   const int32_t t = low.tetrahedron;
   const Pose q = low.pose;

@@ -28,6 +28,8 @@
 
 namespace ebcs {
 
+class CentroidTests;  // common/cages/centroid_tests.h
+
 // Why a pair did or did not become a cage.
 enum class PairStatus : uint8_t {
   kCage = 0,             // a ranked cage
@@ -120,6 +122,10 @@ struct CageOptions {
   // Move each listed cage's pose down along a certified free path (common/verify/descent.h)
   // before the final ranking: a lower pose in the same component, a larger lower bound.
   bool descend = true;
+  // The tests of the tetrahedra's centroid poses, shared by the calls on one complex
+  // (common/cages/centroid_tests.h; its checker answers them); null: each call tests its own.
+  // The same answers either way.
+  const CentroidTests* centroid_tests = nullptr;
 };
 
 // The pose at the centroid of a tetrahedron of the periodic complex.

@@ -7,6 +7,7 @@
 #include <queue>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -33,24 +34,26 @@ struct Carved {
   bool settled = false;
 };
 
-// The cover bounds' certifier on the simplex certificate: corners' pair depths, kept while
-// one simplex is carved (its bounds are taken again after each ball, and meet the same
-// corners: dyadic points computed by one formula, bit for bit the same).
+// The cover bounds' certifier on the simplex certificate: corners' pair depths, kept for the
+// whole carving of one direction. The bounds of a simplex are taken again after each ball and
+// meet the same corners (dyadic points computed by one formula, bit for bit the same), and
+// neighbouring simplices share corners (their common vertices and edges' dyadic points): at
+// 200k samples about 40% of the corners asked for were computed before. A point's depths
+// depend on the point alone, so keeping them changes times only. `evaluations` counts the
+// distinct corners each carve asks for, as when they were kept for one carve only.
 class PairCertifier final : public CoverCertifier {
  public:
   PairCertifier(const CollisionChecker& checker, const RadiusRule& rule, int64_t& evaluations)
       : certificate_(checker, rule.theta_scale, rule.eps), evaluations_(evaluations) {}
-  void forget() {
-    used_ = 0;
-    known_.clear();
-  }
+  void forget() { asked_.clear(); }
   int32_t evaluate(const std::array<double, 3>& lifted) override {
-    const auto [it, fresh] = known_.emplace(lifted, int32_t(used_));
-    if (!fresh) return it->second;
-    if (used_ == depths_.size()) depths_.emplace_back();
-    certificate_.evaluate(lifted, depths_[used_]);
-    ++evaluations_;
-    return int32_t(used_++);
+    const auto [it, fresh] = known_.emplace(lifted, int32_t(depths_.size()));
+    if (fresh) {
+      depths_.emplace_back();
+      certificate_.evaluate(lifted, depths_.back());
+    }
+    if (asked_.insert(lifted).second) ++evaluations_;
+    return it->second;
   }
   bool free(int32_t handle) const override { return depths_[size_t(handle)].empty(); }
   bool certifies(const int32_t* handles, const std::array<double, 3>* corners, int n,
@@ -69,9 +72,9 @@ class PairCertifier final : public CoverCertifier {
     }
   };
   SimplexCertificate certificate_;
-  std::vector<SimplexCertificate::Depths> depths_;
-  size_t used_ = 0;
-  std::unordered_map<std::array<double, 3>, int32_t, PointHash> known_;
+  std::vector<SimplexCertificate::Depths> depths_;  // by handle
+  std::unordered_map<std::array<double, 3>, int32_t, PointHash> known_;  // point -> handle
+  std::unordered_set<std::array<double, 3>, PointHash> asked_;  // by the carve going on
   int64_t& evaluations_;
 };
 
@@ -491,6 +494,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
   CageOptions co;
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;
+  co.centroid_tests = o.centroid_tests;
   // The best cages with a finite escape level. A pocket whose bottom is no lower than its rim
   // (energy <= 0, up to rounding) is sampling noise, and there are many of nearly equal
   // energy: carving them would spend the search on whichever the rounding ranks first.

@@ -46,6 +46,8 @@
 
 namespace ebcs {
 
+class CentroidTests;  // common/cages/centroid_tests.h
+
 // Cages per direction whose escape passages are carved by default (0: none).
 constexpr int kDefaultCarveCages = 3;
 
@@ -71,6 +73,9 @@ struct CarveOptions {
   // Also drop the pieces of a simplex that the simplex certificate puts wholly in the
   // collision space (common/collision/simplex_certificate.h): thin walls of Z.
   bool certify = true;
+  // The complex's shared centroid tests (common/cages/centroid_tests.h) for the search of the
+  // best cages; null: its own.
+  const CentroidTests* centroid_tests = nullptr;
 };
 
 struct CarveReport {

@@ -141,9 +141,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   auto prefetch_far = [&](size_t q) {
     const int d = SimplexId::dim(order[q]);
     const size_t i = size_t(SimplexId::index(order[q]));
-    if (d == 2 && i < nf) __builtin_prefetch(&complex.triangle_cofaces[i]);
-    if (d >= 2 && i < filtration.value[size_t(d)].size())
-      __builtin_prefetch(&filtration.value[size_t(d)][i]);
+    if (d == 2 && i < nf) {
+      __builtin_prefetch(&complex.triangle_cofaces[i]);
+      __builtin_prefetch(&filtration.value[2][i]);  // read if the triangle kills
+    }
   };
   auto prefetch_near = [&](size_t q) {
     const int d = SimplexId::dim(order[q]);
@@ -153,15 +154,31 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     for (const int32_t cell : complex.triangle_cofaces[i])
       if (cell >= 0 && size_t(cell) < nt) __builtin_prefetch(&nodes[size_t(cell)], 1);
   };
+  // The +inf simplices come first in the order (decreasing values): they hold positions
+  // [0, finite_from), found by bisection, so the sweep need not read each simplex's value
+  // (all over memory) to see where they start. The components are taken when the sweep
+  // reaches the first triangle or tetrahedron among them, as before.
+  auto value_at = [&](size_t q) {
+    const int d = SimplexId::dim(order[q]);
+    const int64_t i = SimplexId::index(order[q]);
+    if (d < 0 || d > 3 || i < 0 || size_t(i) >= filtration.value[size_t(d)].size())
+      throw std::invalid_argument("union-find engine: simplex out of range in the order");
+    return filtration.value[size_t(d)][size_t(i)];
+  };
+  size_t finite_from = 0;
+  for (size_t hi = order.size(); finite_from < hi;) {
+    const size_t mid = finite_from + (hi - finite_from) / 2;
+    if (value_at(mid) == kInf)
+      finite_from = mid + 1;
+    else
+      hi = mid;
+  }
   for (size_t p = order.size(); p-- > 0;) {
     if (p >= kAhead) prefetch_far(p - kAhead);
     if (p >= kAhead / 2) prefetch_near(p - kAhead / 2);
     const int dim = SimplexId::dim(order[p]);
     const int64_t index = SimplexId::index(order[p]);
-    if (!caged_taken && dim >= 2 && index >= 0 &&
-        size_t(index) < filtration.value[size_t(dim)].size() &&
-        filtration.value[size_t(dim)][size_t(index)] == kInf)
-      take_caged_components();
+    if (!caged_taken && dim >= 2 && p < finite_from) take_caged_components();
     if (dim == 3) {
       if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
         throw std::invalid_argument(

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/cages/centroid_tests.h"
 #include "common/cages/ranking.h"
 #include "common/persistence/filtration.h"
 #include "common/persistence/persistence.h"
@@ -81,12 +82,15 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       auto checker = make_checker(complex.geometry);
       double best = -std::numeric_limits<double>::infinity();
       const WholeInCollision walls = complex_walls(complex);
+      const CentroidTests centroids(complex.complex, *checker);  // shared by the directions
+      CageOptions round_co = co;
+      round_co.centroid_tests = &centroids;
       for (double angle : angles) {
         const Filtration f =
             make_filtration(complex.complex, angle, force, FiltrationValues::kCovered, &walls);
         const PersistenceResult pr =
             union_find_persistence(complex.complex, f, PersistencePairs::kPositive);
-        const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, co);
+        const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, round_co);
         if (const Cage* b = best_cage(d)) best = std::max(best, b->escape_energy);
         const auto t = refinement_targets(complex.complex, f, pr, d, o.targets);
         targets.insert(targets.end(), t.begin(), t.end());

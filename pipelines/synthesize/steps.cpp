@@ -86,9 +86,11 @@ const WholeInCollision* SharedWalls::get() {
 }
 
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
-                                    double angle_deg, const WholeInCollision* walls) {
+                                    double angle_deg, const WholeInCollision* walls,
+                                    const CentroidTests* centroids) {
   FiltrationStageOptions fo;
   fo.walls = walls;
+  fo.centroid_tests = centroids;
   fo.angles_deg = {angle_deg};
   fo.force = o.force_bound;
   fo.carve_cages = o.carve_cages;

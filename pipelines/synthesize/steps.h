@@ -45,7 +45,8 @@ std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const 
 // One direction's filtration, as a run with options `o` computes it; `walls`: the complex's
 // certified walls (complex_walls), computed once for all directions (null: computed here).
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
-                                    double angle_deg, const WholeInCollision* walls = nullptr);
+                                    double angle_deg, const WholeInCollision* walls = nullptr,
+                                    const CentroidTests* centroids = nullptr);
 
 // The complex's certified walls, computed on the first call only (thread-safe): the
 // directions that need a filtration share them.

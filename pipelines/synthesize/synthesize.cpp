@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "common/cages/centroid_tests.h"
 #include "common/cages/ranking.h"
 #include "common/geometry/shape_io.h"
 #include "common/io/atomic_output.h"
@@ -178,6 +179,9 @@ struct DirectionWork {
   const std::string& complex_hash;
   const CollisionChecker& checker;
   SharedWalls& walls;
+  // The centroid tests every direction's carving and cages share (null when every direction
+  // is reused).
+  const CentroidTests* centroids;
   SummaryGuard& guard;
 };
 
@@ -220,7 +224,7 @@ DirectionCages one_direction(const DirectionWork& w, size_t k, double angle,
   std::future<void> filtration_write;
   if (!run.filtration_reused) {
     Timer t;
-    ff = direction_filtration(w.complex, o, angle, w.walls.get());
+    ff = direction_filtration(w.complex, o, angle, w.walls.get(), w.centroids);
     if (w.complex_written.valid()) w.complex_written.get();  // rethrows its error
     w.guard.before_change();
     if (o.filtration_files) {
@@ -237,7 +241,9 @@ DirectionCages one_direction(const DirectionWork& w, size_t k, double angle,
     run.timings["filtration"] = t.seconds();
   }
   Timer t;
-  CagesFile out = direction_cages(w.complex, ff.directions[0], w.checker, w.po, fhash);
+  PersistenceStageOptions po = w.po;
+  po.centroid_tests = w.centroids;
+  CagesFile out = direction_cages(w.complex, ff.directions[0], w.checker, po, fhash);
   if (filtration_write.valid()) filtration_write.get();  // its error, if any, is the run's
   ff = FiltrationFile();
   run.cages_content_sha256 = cages_content_sha256(out);
@@ -267,7 +273,11 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
   SharedWalls walls(complex);  // computed by the first direction that needs a filtration
-  const DirectionWork work{o, complex, complex_written, po, complex_hash, *checker, walls, guard};
+  // Made only when some direction needs its cages computed (a byte a tetrahedron).
+  std::unique_ptr<CentroidTests> centroids;
+  if (complex.arrays_read) centroids = std::make_unique<CentroidTests>(complex.complex, *checker);
+  const DirectionWork work{o, complex, complex_written, po, complex_hash, *checker, walls,
+                           centroids.get(), guard};
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
     checkpoint();  // a stop request (common/util/run_observer.h), on the caller's thread
     per[k] = one_direction(work, k, angles[k], checked.empty() ? nullptr : &checked[k],

@@ -3,6 +3,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "common/cages/centroid_tests.h"
 #include "common/collision/scene_checker.h"
 #include "common/util/errors.h"
 #include "common/util/progress.h"
@@ -33,6 +34,13 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   if (carve || !o.walls) checker = make_scene_checker(c.geometry, complex_depth_backend(c));
   CarveOptions co;
   co.cages = o.carve_cages;
+  // One complex's directions test the same centroids: shared (the caller's, or this stage's).
+  std::unique_ptr<CentroidTests> own_centroids;
+  co.centroid_tests = o.centroid_tests;
+  if (carve && !co.centroid_tests) {
+    own_centroids = std::make_unique<CentroidTests>(c.complex, *checker);
+    co.centroid_tests = own_centroids.get();
+  }
   WholeInCollision own;
   const WholeInCollision* walls = o.walls;
   if (!walls) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/cages/centroid_tests.h"
 #include "common/collision/collision_checker.h"
 #include "common/persistence/force_mode.h"
 #include "common/collision/scene_checker.h"
@@ -52,6 +53,7 @@ DirectionCages run_persistence_direction(const ComplexFile& c, const Filtration&
   CageOptions co;
   co.min_energy = resolve_min_energy(o.min_energy, c.geometry.rho, f.force);
   co.push_reachability = o.push;
+  co.centroid_tests = o.centroid_tests;
   DirectionCages d = extract_cages(c.complex, f, r, checker, co);
   if (timings) {
     (*timings)["persistence_union_find"] += t_uf;
@@ -81,6 +83,13 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
   out.parameters = persistence_parameter_text(o);
   out.threads =
       int64_t(run_threads());
+  // The directions share the centroids' tests (the caller's, if it has them).
+  std::unique_ptr<CentroidTests> own_centroids;
+  PersistenceStageOptions po = o;
+  if (!po.centroid_tests) {
+    own_centroids = std::make_unique<CentroidTests>(c.complex, *checker);
+    po.centroid_tests = own_centroids.get();
+  }
   for (size_t k = 0; k < header.directions.size(); ++k) {
     const std::string which =
         "direction " + std::to_string(k + 1) + "/" + std::to_string(header.directions.size());
@@ -91,7 +100,7 @@ CagesFile run_persistence_stage(const ComplexFile& c, const std::string& filtrat
     FiltrationFile one = read_filtration(filtration_path, int(k));
     const Filtration& f = one.directions[k];
     check_filtration_matches(filtration_path, k, f, c.complex);
-    out.directions.push_back(run_persistence_direction(c, f, *checker, o, &out.timings));
+    out.directions.push_back(run_persistence_direction(c, f, *checker, po, &out.timings));
     step.done();
   }
   return out;

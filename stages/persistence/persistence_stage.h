@@ -20,6 +20,10 @@ struct PersistenceStageOptions {
   double min_energy = kDefaultMinEnergy;
   bool push = false;                      // pushing: check reachability along the push direction
   bool quiet = true;  // false: run_persistence_stage prints a progress line per direction
+  // The complex's centroid tests (common/cages/centroid_tests.h), shared by its directions;
+  // null: run_persistence_stage makes one for its directions, run_persistence_direction tests
+  // its own.
+  const CentroidTests* centroid_tests = nullptr;
 };
 
 std::map<std::string, std::string> persistence_parameter_text(const PersistenceStageOptions& o);

@@ -64,12 +64,17 @@ int main(int argc, char** argv) {
 
   PersistenceResult uf, ph;
   const double t_uf = best_of(repeats, [&] { uf = union_find_persistence(c, f); });
+  PersistenceResult positive;
+  const double t_pos = best_of(
+      repeats, [&] { positive = union_find_persistence(c, f, PersistencePairs::kPositive); });
   const double t_ph = best_of(std::min(repeats, 2), [&] { ph.pairs = phat_pairs(c, f); });
   const bool same = uf.pairs == ph.pairs;
   size_t persistent = 0;
   for (const auto& p : uf.pairs) persistent += p.birth > p.death;
   std::printf("union-find: %.4f s, %zu pairs (%zu with persistence > 0), %zu void entries\n", t_uf,
               uf.pairs.size(), persistent, uf.voids.void_tetrahedra.size());
+  std::printf("union-find, positive pairs only (as the pipeline runs it): %.4f s, %zu pairs\n",
+              t_pos, positive.pairs.size());
   std::printf("phat twist: %.4f s, %zu pairs\n", t_ph, ph.pairs.size());
   std::printf("ratio phat / union-find: %.1fx; pairs identical: %s\n", t_ph / t_uf,
               same ? "yes" : "NO");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/cages/cages.h"
+#include "common/cages/centroid_tests.h"
 #include "common/cages/escape_carving.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
@@ -282,6 +283,51 @@ TEST(EscapeCarving, WaySearchesStayWithinTheirBudget) {
   carve_escape_passages(c, none, *s.checker, s.rule, no_ways);
   EXPECT_EQ(rz.way_tetrahedra, 0);
   for (int dim = 0; dim < 4; ++dim) EXPECT_EQ(zero.value[dim], none.value[dim]);
+}
+
+// The centroid tests shared by carving, the cages and the directions of one complex
+// (common/cages/centroid_tests.h) change no result: each direction's carved values and cages
+// are those of a run that tests its own, and a direction asked again tests nothing new.
+TEST(CentroidTests, SharedByDirectionsChangeNoCage) {
+  const Scene& s = jaw_scene();
+  const Complex& c = s.complex.complex;
+  const CentroidTests shared(c, *s.checker);
+  CageOptions co;
+  co.descend = false;
+  int64_t after_first = 0;
+  for (const double angle : {90.0, 45.0, 135.0}) {
+    Filtration own = make_filtration(c, angle, 1.0), with = own;
+    carve_escape_passages(c, own, *s.checker, s.rule);
+    CarveOptions o;
+    o.centroid_tests = &shared;
+    carve_escape_passages(c, with, *s.checker, s.rule, o);
+    for (int dim = 0; dim < 4; ++dim) ASSERT_EQ(own.value[dim], with.value[dim]) << angle;
+    ASSERT_EQ(own.order, with.order);
+    const PersistenceResult r = union_find_persistence(c, own, PersistencePairs::kPositive);
+    const DirectionCages a = extract_cages(c, own, r, *s.checker, co);
+    CageOptions sharing = co;
+    sharing.centroid_tests = &shared;
+    const DirectionCages b = extract_cages(c, with, r, *s.checker, sharing);
+    ASSERT_EQ(a.status, b.status) << angle;
+    ASSERT_EQ(a.cages.size(), b.cages.size());
+    for (size_t k = 0; k < a.cages.size(); ++k) {
+      EXPECT_EQ(a.cages[k].tetrahedron, b.cages[k].tetrahedron);
+      EXPECT_EQ(a.cages[k].escape_energy, b.cages[k].escape_energy);
+      EXPECT_EQ(a.cages[k].pose.theta, b.cages[k].pose.theta);
+    }
+    if (angle == 90) after_first = shared.tests();
+    // Asked again, the same direction's cages need no test.
+    const int64_t before = shared.tests();
+    extract_cages(c, with, r, *s.checker, sharing);
+    EXPECT_EQ(shared.tests(), before);
+  }
+  EXPECT_GT(after_first, 0);
+  // Every answer kept is the checker's.
+  for (size_t t = 0; t < c.num_tetrahedra(); t += 97) {
+    const Pose q = tetrahedron_centroid_pose(c, int32_t(t));
+    EXPECT_EQ(shared.in_collision(int32_t(t), q), s.checker->in_collision(q)) << t;
+  }
+  EXPECT_THROW(shared.in_collision(int32_t(c.num_tetrahedra()), Pose{}), std::invalid_argument);
 }
 
 TEST(EscapeCarving, RefusesANegativeCount) {

@@ -1,0 +1,24 @@
+#include "common/cages/centroid_tests.h"
+
+#include <stdexcept>
+
+namespace ebcs {
+
+CentroidTests::CentroidTests(const Complex& complex, const CollisionChecker& checker)
+    : checker_(checker),
+      size_(complex.num_tetrahedra()),
+      state_(new std::atomic<uint8_t>[complex.num_tetrahedra()]()) {}
+
+bool CentroidTests::in_collision(int32_t t, const Pose& q) const {
+  if (t < 0 || size_t(t) >= size_)
+    throw std::invalid_argument("CentroidTests: tetrahedron out of range");
+  std::atomic<uint8_t>& s = state_[size_t(t)];
+  const uint8_t known = s.load(std::memory_order_relaxed);
+  if (known) return known == 2;
+  const bool hit = checker_.in_collision(q);
+  tests_.fetch_add(1, std::memory_order_relaxed);
+  s.store(hit ? 2 : 1, std::memory_order_relaxed);
+  return hit;
+}
+
+}  // namespace ebcs
