@@ -52,15 +52,17 @@ struct Escape {
 };
 
 // One node per 3-cell; the fields other than parent describe the component while the node is
-// a root. 24 bytes: the oldest 3-cell is order[oldest_position] (the outside node's position
-// is order.size()), and the number of tetrahedra in the list is size less one if the
-// component holds the outside node.
+// a root. 24 bytes: the oldest 3-cell is `oldest` (its index: reading it off the order at
+// oldest_position was a miss in memory at every union), entered at oldest_position (the
+// outside node's is order.size()), and the number of tetrahedra in the list is size less one
+// if the component holds the outside node.
 struct Node {
   int32_t parent;
   int32_t size;  // 3-cells in the component (union by size); 0: not entered yet
   int32_t head;  // list of the component's tetrahedra (-1: empty)
   int32_t tail;
-  int64_t oldest_position;  // filtration position of the oldest 3-cell: larger = older
+  int32_t oldest_position;  // filtration position of the oldest 3-cell: larger = older
+  int32_t oldest;           // the oldest 3-cell (the outside node's own index)
 };
 
 int32_t find_root(std::vector<Node>& nodes, int32_t x) {
@@ -89,22 +91,19 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     throw std::invalid_argument("union-find engine: triangle_cofaces has the wrong size");
   if (nt >= size_t(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("union-find engine: too many tetrahedra");
+  if (filtration.order.size() >= size_t(std::numeric_limits<int32_t>::max()))
+    throw std::invalid_argument("union-find engine: too many simplices");
   const int32_t outside = int32_t(nt);  // node of the outside 3-cell
   const size_t num_nodes = nt + 1;
   const std::vector<int64_t>& order = filtration.order;
-  const int64_t outside_position = int64_t(order.size());  // enters first, at -inf
-  // The oldest 3-cell of a component, and the tetrahedra in its list.
-  auto oldest = [&](const Node& n) {
-    return n.oldest_position == outside_position
-               ? outside
-               : int32_t(SimplexId::index(order[size_t(n.oldest_position)]));
-  };
+  const int32_t outside_position = int32_t(order.size());  // enters first, at -inf
+  // The tetrahedra in a component's list.
   auto count = [&](const Node& n) {
     return n.size - (n.oldest_position == outside_position ? 1 : 0);
   };
 
   std::vector<Node> nodes(num_nodes);
-  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, -1, -1, -1};
+  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, -1, -1, -1, int32_t(i)};
   std::vector<int32_t> next(nt, -1);
   nodes[size_t(outside)].size = 1;
   nodes[size_t(outside)].oldest_position = outside_position;
@@ -131,7 +130,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       }
       const int32_t r = find_root(nodes, int32_t(t));
       if (nodes[size_t(r)].oldest_position != outside_position)
-        caged_component[t] = oldest(nodes[size_t(r)]);
+        caged_component[t] = nodes[size_t(r)].oldest;
     }
   };
   // The sweep reads the triangles' cofaces, the cells' nodes and the values in filtration
@@ -173,6 +172,26 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     else
       hi = mid;
   }
+  // kPositive: the deaths of zero persistence (as extract_cages tells a void: not
+  // birth > death) are left out in batches. Each reads two values all over memory; told at
+  // each union, the sweep waited for them one by one, and in a batch they are fetched side by
+  // side (the batch keeps the memory of the deaths to those kept).
+  constexpr size_t kPending = 4096;
+  std::vector<Death> pending;
+  if (keep == PersistencePairs::kPositive) pending.reserve(kPending);
+  auto keep_positive = [&] {
+    for (const Death& d : pending) {
+      __builtin_prefetch(&filtration.value[2][size_t(d.triangle)]);
+      __builtin_prefetch(&filtration.value[3][size_t(d.tetrahedron)]);
+    }
+    for (const Death& d : pending) {
+      if (filtration.value[2][size_t(d.triangle)] > filtration.value[3][size_t(d.tetrahedron)])
+        deaths.push_back(d);
+      else
+        ++zero_pairs;
+    }
+    pending.clear();
+  };
   for (size_t p = order.size(); p-- > 0;) {
     if (p >= kAhead) prefetch_far(p - kAhead);
     if (p >= kAhead / 2) prefetch_near(p - kAhead / 2);
@@ -181,12 +200,11 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     if (!caged_taken && dim >= 2 && p < finite_from) take_caged_components();
     if (dim == 3) {
       if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
-        throw std::invalid_argument(
-            "union-find engine: bad or repeated tetrahedron in the order");
+        throw std::invalid_argument("union-find engine: bad or repeated tetrahedron in the order");
       Node& n = nodes[size_t(index)];
       n.size = 1;
       n.head = n.tail = int32_t(index);
-      n.oldest_position = int64_t(p);
+      n.oldest_position = int32_t(p);
     } else if (dim == 2) {
       if (index < 0 || size_t(index) >= nf)
         throw std::invalid_argument("union-find engine: triangle out of range in the order");
@@ -204,18 +222,16 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       int32_t ra = find_root(nodes, c[0]), rb = find_root(nodes, c[1]);
       if (ra == rb) continue;
       // rb: the younger component, which dies.
-      if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position)
-        std::swap(ra, rb);
+      if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position) std::swap(ra, rb);
       Node& a = nodes[size_t(ra)];
       Node& b = nodes[size_t(rb)];
       const Run run{b.head, count(b)};
-      const int32_t dying = oldest(b);
-      // Zero persistence (as extract_cages tells a void: not birth > death).
-      if (keep == PersistencePairs::kAll ||
-          filtration.value[2][size_t(index)] > filtration.value[3][size_t(dying)])
-        deaths.push_back({int32_t(index), dying, run});
-      else
-        ++zero_pairs;
+      if (keep == PersistencePairs::kAll) {
+        deaths.push_back({int32_t(index), b.oldest, run});
+      } else {
+        pending.push_back({int32_t(index), b.oldest, run});
+        if (pending.size() == kPending) keep_positive();
+      }
       if (a.oldest_position == outside_position) escapes.push_back({run, int32_t(index)});
       // The union: b's list spliced after a's, a's age.
       Node u = a;
@@ -241,6 +257,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     if (nodes[t].size == 0)
       throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
   if (!caged_taken) take_caged_components();
+  keep_positive();
 
   // Flatten the final lists: every recorded run is contiguous in `flat`. Each run's head
   // becomes its start there, and the lists are let go before the result is made (the result's
@@ -312,15 +329,14 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     voids.void_offsets[i + 1] = voids.void_offsets[i] + d.run.count;
   }
   voids.void_tetrahedra.resize(size_t(voids.void_offsets.back()));
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, deaths.size(), 256),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t i = r.begin(); i != r.end(); ++i) {
-                        const Death& d = deaths[size_t(by_triangle[i])];
-                        std::copy(flat.begin() + d.run.head,
-                                  flat.begin() + d.run.head + d.run.count,
-                                  voids.void_tetrahedra.begin() + voids.void_offsets[i]);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, deaths.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const Death& d = deaths[size_t(by_triangle[i])];
+          std::copy(flat.begin() + d.run.head, flat.begin() + d.run.head + d.run.count,
+                    voids.void_tetrahedra.begin() + voids.void_offsets[i]);
+        }
+      });
   return result;
 }
 
