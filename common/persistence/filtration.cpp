@@ -122,21 +122,20 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
                         bool ok = true;
                         for (size_t k = 0; k < K; ++k) {
                           const int32_t u = simplices[i][k];
-                          if (u < 0 || u >= num_vertices) {
-                            ok = false;
-                            break;
-                          }
-                          pot[k] = potential[size_t(u)];
+                          ok = ok && u >= 0 && u < num_vertices;
                         }
                         if (!ok) {
                           bad_vertex = true;
                           value[i] = kInf;
                           continue;
                         }
+                        // Most simplices are in A (at 200k samples five in six): their
+                        // vertices' potentials are not read at all.
                         if (in_alpha[i]) {
                           value[i] = kInf;
                           continue;
                         }
+                        for (size_t k = 0; k < K; ++k) pot[k] = potential[size_t(simplices[i][k])];
                         double v = kInf;
                         for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
                         if (radius) {
