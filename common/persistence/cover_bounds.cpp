@@ -78,30 +78,39 @@ struct HigherBound {
 // whose potential is at most known, and the chain of pieces along the edge that hold the
 // segment from it to the next corner: at every depth, the two corners of that piece's edge
 // must share no ball. corner(l1, l2) is the search's own corner (the same coordinates give
-// the same point, potential and balls, bit for bit: the subdivision's corners are dyadic).
-template <class MakeCorner>
-bool search_cannot_exceed(double known, int max_depth, MakeCorner&& corner) {
+// the same point, potential and balls, bit for bit: the subdivision's corners are dyadic);
+// potential(l1, l2) its potential alone (the same formula), all the bisection needs.
+template <class Potential, class MakeCorner>
+bool search_cannot_exceed(double known, int max_depth, Potential&& potential, MakeCorner&& corner) {
   const int depth = std::clamp(max_depth, 0, 30);
   const int64_t n = int64_t(1) << depth;
   static constexpr double kEnd[3][2] = {{0, 0}, {1, 0}, {0, 1}};
   for (int e = 0; e < 3; ++e) {
     const double* a = kEnd[e];
     const double* b = kEnd[(e + 1) % 3];
-    auto at = [&](int64_t k, bool from_b) {
+    auto coordinates = [&](int64_t k, bool from_b) {
       const double t = double(from_b ? n - k : k) / double(n);
-      return corner(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+      return std::pair<double, double>(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
     };
-    const bool from_b = corner(b[0], b[1]).potential < corner(a[0], a[1]).potential;
-    if (!(at(0, from_b).potential <= known)) continue;
+    auto at = [&](int64_t k, bool from_b) {
+      const auto [l1, l2] = coordinates(k, from_b);
+      return corner(l1, l2);
+    };
+    auto potential_of = [&](int64_t k, bool from_b) {
+      const auto [l1, l2] = coordinates(k, from_b);
+      return potential(l1, l2);
+    };
+    const bool from_b = potential(b[0], b[1]) < potential(a[0], a[1]);
+    if (!(potential_of(0, from_b) <= known)) continue;
     // The last k (0 <= k < n) with a potential at most known, by bisection (any such k will
     // do: the argument needs only that one).
     int64_t lo = 0, hi = n;  // at(lo) <= known; at(hi) > known or hi == n
-    if (at(n, from_b).potential <= known) {
+    if (potential_of(n, from_b) <= known) {
       lo = n - 1;
     } else {
       while (hi - lo > 1) {
         const int64_t mid = (lo + hi) / 2;
-        (at(mid, from_b).potential <= known ? lo : hi) = mid;
+        (potential_of(mid, from_b) <= known ? lo : hi) = mid;
       }
     }
     bool clean = true;
@@ -148,15 +157,16 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
     for (int c = 0; c < 3; ++c) p[size_t(c)] = v[0][size_t(c)] + l1 * e1[c] + l2 * e2[c];
     return p;
   };
+  auto potential_at = [&](double l1, double l2) { return pot[0] + l1 * dp1 + l2 * dp2; };
   auto corner = [&](double l1, double l2) {
-    Corner q{l1, l2, pot[0] + l1 * dp1 + l2 * dp2, 0, -1};
+    Corner q{l1, l2, potential_at(l1, l2), 0, -1};
     const std::array<double, 3> p = point_at(l1, l2);
     for (int k = 0; k < balls.count; ++k)
       if (inner.holds(balls, k, p.data())) q.balls |= uint64_t(1) << k;
     return q;
   };
   if (!argmin && !certifier && known > -std::numeric_limits<double>::infinity() &&
-      search_cannot_exceed(known, budget.max_depth, corner))
+      search_cannot_exceed(known, budget.max_depth, potential_at, corner))
     return lowest - margin;
   thread_local std::vector<Corner> pool;
   thread_local std::vector<Piece> heap;
@@ -213,7 +223,8 @@ double covered_triangle_bound(const std::array<double, 3>* v, const double* pot,
         if (pick >= 0) {
           l1 = pool[size_t(f.c[pick])].l1, l2 = pool[size_t(f.c[pick])].l2;
         } else {
-          for (int k = 0; k < 3; ++k) l1 += pool[size_t(f.c[k])].l1 / 3, l2 += pool[size_t(f.c[k])].l2 / 3;
+          for (int k = 0; k < 3; ++k)
+            l1 += pool[size_t(f.c[k])].l1 / 3, l2 += pool[size_t(f.c[k])].l2 / 3;
         }
         argmin->lifted = point_at(l1, l2);
         argmin->found = true;
@@ -288,7 +299,8 @@ double covered_edge_bound(const std::array<double, 3>* v, const double* pot,
     if (ok) covered[n++] = {s1, s2};
   }
   for (int i = 1; i < n; ++i)  // insertion sort: a handful of intervals
-    for (int j = i; j > 0 && covered[j] < covered[j - 1]; --j) std::swap(covered[j], covered[j - 1]);
+    for (int j = i; j > 0 && covered[j] < covered[j - 1]; --j)
+      std::swap(covered[j], covered[j - 1]);
   // The covered run from s = 0: every free point of the edge has s >= reach, and P rises
   // with s.
   double reach = 0;

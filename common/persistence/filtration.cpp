@@ -181,24 +181,25 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
   const double gn = std::hypot(g[0], g[1]);
   const size_t ne = complex.num_edges();
   const EdgeTriangles on_edge = edge_triangles(complex);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, ne, 2048), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t e = r.begin(); e != r.end(); ++e) {
-      double& value = f.value[1][e];
-      if (value == kInf) continue;
-      const auto& ev = complex.edges[e];
-      const auto& es = complex.edge_shift[e];
-      const double pot[2] = {potential[size_t(ev[0])], potential[size_t(ev[1])]};
-      // Above its vertices' values the bound is lowered back to them (a fully covered edge,
-      // kFullyCovered, can rise above its higher vertex's potential).
-      const double stop_at = std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
-      if (!(value < stop_at)) continue;
-      const std::array<double, 3> lifted[2] = {shifted_vertex_position(complex, ev[0], es[0]),
-                                               shifted_vertex_position(complex, ev[1], es[1])};
-      CoverBalls balls;
-      edge_cover_balls(complex, radius, on_edge, e, balls);
-      value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, ne, 2048), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t e = r.begin(); e != r.end(); ++e) {
+          double& value = f.value[1][e];
+          if (value == kInf) continue;
+          const auto& ev = complex.edges[e];
+          const auto& es = complex.edge_shift[e];
+          const double pot[2] = {potential[size_t(ev[0])], potential[size_t(ev[1])]};
+          // Above its vertices' values the bound is lowered back to them (a fully covered edge,
+          // kFullyCovered, can rise above its higher vertex's potential).
+          const double stop_at = std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
+          if (!(value < stop_at)) continue;
+          const std::array<double, 3> lifted[2] = {shifted_vertex_position(complex, ev[0], es[0]),
+                                                   shifted_vertex_position(complex, ev[1], es[1])};
+          CoverBalls balls;
+          edge_cover_balls(complex, radius, on_edge, e, balls);
+          value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
+        }
+      });
 }
 
 // kCovered, triangles: each triangle's value raised to covered_triangle_bound with the balls
@@ -238,7 +239,8 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
                                                          nullptr, nullptr, value));
         }
       });
-  if (bad) throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");
+  if (bad)
+    throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");
 }
 
 // value[i] = min(value[i], value of its faces), faces given by index into face_value.
@@ -405,7 +407,8 @@ std::vector<int32_t> triangles_around_edge(const Complex& complex, int32_t e, in
       int32_t next = -1;
       for (const int32_t u : complex.tetrahedron_triangles[size_t(cell)])
         if (u != t && u >= 0 && size_t(u) < nt && on_e(u)) next = u;
-      if (next < 0) throw std::invalid_argument("triangles_around_edge: a tetrahedron without the edge");
+      if (next < 0)
+        throw std::invalid_argument("triangles_around_edge: a tetrahedron without the edge");
       if (next == t0) {
         closed = true;
         break;
@@ -564,7 +567,8 @@ std::vector<double> cover_radii(const Complex& complex) {
   for (size_t v = 0; v < nv; ++v) {
     const double r = complex.vertex_radius[v];
     if (!(r >= 0) || !std::isfinite(r))
-      throw std::invalid_argument("make_filtration: bad ball radius at vertex " + std::to_string(v));
+      throw std::invalid_argument("make_filtration: bad ball radius at vertex " +
+                                  std::to_string(v));
     radius[v] = complex.vertex_sample[v] < 0 ? 0.0 : r;
   }
   return radius;
@@ -626,7 +630,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
                  complex.tetrahedron_in_alpha, potential, rad, g, f.value[3]);
   if (covered && walls) {
     // Wholly in the collision space: no free pose, so +inf (then lowered to the faces).
-    auto mark = [](const std::vector<uint8_t>& whole, std::vector<double>& value, const char* what) {
+    auto mark = [](const std::vector<uint8_t>& whole, std::vector<double>& value,
+                   const char* what) {
       if (whole.empty()) return;
       if (whole.size() != value.size())
         throw std::invalid_argument(std::string("make_filtration: walls.") + what +
