@@ -12,7 +12,7 @@ Two runs go side by side (one thread each), so the times are comparable within o
 Extra ebcs-synthesize options for the default column: --default-args "--refine 2".
 
 Usage: scripts/bench_refine_seeds.py [--samples 12500 25000 50000] [--seeds 1-6]
-       [--rows REGEX] [--jobs 2] [--default-args ARGS]
+       [--rows REGEX] [--jobs 2] [--default-args ARGS] [--per-seed]
 Environment: EBCS_BIN (default build/release/bin).
 """
 import argparse
@@ -73,6 +73,7 @@ def main():
     ap.add_argument("--rows", default=".")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--default-args", default="")
+    ap.add_argument("--per-seed", action="store_true", help="also print every seed's ratios")
     a = ap.parse_args()
     binary = os.path.join(os.environ.get("EBCS_BIN", os.path.join(ROOT, "build/release/bin")),
                           "ebcs-synthesize")
@@ -101,6 +102,9 @@ def main():
                     print(f"{name:<34} {n:>7} {rounds:>6} | {min(d):>13.3f} {min(u):>13.3f} |"
                           f" {sum(d) / len(d):>12.3f} {sum(u) / len(u):>12.3f} | {td / tu:>5.2f}{flag}",
                           flush=True)
+                    if a.per_seed:
+                        print(f"{'':<34} {'':>7} {'':>6} |  default: " + " ".join(f"{v:.3f}" for v in d)
+                              + "  uniform: " + " ".join(f"{v:.3f}" for v in u), flush=True)
                     gap = min(d) - min(u)
                     worst_gap = gap if worst_gap is None else min(worst_gap, gap)
     finally:

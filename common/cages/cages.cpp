@@ -129,8 +129,41 @@ constexpr double kDescentMinStep = 1e-6;
 constexpr double kDescentClearance = 4e-5;
 constexpr double kDescentMinBall = 1e-8;
 
+// The basin search after the descent (lowest_reachable, common/verify/descent.h): its lattice
+// spacing as a fraction of the same side, and the nodes it expands per cage. A pocket of the
+// free space beside a lower one keeps the descent out of the lower floor (obj3 in the jaw at
+// 12,500 samples: the 359-degree pocket of the best cage, 5.67 against 5.42 for the floor at
+// 8 degrees, joined by a passage that a lattice of 0.005 of the side misses and one of 0.001
+// finds within 2,000 nodes; 0.871 -> 0.908 of the reference; obj4 in the Barrett needs 5,000).
+constexpr double kBasinStep = 0.001;
+constexpr int kBasinNodes = 5000;
+// Cages searched at most (the best after the descent, by energy): obj3's pocket was the
+// second's.
+constexpr int kBasinCages = 3;
+// The search stays below this share of the way from the descent's end up to the escape
+// level: strictly below the level, where every pose of its path must be.
+constexpr double kBasinCeiling = 0.999;
+
+// Each listed cage's bound on what a lower pose could give: its escape level less the lowest
+// vertex potential of its void's tetrahedra outside A (every free pose of the void lies in
+// one of them, above that vertex).
+double energy_bound(const Complex& c, const PersistenceResult& pr, size_t i, const Cage& cg,
+                    const std::array<double, 2>& g) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int64_t j = pr.voids.void_offsets[i]; j < pr.voids.void_offsets[i + 1]; ++j) {
+    const int32_t t = pr.voids.void_tetrahedra[size_t(j)];
+    if (c.tetrahedron_in_alpha[size_t(t)]) continue;
+    for (int v = 0; v < 4; ++v) {
+      const auto x = lifted_vertex(c, t, v);
+      lowest = std::min(lowest, g[0] * x[0] + g[1] * x[1]);
+    }
+  }
+  return cg.escape_level - lowest;
+}
+
 void descend_cages(const Complex& c, const CollisionChecker& checker,
                    const std::array<double, 2>& g, double angle_deg, const CageOptions& o,
+                   const PersistenceResult& pr, const std::vector<size_t>& live,
                    const std::vector<PersistencePair>& pairs, std::vector<Cage>& cages) {
   if (cages.empty()) return;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
@@ -149,11 +182,54 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
   d.min_clearance = kDescentClearance * side;
   const double a = angle_deg * M_PI / 180.0;
   const Vec2 push{std::cos(a), std::sin(a)};
+  auto potential_of = [&](const Pose& q) { return g[0] * q.x + g[1] * q.y; };
+  // First every cage's descent; then the basin search for the cages that could still rank
+  // first (their bound above the best energy the descents reached), from where their descent
+  // ended, and a descent again from the lowest pose it found.
+  std::vector<std::vector<Pose>> paths(cages.size());
   tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
-    Cage& cg = cages[k];
+    const Cage& cg = cages[k];
     if (!std::isfinite(cg.escape_level)) return;  // a complete cage: nothing to gain
     const MotionChecker motion(checker, c.theta_scale, mo);
-    const std::vector<Pose> path = certified_descent(motion, cg.pose, g, d);
+    paths[k] = certified_descent(motion, cg.pose, g, d);
+  });
+  double best = -std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, size_t>> reached;  // (-energy after the descent, cage)
+  for (size_t k = 0; k < cages.size(); ++k)
+    if (!paths[k].empty()) {
+      const double e = cages[k].escape_level - potential_of(paths[k].back());
+      if (!o.push_reachability || cages[k].reachable) best = std::max(best, e);
+      reached.push_back({-e, k});
+    }
+  // The first kBasinCages of them by that energy, and of those the ones whose bound is above
+  // the best.
+  std::sort(reached.begin(), reached.end());
+  std::vector<uint8_t> search(cages.size(), 0);
+  for (size_t r = 0; r < std::min(reached.size(), size_t(kBasinCages)); ++r) {
+    const size_t k = reached[r].second;
+    search[k] = energy_bound(c, pr, live[size_t(cages[k].pair)], cages[k], g) > best;
+  }
+  if (o.basin_search)
+    tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
+      const Cage& cg = cages[k];
+      std::vector<Pose>& path = paths[k];
+      if (!search[k]) return;
+      const MotionChecker motion(checker, c.theta_scale, mo);
+      BasinOptions b;
+      b.step = kBasinStep * side;
+      b.max_nodes = kBasinNodes;
+      b.min_clearance = d.min_clearance;
+      const double pe = potential_of(path.back());
+      b.ceiling = pe + kBasinCeiling * (cg.escape_level - pe);
+      const std::vector<Pose> up = lowest_reachable(motion, path.back(), g, b);
+      if (up.size() < 2) return;
+      path.insert(path.end(), up.begin() + 1, up.end());
+      const std::vector<Pose> down = certified_descent(motion, path.back(), g, d);
+      path.insert(path.end(), down.begin() + 1, down.end());
+    });
+  tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
+    Cage& cg = cages[k];
+    const std::vector<Pose>& path = paths[k];
     if (path.size() < 2) return;
     size_t pick = path.size() - 1;
     if (o.push_reachability && cg.reachable) {
@@ -170,7 +246,7 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
       if (pick == 0) return;
     }
     const Pose q = path[pick];
-    const double potential = g[0] * q.x + g[1] * q.y;
+    const double potential = potential_of(q);
     if (!(potential < cg.potential)) return;
     cg.paper_energy = pairs[size_t(cg.pair)].birth - potential;  // as extract_cages has it
     cg.pose = q;
@@ -471,7 +547,7 @@ DirectionCages extract_cages(const Complex& c, const Filtration& f, const Persis
   // group: kSameEscape. Values are never changed, only rows left out of the ranking.
   out.cages = one_per_escape(c, ranked, &out.status);
   for (Cage& cg : out.cages) cg.void_volume = void_volume(c, pr, live[size_t(cg.pair)]);
-  if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, out.pairs, out.cages);
+  if (o.descend) descend_cages(c, checker, g, f.angle_deg, o, pr, live, out.pairs, out.cages);
   return out;
 }
 

@@ -122,6 +122,10 @@ struct CageOptions {
   // Move each listed cage's pose down along a certified free path (common/verify/descent.h)
   // before the final ranking: a lower pose in the same component, a larger lower bound.
   bool descend = true;
+  // ... and, for the cages that could still rank first, search the lowest pose reachable below
+  // the escape level over a saddle (lowest_reachable, common/verify/descent.h): the floor of a
+  // basin beside the descent's pocket.
+  bool basin_search = true;
   // The tests of the tetrahedra's centroid poses, shared by the calls on one complex
   // (common/cages/centroid_tests.h; its checker answers them); null: each call tests its own.
   // The same answers either way.

@@ -27,4 +27,24 @@ std::vector<Pose> certified_descent(const MotionChecker& motion, const Pose& q,
                                     const std::array<double, 2>& gradient,
                                     const DescentOptions& options);
 
+// The lowest pose reachable from q by checked motions that all stay below `ceiling`: a
+// best-first search (lowest potential first) over a lattice of spacing `step` in the lifted
+// space around q, for the floor of a basin that certified_descent cannot reach without
+// climbing (a pocket of the free space beside a lower one, joined over a saddle). Why it keeps
+// an escape energy a lower bound (docs/soundness.md, "Cage poses"): every pose of the path is
+// free and below the escape level L >= ceiling, so the path's end lies in q's component of
+// the free poses below L, which never reaches the outside; its end needs L - P to escape.
+struct BasinOptions {
+  double step = 0;           // lattice spacing (lifted length, > 0)
+  double ceiling = 0;        // every pose of the path lies below it (at most the escape level)
+  int max_nodes = 2000;      // lattice nodes expanded
+  double min_clearance = 0;  // free radius every pose of the path keeps (as DescentOptions)
+};
+
+// The poses of the path, q first, ending at the lowest node reached (only q when none is
+// lower). Deterministic.
+std::vector<Pose> lowest_reachable(const MotionChecker& motion, const Pose& q,
+                                   const std::array<double, 2>& gradient,
+                                   const BasinOptions& options);
+
 }  // namespace ebcs

@@ -454,6 +454,30 @@ TEST(Synthesize, DefaultRefinementDoesNotLoseTheBestCageOfObj2InTheBarrettHand) 
   EXPECT_GE(bd, bu - 0.02 * reference);
 }
 
+// Issue 31's worst row at 12,500 samples: obj3 in the jaw, seed 2. The best cage's void holds
+// two pockets of the free space, at 359 degrees (its floor at y 5.67) and at 8 degrees (5.42),
+// joined by a narrow passage well below the escape level; the certified descent only goes
+// down and stayed in the first (4.149, the second cage; the best was another at 0.871 of the
+// reference). The basin search (lowest_reachable, common/verify/descent.h) crosses the passage:
+// 4.40, 0.909 of the reference. Without it (CageOptions::basin_search) this fails.
+TEST(Synthesize, BasinSearchFindsTheLowerPocketOfObj3) {
+  const double reference = 4.84;  // data/reference-energies.csv
+  test::TempDir dir;
+  auto r = synthesize("-p " + test::data_path("parts/obj3.wkt") + " -g " + jaw() +
+                      " -n 12500 --seed 2 --threads 2 --min-energy 0 -o " + dir.file("o"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = nlohmann::json::parse(test::read_file(dir.file("o") + "/summary.json"));
+  const auto& best = s.at("best");
+  ASSERT_FALSE(best.is_null());
+  std::printf("[obj3 jaw 12500 seed 2] %.4f of the reference at theta %.1f\n",
+              best.at("escape_energy").get<double>() / reference,
+              best.at("theta_deg").get<double>());
+  EXPECT_GE(best.at("escape_energy").get<double>(), 0.9 * reference);
+  // The pocket at 8 degrees (theta within 30 degrees of 0), not the cage at 254.
+  const double theta = best.at("theta_deg").get<double>();
+  EXPECT_LT(std::min(theta, 360 - theta), 30.0) << theta;
+}
+
 // Escape carving (--carve-cages): recorded in the filtration file and summary.json; another
 // count redoes the filtration (not the samples: refinement rounds target the uncarved
 // passages), the same count reuses everything; 0 turns it off and never gives a higher energy.

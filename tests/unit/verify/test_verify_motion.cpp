@@ -224,6 +224,67 @@ TEST(VerifyDescent, ReachesTheCupFloorAlongCheckedDescendingSegments) {
   EXPECT_EQ(certified_descent(mc, {0, -2.5, 0}, g, d).size(), 1u);
 }
 
+// Two wells side by side, a ridge between them (P = y): a unit square resting in the shallow
+// well (floor y = -1) cannot descend into the deep one (floor -3) without climbing over the
+// ridge (top 0: the square's centre above 0.5). The descent stays in the shallow well; the
+// basin search crosses the ridge when its ceiling lets it, along checked segments below the
+// ceiling, and not when the ceiling is under the ridge.
+TEST(VerifyDescent, BasinSearchCrossesARidgeOnlyBelowItsCeiling) {
+  auto box = [](double x0, double y0, double x1, double y1) {
+    return Polygon{Ring{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+  };
+  const PartFrame part = make_part_frame(Shape{{box(-0.5, -0.5, 0.5, 0.5)}}, std::nullopt);
+  const PreparedShape gripper = prepare_shape(Shape{{box(-6, -4, -5, 4), box(5, -4, 6, 4),
+                                                     box(-5, -2, -0.5, -1), box(-0.5, -4, 0.5, 0),
+                                                     box(0.5, -4, 5, -3)}});
+  const CollisionChecker checker(part.shape.pieces, gripper.pieces);
+  MotionOptions mo;
+  mo.min_step = 1e-7;
+  const MotionChecker mc(checker, 1.0, mo);
+  DescentOptions d;
+  d.first_step = 0.1;
+  d.min_step = 1e-5;
+  d.min_clearance = 4e-4;
+  const std::array<double, 2> g{0, 1};
+  const Pose start{-3, 0.5, 0.1};
+  ASSERT_FALSE(checker.in_collision(start));
+  const std::vector<Pose> down = certified_descent(mc, start, g, d);
+  ASSERT_GE(down.size(), 2u);
+  EXPECT_GT(down.back().y, -0.55);  // still in the shallow well
+  EXPECT_LT(down.back().y, -0.45);
+  BasinOptions b;
+  b.step = 0.2;
+  b.max_nodes = 20000;
+  b.min_clearance = d.min_clearance;
+  b.ceiling = 2.0;
+  const std::vector<Pose> path = lowest_reachable(mc, down.back(), g, b);
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front().y, down.back().y);
+  EXPECT_LT(path.back().y, -2.0);  // in the deep well
+  EXPECT_GT(path.back().y, -2.5 - 1e-9);
+  EXPECT_GT(path.back().x, 0.5);
+  for (size_t i = 1; i < path.size(); ++i) {
+    EXPECT_LT(path[i].y, b.ceiling) << i;
+    EXPECT_TRUE(mc.segment_free(path[i - 1], path[i])) << i;
+    EXPECT_FALSE(checker.in_collision(path[i])) << i;
+    EXPECT_GE(mc.free_radius(path[i], 1.0), b.min_clearance) << i;
+  }
+  EXPECT_TRUE(mc.path_free(path));
+  // Deterministic.
+  const std::vector<Pose> again = lowest_reachable(mc, down.back(), g, b);
+  ASSERT_EQ(again.size(), path.size());
+  EXPECT_EQ(again.back().x, path.back().x);
+  EXPECT_EQ(again.back().y, path.back().y);
+  // A ceiling under the ridge: nothing lower than the shallow well's floor.
+  b.ceiling = 0.3;
+  const std::vector<Pose> kept = lowest_reachable(mc, down.back(), g, b);
+  for (const Pose& q : kept) {
+    EXPECT_LT(q.y, 0.3);
+    EXPECT_LT(q.x, -0.5);
+  }
+  EXPECT_GT(kept.back().y, -0.55);
+}
+
 }  // namespace
 }  // namespace ebcs
 
