@@ -137,6 +137,11 @@ constexpr double kDescentMinBall = 1e-8;
 // finds within 2,000 nodes; 0.871 -> 0.908 of the reference; obj4 in the Barrett needs 5,000).
 constexpr double kBasinStep = 0.001;
 constexpr int kBasinNodes = 5000;
+// ... and at most this much work of the free radii (vertex pairs measured,
+// SeparationQuery::work): the reference parts spend 1.6-4.4 million on 5,000 nodes, obj1 cut
+// into 8,000 vertices 35 million, so on a part of many vertices the work bounds the search
+// (issue 29: stage time within 3x from 100 to 8,000 vertices).
+constexpr int64_t kBasinWork = 5000000;
 // Cages searched at most (the best after the descent, by energy): obj3's pocket was the
 // second's.
 constexpr int kBasinCages = 3;
@@ -218,6 +223,7 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
       BasinOptions b;
       b.step = kBasinStep * side;
       b.max_nodes = kBasinNodes;
+      b.max_work = kBasinWork;
       b.min_clearance = d.min_clearance;
       const double pe = potential_of(path.back());
       b.ceiling = pe + kBasinCeiling * (cg.escape_level - pe);

@@ -104,6 +104,12 @@ class CollisionChecker {
   const std::vector<ConvexPiece>& depth_part_pieces() const { return part_inner_; }
   const std::vector<ConvexPiece>& depth_gripper_pieces() const { return gripper_inner_; }
   const PairDepthBackend& backend() const { return *backend_; }
+  // The circumscribed rings of the pieces with more than kMaxDepthVertices vertices (same
+  // index as part_pieces() / gripper_pieces(); no vertices for the others, or where none could
+  // be made): each contains its piece with a margin far above a placement's rounding, so a
+  // distance to a ring is never above the distance to its piece.
+  const std::vector<ConvexPiece>& part_rings() const { return part_outer_; }
+  const std::vector<ConvexPiece>& gripper_rings() const { return gripper_outer_; }
 
  private:
   // Bounding disc of one part piece in the part frame (for quick rejection).

@@ -95,7 +95,9 @@ std::vector<Pose> lowest_reachable(const MotionChecker& motion, const Pose& q,
   open.push({potential(q), 0});
   int best = 0, expanded = 0;
   constexpr int kReach = 1 << 20;  // lattice steps from q a key can tell apart
-  while (!open.empty() && expanded < o.max_nodes) {
+  const int64_t work0 = motion.query().work();
+  while (!open.empty() && expanded < o.max_nodes &&
+         !(o.max_work > 0 && motion.query().work() - work0 > o.max_work)) {
     const int n = open.top().second;
     open.pop();
     ++expanded;

@@ -38,6 +38,9 @@ struct BasinOptions {
   double step = 0;           // lattice spacing (lifted length, > 0)
   double ceiling = 0;        // every pose of the path lies below it (at most the escape level)
   int max_nodes = 2000;      // lattice nodes expanded
+  // ... and the free radii's work (SeparationQuery::work, vertex pairs measured) the search
+  // may spend, 0 for no limit: what bounds its cost on a part of many vertices.
+  int64_t max_work = 0;
   double min_clearance = 0;  // free radius every pose of the path keeps (as DescentOptions)
 };
 

@@ -63,9 +63,12 @@ SeparationQuery::SeparationQuery(const CollisionChecker& checker, double theta_s
   const double inv_s2 = 1.0 / (s_ * s_);
   rho_factor_ = std::sqrt(1.0 + rho_ * rho_ * inv_s2);
   inv_rho_factor_ = 1.0 / rho_factor_;
-  for (const ConvexPiece& p : checker.part_pieces()) {
+  const std::vector<ConvexPiece>& part_rings = checker.part_rings();
+  for (size_t k = 0; k < checker.part_pieces().size(); ++k) {
+    const ConvexPiece& p = checker.part_pieces()[k];
     PartPiece pp;
     pp.vertices = p.vertices;
+    if (k < part_rings.size()) pp.ring = part_rings[k].vertices;
     const BBox b = bounding_box(p.vertices);
     pp.c = {0.5 * (b.xmin + b.xmax), 0.5 * (b.ymin + b.ymax)};
     double rho_i = 0;
@@ -84,6 +87,9 @@ SeparationQuery::SeparationQuery(const CollisionChecker& checker, double theta_s
       gripper_extent_ = std::max({gripper_extent_, std::fabs(v.x), std::fabs(v.y)});
   }
   gripper_box_ = union_box(gripper_);
+  gripper_rings_.assign(gripper_.size(), {});
+  for (size_t j = 0; j < gripper_.size() && j < checker.gripper_rings().size(); ++j)
+    gripper_rings_[j] = checker.gripper_rings()[j].vertices;
 }
 
 double SeparationQuery::free_radius(const Pose& q, double cap) const {
@@ -99,22 +105,40 @@ double SeparationQuery::free_radius(const Pose& q, double cap) const {
     return cap;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
   double best = cap;  // in radius units
-  thread_local std::vector<Vec2> placed;
+  thread_local std::vector<Vec2> placed, placed_ring;
   if (placed.capacity() < max_vertices_) placed.reserve(max_vertices_);
+  auto place = [&](const std::vector<Vec2>& from, std::vector<Vec2>& to) {
+    to.resize(from.size());
+    for (size_t k = 0; k < from.size(); ++k) {
+      const Vec2 v = from[k];
+      to[k] = {c * v.x - s * v.y + q.x, s * v.x + c * v.y + q.y};
+    }
+  };
   for (const PartPiece& p : part_) {
     const Vec2 dc{c * p.c.x - s * p.c.y + q.x, s * p.c.x + c * p.c.y + q.y};
     if ((disc_box_distance(dc, p.r, gripper_box_) - margin) * p.inv_k >= best) continue;
-    bool is_placed = false;
-    for (const ConvexPiece& g : gripper_) {
+    bool is_placed = false, ring_placed = false;
+    for (size_t j = 0; j < gripper_.size(); ++j) {
+      const ConvexPiece& g = gripper_[j];
       if ((disc_box_distance(dc, p.r, g.box) - margin) * p.inv_k >= best) continue;
-      if (!is_placed) {
-        placed.resize(p.vertices.size());
-        for (size_t k = 0; k < p.vertices.size(); ++k) {
-          const Vec2 v = p.vertices[k];
-          placed[k] = {c * v.x - s * v.y + q.x, s * v.x + c * v.y + q.y};
+      const std::vector<Vec2>& g_ring = gripper_rings_[j];
+      if (!p.ring.empty() || !g_ring.empty()) {
+        // The rings' distance (a piece without one stands for itself) is at most the
+        // pieces': if it cannot lower the radius, neither can the exact one.
+        const std::vector<Vec2>* a = &placed_ring;
+        if (!p.ring.empty()) {
+          if (!ring_placed) place(p.ring, placed_ring), ring_placed = true;
+        } else {
+          if (!is_placed) place(p.vertices, placed), is_placed = true;
+          a = &placed;
         }
-        is_placed = true;
+        const std::vector<Vec2>& b = g_ring.empty() ? g.vertices : g_ring;
+        work_ += int64_t(a->size() * b.size());
+        const double d_ring = convex_distance(*a, b) - margin;
+        if (d_ring * p.inv_k >= best) continue;
       }
+      if (!is_placed) place(p.vertices, placed), is_placed = true;
+      work_ += int64_t(placed.size() * g.vertices.size());
       const double d = convex_distance(placed, g.vertices) - margin;
       if (!(d > 0)) return 0;
       best = std::min(best, d * p.inv_k);

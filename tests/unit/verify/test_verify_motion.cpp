@@ -115,6 +115,69 @@ TEST(VerifySeparation, FreeBallsHoldOnlyFreePoses) {
   }
 }
 
+// Pieces of more than 64 vertices are first measured on the checker's circumscribed rings
+// (SeparationQuery::free_radius): the radius must be exactly what every pair's exact distance
+// gives (the formula of separation.h, computed here pair by pair), on a part and a gripper
+// each with a 300-gon, and the rings must spare work.
+TEST(VerifySeparation, RingsSkipOnlyPairsThatCannotLowerTheRadius) {
+  auto gon = [](double cx, double cy, double r, int n) {
+    Ring v;
+    for (int k = 0; k < n; ++k)
+      v.push_back({cx + r * std::cos(2 * M_PI * k / n), cy + 0.6 * r * std::sin(2 * M_PI * k / n)});
+    return Polygon{v, {}};
+  };
+  auto box = [](double x0, double y0, double x1, double y1) {
+    return Polygon{Ring{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+  };
+  const PartFrame part = make_part_frame(Shape{{gon(0, 0, 1.5, 300)}}, std::nullopt);
+  const PreparedShape gripper =
+      prepare_shape(Shape{{box(-4, -3, -2.5, 3), box(2.5, -3, 4, 3), gon(0, -3.2, 1.2, 300)}});
+  const CollisionChecker checker(part.shape.pieces, gripper.pieces);
+  ASSERT_FALSE(checker.part_rings()[0].vertices.empty());
+  const double s = 1.7;
+  const SeparationQuery query(checker, s);
+  double extent = 0;
+  for (const ConvexPiece& g : checker.gripper_pieces())
+    for (const Vec2& v : g.vertices) extent = std::max({extent, std::fabs(v.x), std::fabs(v.y)});
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> ux(-3, 3), uy(-2.5, 3), ut(0, 2 * M_PI), uc(0.01, 3);
+  int measured = 0, zero = 0;
+  int64_t ring_work = 0, exact_work = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Pose q{ux(rng), uy(rng), ut(rng)};
+    const double cap = uc(rng);
+    const double margin =
+        SeparationQuery::kRelativeMargin * (std::fabs(q.x) + std::fabs(q.y) + checker.part_radius() + extent);
+    double want = cap;
+    const double c = std::cos(q.theta), sn = std::sin(q.theta);
+    for (const ConvexPiece& p : checker.part_pieces()) {
+      std::vector<Vec2> placed;
+      double rho_i = 0;
+      for (const Vec2& v : p.vertices) {
+        placed.push_back({c * v.x - sn * v.y + q.x, sn * v.x + c * v.y + q.y});
+        rho_i = std::max(rho_i, std::hypot(v.x, v.y));
+      }
+      for (const ConvexPiece& g : checker.gripper_pieces()) {
+        const double d = convex_distance(placed, g.vertices) - margin;
+        exact_work += int64_t(placed.size() * g.vertices.size());
+        const double inv_k = 1.0 / std::sqrt(1.0 + rho_i * rho_i * (1.0 / (s * s)));
+        want = d > 0 ? std::min(want, d * inv_k) : 0;
+        if (want == 0) break;
+      }
+      if (want == 0) break;
+    }
+    const int64_t w0 = query.work();
+    const double got = query.free_radius(q, cap);
+    ring_work += query.work() - w0;
+    ASSERT_EQ(got, want) << q.x << "," << q.y << "," << q.theta << " cap " << cap;
+    ++measured;
+    zero += got == 0;
+  }
+  EXPECT_GT(zero, 100);
+  EXPECT_LT(zero, measured - 100);
+  EXPECT_LT(ring_work, exact_work / 2);
+}
+
 TEST(VerifyMotion, AcceptedSegmentsAreFreeAndSegmentsThroughTheGripperAreRejected) {
   Scene sc = load_scene("cup");
   const double s = sc.part.rho;
