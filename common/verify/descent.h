@@ -31,7 +31,7 @@ std::vector<Pose> certified_descent(const MotionChecker& motion, const Pose& q,
 // best-first search (lowest potential first) over a lattice of spacing `step` in the lifted
 // space around q, for the floor of a basin that certified_descent cannot reach without
 // climbing (a pocket of the free space beside a lower one, joined over a saddle). Why it keeps
-// an escape energy a lower bound (docs/soundness.md, "Cage poses"): every pose of the path is
+// an escape energy a lower bound (docs/soundness.md, "Basin search"): every pose of the path is
 // free and below the escape level L >= ceiling, so the path's end lies in q's component of
 // the free poses below L, which never reaches the outside; its end needs L - P to escape.
 struct BasinOptions {
