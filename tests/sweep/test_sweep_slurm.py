@@ -48,6 +48,33 @@ def read_pid(path, timeout=20):
     return None
 
 
+def wait_term_handler(out, job, timeout=120):
+    """Wait until the run job of Slurm job `job` of the sweep in `out` catches SIGTERM (its
+    guard is installed, so a cancel is recorded as one): bit 15 of SigCgt in /proc/PID/status.
+    Under load the job's Python can still be starting when squeue already says RUNNING."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        for proc in os.listdir("/proc"):
+            if not proc.isdigit():
+                continue
+            try:
+                with open(f"/proc/{proc}/cmdline", "rb") as f:
+                    cmd = f.read().replace(b"\0", b" ")
+                if b"ebcs_sweep.run_job" not in cmd or os.readlink(f"/proc/{proc}/cwd") != out:
+                    continue
+                with open(f"/proc/{proc}/environ", "rb") as f:
+                    if f"SLURM_JOB_ID={job}".encode() not in f.read().split(b"\0"):
+                        continue
+                with open(f"/proc/{proc}/status") as f:
+                    caught = next(int(ln.split()[1], 16) for ln in f if ln.startswith("SigCgt:"))
+            except (OSError, StopIteration):
+                continue
+            if caught & (1 << (signal.SIGTERM - 1)):
+                return True
+        time.sleep(0.2)
+    return False
+
+
 def stop_pid(pid):
     if pid is None:
         return
@@ -274,7 +301,10 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
     def test_fault_a_job_cancelled_mid_run(self):
         config, out, p = self.start_sweep("cancelled", "parallel_jaw_fig5:25")
         job = self.wait_running(p)[0]
-        time.sleep(2)
+        # Mid-run: once its guard catches SIGTERM (a fixed sleep was not enough on a loaded
+        # machine: the job was cancelled before, and left no record to say so).
+        self.assertTrue(wait_term_handler(out, job), f"job {job}'s run job never caught SIGTERM")
+        time.sleep(1)
         sh(["scancel", job], env=self.env)
         self.finish_and_rerun(config, out, p, "cancel")
 
