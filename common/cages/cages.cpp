@@ -149,21 +149,27 @@ constexpr int kBasinCages = 3;
 // level: strictly below the level, where every pose of its path must be.
 constexpr double kBasinCeiling = 0.999;
 
-// Each listed cage's bound on what a lower pose could give: its escape level less the lowest
-// vertex potential of its void's tetrahedra outside A (every free pose of the void lies in
-// one of them, above that vertex).
-double energy_bound(const Complex& c, const PersistenceResult& pr, size_t i, const Cage& cg,
-                    const std::array<double, 2>& g) {
+// What bounds the energy any free pose of void i of pr can get: its tetrahedra outside A (the
+// only ones a free pose lies in) have this lowest vertex potential (a free pose of a
+// tetrahedron lies above it) and this highest finite escape level (-inf: none finite).
+struct VoidReach {
   double lowest = std::numeric_limits<double>::infinity();
-  for (int64_t j = pr.voids.void_offsets[i]; j < pr.voids.void_offsets[i + 1]; ++j) {
-    const int32_t t = pr.voids.void_tetrahedra[size_t(j)];
-    if (c.tetrahedron_in_alpha[size_t(t)]) continue;
+  double level = -std::numeric_limits<double>::infinity();
+};
+VoidReach void_reach(const Complex& c, const VoidStructure& voids, size_t i,
+                     const std::array<double, 2>& g) {
+  VoidReach r;
+  for (int64_t j = voids.void_offsets[i]; j < voids.void_offsets[i + 1]; ++j) {
+    const int32_t t = voids.void_tetrahedra[size_t(j)];
+    if (c.tetrahedron_in_alpha[size_t(t)]) continue;  // never a candidate
+    if (std::isfinite(voids.escape_level[size_t(t)]))
+      r.level = std::max(r.level, voids.escape_level[size_t(t)]);
     for (int v = 0; v < 4; ++v) {
       const auto x = lifted_vertex(c, t, v);
-      lowest = std::min(lowest, g[0] * x[0] + g[1] * x[1]);
+      r.lowest = std::min(r.lowest, g[0] * x[0] + g[1] * x[1]);
     }
   }
-  return cg.escape_level - lowest;
+  return r;
 }
 
 void descend_cages(const Complex& c, const CollisionChecker& checker,
@@ -198,23 +204,24 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
     const MotionChecker motion(checker, c.theta_scale, mo);
     paths[k] = certified_descent(motion, cg.pose, g, d);
   });
-  double best = -std::numeric_limits<double>::infinity();
-  std::vector<std::pair<double, size_t>> reached;  // (-energy after the descent, cage)
-  for (size_t k = 0; k < cages.size(); ++k)
-    if (!paths[k].empty()) {
-      const double e = cages[k].escape_level - potential_of(paths[k].back());
-      if (!o.push_reachability || cages[k].reachable) best = std::max(best, e);
-      reached.push_back({-e, k});
+  if (o.basin_search) {
+    double best = -std::numeric_limits<double>::infinity();
+    std::vector<std::pair<double, size_t>> reached;  // (-energy after the descent, cage)
+    for (size_t k = 0; k < cages.size(); ++k)
+      if (!paths[k].empty()) {
+        const double e = cages[k].escape_level - potential_of(paths[k].back());
+        if (!o.push_reachability || cages[k].reachable) best = std::max(best, e);
+        reached.push_back({-e, k});
+      }
+    // The first kBasinCages of them by that energy, and of those the ones that could still
+    // rank first: their escape level less their void's lowest vertex potential above the best.
+    std::sort(reached.begin(), reached.end());
+    std::vector<uint8_t> search(cages.size(), 0);
+    for (size_t r = 0; r < std::min(reached.size(), size_t(kBasinCages)); ++r) {
+      const Cage& cg = cages[reached[r].second];
+      search[reached[r].second] =
+          cg.escape_level - void_reach(c, pr.voids, live[size_t(cg.pair)], g).lowest > best;
     }
-  // The first kBasinCages of them by that energy, and of those the ones whose bound is above
-  // the best.
-  std::sort(reached.begin(), reached.end());
-  std::vector<uint8_t> search(cages.size(), 0);
-  for (size_t r = 0; r < std::min(reached.size(), size_t(kBasinCages)); ++r) {
-    const size_t k = reached[r].second;
-    search[k] = energy_bound(c, pr, live[size_t(cages[k].pair)], cages[k], g) > best;
-  }
-  if (o.basin_search)
     tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
       const Cage& cg = cages[k];
       std::vector<Pose>& path = paths[k];
@@ -233,6 +240,7 @@ void descend_cages(const Complex& c, const CollisionChecker& checker,
       const std::vector<Pose> down = certified_descent(motion, path.back(), g, d);
       path.insert(path.end(), down.begin() + 1, down.end());
     });
+  }
   tbb::parallel_for(size_t(0), cages.size(), [&](size_t k) {
     Cage& cg = cages[k];
     const std::vector<Pose>& path = paths[k];
@@ -451,20 +459,9 @@ std::vector<Cage> best_cages(const Complex& c, const Filtration& f, const Persis
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> bound(live.size(), -kInf);
   tbb::parallel_for(size_t(0), live.size(), [&](size_t k) {
-    const size_t i = live[k];
-    double level = -kInf, lowest = kInf;
-    for (int64_t j = voids.void_offsets[i]; j < voids.void_offsets[i + 1]; ++j) {
-      const int32_t t = voids.void_tetrahedra[j];
-      if (c.tetrahedron_in_alpha[size_t(t)]) continue;  // never a candidate
-      // Only a pose in a tetrahedron of finite escape level can qualify.
-      if (std::isfinite(voids.escape_level[size_t(t)]))
-        level = std::max(level, voids.escape_level[size_t(t)]);
-      for (int v = 0; v < 4; ++v) {
-        const auto x = lifted_vertex(c, t, v);
-        lowest = std::min(lowest, g[0] * x[0] + g[1] * x[1]);
-      }
-    }
-    if (lowest < kInf) bound[k] = level - lowest;
+    // Only a pose in a tetrahedron of finite escape level can qualify.
+    const VoidReach r = void_reach(c, voids, live[k], g);
+    if (r.lowest < kInf) bound[k] = r.level - r.lowest;
   });
   std::vector<size_t> order(live.size());
   std::iota(order.begin(), order.end(), size_t(0));
