@@ -48,24 +48,34 @@ def read_pid(path, timeout=20):
     return None
 
 
+def run_job_pids(out):
+    """The pids of the sweep's run job processes (ebcs_sweep.run_job) working in `out`."""
+    pids = []
+    for proc in os.listdir("/proc"):
+        if not proc.isdigit():
+            continue
+        try:
+            with open(f"/proc/{proc}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ")
+            if b"ebcs_sweep.run_job" in cmd and os.readlink(f"/proc/{proc}/cwd") == out:
+                pids.append(int(proc))
+        except OSError:
+            continue
+    return pids
+
+
 def wait_term_handler(out, job, timeout=120):
     """Wait until the run job of Slurm job `job` of the sweep in `out` catches SIGTERM (its
     guard is installed, so a cancel is recorded as one): bit 15 of SigCgt in /proc/PID/status.
     Under load the job's Python can still be starting when squeue already says RUNNING."""
     deadline = time.time() + timeout
     while time.time() < deadline:
-        for proc in os.listdir("/proc"):
-            if not proc.isdigit():
-                continue
+        for pid in run_job_pids(out):
             try:
-                with open(f"/proc/{proc}/cmdline", "rb") as f:
-                    cmd = f.read().replace(b"\0", b" ")
-                if b"ebcs_sweep.run_job" not in cmd or os.readlink(f"/proc/{proc}/cwd") != out:
-                    continue
-                with open(f"/proc/{proc}/environ", "rb") as f:
+                with open(f"/proc/{pid}/environ", "rb") as f:
                     if f"SLURM_JOB_ID={job}".encode() not in f.read().split(b"\0"):
                         continue
-                with open(f"/proc/{proc}/status") as f:
+                with open(f"/proc/{pid}/status") as f:
                     caught = next(int(ln.split()[1], 16) for ln in f if ln.startswith("SigCgt:"))
             except (OSError, StopIteration):
                 continue
@@ -321,20 +331,11 @@ PartitionName=test Nodes={node} Default=YES MaxTime=INFINITE State=UP
         self.wait_running(p)
         pid = read_pid(os.path.join(self.dir, "slurmd.pid"))
         os.kill(pid, signal.SIGKILL)
-        for proc in os.listdir("/proc"):
-            if not proc.isdigit():
-                continue
+        for pid in run_job_pids(out):
             try:
-                with open(f"/proc/{proc}/cmdline", "rb") as f:
-                    cmd = f.read().replace(b"\0", b" ")
-                cwd = os.readlink(f"/proc/{proc}/cwd")
-            except OSError:
-                continue
-            if b"ebcs_sweep.run_job" in cmd and cwd == out:
-                try:
-                    os.kill(int(proc), signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         time.sleep(5)
         r = sh(["slurmd", "-f", os.path.join(self.dir, "slurm.conf")], env=self.env)
         self.assertEqual(r.returncode, 0, r.stdout)
