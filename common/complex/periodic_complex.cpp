@@ -12,6 +12,7 @@
 #include "common/complex/periodic_assembly.h"
 #include "common/lift/lift.h"
 #include "common/util/random.h"
+#include "common/util/threads.h"
 #include "common/util/timer.h"
 
 namespace ebcs {
@@ -180,7 +181,9 @@ Complex build_periodic_complex(const std::vector<double>& x, const std::vector<d
   PaddedTriangulationInput in;
   in.period = L;
   in.num_samples = int32_t(n);
-  in.slabs = options.slabs;
+  in.slabs = options.slabs != kAutoSlabs ? options.slabs
+                                         : int(std::min<size_t>(kMaxAutoSlabs, run_threads()));
+  rep.slabs = in.slabs;
   in.position.reserve(n + 4096);
   in.weight.reserve(n + 4096);
   for (size_t r = 0; r < n; ++r) {

@@ -43,14 +43,21 @@
 
 namespace ebcs {
 
+// PeriodicComplexOptions::slabs when not given: min(2, the run's worker threads).
+constexpr int kAutoSlabs = 0;
+constexpr int kMaxAutoSlabs = 2;
+
 struct PeriodicComplexOptions {
   // Of the period. 0.12 suffices in one go for obj1..obj7 in the parallel jaw at 5k-200k
   // samples (0.08 fails for some); a failure costs an extension and a second extraction.
   double initial_padding_fraction = 0.12;
   double frame_margin_fraction = 0.05;  // of the pose box's larger side
   // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
-  // not depend on it.
-  int slabs = 2;
+  // not depend on it. 0: one per worker thread of the run, at most two (kAutoSlabs). Each
+  // slab adds two padding bands of copies: on one thread a second slab only costs (0.1 s of
+  // the stage's 1.74 s at 200k samples, bench_pipeline (a)); beyond two the bands cost more
+  // than the parallelism gives on the machines this runs on (2 cores in CI).
+  int slabs = kAutoSlabs;
   // Tests only: the first this many face matches count as failed, so that the path that
   // triangulates afresh with a wider padding (periodic_complex.cpp) is exercised.
   int failed_face_matches_for_tests = 0;
@@ -59,6 +66,7 @@ struct PeriodicComplexOptions {
 struct PeriodicComplexReport {
   double padding = 0;  // the padding that succeeded
   int padding_attempts = 0;
+  int slabs = 0;  // the slabs the period was cut into (options.slabs, resolved)
   int64_t frame_points = 0;
   int64_t hidden_samples = 0;
   int64_t points_inserted = 0;  // the last attempt's base points plus copies

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -128,6 +129,19 @@ int main(int argc, char** argv) {
     }
     const double rss_after_stage = peak_rss_mb();
     if (sections.find('a') != std::string::npos) {
+      // The same stage on one thread (issue 29: its CPU time at most 2.5x the bare
+      // triangulation, which is sequential), best of three, with its steps.
+      double t_one = 1e300;
+      std::map<std::string, double> one_steps;
+      {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        for (int rep = 0; rep < 3; ++rep) {
+          t0 = Clock::now();
+          ComplexFile c1 = run_triangulate_stage(s, TriangulateStageOptions{});
+          const double t = since(t0);
+          if (t < t_one) t_one = t, one_steps = c1.timings;
+        }
+      }
       std::vector<std::array<double, 3>> pos(s.size());
       std::vector<double> w(s.size());
       for (size_t i = 0; i < s.size(); ++i) {
@@ -157,6 +171,9 @@ int main(int argc, char** argv) {
           t_bare, (long long)cells);
       obj1_bare = t_bare;
       std::printf("    ratio stage / bare    %8.2f x   (target <= 2x)\n", t_stage / t_bare);
+      std::printf("    the stage on one thread %6.2f s   best of 3: %.2f x bare (target <= 2.5x)\n",
+                  t_one, t_one / t_bare);
+      for (const auto& [k, v] : one_steps) std::printf("        %-22s %8.3f s\n", k.c_str(), v);
       std::printf(
           "    peak RSS              %8.0f MB  after sampling %.0f MB, after the stage %.0f MB "
           "(target <= 1024 MB)\n",

@@ -159,15 +159,19 @@ TEST(PeriodicComplex, InvariantUnderPermutationShiftAndThreads) {
   for (double& t : shifted.theta) t += kTwoPi;  // one whole turn
   expect_same(base, build(shifted), true);
 
+  // The slabs follow the threads (kAutoSlabs): one slab on one thread, two on two.
   Complex one, two;
+  PeriodicComplexReport rep_one, rep_two;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = build(p);
+    one = build(p, kScale, &rep_one);
   }
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = build(p);
+    two = build(p, kScale, &rep_two);
   }
+  EXPECT_EQ(rep_one.slabs, 1);
+  EXPECT_EQ(rep_two.slabs, 2);
   expect_same(one, two, true);
   expect_same(base, one, true);
 }
