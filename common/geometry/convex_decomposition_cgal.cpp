@@ -94,15 +94,41 @@ std::vector<K::Point_2> without_straight_vertices(const Ring& r) {
   return cgal::without_straight_vertices(pts);
 }
 
+// Polygons of at most this many vertices (every ring's, straight ones left out) are
+// triangulated as before, ring by ring along the outline; larger ones at once (see below).
+// Every bundled part, gripper and scene has at most 97 a ring.
+constexpr std::size_t kPolylineInsertionMax = 256;
+
 void decompose_polygon(const Polygon& poly, std::vector<ConvexPiece>& result) {
   CDT cdt;
-  auto insert_ring = [&](const Ring& r) {
-    const std::vector<K::Point_2> pts = without_straight_vertices(r);
-    cdt.insert_constraint(pts.begin(), pts.end(), /*close=*/true);
-  };
+  std::vector<std::vector<K::Point_2>> rings;
+  rings.push_back(without_straight_vertices(poly.outer));
+  for (const Ring& h : poly.holes) rings.push_back(without_straight_vertices(h));
+  std::size_t vertices = 0;
+  for (const auto& r : rings) vertices += r.size();
   try {
-    insert_ring(poly.outer);
-    for (const Ring& h : poly.holes) insert_ring(h);
+    if (vertices <= kPolylineInsertionMax) {
+      // Each ring as a closed polyline, point after point along the outline, as every
+      // decomposition before: the pieces' order follows the triangulation's faces, which
+      // follow how it was built, and the checker's results follow that order bit for bit.
+      for (const auto& r : rings) cdt.insert_constraint(r.begin(), r.end(), /*close=*/true);
+    } else {
+      // All points at once (CGAL sorts them along a space-filling curve), then the segments
+      // between their vertices. Point after point along a long outline flipped much of the
+      // triangulation again at every new segment: for a part of 8,000 vertices on shallow
+      // arcs (scripts/bench_part_size.py) reading the part took 60 ms, and 23 ms this way.
+      // The pieces are the same wherever no four points are cocircular (the constrained
+      // Delaunay triangulation is unique then); their order, and so the samples, can differ
+      // from the polyline's.
+      std::vector<K::Point_2> points;
+      std::vector<std::pair<std::size_t, std::size_t>> segments;
+      for (const auto& r : rings) {
+        const std::size_t base = points.size(), n = r.size();
+        points.insert(points.end(), r.begin(), r.end());
+        for (std::size_t i = 0; i < n; ++i) segments.emplace_back(base + i, base + (i + 1) % n);
+      }
+      cdt.insert_constraints(points.begin(), points.end(), segments.begin(), segments.end());
+    }
   } catch (const CDT::Intersection_of_constraints_exception&) {
     throw InputError(
         "convex decomposition: the polygon's boundaries intersect (the shape was "

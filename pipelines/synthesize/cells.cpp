@@ -130,15 +130,16 @@ void compute_directions(const SynthesizeOptions& base, const ComplexFile& comple
                         const std::string& complex_hash, std::shared_future<void> complex_write,
                         std::vector<Direction>& dirs) {
   const std::string& dir = base.out_dir;
-  auto checker = make_checker(complex.geometry);
+  const SceneCheckers checkers(complex);
   ProgressBar bar("directions", int64_t(dirs.size()), base.quiet || dirs.size() < 2);
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
-  SharedWalls walls(complex);
+  SharedWalls walls(complex, &checkers.carving());
   tbb::parallel_for(size_t(0), dirs.size(), [&](size_t k) {
     Direction& d = dirs[k];
     Timer tf;
-    FiltrationFile ff = direction_filtration(complex, base, d.angle_deg, walls.get());
+    FiltrationFile ff =
+        direction_filtration(complex, base, d.angle_deg, walls.get(), nullptr, &checkers.carving());
     d.filtration_hash =
         filtration_content_sha256(complex_hash, {d.angle_deg}, base.force_bound, base.carve_cages);
     complex_write.get();  // rethrows its error
@@ -149,7 +150,7 @@ void compute_directions(const SynthesizeOptions& base, const ComplexFile& comple
       if (!d.mode[m]) continue;
       SynthesizeOptions mo = base;
       mo.mode = ForceMode(m);
-      CagesFile cf = direction_cages(complex, ff.directions[0], *checker,
+      CagesFile cf = direction_cages(complex, ff.directions[0], checkers.cages(),
                                      persistence_options(mo), d.filtration_hash);
       d.cages_hash[m] = cages_content_sha256(cf);
       write_cages(dir + "/" + d.cages_file[m], cf);

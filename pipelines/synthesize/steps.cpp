@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/collision/scene_checker.h"
 #include "common/geometry/shape_io.h"
 #include "common/util/errors.h"
 #include "common/util/sha256.h"
@@ -80,17 +81,24 @@ std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const 
          " samples asked for (the attempt limit was reached)";
 }
 
+SceneCheckers::SceneCheckers(const ComplexFile& complex) : cages_(make_checker(complex.geometry)) {
+  const std::string backend = complex_depth_backend(complex);
+  if (backend != kDefaultDepthBackend) carving_ = make_scene_checker(complex.geometry, backend);
+}
+
 const WholeInCollision* SharedWalls::get() {
-  std::call_once(once_, [&] { walls_ = complex_walls(complex_); });
+  std::call_once(once_, [&] { walls_ = complex_walls(complex_, checker_); });
   return &walls_;
 }
 
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
                                     double angle_deg, const WholeInCollision* walls,
-                                    const CentroidTests* centroids) {
+                                    const CentroidTests* centroids,
+                                    const CollisionChecker* checker) {
   FiltrationStageOptions fo;
   fo.walls = walls;
   fo.centroid_tests = centroids;
+  fo.checker = checker;
   fo.angles_deg = {angle_deg};
   fo.force = o.force_bound;
   fo.carve_cages = o.carve_cages;

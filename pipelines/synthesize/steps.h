@@ -3,6 +3,7 @@
 // options it hands to the stage functions. One owner, so that a cell computes exactly what a
 // run of its options computes.
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -42,21 +43,42 @@ void record_input_files(const SynthesizeOptions& o, SampleSet& samples);
 // The warning of a run that kept fewer samples than asked for, if it did.
 std::optional<std::string> kept_fewer_warning(const SynthesizeOptions& o, const SampleSet& samples);
 
+// The collision checkers a complex's directions share, each prepared once (preparing a part
+// decomposes it: 23 ms for one of 8,000 vertices, and each direction made its own for
+// carving): cages() with the default depth backend (make_checker: the cages' collision
+// tests, corridors and descents), carving() with the complex's own (the walls' and carving's
+// certified balls, by the rule of its samples' radii). The same object when the two backends
+// are the same (the default).
+class SceneCheckers {
+ public:
+  explicit SceneCheckers(const ComplexFile& complex);
+  const CollisionChecker& cages() const { return *cages_; }
+  const CollisionChecker& carving() const { return carving_ ? *carving_ : *cages_; }
+
+ private:
+  std::unique_ptr<CollisionChecker> cages_, carving_;
+};
+
 // One direction's filtration, as a run with options `o` computes it; `walls`: the complex's
-// certified walls (complex_walls), computed once for all directions (null: computed here).
+// certified walls (complex_walls), computed once for all directions (null: computed here);
+// `checker`: SceneCheckers::carving() (null: made here).
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
                                     double angle_deg, const WholeInCollision* walls = nullptr,
-                                    const CentroidTests* centroids = nullptr);
+                                    const CentroidTests* centroids = nullptr,
+                                    const CollisionChecker* checker = nullptr);
 
 // The complex's certified walls, computed on the first call only (thread-safe): the
-// directions that need a filtration share them.
+// directions that need a filtration share them. `checker`: SceneCheckers::carving() (null:
+// made on that call).
 class SharedWalls {
  public:
-  explicit SharedWalls(const ComplexFile& complex) : complex_(complex) {}
+  explicit SharedWalls(const ComplexFile& complex, const CollisionChecker* checker = nullptr)
+      : complex_(complex), checker_(checker) {}
   const WholeInCollision* get();
 
  private:
   const ComplexFile& complex_;
+  const CollisionChecker* checker_;
   std::once_flag once_;
   WholeInCollision walls_;
 };

@@ -177,7 +177,8 @@ struct DirectionWork {
   const std::shared_future<void>& complex_written;
   const PersistenceStageOptions& po;
   const std::string& complex_hash;
-  const CollisionChecker& checker;
+  const CollisionChecker& checker;  // the cages' (SceneCheckers::cages)
+  const CollisionChecker& carving;  // the walls' and carving's (SceneCheckers::carving)
   SharedWalls& walls;
   // The centroid tests every direction's carving and cages share (null when every direction
   // is reused).
@@ -224,7 +225,7 @@ DirectionCages one_direction(const DirectionWork& w, size_t k, double angle,
   std::future<void> filtration_write;
   if (!run.filtration_reused) {
     Timer t;
-    ff = direction_filtration(w.complex, o, angle, w.walls.get(), w.centroids);
+    ff = direction_filtration(w.complex, o, angle, w.walls.get(), w.centroids, &w.carving);
     if (w.complex_written.valid()) w.complex_written.get();  // rethrows its error
     w.guard.before_change();
     if (o.filtration_files) {
@@ -262,7 +263,7 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
   const PersistenceStageOptions po = persistence_options(o);
   const std::string complex_hash = complex_content_sha256(complex);
   res.stage_hashes["complex.h5"] = complex_hash;
-  auto checker = make_checker(complex.geometry);
+  const SceneCheckers checkers(complex);
   const size_t m = angles.size();
   std::vector<DirectionCages> per(m);
   res.runs.assign(m, DirectionRun());
@@ -272,12 +273,22 @@ void directions_step(const SynthesizeOptions& o, const ComplexFile& complex,
     note(o.quiet, "filtration and persistence of direction " + format_number(angles[0]) + " deg");
   std::atomic<int64_t> done{0};
   std::mutex bar_mutex;
-  SharedWalls walls(complex);  // computed by the first direction that needs a filtration
+  // Computed by the first direction that needs a filtration.
+  SharedWalls walls(complex, &checkers.carving());
   // Made only when some direction needs its cages computed (a byte a tetrahedron).
   std::unique_ptr<CentroidTests> centroids;
-  if (complex.arrays_read) centroids = std::make_unique<CentroidTests>(complex.complex, *checker);
-  const DirectionWork work{o, complex, complex_written, po, complex_hash, *checker, walls,
-                           centroids.get(), guard};
+  if (complex.arrays_read)
+    centroids = std::make_unique<CentroidTests>(complex.complex, checkers.cages());
+  const DirectionWork work{o,
+                           complex,
+                           complex_written,
+                           po,
+                           complex_hash,
+                           checkers.cages(),
+                           checkers.carving(),
+                           walls,
+                           centroids.get(),
+                           guard};
   tbb::parallel_for(size_t(0), m, [&](size_t k) {
     checkpoint();  // a stop request (common/util/run_observer.h), on the caller's thread
     per[k] = one_direction(work, k, angles[k], checked.empty() ? nullptr : &checked[k],

@@ -12,8 +12,12 @@
 
 namespace ebcs {
 
-WholeInCollision complex_walls(const ComplexFile& c) {
-  const auto checker = make_scene_checker(c.geometry, complex_depth_backend(c));
+WholeInCollision complex_walls(const ComplexFile& c, const CollisionChecker* checker) {
+  std::unique_ptr<CollisionChecker> own;
+  if (!checker) {
+    own = make_scene_checker(c.geometry, complex_depth_backend(c));
+    checker = own.get();
+  }
   return certify_walls(c.complex, *checker, complex_radius_rule(c));
 }
 
@@ -28,10 +32,14 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
   out.carve_cages = o.carve_cages;
   Timer t;
   const bool carve = o.carve_cages > 0;
-  // One checker for the walls (unless given) and for carving.
-  std::unique_ptr<CollisionChecker> checker;
+  // One checker for the walls (unless given) and for carving: the caller's, or its own.
+  std::unique_ptr<CollisionChecker> own_checker;
+  const CollisionChecker* checker = o.checker;
   const RadiusRule rule = complex_radius_rule(c);
-  if (carve || !o.walls) checker = make_scene_checker(c.geometry, complex_depth_backend(c));
+  if (!checker && (carve || !o.walls)) {
+    own_checker = make_scene_checker(c.geometry, complex_depth_backend(c));
+    checker = own_checker.get();
+  }
   CarveOptions co;
   co.cages = o.carve_cages;
   // One complex's directions test the same centroids: shared (the caller's, or this stage's).

@@ -22,12 +22,19 @@ struct FiltrationStageOptions {
   // The complex's centroid tests (common/cages/centroid_tests.h), shared with the other
   // directions and the cages when the caller has them; null: carving tests its own.
   const CentroidTests* centroid_tests = nullptr;
+  // The scene's checker with the complex's depth backend (as make_scene_checker(geometry,
+  // complex_depth_backend(complex)) makes it), for the walls and carving, when the caller has
+  // one: the directions of a run share it (preparing the part decomposes it: 23 ms for a
+  // part of 8,000 vertices). Null: the stage makes its own.
+  const CollisionChecker* checker = nullptr;
 };
 
 FiltrationFile run_filtration_stage(const ComplexFile& complex,
                                     const FiltrationStageOptions& options);
 
-// The certified walls of a complex file, with its scene and radius rule.
-WholeInCollision complex_walls(const ComplexFile& complex);
+// The certified walls of a complex file, with its scene and radius rule; `checker`: the scene's
+// with the complex's depth backend, if the caller has it (null: made here).
+WholeInCollision complex_walls(const ComplexFile& complex,
+                               const CollisionChecker* checker = nullptr);
 
 }  // namespace ebcs

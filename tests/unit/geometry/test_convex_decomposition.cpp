@@ -258,6 +258,52 @@ TEST(ConvexDecomposition, OverlappingGripperPolygonsKeepTheirOwnPieces) {
   check_cover(s, pieces, 2000, 5);
 }
 
+// A ring's corners with each edge bent outward into a shallow arc of `per_edge` pieces (a CAD
+// export's tessellated curves), in the ring's own order.
+Ring arcs(const std::vector<Vec2>& corners, int per_edge, double bulge) {
+  Ring r;
+  const double area = signed_area(corners), side = area > 0 ? 1.0 : -1.0;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const Vec2 a = corners[i], b = corners[(i + 1) % corners.size()];
+    const Vec2 d = b - a, out{side * d.y, -side * d.x};
+    for (int j = 0; j < per_edge; ++j) {
+      const double t = double(j) / per_edge, h = 4 * bulge * t * (1 - t);
+      r.push_back({a.x + t * d.x + h * out.x, a.y + t * d.y + h * out.y});
+    }
+  }
+  return r;
+}
+
+// Polygons of more than 256 vertices are triangulated with all their points at once (not
+// ring by ring along the outline): convex pieces that tile the polygon, as few as
+// Hertel-Mehlhorn leaves, holes left out.
+TEST(ConvexDecomposition, LargeOutlinesTileTheirPolygon) {
+  Polygon u;  // a U of 8 corners, 100 vertices an edge
+  u.outer = arcs({{0, 0}, {6, 0}, {6, 4}, {5, 4}, {5, 1}, {1, 1}, {1, 4}, {0, 4}}, 100, 0.01);
+  Polygon holed;  // a square with a square hole, 200 vertices a ring
+  holed.outer = arcs({{10, 0}, {14, 0}, {14, 4}, {10, 4}}, 50, 0.02);
+  // The hole's edges bulge into the hole: the material's side of them is convex.
+  Ring hole = arcs({{11, 1}, {11, 3}, {13, 3}, {13, 1}}, 50, -0.02);
+  holed.holes.push_back(hole);
+  for (const Polygon& poly : {u, holed}) {
+    Shape s;
+    s.polygons.push_back(poly);
+    validate_and_orient(s, "arcs");
+    const std::vector<ConvexPiece> pieces = convex_decomposition(s);
+    ASSERT_FALSE(pieces.empty());
+    double sum = 0;
+    for (const ConvexPiece& p : pieces) {
+      expect_convex_ccw(p);
+      sum += piece_area(p);
+    }
+    EXPECT_NEAR(sum, polygon_area(s.polygons[0]), 1e-9 * polygon_area(s.polygons[0]));
+    // Only the U's two inner corners are reflex (Hertel-Mehlhorn leaves at most two pieces a
+    // reflex vertex, and one more), and the holed square's four hole corners.
+    EXPECT_LE(pieces.size(), poly.holes.empty() ? 5u : 12u);
+    check_cover(s, pieces, 4000, 11);
+  }
+}
+
 TEST(ConvexDecomposition, PrepareShapeFillsEverything) {
   Shape s = read_shape_file(test::data_path("grippers/parallel_jaw_fig5.wkt"));
   PreparedShape p = prepare_shape(s);
