@@ -123,7 +123,10 @@ CollisionChecker::~CollisionChecker() = default;
 // vertices are some of the placed piece's own vertices, bit for bit (one placement formula),
 // so if the stand-ins' interiors overlap, the pieces' do; the circumscribed ring contains the
 // piece with a margin that survives the placement's rounding, so if the rings' interiors do
-// not overlap, the pieces' do not. Only the poses in between place the whole piece.
+// not overlap, the pieces' do not. Only the poses in between place the whole piece. The
+// stand-ins are tried before the rings: most pairs that get this far overlap (while sampling
+// a part of 8,000 vertices, 73% of them, and their stand-ins all did), and then the ring's
+// test is not needed; the pairs visited, and what visit is given, are the same in either order.
 template <class Visit>
 bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) const {
   if (gripper_.empty() || part_.empty()) return false;
@@ -157,15 +160,6 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         if (visit(p, g, i, j)) return true;
         continue;
       }
-      const ConvexPiece* p_out = nullptr;
-      if (part_large_[i] && !part_outer_[i].vertices.empty()) {
-        if (!outer_placed) place(part_outer_[i], placed_outer), outer_placed = true;
-        p_out = &placed_outer;
-      } else {
-        p_out = &exact();
-      }
-      const ConvexPiece& g_out = gripper_outer_[j].vertices.empty() ? g : gripper_outer_[j];
-      if (!p_out->box.overlaps(g_out.box) || !convex_interiors_overlap(*p_out, g_out)) continue;
       const ConvexPiece* p_in = nullptr;
       if (part_large_[i]) {
         if (!inner_placed) place(part_inner_[i], placed_inner), inner_placed = true;
@@ -175,6 +169,15 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       }
       const ConvexPiece& g_in = gripper_inner_[j];
       if (!(p_in->box.overlaps(g_in.box) && convex_interiors_overlap(*p_in, g_in))) {
+        const ConvexPiece* p_out = nullptr;
+        if (part_large_[i] && !part_outer_[i].vertices.empty()) {
+          if (!outer_placed) place(part_outer_[i], placed_outer), outer_placed = true;
+          p_out = &placed_outer;
+        } else {
+          p_out = &exact();
+        }
+        const ConvexPiece& g_out = gripper_outer_[j].vertices.empty() ? g : gripper_outer_[j];
+        if (!p_out->box.overlaps(g_out.box) || !convex_interiors_overlap(*p_out, g_out)) continue;
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box) || !convex_interiors_overlap(p, g)) continue;
       }
