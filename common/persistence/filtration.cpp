@@ -180,23 +180,39 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
                          Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
   const size_t ne = complex.num_edges();
-  const EdgeTriangles on_edge = edge_triangles(complex);
+  // The edges whose bound can matter: below their vertices' values, which they are lowered to
+  // afterwards (a fully covered edge, kFullyCovered, can rise above its higher vertex's
+  // potential). About one in twenty (obj1 at 200,000 samples: 43,500 of 951,000), so only
+  // their triangles are gathered, not every edge's.
+  std::vector<uint8_t> need(ne, 0);
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, ne, 2048), [&](const tbb::blocked_range<size_t>& r) {
+      tbb::blocked_range<size_t>(0, ne, 4096), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t e = r.begin(); e != r.end(); ++e) {
-          double& value = f.value[1][e];
+          const double value = f.value[1][e];
           if (value == kInf) continue;
+          const auto& ev = complex.edges[e];
+          need[e] = value < std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
+        }
+      });
+  std::vector<int32_t> edges;
+  for (size_t e = 0; e < ne; ++e)
+    if (need[e]) edges.push_back(int32_t(e));
+  std::vector<uint8_t>().swap(need);
+  const EdgeTriangles on_edge = edge_triangles(complex, edges);
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, edges.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+          const size_t e = size_t(edges[k]);
+          double& value = f.value[1][e];
           const auto& ev = complex.edges[e];
           const auto& es = complex.edge_shift[e];
           const double pot[2] = {potential[size_t(ev[0])], potential[size_t(ev[1])]};
-          // Above its vertices' values the bound is lowered back to them (a fully covered edge,
-          // kFullyCovered, can rise above its higher vertex's potential).
-          const double stop_at = std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
-          if (!(value < stop_at)) continue;
           const std::array<double, 3> lifted[2] = {shifted_vertex_position(complex, ev[0], es[0]),
                                                    shifted_vertex_position(complex, ev[1], es[1])};
           CoverBalls balls;
-          edge_cover_balls(complex, radius, on_edge, e, balls);
+          const int64_t first = on_edge.start[k];
+          edge_cover_balls(complex, radius, on_edge.triangle.data() + first,
+                           size_t(on_edge.start[k + 1] - first), e, balls);
           value = std::max(value, covered_edge_bound(lifted, pot, balls, gn));
         }
       });
@@ -384,6 +400,45 @@ EdgeTriangles edge_triangles(const Complex& complex) {
   for (size_t t = 0; t < nt; ++t)
     for (const int32_t e : complex.triangle_edges[t])
       out.triangle[size_t(cursor[size_t(e)]++)] = int32_t(t);
+  return out;
+}
+
+EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges) {
+  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
+  std::vector<int32_t> slot(ne, -1);
+  for (size_t k = 0; k < edges.size(); ++k) {
+    if (edges[k] < 0 || size_t(edges[k]) >= ne)
+      throw std::invalid_argument("edge_triangles: an edge index out of range");
+    slot[size_t(edges[k])] = int32_t(k);
+  }
+  // One pass over the triangles, in blocks on all threads. Each block lists its (slot,
+  // triangle) pairs in triangle order and the blocks are read in order, so every edge's
+  // triangles come out ascending whatever the threads.
+  constexpr size_t kBlock = size_t(1) << 15;
+  const size_t nb = (nt + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> found(nb);
+  std::atomic<bool> bad{false};
+  tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+    for (size_t t = b * kBlock; t < std::min(nt, (b + 1) * kBlock); ++t)
+      for (const int32_t e : complex.triangle_edges[t]) {
+        if (e < 0 || size_t(e) >= ne) {
+          bad = true;
+        } else if (slot[size_t(e)] >= 0) {
+          found[b].push_back({slot[size_t(e)], int32_t(t)});
+        }
+      }
+  });
+  if (bad)
+    throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+  EdgeTriangles out;
+  out.start.assign(edges.size() + 1, 0);
+  for (const auto& block : found)
+    for (const auto& st : block) ++out.start[size_t(st.first) + 1];
+  for (size_t k = 0; k < edges.size(); ++k) out.start[k + 1] += out.start[k];
+  out.triangle.resize(static_cast<size_t>(out.start[edges.size()]));
+  std::vector<int64_t> cursor(out.start.begin(), out.start.end() - 1);
+  for (const auto& block : found)
+    for (const auto& st : block) out.triangle[size_t(cursor[size_t(st.first)]++)] = st.second;
   return out;
 }
 

@@ -201,6 +201,20 @@ TEST(TrianglesAroundEdge, EqualTheTable) {
   int64_t hull = 0, interior = 0;
   for (const Complex& c : complexes) {
     const EdgeTriangles table = edge_triangles(c);
+    // Some of the edges, in another order (what kCovered gathers): the same rows.
+    std::vector<int32_t> some;
+    for (size_t e = c.num_edges(); e-- > 0;)
+      if (e % 3 == 0) some.push_back(int32_t(e));
+    const EdgeTriangles rows = edge_triangles(c, some);
+    ASSERT_EQ(rows.start.size(), some.size() + 1);
+    for (size_t k = 0; k < some.size(); ++k) {
+      const size_t e = size_t(some[k]);
+      ASSERT_EQ(std::vector<int32_t>(rows.triangle.begin() + rows.start[k],
+                                     rows.triangle.begin() + rows.start[k + 1]),
+                std::vector<int32_t>(table.triangle.begin() + table.start[e],
+                                     table.triangle.begin() + table.start[e + 1]))
+          << "edge " << e;
+    }
     for (size_t e = 0; e < c.num_edges(); ++e) {
       const std::vector<int32_t> listed(table.triangle.begin() + table.start[e],
                                         table.triangle.begin() + table.start[e + 1]);
