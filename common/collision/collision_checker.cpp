@@ -64,7 +64,8 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<Co
                                    const std::string& depth_backend)
     : part_(std::move(part)),
       gripper_(std::move(gripper)),
-      backend_(make_depth_backend(depth_backend)) {
+      backend_(make_depth_backend(depth_backend)),
+      exact_depth_(depth_backend == "exact") {
   for (ConvexPiece& p : part_) p.box = bounding_box(p.vertices);
   for (ConvexPiece& g : gripper_) g.box = bounding_box(g.vertices);
   gripper_box_ = union_box(gripper_);
@@ -114,9 +115,18 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<Co
 
 CollisionChecker::~CollisionChecker() = default;
 
+bool CollisionChecker::depth_settles_overlap(double depth, const ConvexPiece& a,
+                                             const ConvexPiece& b) {
+  const double m = std::max({std::fabs(a.box.xmin), std::fabs(a.box.xmax), std::fabs(a.box.ymin),
+                             std::fabs(a.box.ymax), std::fabs(b.box.xmin), std::fabs(b.box.xmax),
+                             std::fabs(b.box.ymin), std::fabs(b.box.ymax)});
+  return depth > kOverlapSettledBy * m;
+}
+
 // Calls visit(placed_part_piece, gripper_piece, i, j) for each pair whose interiors overlap,
 // with the pieces the depth is computed on (the inscribed stand-ins of large pieces), until
-// visit returns true (then returns true).
+// visit returns true (then returns true). With kDepth, visit(a, b, i, j, d) is also given
+// d = backend depth(a, b).
 //
 // Whether a pair overlaps is always decided exactly for the exact pieces. For a pair with a
 // large piece the stand-ins settle it first where they can: the placed inscribed stand-in's
@@ -127,7 +137,12 @@ CollisionChecker::~CollisionChecker() = default;
 // stand-ins are tried before the rings: most pairs that get this far overlap (while sampling
 // a part of 8,000 vertices, 73% of them, and their stand-ins all did), and then the ring's
 // test is not needed; the pairs visited, and what visit is given, are the same in either order.
-template <class Visit>
+//
+// With kDepth and the exact depth backend the depth is taken first, and a depth above
+// depth_settles_overlap's margin settles that the pair's interiors overlap without the exact
+// test (see there): the same pairs are visited, with the same depths, and the test, which
+// cost as much as the depth, is left to the pairs that barely overlap or do not.
+template <bool kDepth, class Visit>
 bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) const {
   if (gripper_.empty() || part_.empty()) return false;
   if (!disc_may_hit_box(q.x, q.y, part_radius_, gripper_box_)) return false;
@@ -141,6 +156,23 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       dst.vertices[k] = place_point(c, s, q, src.vertices[k]);
     dst.box = bounding_box(dst.vertices);
   };
+  // The depth of a pair whose boxes overlap, when it settles their overlap (else -1 with
+  // settled false); -1 without kDepth.
+  const auto depth_first = [&](const ConvexPiece& a, const ConvexPiece& b, bool& settled) {
+    settled = false;
+    if (!kDepth || !exact_depth_) return -1.0;
+    const double d = backend_->depth(a, b);
+    settled = depth_settles_overlap(d, a, b);
+    return d;
+  };
+  const auto call = [&](const ConvexPiece& a, const ConvexPiece& b, size_t i, size_t j, double d) {
+    if constexpr (kDepth) {
+      return visit(a, b, i, j, d >= 0 ? d : backend_->depth(a, b));
+    } else {
+      (void)d;
+      return visit(a, b, i, j);
+    }
+  };
   for (size_t i = 0; i < part_.size(); ++i) {
     const Disc& d = part_discs_[i];
     const Vec2 dc = place_point(c, s, q, d.c);
@@ -153,11 +185,13 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
     for (size_t j = 0; j < gripper_.size(); ++j) {
       const ConvexPiece& g = gripper_[j];
       if (!disc_may_hit_box(dc.x, dc.y, d.r, g.box)) continue;
+      bool settled = false;
       if (!part_large_[i] && !gripper_large_[j]) {
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box)) continue;
-        if (!convex_interiors_overlap(p, g)) continue;
-        if (visit(p, g, i, j)) return true;
+        const double depth = depth_first(p, g, settled);
+        if (!settled && !convex_interiors_overlap(p, g)) continue;
+        if (call(p, g, i, j, depth)) return true;
         continue;
       }
       const ConvexPiece* p_in = nullptr;
@@ -168,7 +202,9 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         p_in = &exact();
       }
       const ConvexPiece& g_in = gripper_inner_[j];
-      if (!(p_in->box.overlaps(g_in.box) && convex_interiors_overlap(*p_in, g_in))) {
+      const bool boxes = p_in->box.overlaps(g_in.box);
+      const double depth = boxes ? depth_first(*p_in, g_in, settled) : -1.0;
+      if (!settled && !(boxes && convex_interiors_overlap(*p_in, g_in))) {
         const ConvexPiece* p_out = nullptr;
         if (part_large_[i] && !part_outer_[i].vertices.empty()) {
           if (!outer_placed) place(part_outer_[i], placed_outer), outer_placed = true;
@@ -181,35 +217,34 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box) || !convex_interiors_overlap(p, g)) continue;
       }
-      if (visit(*p_in, g_in, i, j)) return true;
+      if (call(*p_in, g_in, i, j, depth)) return true;
     }
   }
   return false;
 }
 
 bool CollisionChecker::in_collision(const Pose& q) const {
-  return for_each_overlapping_pair(
+  return for_each_overlapping_pair<false>(
       q, [](const ConvexPiece&, const ConvexPiece&, size_t, size_t) { return true; });
 }
 
 double CollisionChecker::penetration_depth(const Pose& q) const {
   double best = 0;
-  const PairDepthBackend& backend = *backend_;
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t, size_t) {
-    best = std::max(best, backend.depth(a, b));
-    return false;
-  });
+  for_each_overlapping_pair<true>(
+      q, [&](const ConvexPiece&, const ConvexPiece&, size_t, size_t, double d) {
+        best = std::max(best, d);
+        return false;
+      });
   return best;
 }
 
 CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
     const Pose& q, double theta_scale, double eps, bool per_piece_rotation) const {
   DepthAndClearance out;
-  const PairDepthBackend& backend = *backend_;
   const double inv_s2 = 1.0 / (theta_scale * theta_scale);
   const double rho_factor = 1.0 / std::sqrt(1.0 + part_radius_ * part_radius_ * inv_s2);
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i, size_t) {
-    const double d = backend.depth(a, b);
+  for_each_overlapping_pair<true>(q, [&](const ConvexPiece&, const ConvexPiece&, size_t i, size_t,
+                                         double d) {
     out.depth = std::max(out.depth, d);
     const double lam = rotation_lipschitz_[i];
     const double factor =
@@ -222,7 +257,8 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
 
 double CollisionChecker::wall_thickness(const Pose& q) const {
   double best = 0, thickness = INFINITY;
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t, size_t) {
+  for_each_overlapping_pair<false>(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t,
+                                          size_t) {
     Vec2 u{0, 0};
     const double d = exact_penetration_depth(a.vertices.data(), a.vertices.size(), b.vertices.data(),
                                              b.vertices.size(), &u);
@@ -241,11 +277,11 @@ double CollisionChecker::wall_thickness(const Pose& q) const {
 
 void CollisionChecker::pair_depths(const Pose& q, std::vector<PairDepth>& out) const {
   out.clear();
-  const PairDepthBackend& backend = *backend_;
-  for_each_overlapping_pair(q, [&](const ConvexPiece& a, const ConvexPiece& b, size_t i, size_t j) {
-    out.push_back({int32_t(i), int32_t(j), backend.depth(a, b)});
-    return false;
-  });
+  for_each_overlapping_pair<true>(
+      q, [&](const ConvexPiece&, const ConvexPiece&, size_t i, size_t j, double d) {
+        out.push_back({int32_t(i), int32_t(j), d});
+        return false;
+      });
 }
 
 }  // namespace ebcs

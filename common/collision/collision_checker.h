@@ -111,19 +111,34 @@ class CollisionChecker {
   const std::vector<ConvexPiece>& part_rings() const { return part_outer_; }
   const std::vector<ConvexPiece>& gripper_rings() const { return gripper_outer_; }
 
+  // Whether the "exact" backend's depth of two convex pieces (with their boxes) shows that
+  // their interiors overlap, as convex_interiors_overlap would decide on the same coordinates:
+  // depth > kOverlapSettledBy M, M the largest coordinate magnitude of either box. The depth is
+  // the least overlap found along the pieces' edge normals (depth_exact.cpp), each computed
+  // with an error of a few ulps of M: from the projections, their difference, the normals'
+  // own rounding (an error of an ulp in a normal's direction moves a projection by about an
+  // ulp of M), and the calipers, whose extremes are off only where projections tie within
+  // rounding. 1e-12 M is thousands of those: the true overlap along every edge normal of
+  // either piece is then positive, so no edge weakly separates them and, by the
+  // separating-axis theorem (overlap_cgal.cpp), their interiors overlap. A piece with no
+  // interior has a zero overlap along its own normals and never passes.
+  static constexpr double kOverlapSettledBy = 1e-12;
+  static bool depth_settles_overlap(double depth, const ConvexPiece& a, const ConvexPiece& b);
+
  private:
   // Bounding disc of one part piece in the part frame (for quick rejection).
   struct Disc {
     Vec2 c;
     double r = 0;
   };
-  template <class Visit>
+  template <bool kDepth, class Visit>
   bool for_each_overlapping_pair(const Pose& q, Visit&& visit) const;
 
   std::vector<ConvexPiece> part_;
   std::vector<ConvexPiece> gripper_;
   BBox gripper_box_;
   std::unique_ptr<PairDepthBackend> backend_;
+  bool exact_depth_ = false;      // the backend is "exact" (depth_settles_overlap applies)
   std::vector<Disc> part_discs_;  // one per part piece
   double part_radius_ = 0;        // max distance from the part origin to a part vertex
   size_t max_piece_vertices_ = 0;

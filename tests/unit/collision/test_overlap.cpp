@@ -2,6 +2,7 @@
 // degenerate input is handled, and random pairs agree with independent float checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -167,6 +168,64 @@ TEST(Overlap, RandomSharedEdgesTouchOnly) {
     const Vec2 in{-(q.y - p.y) * 1e-9, (q.x - p.x) * 1e-9};
     EXPECT_TRUE(overlap_both_ways(a, test::translated(b, in))) << "pair " << i;
   }
+}
+
+// The checker lets a depth settle overlap without the exact test (depth_settles_overlap):
+// only on pairs whose interiors overlap. Random pairs near and far from the origin, pairs
+// sharing an edge (their float depth can come out a few ulps above 0), and the same pushed
+// in by a hair; deep overlaps are settled.
+TEST(Overlap, DepthSettlesOnlyOverlappingPairs) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int settled = 0, touching_positive = 0;
+  double worst = 0;  // the largest float depth of a touching pair, over the coordinates' size
+  auto check = [&](const ConvexPiece& a, const ConvexPiece& b) {
+    const double d = exact_penetration_depth(a, b);
+    if (!CollisionChecker::depth_settles_overlap(d, a, b)) return false;
+    EXPECT_TRUE(overlap_both_ways(a, b))
+        << "depth " << d << " settled a pair that does not overlap";
+    ++settled;
+    return true;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const double far = std::pow(10.0, 6 * u(rng));  // coordinates up to 1e6
+    const double scale = std::pow(10.0, -1.0 + 2.0 * u(rng));
+    const Vec2 c{far * (u(rng) - 0.5), far * (u(rng) - 0.5)};
+    const ConvexPiece a = test::random_convex(rng, c, scale);
+    const ConvexPiece b =
+        test::random_convex(rng, c + Vec2{3 * scale * (u(rng) - 0.5), 3 * scale * (u(rng) - 0.5)},
+                            scale * (0.2 + u(rng)));
+    check(a, b);
+    // b sharing one of a's edges, outside it: touching, never settled.
+    const size_t n = a.vertices.size(), k = size_t(i) % n;
+    const Vec2 p = a.vertices[k], q = a.vertices[(k + 1) % n];
+    const Vec2 apex{0.5 * (p.x + q.x) + (q.y - p.y), 0.5 * (p.y + q.y) - (q.x - p.x)};
+    const ConvexPiece t = make_piece({q, p, apex});
+    const double dt = exact_penetration_depth(a, t);
+    touching_positive += dt > 0;
+    const BBox& ab = a.box;
+    const BBox& tb = t.box;
+    worst =
+        std::max(worst, dt / std::max({std::fabs(ab.xmin), std::fabs(ab.xmax), std::fabs(ab.ymin),
+                                       std::fabs(ab.ymax), std::fabs(tb.xmin), std::fabs(tb.xmax),
+                                       std::fabs(tb.ymin), std::fabs(tb.ymax)}));
+    EXPECT_FALSE(check(a, t)) << "pair " << i << ": a touching pair was settled";
+    check(a, test::translated(t, {-(q.y - p.y) * 1e-9, (q.x - p.x) * 1e-9}));
+  }
+  EXPECT_GT(settled, 5000);
+  // Deep overlaps are settled, wherever they are.
+  for (double at : {0.0, 1e3, 1e6}) {
+    const ConvexPiece sq = rect(at, at, at + 1, at + 1);
+    EXPECT_TRUE(check(sq, rect(at + 0.5, at + 0.5, at + 1.5, at + 1.5))) << at;
+  }
+  // A pair 1e-13 deep is left to the exact test.
+  const ConvexPiece sq = rect(0, 0, 1, 1);
+  EXPECT_FALSE(CollisionChecker::depth_settles_overlap(
+      exact_penetration_depth(sq, rect(1 - 1e-13, 0, 2, 1)), sq, rect(1 - 1e-13, 0, 2, 1)));
+  // Touching pairs do come out with a positive float depth, of a few ulps of the coordinates:
+  // the margin is far above them.
+  EXPECT_GT(touching_positive, 1000);
+  EXPECT_LT(worst, 1e-3 * CollisionChecker::kOverlapSettledBy);
 }
 
 }  // namespace
