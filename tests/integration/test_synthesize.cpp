@@ -292,6 +292,37 @@ TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
               ca.directions[0].cages.size(), ca.directions[0].cages[0].escape_energy);
 }
 
+// With another depth backend the driver's carving still uses the complex's own (the run's
+// directions share one checker for it, pipelines/synthesize/steps.h's SceneCheckers): the
+// filtration and cages equal the stages by hand, which take the backend from the complex.
+TEST(Synthesize, StagesByHandEqualTheDriverWithLibccdDepths) {
+  test::TempDir dir;
+  const std::string a = dir.file("driver"), h = dir.file("hand");
+  const int64_t n = 15000;  // at 6,000 (seed 3) no cage has a finite level to carve
+  auto r = synthesize(obj1_jaw_args(a, n, 3) + " --refine 0 --depth-backend libccd");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(h);
+  r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
+                        std::to_string(n) + " --seed 3 --depth-backend libccd -o " + h +
+                        "/samples.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-triangulate") + " -q " + h + "/samples.h5 -o " + h +
+                        "/complex.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
+                        "/filtration-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-persistence") + " -q " + h + "/complex.h5 " + h +
+                        "/filtration-0.h5 -o " + h + "/cages-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const FiltrationFile fa = read_filtration(a + "/filtration-0.h5"),
+                       fh = read_filtration(h + "/filtration-0.h5");
+  ASSERT_EQ(fa.carved.size(), 1u);
+  EXPECT_GT(fa.carved[0].simplices, 0) << "nothing carved: the test would show nothing";
+  expect_same_filtration(fa.directions.at(0), fh.directions.at(0));
+  expect_same_cages_file(read_cages(a + "/cages-0.h5"), read_cages(h + "/cages-0.h5"));
+}
+
 // Adaptive refinement (the default): --threads 1 equals --threads 2 on every file; the rounds
 // are recorded in samples.h5 and summary.json, and a rerun reuses them and reports the same.
 TEST(Synthesize, RefinementIsDeterministicAndRecorded) {
