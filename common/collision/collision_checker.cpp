@@ -65,7 +65,7 @@ CollisionChecker::CollisionChecker(std::vector<ConvexPiece> part, std::vector<Co
     : part_(std::move(part)),
       gripper_(std::move(gripper)),
       backend_(make_depth_backend(depth_backend)),
-      exact_depth_(depth_backend == "exact") {
+      exact_depth_(std::string(backend_->name()) == "exact") {
   for (ConvexPiece& p : part_) p.box = bounding_box(p.vertices);
   for (ConvexPiece& g : gripper_) g.box = bounding_box(g.vertices);
   gripper_box_ = union_box(gripper_);
