@@ -55,8 +55,9 @@ struct PeriodicComplexOptions {
   // Slabs of the period triangulated in parallel (padded_triangulation.h); the complex does
   // not depend on it. 0: one per worker thread of the run, at most two (kAutoSlabs). Each
   // slab adds two padding bands of copies: on one thread a second slab only costs (0.1 s of
-  // the stage's 1.74 s at 200k samples, bench_pipeline (a)); beyond two the bands cost more
-  // than the parallelism gives on the machines this runs on (2 cores in CI).
+  // the stage's 1.74 s at 200k samples, bench_pipeline (a)). At most two, as the count was
+  // before it followed the threads: more slabs, and their bands, are not measured on more
+  // than the 2 cores of the development machine.
   int slabs = kAutoSlabs;
   // Tests only: the first this many face matches count as failed, so that the path that
   // triangulates afresh with a wider padding (periodic_complex.cpp) is exercised.
