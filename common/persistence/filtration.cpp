@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -385,22 +386,9 @@ std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v,
 }
 
 EdgeTriangles edge_triangles(const Complex& complex) {
-  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
-  EdgeTriangles out;
-  out.start.assign(ne + 1, 0);
-  for (size_t t = 0; t < nt; ++t)
-    for (const int32_t e : complex.triangle_edges[t]) {
-      if (e < 0 || size_t(e) >= ne)
-        throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
-      ++out.start[size_t(e) + 1];
-    }
-  for (size_t e = 0; e < ne; ++e) out.start[e + 1] += out.start[e];
-  out.triangle.resize(static_cast<size_t>(out.start[ne]));
-  std::vector<int64_t> cursor(out.start.begin(), out.start.end() - 1);
-  for (size_t t = 0; t < nt; ++t)
-    for (const int32_t e : complex.triangle_edges[t])
-      out.triangle[size_t(cursor[size_t(e)]++)] = int32_t(t);
-  return out;
+  std::vector<int32_t> all(complex.num_edges());
+  std::iota(all.begin(), all.end(), 0);
+  return edge_triangles(complex, all);
 }
 
 EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges) {
@@ -477,13 +465,6 @@ std::vector<int32_t> triangles_around_edge(const Complex& complex, int32_t e, in
   }
   std::sort(out.begin(), out.end());
   return out;
-}
-
-void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
-                      const EdgeTriangles& on_edge, size_t e, CoverBalls& balls) {
-  const int64_t first = on_edge.start[e];
-  edge_cover_balls(complex, radius, on_edge.triangle.data() + first,
-                   size_t(on_edge.start[e + 1] - first), e, balls);
 }
 
 void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,

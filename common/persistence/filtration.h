@@ -163,12 +163,10 @@ EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>&
 // are walked. Throws std::invalid_argument if t0 is not on e or an index is out of range.
 std::vector<int32_t> triangles_around_edge(const Complex& complex, int32_t e, int32_t t0);
 // The balls kCovered subtracts from edge e (its vertices' and those of every vertex of a
-// triangle on it) and from triangle t (its vertices' and the fourth vertices of the
-// tetrahedra on either side), placed in the simplex's frame, appended to `balls`. The
-// triangle's returns false on a coface index out of range.
-void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
-                      const EdgeTriangles& on_edge, size_t e, CoverBalls& balls);
-// The same from the triangles on e as a list (triangles_around_edge).
+// triangle on it, `triangles`: a row of edge_triangles, or triangles_around_edge) and from
+// triangle t (its vertices' and the fourth vertices of the tetrahedra on either side), placed
+// in the simplex's frame, appended to `balls`. The triangle's returns false on a coface index
+// out of range.
 void edge_cover_balls(const Complex& complex, const std::vector<double>& radius,
                       const int32_t* triangles, size_t count, size_t e, CoverBalls& balls);
 bool triangle_cover_balls(const Complex& complex, const std::vector<double>& radius, size_t t,
