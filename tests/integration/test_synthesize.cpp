@@ -252,6 +252,28 @@ TEST(Scenes, RingWideHasNoCage) {
 // ---------------------------------------------------------------------------------------
 // Stage by stage by hand equals the driver; --threads 1 equals --threads 2; huge pages or not.
 
+// obj1 in the parallel jaw through the four stage executables into folder h, as a uniform
+// (--refine 0) gravity run of n samples and this seed computes it; `sample_options` go to
+// ebcs-sample. The triangulation runs without the huge-page relaunch
+// (common/util/huge_pages.h): results must not depend on it.
+void stages_by_hand(const std::string& h, int64_t n, int seed,
+                    const std::string& sample_options = "") {
+  fs::create_directories(h);
+  auto r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
+                             std::to_string(n) + " --seed " + std::to_string(seed) +
+                             sample_options + " -o " + h + "/samples.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command("EBCS_HUGE_PAGES=0 " + bin("ebcs-triangulate") + " -q " + h +
+                        "/samples.h5 -o " + h + "/complex.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
+                        "/filtration-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_command(bin("ebcs-persistence") + " -q " + h + "/complex.h5 " + h +
+                        "/filtration-0.h5 -o " + h + "/cages-0.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   test::TempDir dir;
   const std::string a = dir.file("t1"), b = dir.file("t2"), h = dir.file("hand");
@@ -263,20 +285,7 @@ TEST(Synthesize, StagesByHandEqualTheDriverAndThreadsDoNotMatter) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_run(a, b, 1);
 
-  fs::create_directories(h);
-  r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
-                        std::to_string(n) + " --seed 5 -o " + h + "/samples.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Without the huge-page relaunch (common/util/huge_pages.h): results must not depend on it.
-  r = test::run_command("EBCS_HUGE_PAGES=0 " + bin("ebcs-triangulate") + " -q " + h +
-                        "/samples.h5 -o " + h + "/complex.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
-                        "/filtration-0.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-persistence") + " -q " + h + "/complex.h5 " + h +
-                        "/filtration-0.h5 -o " + h + "/cages-0.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_NO_FATAL_FAILURE(stages_by_hand(h, n, 5));
   {
     const SampleSet sa = read_samples(a + "/samples.h5"), sh = read_samples(h + "/samples.h5");
     EXPECT_EQ(samples_content_sha256(sa), samples_content_sha256(sh));
@@ -301,20 +310,7 @@ TEST(Synthesize, StagesByHandEqualTheDriverWithLibccdDepths) {
   const int64_t n = 15000;  // at 6,000 (seed 3) no cage has a finite level to carve
   auto r = synthesize(obj1_jaw_args(a, n, 3) + " --refine 0 --depth-backend libccd");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  fs::create_directories(h);
-  r = test::run_command(bin("ebcs-sample") + " -q -p " + obj1() + " -g " + jaw() + " -n " +
-                        std::to_string(n) + " --seed 3 --depth-backend libccd -o " + h +
-                        "/samples.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-triangulate") + " -q " + h + "/samples.h5 -o " + h +
-                        "/complex.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-filtration") + " -q " + h + "/complex.h5 --direction 90 -o " + h +
-                        "/filtration-0.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = test::run_command(bin("ebcs-persistence") + " -q " + h + "/complex.h5 " + h +
-                        "/filtration-0.h5 -o " + h + "/cages-0.h5");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_NO_FATAL_FAILURE(stages_by_hand(h, n, 3, " --depth-backend libccd"));
   const FiltrationFile fa = read_filtration(a + "/filtration-0.h5"),
                        fh = read_filtration(h + "/filtration-0.h5");
   ASSERT_EQ(fa.carved.size(), 1u);
