@@ -147,7 +147,9 @@ DirectionCages extract_cages(const Complex& complex, const Filtration& filtratio
 // outside A (a free pose of a tetrahedron lies above its lowest vertex), so voids are taken in
 // decreasing order of that bound, in growing batches, until none left can rank before the
 // count-th (or qualify at all). Ranks by energy: options.push_reachability must be off. Their
-// void_volume is left 0 (extract_cages computes it for the listed cages only).
+// void_volume is left 0 (extract_cages computes it for the listed cages only). The voids born
+// at +inf are never read (their tetrahedra escape at no finite level), so `persistence` may be
+// of PersistencePairs::kFiniteBirth.
 std::vector<Cage> best_cages(const Complex& complex, const Filtration& filtration,
                              const PersistenceResult& persistence, const CollisionChecker& checker,
                              const CageOptions& options, size_t count, double above);

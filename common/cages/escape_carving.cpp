@@ -490,7 +490,9 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
                                   const RadiusRule& rule, const CarveOptions& o) {
   CarveReport report;
   if (o.cages <= 0) return report;
-  const PersistenceResult pr = union_find_persistence(c, f, PersistencePairs::kPositive);
+  // Only cages of a finite escape level are carved (best_cages ranks no other), so the sweep
+  // stops before the +inf simplices (PersistencePairs::kFiniteBirth).
+  const PersistenceResult pr = union_find_persistence(c, f, PersistencePairs::kFiniteBirth);
   CageOptions co;
   co.min_energy = -kInf;  // carving may lift a cage above the threshold
   co.descend = false;

@@ -178,7 +178,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   // side (the batch keeps the memory of the deaths to those kept).
   constexpr size_t kPending = 4096;
   std::vector<Death> pending;
-  if (keep == PersistencePairs::kPositive) pending.reserve(kPending);
+  if (keep != PersistencePairs::kAll) pending.reserve(kPending);
   auto keep_positive = [&] {
     for (const Death& d : pending) {
       __builtin_prefetch(&filtration.value[2][size_t(d.triangle)]);
@@ -197,7 +197,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
     if (p >= kAhead / 2) prefetch_near(p - kAhead / 2);
     const int dim = SimplexId::dim(order[p]);
     const int64_t index = SimplexId::index(order[p]);
-    if (!caged_taken && dim >= 2 && p < finite_from) take_caged_components();
+    if (!caged_taken && dim >= 2 && p < finite_from) {
+      take_caged_components();
+      if (keep == PersistencePairs::kFiniteBirth) break;
+    }
     if (dim == 3) {
       if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
         throw std::invalid_argument("union-find engine: bad or repeated tetrahedron in the order");
@@ -253,9 +256,14 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       }
     }
   }
-  for (size_t t = 0; t < nt; ++t)
-    if (nodes[t].size == 0)
+  // (kFiniteBirth: the +inf tetrahedra were never reached.)
+  size_t entered = 0;
+  for (size_t t = 0; t < nt; ++t) {
+    if (nodes[t].size != 0)
+      ++entered;
+    else if (keep != PersistencePairs::kFiniteBirth || filtration.value[3][t] != kInf)
       throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
+  }
   if (!caged_taken) take_caged_components();
   keep_positive();
 
@@ -273,7 +281,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         flat.push_back(t);
       }
     }
-    if (flat.size() != nt)
+    if (flat.size() != entered)
       throw std::logic_error("union-find engine: lost tetrahedra in the lists");
     release(nodes);
     release(next);

@@ -59,7 +59,15 @@ struct PersistenceResult {
 // of positive persistence, the voids (birth > death, which is all extract_cages and the
 // refinement read). Most pairs are of zero persistence (at 200k samples about three in four):
 // keeping only the others spares their records and voids, tens of bytes a tetrahedron.
-enum class PersistencePairs { kAll, kPositive };
+//
+// kFiniteBirth: only the positive pairs born at a finite level, with escape_level,
+// escape_triangle and caged_component as kPositive has them; zero_persistence_pairs counts the
+// finite part's alone. The sweep stops where the +inf simplices start: the rest of it (about
+// nine in ten triangles, those in A or wholly covered) only kills components at +inf, and
+// records no finite escape (an escape at +inf is escape_level's default). What a ranking by
+// finite escape energy reads (best_cages, escape carving's union-find): a void born at +inf
+// holds only tetrahedra of +inf escape level, so it never ranks there.
+enum class PersistencePairs { kAll, kPositive, kFiniteBirth };
 
 // The pairs and the void structure, by the union-find sweep (engine_union_find.cpp).
 PersistenceResult union_find_persistence(const Complex& complex, const Filtration& filtration,

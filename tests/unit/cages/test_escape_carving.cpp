@@ -348,6 +348,8 @@ TEST(BestCages, ArePrefixOfTheListing) {
     for (const double angle : {90.0, 60.0, 135.0}) {
       const Filtration f = make_filtration(c, angle, 1.0);
       const PersistenceResult r = union_find_persistence(c, f, PersistencePairs::kPositive);
+      // What carving ranks from: the sweep stopped before the +inf simplices.
+      const PersistenceResult finite = union_find_persistence(c, f, PersistencePairs::kFiniteBirth);
       CageOptions co;
       co.min_energy = -std::numeric_limits<double>::infinity();
       co.descend = false;
@@ -367,6 +369,16 @@ TEST(BestCages, ArePrefixOfTheListing) {
             EXPECT_EQ(got[k].tetrahedron, expected[k].tetrahedron);
             EXPECT_EQ(got[k].escape_energy, expected[k].escape_energy);
             EXPECT_EQ(got[k].escape_event, expected[k].escape_event);
+          }
+          // The same cages (a pair's index is among the finite-birth pairs there).
+          const std::vector<Cage> from_finite =
+              best_cages(c, f, finite, *s->checker, co, count, above);
+          ASSERT_EQ(from_finite.size(), got.size());
+          for (size_t k = 0; k < got.size(); ++k) {
+            EXPECT_EQ(from_finite[k].tetrahedron, got[k].tetrahedron);
+            EXPECT_EQ(from_finite[k].escape_energy, got[k].escape_energy);
+            EXPECT_EQ(from_finite[k].escape_event, got[k].escape_event);
+            EXPECT_EQ(from_finite[k].pose.theta, got[k].pose.theta);
           }
           ++compared;
           nonempty += !got.empty();

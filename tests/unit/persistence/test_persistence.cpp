@@ -252,6 +252,48 @@ TEST(PersistenceEngines, PositivePairsAreTheVoidsOfAllPairs) {
   EXPECT_GT(dropped, 1000u);
 }
 
+// Stopping before the +inf simplices: exactly the positive pairs born at a finite level, in
+// order, with the same voids and the same escape structure (what best_cages reads). Fails if
+// the sweep stops later (pairs born at +inf kept) or earlier (finite ones lost).
+TEST(PersistenceEngines, FiniteBirthPairsAreThePositiveOnesBornFinite) {
+  size_t kept = 0, left_out = 0;
+  for (const Case& cs : random_cases()) {
+    for (const double angle : {17.0, 90.0, 241.5}) {
+      const Filtration f = make_filtration(cs.complex, angle, 1.0);
+      const PersistenceResult pos =
+          union_find_persistence(cs.complex, f, PersistencePairs::kPositive);
+      const PersistenceResult fin =
+          union_find_persistence(cs.complex, f, PersistencePairs::kFiniteBirth);
+      SCOPED_TRACE(cs.name + " angle " + std::to_string(angle));
+      std::vector<PersistencePair> expected;
+      std::vector<std::vector<int32_t>> voids;
+      for (size_t i = 0; i < pos.pairs.size(); ++i) {
+        if (pos.pairs[i].birth == kInf) {
+          ++left_out;
+          continue;
+        }
+        expected.push_back(pos.pairs[i]);
+        voids.emplace_back(pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i],
+                           pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i + 1]);
+      }
+      expect_same_pairs(fin.pairs, expected, "finite-birth pairs");
+      ASSERT_EQ(fin.voids.void_offsets.size(), expected.size() + 1);
+      for (size_t i = 0; i < expected.size(); ++i)
+        ASSERT_EQ(
+            std::vector<int32_t>(fin.voids.void_tetrahedra.begin() + fin.voids.void_offsets[i],
+                                 fin.voids.void_tetrahedra.begin() + fin.voids.void_offsets[i + 1]),
+            voids[i])
+            << "void " << i;
+      EXPECT_EQ(fin.voids.escape_level, pos.voids.escape_level);
+      EXPECT_EQ(fin.voids.escape_triangle, pos.voids.escape_triangle);
+      EXPECT_EQ(fin.voids.caged_component, pos.voids.caged_component);
+      kept += expected.size();
+    }
+  }
+  EXPECT_GT(kept, 40u);
+  EXPECT_GT(left_out, 0u);
+}
+
 // Grid helpers: vertex (i, j, k) of grid_points(n).
 struct GridIndex {
   int n;
