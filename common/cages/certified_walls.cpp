@@ -18,7 +18,8 @@ void certify(const Complex& c, const SimplexCertificate& cert,
              const std::vector<SimplexCertificate::Depths>& depths,
              const std::vector<std::array<int32_t, K>>& simplices,
              const std::vector<std::array<int8_t, K>>& shifts, const std::vector<uint8_t>& in_alpha,
-             double position_error, std::vector<uint8_t>& out, int64_t& count) {
+             const std::vector<uint8_t>* candidate, double position_error,
+             std::vector<uint8_t>& out, int64_t& count) {
   out.assign(simplices.size(), 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, simplices.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& r) {
@@ -26,6 +27,7 @@ void certify(const Complex& c, const SimplexCertificate& cert,
                       const SimplexCertificate::Depths* d[K];
                       for (size_t i = r.begin(); i != r.end(); ++i) {
                         if (in_alpha[i]) continue;  // +inf already
+                        if (candidate && !(*candidate)[i]) continue;
                         bool all = true;
                         for (size_t k = 0; k < K && all; ++k) {
                           const int32_t v = simplices[i][k];
@@ -61,10 +63,31 @@ WholeInCollision certify_walls(const Complex& c, const CollisionChecker& checker
       if (is_sample(v)) cert.evaluate(c.vertex_position[v], depths[v]);
   });
   for (size_t v = 0; v < nv; ++v) walls.evaluations += is_sample(v);
-  certify<2>(c, cert, depths, c.edges, c.edge_shift, c.edge_in_alpha, position_error, walls.edge,
-             walls.edges);
-  certify<3>(c, cert, depths, c.triangles, c.triangle_shift, c.triangle_in_alpha, position_error,
-             walls.triangle, walls.triangles);
+  certify<2>(c, cert, depths, c.edges, c.edge_shift, c.edge_in_alpha, nullptr, position_error,
+             walls.edge, walls.edges);
+  certify<3>(c, cert, depths, c.triangles, c.triangle_shift, c.triangle_in_alpha, nullptr,
+             position_error, walls.triangle, walls.triangles);
+  // Pockets: tetrahedra outside A whose four triangles are each in A or certified. Whatever
+  // their own bound, no free path enters or leaves them, so each was a void of its own that
+  // never escapes (a pair born at +inf; about two in three of the tetrahedra outside A, obj1 in
+  // the jaw at 200,000 samples). Certified whole, a pocket holds no free pose: +inf is its
+  // exact value. Only pockets are tried, so no other simplex's value changes, and neither does
+  // anything the finite levels decide (a pocket's cell meets no finite triangle).
+  const size_t nt = c.num_tetrahedra();
+  std::vector<uint8_t> pocket(nt, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t t = r.begin(); t != r.end(); ++t) {
+                        if (c.tetrahedron_in_alpha[t]) continue;
+                        bool closed = true;
+                        for (const int32_t f : c.tetrahedron_triangles[t])
+                          closed = closed && f >= 0 && size_t(f) < c.num_triangles() &&
+                                   (c.triangle_in_alpha[size_t(f)] || walls.triangle[size_t(f)]);
+                        pocket[t] = closed;
+                      }
+                    });
+  certify<4>(c, cert, depths, c.tetrahedra, c.tetrahedron_shift, c.tetrahedron_in_alpha, &pocket,
+             position_error, walls.tetrahedron, walls.tetrahedra);
   return walls;
 }
 

@@ -11,7 +11,10 @@
 // gives a simplex its balls cover whole (cover_bounds.h, kFullyCovered), and lowers it to its
 // faces as every value. Escape carving certifies pieces of simplices on the passages of the
 // best cages; this certifies whole edges and triangles everywhere, from the pair depths at the
-// vertices (one evaluation per sample vertex, for every direction).
+// vertices (one evaluation per sample vertex, for every direction), and then the pockets:
+// tetrahedra outside A whose four triangles are in A or certified, which are then +inf too
+// (no free path reaches them, so they were voids of their own born at +inf, two in three of
+// the tetrahedra outside A; docs/design.md, "Pockets").
 #include <cstdint>
 
 #include "common/collision/certified_radius.h"
@@ -21,8 +24,8 @@
 
 namespace ebcs {
 
-// The edges and triangles of `complex` not in A that the certificate puts wholly in the
-// collision space, with `rule` the samples' radius rule (its theta scale and depth rounding
+// The edges, triangles and pockets of `complex` not in A that the certificate puts wholly in
+// the collision space, with `rule` the samples' radius rule (its theta scale and depth rounding
 // eps). Frame vertices (no sample) have no depths and certify nothing. Deterministic for any
 // thread count (each simplex's answer depends on its own vertices only).
 WholeInCollision certify_walls(const Complex& complex, const CollisionChecker& checker,

@@ -192,13 +192,23 @@ void check_filtration_matches(const std::string& path, size_t k, const Filtratio
     const std::vector<uint8_t>& a = *in_alpha[dim];
     const std::vector<double>& v = d.value[dim];
     // Edges and triangles outside A are +inf too where their balls cover them whole
-    // (cover_bounds.h, kFullyCovered); vertices and tetrahedra outside A never are.
-    const bool may_be_covered = dim == 1 || dim == 2;
+    // (cover_bounds.h, kFullyCovered) or the walls are certified, tetrahedra where a pocket is
+    // (common/cages/certified_walls.h); vertices outside A never are.
+    const bool may_be_covered = dim >= 1;
     for (size_t i = 0; i < v.size(); ++i)
       if (a[i] ? v[i] != INFINITY : (v[i] == INFINITY && !may_be_covered))
         check.fail(kDimName[dim], i, 1, format_number(v[i]),
                    a[i] ? "+inf: the simplex is in A" : "finite: the simplex is not in A");
   }
+  // A pocket is closed: a tetrahedron outside A is +inf only if its four triangles are.
+  if (c.tetrahedron_triangles.size() == d.value[3].size())
+    for (size_t t = 0; t < d.value[3].size(); ++t) {
+      if (c.tetrahedron_in_alpha[t] || d.value[3][t] != INFINITY) continue;
+      for (const int32_t f : c.tetrahedron_triangles[t])
+        if (f >= 0 && size_t(f) < d.value[2].size() && d.value[2][size_t(f)] != INFINITY)
+          check.fail(kDimName[3], t, 1, format_number(d.value[3][t]),
+                     "finite: the tetrahedron is not in A and has a finite triangle");
+    }
   // Faces before cofaces: each simplex's faces stand earlier in the order. With the reader's
   // checks (values non-increasing along the order) this also makes f(face) >= f(coface).
   const FiltrationPositions pos = filtration_positions(d);

@@ -18,9 +18,11 @@ constexpr int64_t kFiltrationFormatVersion = 1;
 // vertex potential, and are not reused (another rule, another content hash). "-walls": the
 // edges and triangles the simplex certificate puts wholly in the collision space from their
 // vertices' pair depths are +inf too (common/cages/certified_walls.h); "-axes": the
-// certificate also has its separating-axes claim (simplex_certificate.h). Files of the rules
-// without ("covered-inf", "covered-inf-walls") are not reused.
-constexpr const char* kFiltrationValueRule = "covered-inf-walls-axes";
+// certificate also has its separating-axes claim (simplex_certificate.h); "-pockets": so are
+// the tetrahedra outside A closed by triangles of A or certified ones that it puts there
+// (certified_walls.h). Files of the rules without ("covered-inf", "covered-inf-walls",
+// "covered-inf-walls-axes") are not reused.
+constexpr const char* kFiltrationValueRule = "covered-inf-walls-axes-pockets";
 // What escape carving does, recorded (and hashed) with carve_cages when carving is on:
 // "certified-axes-ways-in-1024": it also drops the parts of a simplex that the simplex
 // certificate (with its separating-axes claim) puts wholly in the collision space, cuts the

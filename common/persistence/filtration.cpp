@@ -677,6 +677,7 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     };
     mark(walls->edge, f.value[1], "edge");
     mark(walls->triangle, f.value[2], "triangle");
+    mark(walls->tetrahedron, f.value[3], "tetrahedron");
   }
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).

@@ -90,13 +90,13 @@ std::array<double, 2> potential_gradient(double angle_deg, double force);
 
 enum class FiltrationValues { kMinVertex, kBallAware, kCovered };
 
-// Edges and triangles known to lie wholly in the collision space beyond what the balls show
-// (common/cages/certified_walls.h): with kCovered, make_filtration gives them +inf, the exact
-// minimum of P over their empty free part, as it gives those their balls cover whole; empty
-// vectors: none. Counts and the vertices evaluated, for the record.
+// Edges, triangles and tetrahedra (pockets) known to lie wholly in the collision space beyond
+// what the balls show (common/cages/certified_walls.h): with kCovered, make_filtration gives
+// them +inf, the exact minimum of P over their empty free part, as it gives those their balls
+// cover whole; empty vectors: none. Counts and the vertices evaluated, for the record.
 struct WholeInCollision {
-  std::vector<uint8_t> edge, triangle;
-  int64_t edges = 0, triangles = 0, evaluations = 0;
+  std::vector<uint8_t> edge, triangle, tetrahedron;
+  int64_t edges = 0, triangles = 0, tetrahedra = 0, evaluations = 0;
 };
 
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3

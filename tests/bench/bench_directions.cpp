@@ -85,7 +85,10 @@ int main(int argc, char** argv) {
         best[size_t(k)][size_t(s)] = std::min(best[size_t(k)][size_t(s)], got[size_t(s)]);
     }
   }
-  std::printf("  certified walls (once per complex): %.3f s\n", t_walls);
+  std::printf(
+      "  certified walls (once per complex): %.3f s (%lld edges, %lld triangles, %lld "
+      "tetrahedra)\n",
+      t_walls, (long long)walls.edges, (long long)walls.triangles, (long long)walls.tetrahedra);
   std::printf("  %-10s %8s %8s %8s %8s %8s\n", "direction", "values", "carving", "u-find", "cages",
               "total");
   double first = 0, rest = 0;

@@ -2,14 +2,18 @@
 // no collision-free pose (dense barycentric points, each tested with the exact checker), a
 // complex of a thin-walled scene gets many, the filtration gives them +inf and stays a
 // filtration, one and two threads certify the same simplices, and frame vertices (no sample)
-// certify nothing.
+// certify nothing. Pockets (tetrahedra outside A closed by triangles of A or certified ones):
+// those certified hold no free pose either, and taking them out changes no cage of a finite
+// level.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <array>
 #include <memory>
 
+#include "common/cages/cages.h"
 #include "common/cages/certified_walls.h"
+#include "common/persistence/persistence.h"
 #include "common/io/complex_file.h"
 #include "common/io/filtration_file.h"
 #include "support/sampled_scene.h"
@@ -94,6 +98,7 @@ TEST(CertifiedWalls, FiltrationGivesThemInfinityAndThreadsDoNotMatter) {
   }
   EXPECT_EQ(one.edge, two.edge);
   EXPECT_EQ(one.triangle, two.triangle);
+  EXPECT_EQ(one.tetrahedron, two.tetrahedron);
   const Filtration plain = make_filtration(c, 90, 1);
   const Filtration walled = make_filtration(c, 90, 1, FiltrationValues::kCovered, &one);
   size_t raised = 0;
@@ -112,6 +117,85 @@ TEST(CertifiedWalls, FiltrationGivesThemInfinityAndThreadsDoNotMatter) {
   }
   // Still a filtration of this complex.
   EXPECT_NO_THROW(check_filtration_matches("walled", 0, walled, c));
+}
+
+// Barycentric grid points (n steps per side) of the tetrahedron with these corners that are
+// free.
+int free_points_3(const Scene& s, const P3* v, int n) {
+  const double ts = s.complex.complex.theta_scale;
+  int free = 0;
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; a + b <= n; ++b)
+      for (int d = 0; a + b + d <= n; ++d) {
+        const double l1 = double(a) / n, l2 = double(b) / n, l3 = double(d) / n;
+        P3 p;
+        for (size_t k = 0; k < 3; ++k)
+          p[k] = v[0][k] + l1 * (v[1][k] - v[0][k]) + l2 * (v[2][k] - v[0][k]) +
+                 l3 * (v[3][k] - v[0][k]);
+        free += !s.checker->in_collision(unlift(p, ts));
+      }
+  return free;
+}
+
+TEST(CertifiedWalls, CertifiedPocketsHoldNoFreePoseAndAreClosed) {
+  const Scene s = make_scene("thin-cup-0.05", 30000);
+  const Complex& c = s.complex.complex;
+  const WholeInCollision w = certify_walls(c, *s.checker, s.rule);
+  ASSERT_EQ(w.tetrahedron.size(), c.num_tetrahedra());
+  EXPECT_GT(w.tetrahedra, 1000) << "most tetrahedra closed by A and walls are certified";
+  int tested = 0;
+  for (size_t t = 0; t < c.num_tetrahedra(); ++t) {
+    if (!w.tetrahedron[t]) continue;
+    EXPECT_FALSE(c.tetrahedron_in_alpha[t]);
+    // Only pockets: every triangle in A or certified.
+    for (const int32_t f : c.tetrahedron_triangles[t])
+      ASSERT_TRUE(c.triangle_in_alpha[size_t(f)] || w.triangle[size_t(f)]) << "tetrahedron " << t;
+    if (t % 5 != 0 || tested >= 1500) continue;
+    ++tested;
+    P3 v[4];
+    for (int k = 0; k < 4; ++k)
+      v[k] =
+          shifted_vertex_position(c, c.tetrahedra[t][size_t(k)], c.tetrahedron_shift[t][size_t(k)]);
+    ASSERT_EQ(free_points_3(s, v, 8), 0) << "certified tetrahedron " << t << " holds a free pose";
+  }
+  EXPECT_GT(tested, 100);
+}
+
+// With and without the pockets certified: the same cages of a finite level (pose, energy,
+// escape event, void), and fewer voids born at +inf. Fails if certifying reached beyond the
+// pockets (a finite cell's value would change the sweep) or certified none.
+TEST(CertifiedWalls, PocketsChangeNoCageOfAFiniteLevel) {
+  for (const char* scene : {"thin-cup-0.05", "cup"}) {
+    SCOPED_TRACE(scene);
+    const Scene s = make_scene(scene, 20000);
+    const Complex& c = s.complex.complex;
+    const WholeInCollision with = certify_walls(c, *s.checker, s.rule);
+    WholeInCollision without = with;
+    without.tetrahedron.clear();
+    ASSERT_GT(with.tetrahedra, 0);
+    CageOptions co;
+    co.min_energy = -std::numeric_limits<double>::infinity();
+    co.descend = false;
+    size_t born_inf[2] = {0, 0};
+    std::vector<Cage> finite[2];
+    for (int k = 0; k < 2; ++k) {
+      const Filtration f =
+          make_filtration(c, 90, 1, FiltrationValues::kCovered, k == 0 ? &with : &without);
+      const PersistenceResult r = union_find_persistence(c, f, PersistencePairs::kPositive);
+      for (const PersistencePair& p : r.pairs) born_inf[k] += p.birth == kFullyCovered;
+      for (const Cage& cg : extract_cages(c, f, r, *s.checker, co).cages)
+        if (std::isfinite(cg.escape_level)) finite[k].push_back(cg);
+    }
+    EXPECT_LT(born_inf[0] + size_t(with.tetrahedra) / 2, born_inf[1]);
+    ASSERT_EQ(finite[0].size(), finite[1].size());
+    ASSERT_FALSE(finite[0].empty());
+    for (size_t i = 0; i < finite[0].size(); ++i) {
+      EXPECT_EQ(finite[0][i].tetrahedron, finite[1][i].tetrahedron);
+      EXPECT_EQ(finite[0][i].escape_energy, finite[1][i].escape_energy);
+      EXPECT_EQ(finite[0][i].escape_event, finite[1][i].escape_event);
+      EXPECT_EQ(finite[0][i].void_tetrahedra, finite[1][i].void_tetrahedra);
+    }
+  }
 }
 
 }  // namespace

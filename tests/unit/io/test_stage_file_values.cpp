@@ -362,7 +362,7 @@ TEST_F(StageFileValues, Filtration) {
 }
 
 // What only the complex can tell: as many values as simplices, +inf in A (and finite outside
-// it, but for wholly covered edges and triangles), faces first.
+// it, but for wholly covered edges and triangles and closed pockets), faces first.
 TEST_F(StageFileValues, FiltrationAgainstItsComplex) {
   const std::string path = file("filtration.h5");
   const Complex& c = complex_->complex;
@@ -381,13 +381,22 @@ TEST_F(StageFileValues, FiltrationAgainstItsComplex) {
   Filtration fewer = f;
   fewer.value[3].pop_back();
   expect_refused(fewer, "tetrahedron_value");
-  // A tetrahedron outside A with +inf, one inside with a finite value. (An edge or triangle
-  // outside A may be +inf: its balls cover it whole.)
+  // A tetrahedron outside A with +inf and a finite triangle, one inside with a finite value.
+  // (An edge or triangle outside A may be +inf: its balls cover it whole; so may a pocket, a
+  // tetrahedron whose triangles are all +inf, certified_walls.h.)
+  auto has_finite_triangle = [&](size_t t) {
+    for (const int32_t tri : c.tetrahedron_triangles[t])
+      if (f.value[2][size_t(tri)] != kInf) return true;
+    return false;
+  };
   for (size_t i = 0; i < c.num_tetrahedra(); ++i)
-    if (!c.tetrahedron_in_alpha[i]) {
+    if (!c.tetrahedron_in_alpha[i] && has_finite_triangle(i)) {
       Filtration inf = f;
       inf.value[3][i] = kInf;
       expect_refused(inf, "tetrahedron_value");
+      Filtration pocket = inf;  // the same with its triangles +inf
+      for (const int32_t tri : c.tetrahedron_triangles[i]) pocket.value[2][size_t(tri)] = kInf;
+      EXPECT_NO_THROW(check_filtration_matches(path, 0, pocket, c));
       break;
     }
   for (size_t i = 0; i < c.num_edges(); ++i)
