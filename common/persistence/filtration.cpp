@@ -104,13 +104,14 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 namespace {
 
 // b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
-// vertices; +inf in A. Vertex indices are checked.
+// vertices; +inf in A and where `whole` (certified walls and pockets, null: none) is set.
+// Vertex indices are checked.
 template <size_t K>
 void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t, K>>& simplices,
                     const std::vector<std::array<int8_t, K>>* shifts,
-                    const std::vector<uint8_t>& in_alpha, const std::vector<double>& potential,
-                    const std::vector<double>* radius, const std::array<double, 2>& g,
-                    std::vector<double>& value) {
+                    const std::vector<uint8_t>& in_alpha, const std::vector<uint8_t>* whole,
+                    const std::vector<double>& potential, const std::vector<double>* radius,
+                    const std::array<double, 2>& g, std::vector<double>& value) {
   const size_t n = simplices.size();
   const int64_t num_vertices = int64_t(potential.size());
   value.resize(n);
@@ -130,9 +131,10 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
                           value[i] = kInf;
                           continue;
                         }
-                        // Most simplices are in A (at 200k samples five in six): their
-                        // vertices' potentials are not read at all.
-                        if (in_alpha[i]) {
+                        // Most simplices are in A (at 200k samples five in six), and of the
+                        // others most are certified (edges and triangles seven in ten,
+                        // tetrahedra two in three): their vertices are not read at all.
+                        if (in_alpha[i] || (whole && (*whole)[i])) {
                           value[i] = kInf;
                           continue;
                         }
@@ -260,25 +262,30 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
     throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");
 }
 
-// value[i] = min(value[i], value of its faces), faces given by index into face_value.
+// value[i] = min(value[i], value of its faces), faces given by index into face_value. A
+// simplex in A is left +inf: A is a subcomplex, so its faces are in A and +inf too (and a
+// complex where they were not would fail check_filtration_matches either way); their face
+// values, all over memory, are not read. Every face index is checked.
 template <size_t K>
 void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces,
-                    const std::vector<double>& face_value, std::vector<double>& value,
-                    const char* what) {
+                    const std::vector<uint8_t>& in_alpha, const std::vector<double>& face_value,
+                    std::vector<double>& value, const char* what) {
   std::atomic<bool> bad{false};
   const int64_t nf = int64_t(face_value.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, value.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t i = r.begin(); i != r.end(); ++i) {
-                        double v = value[i];
-                        for (size_t k = 0; k < K; ++k) {
-                          const int32_t f = faces[i][k];
-                          if (f < 0 || f >= nf) {
-                            bad = true;
-                            continue;
-                          }
-                          v = std::min(v, face_value[size_t(f)]);
+                        bool ok = true;
+                        for (size_t k = 0; k < K; ++k)
+                          ok = ok && faces[i][k] >= 0 && faces[i][k] < nf;
+                        if (!ok) {
+                          bad = true;
+                          continue;
                         }
+                        if (in_alpha[i]) continue;
+                        double v = value[i];
+                        for (size_t k = 0; k < K; ++k)
+                          v = std::min(v, face_value[size_t(faces[i][k])]);
                         value[i] = v;
                       }
                     });
@@ -378,12 +385,6 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
 }
 
 }  // namespace
-
-std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift) {
-  std::array<double, 3> p = complex.vertex_position[size_t(v)];
-  p[2] += double(shift) * complex.period;
-  return p;
-}
 
 EdgeTriangles edge_triangles(const Complex& complex) {
   std::vector<int32_t> all(complex.num_edges());
@@ -658,34 +659,37 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   tbb::parallel_for(size_t(0), nv, [&](size_t v) {
     f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v];
   });
-  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, potential, rad,
-                 g, f.value[1]);
+  // Wholly in the collision space (kCovered's walls): no free pose, so +inf (then lowered to
+  // the faces), set as the values are filled.
+  auto whole = [&](const std::vector<uint8_t>& flags, size_t count,
+                   const char* what) -> const std::vector<uint8_t>* {
+    if (!covered || flags.empty()) return nullptr;
+    if (flags.size() != count)
+      throw std::invalid_argument(std::string("make_filtration: walls.") + what +
+                                  " has the wrong size");
+    return &flags;
+  };
+  const std::vector<uint8_t>* whole_edge =
+      walls ? whole(walls->edge, complex.num_edges(), "edge") : nullptr;
+  const std::vector<uint8_t>* whole_triangle =
+      walls ? whole(walls->triangle, complex.num_triangles(), "triangle") : nullptr;
+  const std::vector<uint8_t>* whole_tetrahedron =
+      walls ? whole(walls->tetrahedron, complex.num_tetrahedra(), "tetrahedron") : nullptr;
+  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, whole_edge,
+                 potential, rad, g, f.value[1]);
   fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha,
-                 potential, rad, g, f.value[2]);
+                 whole_triangle, potential, rad, g, f.value[2]);
   fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift,
-                 complex.tetrahedron_in_alpha, potential, rad, g, f.value[3]);
-  if (covered && walls) {
-    // Wholly in the collision space: no free pose, so +inf (then lowered to the faces).
-    auto mark = [](const std::vector<uint8_t>& whole, std::vector<double>& value,
-                   const char* what) {
-      if (whole.empty()) return;
-      if (whole.size() != value.size())
-        throw std::invalid_argument(std::string("make_filtration: walls.") + what +
-                                    " has the wrong size");
-      for (size_t i = 0; i < whole.size(); ++i)
-        if (whole[i]) value[i] = kInf;
-    };
-    mark(walls->edge, f.value[1], "edge");
-    mark(walls->triangle, f.value[2], "triangle");
-    mark(walls->tetrahedron, f.value[3], "tetrahedron");
-  }
+                 complex.tetrahedron_in_alpha, whole_tetrahedron, potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
     if (covered) raise_covered_edges(complex, potential, radius, g, f);
-    lower_to_faces(complex.edges, f.value[0], f.value[1], "edges");
+    lower_to_faces(complex.edges, complex.edge_in_alpha, f.value[0], f.value[1], "edges");
     if (covered) raise_covered_triangles(complex, potential, radius, g, f);
-    lower_to_faces(complex.triangle_edges, f.value[1], f.value[2], "triangle_edges");
-    lower_to_faces(complex.tetrahedron_triangles, f.value[2], f.value[3], "tetrahedron_triangles");
+    lower_to_faces(complex.triangle_edges, complex.triangle_in_alpha, f.value[1], f.value[2],
+                   "triangle_edges");
+    lower_to_faces(complex.tetrahedron_triangles, complex.tetrahedron_in_alpha, f.value[2],
+                   f.value[3], "tetrahedron_triangles");
   }
 
   f.order = filtration_order(f.value);

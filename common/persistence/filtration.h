@@ -139,7 +139,12 @@ inline double near_tie_key(double v, double tolerance) {
 
 // ---- kCovered's parts, shared with escape carving -------------------------------------------
 // Vertex v's lifted position moved by `shift` periods along theta (a simplex's representative).
-std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift);
+// Inline: the bounds, the walls and carving call it for every corner they read.
+inline std::array<double, 3> shifted_vertex_position(const Complex& complex, int32_t v, int shift) {
+  std::array<double, 3> p = complex.vertex_position[size_t(v)];
+  p[2] += double(shift) * complex.period;
+  return p;
+}
 // P at every vertex, P(x, y) = g[0] x + g[1] y (g from potential_gradient): the potentials
 // every value rule and escape carving interpolate.
 std::vector<double> vertex_potentials(const Complex& complex, const std::array<double, 2>& g);
