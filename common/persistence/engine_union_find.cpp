@@ -231,11 +231,21 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       const Run run{b.head, count(b)};
       if (keep == PersistencePairs::kAll) {
         deaths.push_back({int32_t(index), b.oldest, run});
+      } else if (caged_taken) {
+        // Past the finite levels the triangle is +inf, so the pair is of positive persistence
+        // exactly when the dying component's oldest cell is finite, i.e. entered at a finite
+        // position (no value need be read).
+        if (b.oldest_position >= int32_t(finite_from))
+          deaths.push_back({int32_t(index), b.oldest, run});
+        else
+          ++zero_pairs;
       } else {
         pending.push_back({int32_t(index), b.oldest, run});
         if (pending.size() == kPending) keep_positive();
       }
-      if (a.oldest_position == outside_position) escapes.push_back({run, int32_t(index)});
+      // An escape past the finite levels is at +inf: escape_level's default, not recorded.
+      if (a.oldest_position == outside_position && !caged_taken)
+        escapes.push_back({run, int32_t(index)});
       // The union: b's list spliced after a's, a's age.
       Node u = a;
       if (u.head < 0) {
