@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/collision/depth_backends.h"
@@ -123,6 +124,22 @@ bool CollisionChecker::depth_settles_overlap(double depth, const ConvexPiece& a,
   return depth > kOverlapSettledBy * m;
 }
 
+// The penetration depth is the shortest translation that separates the pieces: over all
+// directions u, the least of min(a.hi - b.lo, b.hi - a.lo) of their projections on u (the
+// shorter way to push one past the other; more than the projections' common part where one
+// contains the other). So it is at most that along x or along y, which their boxes give
+// exactly (each box side is a vertex coordinate). The exact backend computes it over the edge
+// normals with an error of a few ulps of M, the largest coordinate magnitude
+// (depth_settles_overlap's argument); 64 eps M more bounds the computed depth too.
+double CollisionChecker::depth_upper_bound(const ConvexPiece& a, const ConvexPiece& b) {
+  const double ox = std::min(a.box.xmax - b.box.xmin, b.box.xmax - a.box.xmin);
+  const double oy = std::min(a.box.ymax - b.box.ymin, b.box.ymax - a.box.ymin);
+  const double m = std::max({std::fabs(a.box.xmin), std::fabs(a.box.xmax), std::fabs(a.box.ymin),
+                             std::fabs(a.box.ymax), std::fabs(b.box.xmin), std::fabs(b.box.xmax),
+                             std::fabs(b.box.ymin), std::fabs(b.box.ymax)});
+  return std::max(0.0, std::min(ox, oy)) + 64 * std::numeric_limits<double>::epsilon() * m;
+}
+
 // Calls visit(placed_part_piece, gripper_piece, i, j) for each pair whose interiors overlap,
 // with the pieces the depth is computed on (the inscribed stand-ins of large pieces), until
 // visit returns true (then returns true). With kDepth, visit(a, b, i, j, d) is also given
@@ -142,8 +159,12 @@ bool CollisionChecker::depth_settles_overlap(double depth, const ConvexPiece& a,
 // depth_settles_overlap's margin settles that the pair's interiors overlap without the exact
 // test (see there): the same pairs are visited, with the same depths, and the test, which
 // cost as much as the depth, is left to the pairs that barely overlap or do not.
-template <bool kDepth, class Visit>
-bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) const {
+//
+// skip (kDepth, exact backend only: libccd's depth is not bounded by the boxes) may leave a
+// pair out before its depth is taken, given depth_upper_bound of the pieces the depth is
+// taken on (0 for stand-ins whose boxes do not overlap: their depth is 0).
+template <bool kDepth, class Visit, class Skip>
+bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit, Skip skip) const {
   if (gripper_.empty() || part_.empty()) return false;
   if (!disc_may_hit_box(q.x, q.y, part_radius_, gripper_box_)) return false;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
@@ -189,6 +210,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       if (!part_large_[i] && !gripper_large_[j]) {
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box)) continue;
+        if (kDepth && exact_depth_ && skip(i, depth_upper_bound(p, g))) continue;
         const double depth = depth_first(p, g, settled);
         if (!settled && !convex_interiors_overlap(p, g)) continue;
         if (call(p, g, i, j, depth)) return true;
@@ -203,6 +225,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit) c
       }
       const ConvexPiece& g_in = gripper_inner_[j];
       const bool boxes = p_in->box.overlaps(g_in.box);
+      if (kDepth && exact_depth_ && skip(i, boxes ? depth_upper_bound(*p_in, g_in) : 0.0)) continue;
       const double depth = boxes ? depth_first(*p_in, g_in, settled) : -1.0;
       if (!settled && !(boxes && convex_interiors_overlap(*p_in, g_in))) {
         const ConvexPiece* p_out = nullptr;
@@ -231,10 +254,12 @@ bool CollisionChecker::in_collision(const Pose& q) const {
 double CollisionChecker::penetration_depth(const Pose& q) const {
   double best = 0;
   for_each_overlapping_pair<true>(
-      q, [&](const ConvexPiece&, const ConvexPiece&, size_t, size_t, double d) {
+      q,
+      [&](const ConvexPiece&, const ConvexPiece&, size_t, size_t, double d) {
         best = std::max(best, d);
         return false;
-      });
+      },
+      [&](size_t, double upper) { return upper <= best; });  // cannot raise the maximum
   return best;
 }
 
@@ -243,15 +268,23 @@ CollisionChecker::DepthAndClearance CollisionChecker::depth_and_clearance(
   DepthAndClearance out;
   const double inv_s2 = 1.0 / (theta_scale * theta_scale);
   const double rho_factor = 1.0 / std::sqrt(1.0 + part_radius_ * part_radius_ * inv_s2);
-  for_each_overlapping_pair<true>(q, [&](const ConvexPiece&, const ConvexPiece&, size_t i, size_t,
-                                         double d) {
-    out.depth = std::max(out.depth, d);
+  const auto factor = [&](size_t i) {
     const double lam = rotation_lipschitz_[i];
-    const double factor =
-        per_piece_rotation ? 1.0 / std::sqrt(1.0 + lam * lam * inv_s2) : rho_factor;
-    if (d - eps > 0) out.clearance = std::max(out.clearance, (d - eps) * factor);
-    return false;
-  });
+    return per_piece_rotation ? 1.0 / std::sqrt(1.0 + lam * lam * inv_s2) : rho_factor;
+  };
+  for_each_overlapping_pair<true>(
+      q,
+      [&](const ConvexPiece&, const ConvexPiece&, size_t i, size_t, double d) {
+        out.depth = std::max(out.depth, d);
+        if (d - eps > 0) out.clearance = std::max(out.clearance, (d - eps) * factor(i));
+        return false;
+      },
+      // A pair whose depth is at most `upper` raises neither maximum (both are monotone in
+      // the depth, in floating point too): the same depth and clearance, bit for bit.
+      [&](size_t i, double upper) {
+        return upper <= out.depth &&
+               (!(upper - eps > 0) || (upper - eps) * factor(i) <= out.clearance);
+      });
   return out;
 }
 

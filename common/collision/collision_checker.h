@@ -124,6 +124,10 @@ class CollisionChecker {
   // interior has a zero overlap along its own normals and never passes.
   static constexpr double kOverlapSettledBy = 1e-12;
   static bool depth_settles_overlap(double depth, const ConvexPiece& a, const ConvexPiece& b);
+  // An upper bound on the exact backend's depth of two placed pieces whose boxes overlap, from
+  // the boxes alone: what the visitors that only take a maximum (penetration_depth,
+  // depth_and_clearance) skip a pair's depth by.
+  static double depth_upper_bound(const ConvexPiece& a, const ConvexPiece& b);
 
  private:
   // Bounding disc of one part piece in the part frame (for quick rejection).
@@ -131,8 +135,14 @@ class CollisionChecker {
     Vec2 c;
     double r = 0;
   };
-  template <bool kDepth, class Visit>
-  bool for_each_overlapping_pair(const Pose& q, Visit&& visit) const;
+  struct NoSkip {
+    bool operator()(size_t, double) const { return false; }
+  };
+  // skip(i, upper): with kDepth and the exact backend, asked before a pair's depth with an
+  // upper bound on it (i: the part piece); true leaves the pair out (not visited). For the
+  // visitors that only take a maximum: a pair that cannot raise it needs no depth.
+  template <bool kDepth, class Visit, class Skip = NoSkip>
+  bool for_each_overlapping_pair(const Pose& q, Visit&& visit, Skip skip = {}) const;
 
   std::vector<ConvexPiece> part_;
   std::vector<ConvexPiece> gripper_;

@@ -228,5 +228,74 @@ TEST(Overlap, DepthSettlesOnlyOverlappingPairs) {
   EXPECT_LT(worst, 1e-3 * CollisionChecker::kOverlapSettledBy);
 }
 
+// The boxes bound the exact depth from above (what penetration_depth and depth_and_clearance
+// skip a pair by): random pairs near and far from the origin, and pairs where one contains
+// the other, whose depth exceeds the boxes' common part (a bound by that part fails here).
+TEST(Overlap, BoxesBoundTheDepth) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int overlapping = 0, beyond_common_part = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double far = std::pow(10.0, 6 * u(rng));
+    const double scale = std::pow(10.0, -1.0 + 2.0 * u(rng));
+    const Vec2 c{far * (u(rng) - 0.5), far * (u(rng) - 0.5)};
+    const ConvexPiece a = test::random_convex(rng, c, scale);
+    const double s = i % 2 ? 0.1 + 0.3 * u(rng) : 0.2 + u(rng);  // odd: b small, often inside
+    const ConvexPiece b = test::random_convex(
+        rng, c + Vec2{scale * (u(rng) - 0.5), scale * (u(rng) - 0.5)}, scale * s);
+    if (!a.box.overlaps(b.box)) continue;
+    const double d = exact_penetration_depth(a, b);
+    overlapping += d > 0;
+    ASSERT_LE(d, CollisionChecker::depth_upper_bound(a, b)) << "pair " << i;
+    const double common =
+        std::min(std::min(a.box.xmax, b.box.xmax) - std::max(a.box.xmin, b.box.xmin),
+                 std::min(a.box.ymax, b.box.ymax) - std::max(a.box.ymin, b.box.ymin));
+    beyond_common_part += d > common;
+  }
+  EXPECT_GT(overlapping, 5000);
+  EXPECT_GT(beyond_common_part, 100);
+}
+
+// The maxima skip pairs by that bound and stay those of every pair's depth (pair_depths
+// skips none): several part pieces, large ones among them (stand-ins), in a gripper of several.
+TEST(Overlap, MaximaOfTheDepthSkipNoPairThatRaisesThem) {
+  std::vector<ConvexPiece> part, gripper;
+  std::vector<Vec2> ring;
+  for (int k = 0; k < 300; ++k)
+    ring.push_back({0.8 * std::cos(2 * M_PI * k / 300), 0.5 * std::sin(2 * M_PI * k / 300)});
+  part.push_back(make_piece(ring));
+  part.push_back(rect(0.5, -0.2, 1.6, 0.2));
+  part.push_back(rect(-1.4, -0.1, -0.6, 0.6));
+  gripper = {rect(1, -1, 3, 1), rect(-3, -1, -1, 1), rect(-3, 1.2, 3, 1.6)};
+  const CollisionChecker cc(part, gripper);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> ux(-2.5, 2.5), uy(-1.5, 2.5), ut(0, 2 * M_PI);
+  int several = 0;
+  std::vector<CollisionChecker::PairDepth> pairs;
+  for (int i = 0; i < 20000; ++i) {
+    const Pose q{ux(rng), uy(rng), ut(rng)};
+    cc.pair_depths(q, pairs);
+    double expected = 0;
+    for (const auto& p : pairs) expected = std::max(expected, p.depth);
+    several += pairs.size() > 1;
+    ASSERT_EQ(cc.penetration_depth(q), expected) << i;
+    ASSERT_EQ(cc.depth_and_clearance(q, 1.5, 1e-9, false).depth, expected) << i;
+    // The clearance with each piece's own rotation bound: a pair of lower depth can give the
+    // larger one, and must not be skipped then.
+    const double s = 1.5, eps = 1e-3;
+    double clearance = 0;
+    for (const auto& p : pairs) {
+      const double lam = cc.rotation_lipschitz()[size_t(p.part)];
+      if (p.depth - eps > 0)
+        clearance = std::max(
+            clearance, (p.depth - eps) * (1.0 / std::sqrt(1.0 + lam * lam * (1.0 / (s * s)))));
+    }
+    const auto dc = cc.depth_and_clearance(q, s, eps, true);
+    ASSERT_EQ(dc.depth, expected) << i;
+    ASSERT_EQ(dc.clearance, clearance) << i;
+  }
+  EXPECT_GT(several, 1000);
+}
+
 }  // namespace
 }  // namespace ebcs
