@@ -87,7 +87,7 @@ SceneCheckers::SceneCheckers(const ComplexFile& complex) : cages_(make_checker(c
 }
 
 const WholeInCollision* SharedWalls::get() {
-  std::call_once(once_, [&] { walls_ = complex_walls(complex_, checker_); });
+  tbb::collaborative_call_once(once_, [&] { walls_ = complex_walls(complex_, checker_); });
   return &walls_;
 }
 

@@ -2,6 +2,8 @@
 // The steps a synthesis run shares with a multi-cell run (cells.h): its inputs, and the
 // options it hands to the stage functions. One owner, so that a cell computes exactly what a
 // run of its options computes.
+#include <tbb/collaborative_call_once.h>
+
 #include <map>
 #include <memory>
 #include <mutex>
@@ -69,7 +71,9 @@ FiltrationFile direction_filtration(const ComplexFile& complex, const Synthesize
 
 // The complex's certified walls, computed on the first call only (thread-safe): the
 // directions that need a filtration share them. `checker`: SceneCheckers::carving() (null:
-// made on that call).
+// made on that call). A direction that calls while another computes them helps with that
+// work (tbb::collaborative_call_once): with std::call_once it waited, blocked, and on two
+// threads the walls of a run of several directions took one thread.
 class SharedWalls {
  public:
   explicit SharedWalls(const ComplexFile& complex, const CollisionChecker* checker = nullptr)
@@ -79,7 +83,7 @@ class SharedWalls {
  private:
   const ComplexFile& complex_;
   const CollisionChecker* checker_;
-  std::once_flag once_;
+  tbb::collaborative_once_flag once_;
   WholeInCollision walls_;
 };
 
