@@ -46,7 +46,7 @@ struct RawCell {
 struct PaddedTriangulation {
   std::vector<RawCell> cells;                // owned cells, finite and infinite
   std::vector<uint8_t> base_vertex_present;  // 0: hidden by other weighted points
-  std::vector<uint8_t> base_vertex_in_alpha;
+  std::vector<uint8_t> base_vertex_in_alpha;  // 0 for frame points (ranks >= num_samples)
   // Every owned finite cell's orthosphere provably meets no point beyond the padding: the
   // owned cells are then exactly those of the periodic regular triangulation.
   bool padding_sufficient = true;

@@ -515,6 +515,9 @@ void extract(const Tr& tr, const PaddedTriangulationInput& in, const Window& win
     const Copy& c = v->info();
     if (c.shift != 0 || !win.owns(in.position[c.base][2])) continue;
     out.base_vertex_present[c.base] = 1;
+    // A frame point is a free pose, never in A (padded_triangulation.h): not classified. Its
+    // zero weight makes the test its costliest (a nearest power vertex search each).
+    if (c.base >= in.num_samples) continue;
     if (!out.base_vertex_in_alpha[c.base]) out.base_vertex_in_alpha[c.base] = cl.vertex(v);
   }
   out.vertex_seconds = t_vertices.seconds();
