@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "common/collision/depth_backends.h"
 #include "common/geometry/shape_io.h"
@@ -34,6 +35,14 @@ inline bool disc_may_hit_box(double cx, double cy, double r, const BBox& b) {
   const double dy = std::max({b.ymin - cy, 0.0, cy - b.ymax});
   const double rr = r + pad;
   return dx * dx + dy * dy < rr * rr;
+}
+
+// The largest coordinate magnitude of two pieces' boxes: the M that the depth's rounding is
+// measured in (depth_settles_overlap, depth_upper_bound).
+inline double box_magnitude(const ConvexPiece& a, const ConvexPiece& b) {
+  return std::max({std::fabs(a.box.xmin), std::fabs(a.box.xmax), std::fabs(a.box.ymin),
+                   std::fabs(a.box.ymax), std::fabs(b.box.xmin), std::fabs(b.box.xmax),
+                   std::fabs(b.box.ymin), std::fabs(b.box.ymax)});
 }
 
 }  // namespace
@@ -118,10 +127,7 @@ CollisionChecker::~CollisionChecker() = default;
 
 bool CollisionChecker::depth_settles_overlap(double depth, const ConvexPiece& a,
                                              const ConvexPiece& b) {
-  const double m = std::max({std::fabs(a.box.xmin), std::fabs(a.box.xmax), std::fabs(a.box.ymin),
-                             std::fabs(a.box.ymax), std::fabs(b.box.xmin), std::fabs(b.box.xmax),
-                             std::fabs(b.box.ymin), std::fabs(b.box.ymax)});
-  return depth > kOverlapSettledBy * m;
+  return depth > kOverlapSettledBy * box_magnitude(a, b);
 }
 
 // The penetration depth is the shortest translation that separates the pieces: over all
@@ -134,10 +140,8 @@ bool CollisionChecker::depth_settles_overlap(double depth, const ConvexPiece& a,
 double CollisionChecker::depth_upper_bound(const ConvexPiece& a, const ConvexPiece& b) {
   const double ox = std::min(a.box.xmax - b.box.xmin, b.box.xmax - a.box.xmin);
   const double oy = std::min(a.box.ymax - b.box.ymin, b.box.ymax - a.box.ymin);
-  const double m = std::max({std::fabs(a.box.xmin), std::fabs(a.box.xmax), std::fabs(a.box.ymin),
-                             std::fabs(a.box.ymax), std::fabs(b.box.xmin), std::fabs(b.box.xmax),
-                             std::fabs(b.box.ymin), std::fabs(b.box.ymax)});
-  return std::max(0.0, std::min(ox, oy)) + 64 * std::numeric_limits<double>::epsilon() * m;
+  return std::max(0.0, std::min(ox, oy)) +
+         64 * std::numeric_limits<double>::epsilon() * box_magnitude(a, b);
 }
 
 // Calls visit(placed_part_piece, gripper_piece, i, j) for each pair whose interiors overlap,
@@ -165,6 +169,8 @@ double CollisionChecker::depth_upper_bound(const ConvexPiece& a, const ConvexPie
 // taken on (0 for stand-ins whose boxes do not overlap: their depth is 0).
 template <bool kDepth, class Visit, class Skip>
 bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit, Skip skip) const {
+  // Only a visitor that skips pays for the bound (the others' pairs are all visited).
+  constexpr bool kSkips = kDepth && !std::is_same_v<Skip, NoSkip>;
   if (gripper_.empty() || part_.empty()) return false;
   if (!disc_may_hit_box(q.x, q.y, part_radius_, gripper_box_)) return false;
   const double c = std::cos(q.theta), s = std::sin(q.theta);
@@ -210,7 +216,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit, S
       if (!part_large_[i] && !gripper_large_[j]) {
         const ConvexPiece& p = exact();
         if (!p.box.overlaps(g.box)) continue;
-        if (kDepth && exact_depth_ && skip(i, depth_upper_bound(p, g))) continue;
+        if (kSkips && exact_depth_ && skip(i, depth_upper_bound(p, g))) continue;
         const double depth = depth_first(p, g, settled);
         if (!settled && !convex_interiors_overlap(p, g)) continue;
         if (call(p, g, i, j, depth)) return true;
@@ -225,7 +231,7 @@ bool CollisionChecker::for_each_overlapping_pair(const Pose& q, Visit&& visit, S
       }
       const ConvexPiece& g_in = gripper_inner_[j];
       const bool boxes = p_in->box.overlaps(g_in.box);
-      if (kDepth && exact_depth_ && skip(i, boxes ? depth_upper_bound(*p_in, g_in) : 0.0)) continue;
+      if (kSkips && exact_depth_ && skip(i, boxes ? depth_upper_bound(*p_in, g_in) : 0.0)) continue;
       const double depth = boxes ? depth_first(*p_in, g_in, settled) : -1.0;
       if (!settled && !(boxes && convex_interiors_overlap(*p_in, g_in))) {
         const ConvexPiece* p_out = nullptr;
