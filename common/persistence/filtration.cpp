@@ -661,20 +661,19 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
   });
   // Wholly in the collision space (kCovered's walls): no free pose, so +inf (then lowered to
   // the faces), set as the values are filled.
-  auto whole = [&](const std::vector<uint8_t>& flags, size_t count,
-                   const char* what) -> const std::vector<uint8_t>* {
-    if (!covered || flags.empty()) return nullptr;
-    if (flags.size() != count)
+  using Flags = std::vector<uint8_t>;
+  auto whole = [&](Flags WholeInCollision::*flags, size_t count, const char* what) -> const Flags* {
+    if (!covered || !walls || (walls->*flags).empty()) return nullptr;
+    if ((walls->*flags).size() != count)
       throw std::invalid_argument(std::string("make_filtration: walls.") + what +
                                   " has the wrong size");
-    return &flags;
+    return &(walls->*flags);
   };
-  const std::vector<uint8_t>* whole_edge =
-      walls ? whole(walls->edge, complex.num_edges(), "edge") : nullptr;
-  const std::vector<uint8_t>* whole_triangle =
-      walls ? whole(walls->triangle, complex.num_triangles(), "triangle") : nullptr;
-  const std::vector<uint8_t>* whole_tetrahedron =
-      walls ? whole(walls->tetrahedron, complex.num_tetrahedra(), "tetrahedron") : nullptr;
+  const Flags* whole_edge = whole(&WholeInCollision::edge, complex.num_edges(), "edge");
+  const Flags* whole_triangle =
+      whole(&WholeInCollision::triangle, complex.num_triangles(), "triangle");
+  const Flags* whole_tetrahedron =
+      whole(&WholeInCollision::tetrahedron, complex.num_tetrahedra(), "tetrahedron");
   fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, whole_edge,
                  potential, rad, g, f.value[1]);
   fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha,
