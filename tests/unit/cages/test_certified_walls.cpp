@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 
@@ -31,20 +32,21 @@ Scene make_scene(const std::string& scene, int64_t samples) {
                              samples, 4);
 }
 
-// Barycentric grid points (n steps per side) of the simplex with these corners that are free.
+// Barycentric grid points (n steps per side) of the simplex with these `count` corners (2 to
+// 4) that are free.
 int free_points(const Scene& s, const P3* v, int count, int n) {
   const double ts = s.complex.complex.theta_scale;
   int free = 0;
-  const P3 v2 = count == 3 ? v[2] : v[0];
+  const int nb = count >= 3 ? n : 0, nd = count == 4 ? n : 0;
   for (int a = 0; a <= n; ++a)
-    for (int b = 0; b <= (count == 3 ? n - a : 0); ++b) {
-      const double l1 = double(a) / n, l2 = double(b) / n;
-      P3 p;
-      for (int d = 0; d < 3; ++d)
-        p[size_t(d)] = v[0][size_t(d)] + l1 * (v[1][size_t(d)] - v[0][size_t(d)]) +
-                       l2 * (v2[size_t(d)] - v[0][size_t(d)]);
-      free += !s.checker->in_collision(unlift(p, ts));
-    }
+    for (int b = 0; b <= std::min(nb, n - a); ++b)
+      for (int d = 0; d <= std::min(nd, n - a - b); ++d) {
+        const double l[3] = {double(a) / n, double(b) / n, double(d) / n};
+        P3 p = v[0];
+        for (int j = 1; j < count; ++j)
+          for (size_t k = 0; k < 3; ++k) p[k] += l[j - 1] * (v[j][k] - v[0][k]);
+        free += !s.checker->in_collision(unlift(p, ts));
+      }
   return free;
 }
 
@@ -119,24 +121,6 @@ TEST(CertifiedWalls, FiltrationGivesThemInfinityAndThreadsDoNotMatter) {
   EXPECT_NO_THROW(check_filtration_matches("walled", 0, walled, c));
 }
 
-// Barycentric grid points (n steps per side) of the tetrahedron with these corners that are
-// free.
-int free_points_3(const Scene& s, const P3* v, int n) {
-  const double ts = s.complex.complex.theta_scale;
-  int free = 0;
-  for (int a = 0; a <= n; ++a)
-    for (int b = 0; a + b <= n; ++b)
-      for (int d = 0; a + b + d <= n; ++d) {
-        const double l1 = double(a) / n, l2 = double(b) / n, l3 = double(d) / n;
-        P3 p;
-        for (size_t k = 0; k < 3; ++k)
-          p[k] = v[0][k] + l1 * (v[1][k] - v[0][k]) + l2 * (v[2][k] - v[0][k]) +
-                 l3 * (v[3][k] - v[0][k]);
-        free += !s.checker->in_collision(unlift(p, ts));
-      }
-  return free;
-}
-
 TEST(CertifiedWalls, CertifiedPocketsHoldNoFreePoseAndAreClosed) {
   const Scene s = make_scene("thin-cup-0.05", 30000);
   const Complex& c = s.complex.complex;
@@ -156,7 +140,7 @@ TEST(CertifiedWalls, CertifiedPocketsHoldNoFreePoseAndAreClosed) {
     for (int k = 0; k < 4; ++k)
       v[k] =
           shifted_vertex_position(c, c.tetrahedra[t][size_t(k)], c.tetrahedron_shift[t][size_t(k)]);
-    ASSERT_EQ(free_points_3(s, v, 8), 0) << "certified tetrahedron " << t << " holds a free pose";
+    ASSERT_EQ(free_points(s, v, 4, 8), 0) << "certified tetrahedron " << t << " holds a free pose";
   }
   EXPECT_GT(tested, 100);
 }

@@ -214,6 +214,32 @@ TEST(PersistenceEngines, VoidStructureMatchesBruteForce) {
   EXPECT_GT(cages, 0u);
 }
 
+// `got` holds exactly the pairs of `from` that `keep` accepts, in order, with the same voids,
+// and the same escape structure; `count`: how many.
+template <class Keep>
+void expect_kept_pairs(const PersistenceResult& from, const PersistenceResult& got, Keep keep,
+                       const std::string& what, size_t& count) {
+  auto void_of = [](const PersistenceResult& r, size_t i) {
+    return std::vector<int32_t>(r.voids.void_tetrahedra.begin() + r.voids.void_offsets[i],
+                                r.voids.void_tetrahedra.begin() + r.voids.void_offsets[i + 1]);
+  };
+  std::vector<PersistencePair> expected;
+  std::vector<std::vector<int32_t>> voids;
+  for (size_t i = 0; i < from.pairs.size(); ++i) {
+    if (!keep(from.pairs[i])) continue;
+    expected.push_back(from.pairs[i]);
+    voids.push_back(void_of(from, i));
+  }
+  count = expected.size();
+  expect_same_pairs(got.pairs, expected, what);
+  ASSERT_EQ(got.voids.void_offsets.size(), expected.size() + 1);
+  for (size_t i = 0; i < expected.size(); ++i)
+    ASSERT_EQ(void_of(got, i), voids[i]) << what << ": void " << i;
+  EXPECT_EQ(got.voids.escape_level, from.voids.escape_level);
+  EXPECT_EQ(got.voids.escape_triangle, from.voids.escape_triangle);
+  EXPECT_EQ(got.voids.caged_component, from.voids.caged_component);
+}
+
 // Keeping the positive pairs only: exactly the kAll pairs of positive persistence, in order,
 // with the same voids, and the same escape structure; the others counted.
 TEST(PersistenceEngines, PositivePairsAreTheVoidsOfAllPairs) {
@@ -226,25 +252,12 @@ TEST(PersistenceEngines, PositivePairsAreTheVoidsOfAllPairs) {
           union_find_persistence(cs.complex, f, PersistencePairs::kPositive);
       SCOPED_TRACE(cs.name + " angle " + std::to_string(angle));
       EXPECT_EQ(all.zero_persistence_pairs, 0);
-      std::vector<PersistencePair> expected;
-      std::vector<std::vector<int32_t>> voids;
-      for (size_t i = 0; i < all.pairs.size(); ++i) {
-        if (!(all.pairs[i].birth > all.pairs[i].death)) continue;
-        expected.push_back(all.pairs[i]);
-        voids.emplace_back(all.voids.void_tetrahedra.begin() + all.voids.void_offsets[i],
-                           all.voids.void_tetrahedra.begin() + all.voids.void_offsets[i + 1]);
-      }
-      expect_same_pairs(pos.pairs, expected, "positive pairs");
-      ASSERT_EQ(pos.voids.void_offsets.size(), expected.size() + 1);
-      for (size_t i = 0; i < expected.size(); ++i)
-        ASSERT_EQ(std::vector<int32_t>(pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i],
-                                       pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i + 1]),
-                  voids[i]) << "void " << i;
-      EXPECT_EQ(pos.zero_persistence_pairs, int64_t(all.pairs.size() - expected.size()));
-      EXPECT_EQ(pos.voids.escape_level, all.voids.escape_level);
-      EXPECT_EQ(pos.voids.escape_triangle, all.voids.escape_triangle);
-      EXPECT_EQ(pos.voids.caged_component, all.voids.caged_component);
-      kept += expected.size();
+      size_t positive = 0;
+      expect_kept_pairs(
+          all, pos, [](const PersistencePair& p) { return p.birth > p.death; }, "positive pairs",
+          positive);
+      EXPECT_EQ(pos.zero_persistence_pairs, int64_t(all.pairs.size() - positive));
+      kept += positive;
       dropped += size_t(pos.zero_persistence_pairs);
     }
   }
@@ -265,29 +278,12 @@ TEST(PersistenceEngines, FiniteBirthPairsAreThePositiveOnesBornFinite) {
       const PersistenceResult fin =
           union_find_persistence(cs.complex, f, PersistencePairs::kFiniteBirth);
       SCOPED_TRACE(cs.name + " angle " + std::to_string(angle));
-      std::vector<PersistencePair> expected;
-      std::vector<std::vector<int32_t>> voids;
-      for (size_t i = 0; i < pos.pairs.size(); ++i) {
-        if (pos.pairs[i].birth == kInf) {
-          ++left_out;
-          continue;
-        }
-        expected.push_back(pos.pairs[i]);
-        voids.emplace_back(pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i],
-                           pos.voids.void_tetrahedra.begin() + pos.voids.void_offsets[i + 1]);
-      }
-      expect_same_pairs(fin.pairs, expected, "finite-birth pairs");
-      ASSERT_EQ(fin.voids.void_offsets.size(), expected.size() + 1);
-      for (size_t i = 0; i < expected.size(); ++i)
-        ASSERT_EQ(
-            std::vector<int32_t>(fin.voids.void_tetrahedra.begin() + fin.voids.void_offsets[i],
-                                 fin.voids.void_tetrahedra.begin() + fin.voids.void_offsets[i + 1]),
-            voids[i])
-            << "void " << i;
-      EXPECT_EQ(fin.voids.escape_level, pos.voids.escape_level);
-      EXPECT_EQ(fin.voids.escape_triangle, pos.voids.escape_triangle);
-      EXPECT_EQ(fin.voids.caged_component, pos.voids.caged_component);
-      kept += expected.size();
+      size_t finite = 0;
+      expect_kept_pairs(
+          pos, fin, [](const PersistencePair& p) { return p.birth != kInf; }, "finite-birth pairs",
+          finite);
+      kept += finite;
+      left_out += pos.pairs.size() - finite;
     }
   }
   EXPECT_GT(kept, 40u);
