@@ -736,10 +736,18 @@ TEST(Synthesize, KilledRunsResumeToIdenticalResults) {
   const int64_t n = 6000;
   // Push mode: several directions, so a kill can land between their files too.
   const std::string extra = " --mode push --directions 3";
-  const auto t0 = std::chrono::steady_clock::now();
-  auto r = synthesize(obj1_jaw_args(ref, n) + extra);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The kill points are fractions of the faster of two uninterrupted runs: timed once, under
+  // the load of the tests beside it, the run could come out slow enough that the killed runs
+  // finished before their kill (under 3 of 5 killed, in one suite run of 366 on 2 cores).
+  double full = 0;
+  test::CommandResult r;
+  for (const std::string& out : {ref, dir.file("ref2")}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = synthesize(obj1_jaw_args(out, n) + extra);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    full = full == 0 ? t : std::min(full, t);
+  }
   // Kill points spread over the run (sampling, triangulation, writing, per-direction stages),
   // and repeated kills into the same folder before the final rerun.
   const std::vector<double> fractions = {0.05, 0.3, 0.6, 0.85};
