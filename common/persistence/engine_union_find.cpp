@@ -51,24 +51,26 @@ struct Escape {
   int32_t triangle;
 };
 
-// One node per 3-cell; the fields other than parent describe the component while the node is
-// a root. 24 bytes: the oldest 3-cell is `oldest` (its index: reading it off the order at
-// oldest_position was a miss in memory at every union), entered at oldest_position (the
-// outside node's is order.size()), and the number of tetrahedra in the list is size less one
-// if the component holds the outside node.
-struct Node {
-  int32_t parent;
-  int32_t size;  // 3-cells in the component (union by size); 0: not entered yet
+// One node per 3-cell, in two arrays: its parent (-1: not entered yet), all that find_root
+// reads, and what describes the component while the node is a root (20 bytes). Apart, the
+// parents of the whole complex (4 bytes a cell) stay in cache far better than within
+// 24-byte nodes: the sweep's root searches were most of its time, all over memory. The
+// oldest 3-cell is `oldest` (its index: reading it off the order at oldest_position was a
+// miss in memory at every union), entered at oldest_position (the outside node's is
+// order.size()), and the number of tetrahedra in the list is size less one if the component
+// holds the outside node.
+struct Root {
+  int32_t size;  // 3-cells in the component (union by size)
   int32_t head;  // list of the component's tetrahedra (-1: empty)
   int32_t tail;
   int32_t oldest_position;  // filtration position of the oldest 3-cell: larger = older
   int32_t oldest;           // the oldest 3-cell (the outside node's own index)
 };
 
-int32_t find_root(std::vector<Node>& nodes, int32_t x) {
-  while (nodes[size_t(x)].parent != x) {
-    const int32_t up = nodes[size_t(nodes[size_t(x)].parent)].parent;
-    nodes[size_t(x)].parent = up;  // path halving
+int32_t find_root(std::vector<int32_t>& parent, int32_t x) {
+  while (parent[size_t(x)] != x) {
+    const int32_t up = parent[size_t(parent[size_t(x)])];
+    parent[size_t(x)] = up;  // path halving
     x = up;
   }
   return x;
@@ -98,15 +100,16 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   const std::vector<int64_t>& order = filtration.order;
   const int32_t outside_position = int32_t(order.size());  // enters first, at -inf
   // The tetrahedra in a component's list.
-  auto count = [&](const Node& n) {
+  auto count = [&](const Root& n) {
     return n.size - (n.oldest_position == outside_position ? 1 : 0);
   };
 
-  std::vector<Node> nodes(num_nodes);
-  for (size_t i = 0; i < num_nodes; ++i) nodes[i] = {int32_t(i), 0, -1, -1, -1, int32_t(i)};
+  std::vector<int32_t> parent(num_nodes, -1);
+  // Written when a node enters (a root's fields are read only once it has).
+  std::vector<Root> roots(num_nodes);
   std::vector<int32_t> next(nt, -1);
-  nodes[size_t(outside)].size = 1;
-  nodes[size_t(outside)].oldest_position = outside_position;
+  parent[size_t(outside)] = outside;
+  roots[size_t(outside)] = {1, -1, -1, outside_position, outside};
 
   // Every union is a death (the younger component dies), and at most one escape: at most nt
   // of each, reserved at once (a reservation costs no memory until it is written; grown by
@@ -124,13 +127,13 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   auto take_caged_components = [&] {
     caged_taken = true;
     for (size_t t = 0; t < nt; ++t) {
-      if (nodes[t].size == 0) {
+      if (parent[t] < 0) {
         caged_component[t] = int32_t(t);  // not entered yet: a cell of A
         continue;
       }
-      const int32_t r = find_root(nodes, int32_t(t));
-      if (nodes[size_t(r)].oldest_position != outside_position)
-        caged_component[t] = nodes[size_t(r)].oldest;
+      const int32_t r = find_root(parent, int32_t(t));
+      if (roots[size_t(r)].oldest_position != outside_position)
+        caged_component[t] = roots[size_t(r)].oldest;
     }
   };
   // The sweep reads the triangles' cofaces, the cells' nodes and the values in filtration
@@ -148,10 +151,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   auto prefetch_near = [&](size_t q) {
     const int d = SimplexId::dim(order[q]);
     const size_t i = size_t(SimplexId::index(order[q]));
-    if (d == 3 && i < nt) __builtin_prefetch(&nodes[i], 1);
+    if (d == 3 && i < nt) __builtin_prefetch(&parent[i], 1), __builtin_prefetch(&roots[i], 1);
     if (d != 2 || i >= nf) return;
     for (const int32_t cell : complex.triangle_cofaces[i])
-      if (cell >= 0 && size_t(cell) < nt) __builtin_prefetch(&nodes[size_t(cell)], 1);
+      if (cell >= 0 && size_t(cell) < nt) __builtin_prefetch(&parent[size_t(cell)], 1);
   };
   // The +inf simplices come first in the order (decreasing values): they hold positions
   // [0, finite_from), found by bisection, so the sweep need not read each simplex's value
@@ -202,12 +205,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       if (keep == PersistencePairs::kFiniteBirth) break;
     }
     if (dim == 3) {
-      if (index < 0 || size_t(index) >= nt || nodes[size_t(index)].size != 0)
+      if (index < 0 || size_t(index) >= nt || parent[size_t(index)] >= 0)
         throw std::invalid_argument("union-find engine: bad or repeated tetrahedron in the order");
-      Node& n = nodes[size_t(index)];
-      n.size = 1;
-      n.head = n.tail = int32_t(index);
-      n.oldest_position = int32_t(p);
+      parent[size_t(index)] = int32_t(index);
+      roots[size_t(index)] = {1, int32_t(index), int32_t(index), int32_t(p), int32_t(index)};
     } else if (dim == 2) {
       if (index < 0 || size_t(index) >= nf)
         throw std::invalid_argument("union-find engine: triangle out of range in the order");
@@ -217,17 +218,17 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
         if (cell != kOutside && (cell < 0 || size_t(cell) >= nt))
           throw std::invalid_argument("union-find engine: triangle coface out of range");
         c[k] = cell == kOutside ? outside : cell;
-        if (nodes[size_t(c[k])].size == 0)
+        if (parent[size_t(c[k])] < 0)
           throw std::invalid_argument(
               "union-find engine: a triangle precedes its coface in the reversed order "
               "(faces must enter before cofaces)");
       }
-      int32_t ra = find_root(nodes, c[0]), rb = find_root(nodes, c[1]);
+      int32_t ra = find_root(parent, c[0]), rb = find_root(parent, c[1]);
       if (ra == rb) continue;
       // rb: the younger component, which dies.
-      if (nodes[size_t(ra)].oldest_position < nodes[size_t(rb)].oldest_position) std::swap(ra, rb);
-      Node& a = nodes[size_t(ra)];
-      Node& b = nodes[size_t(rb)];
+      if (roots[size_t(ra)].oldest_position < roots[size_t(rb)].oldest_position) std::swap(ra, rb);
+      Root& a = roots[size_t(ra)];
+      Root& b = roots[size_t(rb)];
       const Run run{b.head, count(b)};
       if (keep == PersistencePairs::kAll) {
         deaths.push_back({int32_t(index), b.oldest, run});
@@ -247,7 +248,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       if (a.oldest_position == outside_position && !caged_taken)
         escapes.push_back({run, int32_t(index)});
       // The union: b's list spliced after a's, a's age.
-      Node u = a;
+      Root u = a;
       if (u.head < 0) {
         u.head = b.head;
         u.tail = b.tail;
@@ -257,11 +258,10 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
       }
       u.size += b.size;
       if (a.size >= b.size) {
-        b.parent = ra;
+        parent[size_t(rb)] = ra;
         a = u;
       } else {
-        u.parent = rb;
-        a.parent = rb;
+        parent[size_t(ra)] = rb;
         b = u;
       }
     }
@@ -269,7 +269,7 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   // (kFiniteBirth: the +inf tetrahedra were never reached.)
   size_t entered = 0;
   for (size_t t = 0; t < nt; ++t) {
-    if (nodes[t].size != 0)
+    if (parent[t] >= 0)
       ++entered;
     else if (keep != PersistencePairs::kFiniteBirth || filtration.value[3][t] != kInf)
       throw std::invalid_argument("union-find engine: the order misses a tetrahedron");
@@ -285,15 +285,16 @@ PersistenceResult union_find_persistence(const Complex& complex, const Filtratio
   {
     std::vector<int32_t> where(nt, -1);
     for (size_t r = 0; r < num_nodes; ++r) {
-      if (nodes[r].parent != int32_t(r)) continue;
-      for (int32_t t = nodes[r].head; t >= 0; t = next[size_t(t)]) {
+      if (parent[r] != int32_t(r)) continue;
+      for (int32_t t = roots[r].head; t >= 0; t = next[size_t(t)]) {
         where[size_t(t)] = int32_t(flat.size());
         flat.push_back(t);
       }
     }
     if (flat.size() != entered)
       throw std::logic_error("union-find engine: lost tetrahedra in the lists");
-    release(nodes);
+    release(parent);
+    release(roots);
     release(next);
     auto to_start = [&](Run& run) { run.head = run.head < 0 ? 0 : where[size_t(run.head)]; };
     for (Death& d : deaths) to_start(d.run);
