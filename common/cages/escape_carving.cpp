@@ -282,12 +282,12 @@ class Carver {
   // carves more or, in the queue, by index.
   double tolerance() const { return tol_; }
 
-  // The simplices whose value changed.
-  std::vector<int64_t> changed() const {
-    std::vector<int64_t> out;
+  // The simplices whose value changed, with their values before.
+  std::vector<ChangedValue> changed() const {
+    std::vector<ChangedValue> out;
     for (const auto& [id, s] : carved_)
       if (f_.value[size_t(SimplexId::dim(id))][size_t(SimplexId::index(id))] != s.original)
-        out.push_back(id);
+        out.push_back({id, s.original});
     return out;
   }
 
@@ -508,7 +508,7 @@ CarveReport carve_escape_passages(const Complex& c, Filtration& f, const Collisi
     ++report.cages;
     search.carve_cage(cage);
   }
-  const std::vector<int64_t> changed = carver.changed();
+  const std::vector<ChangedValue> changed = carver.changed();
   report.simplices = int64_t(changed.size());
   reorder_changed(f, changed);
   return report;

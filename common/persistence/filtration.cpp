@@ -523,46 +523,99 @@ double rounding_tolerance(const Filtration& f) {
   return 1e-9 * m;
 }
 
-void reorder_changed(Filtration& f, std::vector<int64_t> changed) {
+void reorder_changed(Filtration& f, std::vector<ChangedValue> changed) {
+  const size_t total = f.order.size();
   auto value_of = [&](int64_t id) {
-    return f.value[size_t(SimplexId::dim(id))][size_t(SimplexId::index(id))];
+    const int d = SimplexId::dim(id);
+    const int64_t i = SimplexId::index(id);
+    if (d < 0 || d > 3 || i < 0 || size_t(i) >= f.value[d].size())
+      throw std::invalid_argument("reorder_changed: a simplex out of range");
+    return f.value[d][size_t(i)];
   };
   auto item = [&](int64_t id) { return OrderItem{decreasing_key(value_of(id)), id}; };
-  std::sort(changed.begin(), changed.end());
-  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  std::sort(changed.begin(), changed.end(),
+            [](const ChangedValue& a, const ChangedValue& b) { return a.id < b.id; });
+  changed.erase(std::unique(changed.begin(), changed.end(),
+                            [](const ChangedValue& a, const ChangedValue& b) {
+                              if (a.id == b.id && decreasing_key(a.was) != decreasing_key(b.was))
+                                throw std::invalid_argument(
+                                    "reorder_changed: a simplex named with two earlier values");
+                              return a.id == b.id;
+                            }),
+                changed.end());
   if (changed.empty()) return;
-  if (changed.size() > f.order.size() / 64) return sort_filtration(f);  // many: sort them all
+  if (changed.size() > total / 64) return sort_filtration(f);  // many: sort them all
+  const size_t k = changed.size();
+  for (const ChangedValue& c : changed) value_of(c.id);  // checks the range
+  auto changed_at = [&](int64_t id) {
+    const auto it = std::lower_bound(changed.begin(), changed.end(), id,
+                                     [](const ChangedValue& c, int64_t x) { return c.id < x; });
+    return it != changed.end() && it->id == id ? &*it : nullptr;
+  };
+  // The order as it was made: the changed simplices at their earlier values.
+  auto made_item = [&](int64_t id) {
+    const ChangedValue* c = changed_at(id);
+    return c ? OrderItem{decreasing_key(c->was), id} : item(id);
+  };
+  // Where each changed simplex is: a bisection of the order on its earlier value (a handful of
+  // reads each; a pass over the whole order, reading every simplex's flag all over memory,
+  // took longer than the rest of the reordering).
+  std::vector<size_t> removed(k);
+  for (size_t j = 0; j < k; ++j) {
+    const OrderItem was{decreasing_key(changed[j].was), changed[j].id};
+    size_t lo = 0, hi = total;
+    while (lo < hi) {
+      const size_t mid = lo + (hi - lo) / 2;
+      if (made_item(f.order[mid]) < was)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    if (lo == total || f.order[lo] != changed[j].id)
+      throw std::invalid_argument("reorder_changed: a changed simplex is not in the order");
+    removed[j] = lo;
+  }
+  std::sort(removed.begin(), removed.end());
+  // Where each goes: its rank among the others (still sorted), by a bisection of the order
+  // that steps over the changed ones (the first unchanged position at or after a probe).
   std::vector<OrderItem> moved;
-  moved.reserve(changed.size());
-  for (const int64_t id : changed) moved.push_back(item(id));
+  moved.reserve(k);
+  for (const ChangedValue& c : changed) moved.push_back(item(c.id));
   std::sort(moved.begin(), moved.end());
-  // The others keep their values, so without the changed ones the order is still sorted.
-  std::vector<uint8_t> is_changed[4];
-  for (int d = 0; d < 4; ++d) is_changed[d].assign(f.value[d].size(), 0);
-  for (const int64_t id : changed) {
-    const int d = SimplexId::dim(id);
-    if (d < 0 || d > 3 || size_t(SimplexId::index(id)) >= is_changed[d].size())
-      throw std::invalid_argument("reorder_changed: a simplex out of range");
-    is_changed[d][size_t(SimplexId::index(id))] = 1;
+  auto unchanged_from = [&](size_t q) {
+    auto r = std::lower_bound(removed.begin(), removed.end(), q);
+    while (r != removed.end() && *r == q) ++q, ++r;
+    return q;
+  };
+  std::vector<size_t> rank(k);
+  for (size_t j = 0; j < k; ++j) {
+    size_t lo = 0, hi = total;  // the first q whose next unchanged entry comes after moved[j]
+    while (lo < hi) {
+      const size_t mid = lo + (hi - lo) / 2;
+      const size_t u = unchanged_from(mid);
+      if (u == total || moved[j] < item(f.order[u]))
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    const size_t u = unchanged_from(lo);
+    rank[j] = u - size_t(std::lower_bound(removed.begin(), removed.end(), u) - removed.begin());
   }
   // In place (the order is the largest array of the stage; a copy of it, or two, was the
-  // filtration stage's peak): the others, still sorted, move to the front, then the changed
-  // ones are merged in from the back. The same order as a merge into a new vector.
-  std::vector<int64_t>& order = f.order;
-  const size_t total = order.size();
-  size_t rest = 0;
-  for (size_t p = 0; p < total; ++p)
-    if (!is_changed[SimplexId::dim(order[p])][size_t(SimplexId::index(order[p]))])
-      order[rest++] = order[p];
-  if (rest + changed.size() != total)
-    throw std::invalid_argument("reorder_changed: a changed simplex is not in the order");
-  size_t k = total, i = rest, j = moved.size();
-  while (j > 0) {
-    // Of the last of the others and the last changed one, the later in the order goes last.
-    if (i > 0 && moved[j - 1] < item(order[i - 1]))
-      order[--k] = order[--i];
-    else
-      order[--k] = moved[--j].id;
+  // filtration stage's peak), by block moves from the first place that changes: the others
+  // move down over the changed ones' places, then up to make room for them from the back.
+  int64_t* order = f.order.data();
+  size_t write = removed[0];
+  for (size_t j = 0; j < k; ++j) {
+    const size_t from = removed[j] + 1, to = j + 1 < k ? removed[j + 1] : total;
+    std::memmove(order + write, order + from, (to - from) * sizeof(int64_t));
+    write += to - from;
+  }
+  size_t end = total - k;  // the others before `end` are not yet in their final places
+  for (size_t j = k; j-- > 0;) {
+    std::memmove(order + rank[j] + j + 1, order + rank[j], (end - rank[j]) * sizeof(int64_t));
+    order[rank[j] + j] = moved[j].id;
+    end = rank[j];
   }
 }
 

@@ -121,9 +121,17 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 // Sets `order` from `value` (the order make_filtration gives): after a caller raised values
 // (escape carving, common/cages/escape_carving.h).
 void sort_filtration(Filtration& filtration);
-// The same when only the simplices in `changed` (SimplexIds) changed value since `order` was
-// made: they are moved to their places, the rest keep theirs (O(n), no sort of the whole).
-void reorder_changed(Filtration& filtration, std::vector<int64_t> changed);
+// A simplex (SimplexId) whose value changed since `order` was made, and its value then.
+struct ChangedValue {
+  int64_t id;
+  double was;
+};
+// The same as sort_filtration when only the simplices in `changed` changed value since
+// `order` was made: they are moved to their places, the rest keep theirs (found by bisection,
+// then moved in blocks: no sort of the whole, no pass over it before the first place that
+// changes). Throws if a changed simplex is not where its earlier value puts it (for many
+// changes the whole is sorted, and the earlier values are not read).
+void reorder_changed(Filtration& filtration, std::vector<ChangedValue> changed);
 
 // Values of `filtration` closer than this are equal up to rounding: 1e-9 of the largest vertex
 // value (a potential, so it scales with the scene). Escape carving and refinement targets

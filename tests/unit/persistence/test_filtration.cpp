@@ -252,19 +252,67 @@ TEST(ReorderChanged, EqualsAFullSort) {
     sort_filtration(f);
     const size_t total = f.order.size();
     const size_t changes = trial < 30 ? 1 + size_t(trial) % 12 : total / 8;  // merge / re-sort
-    std::vector<int64_t> changed;
+    const Filtration made = f;
+    std::vector<ChangedValue> changed;
     for (size_t c = 0; c < changes; ++c) {
       const int64_t id = c == 0 ? f.order.front() : c == 1 ? f.order.back()
                                                           : f.order[rng() % total];
+      const double was = made.value[SimplexId::dim(id)][size_t(SimplexId::index(id))];
       f.value[SimplexId::dim(id)][size_t(SimplexId::index(id))] =
           rng() % 5 == 0 ? std::numeric_limits<double>::infinity() : double(level(rng));
-      changed.push_back(id);
-      if (c % 3 == 0) changed.push_back(id);  // named twice
+      changed.push_back({id, was});
+      if (c % 3 == 0) changed.push_back({id, was});  // named twice
     }
     Filtration full = f;
     sort_filtration(full);
     reorder_changed(f, changed);
     ASSERT_EQ(f.order, full.order) << "trial " << trial;
+  }
+}
+
+// Changed simplices side by side in the order (its first places, a run in the middle, its
+// last places), values kept, and to and from +inf: block moves that meet. A change named with
+// a value it did not have when the order was made is refused.
+TEST(ReorderChanged, RunsOfNeighboursAndTheEarlierValue) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    Filtration f;
+    const size_t sizes[4] = {200, 900, 1400, 600};
+    std::uniform_int_distribution<int> level(0, trial % 3 == 0 ? 30 : 1000000);
+    for (int d = 0; d < 4; ++d) {
+      f.value[d].resize(sizes[d]);
+      for (double& v : f.value[d])
+        v = level(rng) % 7 == 0 ? std::numeric_limits<double>::infinity() : level(rng);
+    }
+    sort_filtration(f);
+    const Filtration made = f;
+    const size_t total = f.order.size();
+    const size_t run = 1 + size_t(trial) % 16;  // 3 runs, at most total / 64: moved, not sorted
+    const size_t starts[3] = {0, size_t(rng() % (total - run)), total - run};
+    std::vector<ChangedValue> changed;
+    for (const size_t at : starts)
+      for (size_t p = at; p < at + run; ++p) {
+        const int64_t id = f.order[p];
+        double& v = f.value[SimplexId::dim(id)][size_t(SimplexId::index(id))];
+        changed.push_back({id, v});
+        const int how = int(rng() % 4);
+        if (how == 1) v = std::numeric_limits<double>::infinity();
+        if (how == 2) v = double(level(rng));
+        if (how == 3 && v != std::numeric_limits<double>::infinity()) v += 0.5;
+      }
+    Filtration full = f;
+    sort_filtration(full);
+    Filtration moved = f;
+    reorder_changed(moved, changed);
+    ASSERT_EQ(moved.order, full.order) << "trial " << trial;
+    // The same simplices named with values they did not have: not found where they would be
+    // (a whole sort, for many changes, reads no earlier value).
+    std::vector<ChangedValue> wrong = changed;
+    wrong[0].was = made.value[SimplexId::dim(wrong[0].id)][size_t(SimplexId::index(wrong[0].id))] ==
+                           std::numeric_limits<double>::infinity()
+                       ? -1.0
+                       : std::numeric_limits<double>::infinity();
+    EXPECT_THROW(reorder_changed(f, wrong), std::invalid_argument) << "trial " << trial;
   }
 }
 
