@@ -95,17 +95,28 @@ FreePose lowest_free_pose(const Complex& c, const std::vector<std::pair<double, 
           x[size_t(d)] = centre[size_t(d)] + w * (v[k][size_t(d)] - centre[size_t(d)]);
         return unlift(x, c.theta_scale);
       };
+      // The segment's tests are the same in every direction: kept with the centroids'.
+      const std::optional<CentroidTests::Segment> kept =
+          centroids ? centroids->segment(t, k) : std::nullopt;
       double lo = 0, hi = 1;  // lo: free, hi: the vertex (a sample: in collision)
-      for (int it = 0; it < kBisections; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (checker.in_collision(at(mid)) ? hi : lo) = mid;
+      if (kept) {
+        lo = kept->last_free_1024 / double(1 << kBisections);
+      } else {
+        for (int it = 0; it < kBisections; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (checker.in_collision(at(mid)) ? hi : lo) = mid;
+        }
       }
       // Not the contact itself: a pose kBackOff of the way there keeps a little clearance, so
       // that a planner (ebcs-verify) can leave it, at a small cost in potential.
+      bool back_off_free = false;
       if (lo > 0) {
         const Pose q = at(kBackOff * lo);
-        if (!checker.in_collision(q)) consider(q);
+        back_off_free = kept ? kept->back_off_free : !checker.in_collision(q);
+        if (back_off_free) consider(q);
       }
+      if (centroids && !kept)
+        centroids->keep_segment(t, k, {uint16_t(lo * (1 << kBisections)), back_off_free});
     }
   }
   return best;

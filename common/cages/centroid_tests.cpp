@@ -21,4 +21,18 @@ bool CentroidTests::in_collision(int32_t t, const Pose& q) const {
   return hit;
 }
 
+std::optional<CentroidTests::Segment> CentroidTests::segment(int32_t t, int k) const {
+  if (t < 0 || size_t(t) >= size_ || k < 0 || k > 3)
+    throw std::invalid_argument("CentroidTests: segment out of range");
+  const auto it = segments_.find(4 * int64_t(t) + k);
+  if (it == segments_.end()) return std::nullopt;
+  return it->second;
+}
+
+void CentroidTests::keep_segment(int32_t t, int k, Segment s) const {
+  if (t < 0 || size_t(t) >= size_ || k < 0 || k > 3 || s.last_free_1024 >= 1024)
+    throw std::invalid_argument("CentroidTests: segment out of range");
+  segments_.emplace(4 * int64_t(t) + k, s);
+}
+
 }  // namespace ebcs

@@ -286,8 +286,9 @@ TEST(EscapeCarving, WaySearchesStayWithinTheirBudget) {
 }
 
 // The centroid tests shared by carving, the cages and the directions of one complex
-// (common/cages/centroid_tests.h) change no result: each direction's carved values and cages
-// are those of a run that tests its own, and a direction asked again tests nothing new.
+// (common/cages/centroid_tests.h), with the segments bisected from free centroids, change no
+// result: each direction's carved values and cages (their poses to the bit) are those of a
+// run that tests its own, and a direction asked again tests nothing new.
 TEST(CentroidTests, SharedByDirectionsChangeNoCage) {
   const Scene& s = jaw_scene();
   const Complex& c = s.complex.complex;
@@ -313,8 +314,17 @@ TEST(CentroidTests, SharedByDirectionsChangeNoCage) {
     for (size_t k = 0; k < a.cages.size(); ++k) {
       EXPECT_EQ(a.cages[k].tetrahedron, b.cages[k].tetrahedron);
       EXPECT_EQ(a.cages[k].escape_energy, b.cages[k].escape_energy);
+      EXPECT_EQ(a.cages[k].paper_energy, b.cages[k].paper_energy);
+      EXPECT_EQ(a.cages[k].potential, b.cages[k].potential);
+      EXPECT_EQ(a.cages[k].pose.x, b.cages[k].pose.x);
+      EXPECT_EQ(a.cages[k].pose.y, b.cages[k].pose.y);
       EXPECT_EQ(a.cages[k].pose.theta, b.cages[k].pose.theta);
     }
+    // Found on a segment from the centroid (the pose below it), kept or not.
+    size_t off_centroid = 0;
+    for (const Cage& cg : b.cages)
+      off_centroid += !(cg.pose.x == tetrahedron_centroid_pose(c, cg.tetrahedron).x);
+    if (angle == 90) EXPECT_GT(off_centroid, 0u);
     if (angle == 90) after_first = shared.tests();
     // Asked again, the same direction's cages need no test.
     const int64_t before = shared.tests();
@@ -328,6 +338,9 @@ TEST(CentroidTests, SharedByDirectionsChangeNoCage) {
     EXPECT_EQ(shared.in_collision(int32_t(t), q), s.checker->in_collision(q)) << t;
   }
   EXPECT_THROW(shared.in_collision(int32_t(c.num_tetrahedra()), Pose{}), std::invalid_argument);
+  EXPECT_THROW(shared.segment(int32_t(c.num_tetrahedra()), 0), std::invalid_argument);
+  EXPECT_THROW(shared.segment(0, 4), std::invalid_argument);
+  EXPECT_THROW(shared.keep_segment(0, 0, {1024, false}), std::invalid_argument);
 }
 
 TEST(EscapeCarving, RefusesANegativeCount) {
