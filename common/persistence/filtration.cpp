@@ -317,14 +317,16 @@ struct OrderItem {
 // total order. Every step is either sequential or has a unique result: the order does not
 // depend on the number of threads.
 std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
-  size_t total = 0;
+  size_t total = 0, finite = 0;
   double vmin = kInf, vmax = -kInf;
   for (int d = 0; d < 4; ++d) {
     total += value[d].size();
     for (const double v : value[d])
-      if (v != kInf) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+      if (v != kInf) vmin = std::min(vmin, v), vmax = std::max(vmax, v), ++finite;
   }
-  size_t num_buckets = std::min<size_t>(2048, std::max<size_t>(1, total / 512));
+  // A handful of finite values a bucket, so that sorting them is little more than reading
+  // them (most simplices are +inf, in bucket 0, which needs no sort).
+  size_t num_buckets = std::min<size_t>(size_t(1) << 16, std::max<size_t>(1, finite / 8));
   double scale = 0;
   if (vmax > vmin) {
     scale = double(num_buckets) / (vmax - vmin);
