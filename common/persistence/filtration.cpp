@@ -103,41 +103,66 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 
 namespace {
 
-// b(sigma) (ball-aware) or the min-vertex value of every simplex of one dimension with K
-// vertices; +inf in A and where `whole` (certified walls and pockets, null: none) is set.
-// Vertex indices are checked.
+// Whether each simplex of one dimension is +inf in every direction (FiniteCandidates): in A,
+// or certified whole (`whole`, null: none) with every face so; `face_closed` holds the faces'.
+// The others go to `open`, ascending. Vertex and face indices are checked.
+template <size_t K, size_t F>
+void close_dimension(const std::vector<std::array<int32_t, K>>& simplices, int64_t num_vertices,
+                     const std::vector<std::array<int32_t, F>>& faces,
+                     const std::vector<uint8_t>& face_closed, const std::vector<uint8_t>& in_alpha,
+                     const std::vector<uint8_t>* whole, const char* faces_name,
+                     std::vector<uint8_t>& closed, std::vector<int32_t>& open) {
+  const size_t n = simplices.size();
+  const int64_t nf = int64_t(face_closed.size());
+  closed.assign(n, 0);
+  std::atomic<bool> bad_vertex{false}, bad_face{false};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        bool ok = true;
+                        for (size_t k = 0; k < K; ++k)
+                          ok = ok && simplices[i][k] >= 0 && simplices[i][k] < num_vertices;
+                        bool faces_ok = true;
+                        for (size_t k = 0; k < F; ++k)
+                          faces_ok = faces_ok && faces[i][k] >= 0 && faces[i][k] < nf;
+                        if (!ok) bad_vertex = true;
+                        if (!faces_ok) bad_face = true;
+                        if (!ok || !faces_ok) continue;
+                        bool c = in_alpha[i] != 0;
+                        if (!c && whole && (*whole)[i]) {
+                          c = true;
+                          for (size_t k = 0; k < F; ++k) c = c && face_closed[size_t(faces[i][k])];
+                        }
+                        closed[i] = c;
+                      }
+                    });
+  if (bad_vertex)
+    throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
+  if (bad_face)
+    throw std::invalid_argument(std::string("make_filtration: ") + faces_name +
+                                " holds an index out of range");
+  open.clear();
+  for (size_t i = 0; i < n; ++i)
+    if (!closed[i]) open.push_back(int32_t(i));
+}
+
+// b(sigma) (ball-aware) or the min-vertex value of the simplices `open` of one dimension with K
+// vertices (FiniteCandidates), +inf where `whole` (certified walls and pockets, null: none) is
+// set; every other simplex is +inf (closed: in A, or whole with its faces).
 template <size_t K>
 void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t, K>>& simplices,
                     const std::vector<std::array<int8_t, K>>* shifts,
-                    const std::vector<uint8_t>& in_alpha, const std::vector<uint8_t>* whole,
+                    const std::vector<int32_t>& open, const std::vector<uint8_t>* whole,
                     const std::vector<double>& potential, const std::vector<double>* radius,
                     const std::array<double, 2>& g, std::vector<double>& value) {
-  const size_t n = simplices.size();
-  const int64_t num_vertices = int64_t(potential.size());
-  value.resize(n);
-  std::atomic<bool> bad_vertex{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+  value.assign(simplices.size(), kInf);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, open.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& r) {
                       std::array<double, 3> lifted[K];
                       double pot[K], rad[K];
-                      for (size_t i = r.begin(); i != r.end(); ++i) {
-                        bool ok = true;
-                        for (size_t k = 0; k < K; ++k) {
-                          const int32_t u = simplices[i][k];
-                          ok = ok && u >= 0 && u < num_vertices;
-                        }
-                        if (!ok) {
-                          bad_vertex = true;
-                          value[i] = kInf;
-                          continue;
-                        }
-                        // Most simplices are in A (at 200k samples five in six), and of the
-                        // others most are certified (edges and triangles seven in ten,
-                        // tetrahedra two in three): their vertices are not read at all.
-                        if (in_alpha[i] || (whole && (*whole)[i])) {
-                          value[i] = kInf;
-                          continue;
-                        }
+                      for (size_t j = r.begin(); j != r.end(); ++j) {
+                        const size_t i = size_t(open[j]);
+                        if (whole && (*whole)[i]) continue;  // lowered to its faces later
                         for (size_t k = 0; k < K; ++k) pot[k] = potential[size_t(simplices[i][k])];
                         double v = kInf;
                         for (size_t k = 0; k < K; ++k) v = std::min(v, pot[k]);
@@ -152,8 +177,6 @@ void fill_dimension(const Complex& complex, const std::vector<std::array<int32_t
                         value[i] = v;
                       }
                     });
-  if (bad_vertex)
-    throw std::invalid_argument("make_filtration: simplex with a vertex index out of range");
 }
 
 // `offset` such that shifts[k] + offset places vertex k of a simplex (vertices, shifts) in the
@@ -180,26 +203,26 @@ bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_
 // to afterwards).
 void raise_covered_edges(const Complex& complex, const std::vector<double>& potential,
                          const std::vector<double>& radius, const std::array<double, 2>& g,
-                         Filtration& f) {
+                         const std::vector<int32_t>& open, Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
-  const size_t ne = complex.num_edges();
   // The edges whose bound can matter: below their vertices' values, which they are lowered to
   // afterwards (a fully covered edge, kFullyCovered, can rise above its higher vertex's
   // potential). About one in twenty (obj1 at 200,000 samples: 43,500 of 951,000), so only
-  // their triangles are gathered, not every edge's.
-  std::vector<uint8_t> need(ne, 0);
+  // their triangles are gathered, not every edge's. (The edges not `open` are +inf.)
+  std::vector<uint8_t> need(open.size(), 0);
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, ne, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t e = r.begin(); e != r.end(); ++e) {
+      tbb::blocked_range<size_t>(0, open.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+          const size_t e = size_t(open[k]);
           const double value = f.value[1][e];
           if (value == kInf) continue;
           const auto& ev = complex.edges[e];
-          need[e] = value < std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
+          need[k] = value < std::min(f.value[0][size_t(ev[0])], f.value[0][size_t(ev[1])]);
         }
       });
   std::vector<int32_t> edges;
-  for (size_t e = 0; e < ne; ++e)
-    if (need[e]) edges.push_back(int32_t(e));
+  for (size_t k = 0; k < open.size(); ++k)
+    if (need[k]) edges.push_back(open[k]);
   std::vector<uint8_t>().swap(need);
   const EdgeTriangles on_edge = edge_triangles(complex, edges);
   tbb::parallel_for(
@@ -227,21 +250,21 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
 // final (lowered).
 void raise_covered_triangles(const Complex& complex, const std::vector<double>& potential,
                              const std::vector<double>& radius, const std::array<double, 2>& g,
-                             Filtration& f) {
+                             const std::vector<int32_t>& open, Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
   std::atomic<bool> bad{false};
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, complex.num_triangles(), 1024),
-      [&](const tbb::blocked_range<size_t>& r) {
+      tbb::blocked_range<size_t>(0, open.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
         std::array<double, 3> lifted[3];
         double pot[3];
-        for (size_t i = r.begin(); i != r.end(); ++i) {
+        for (size_t j = r.begin(); j != r.end(); ++j) {
+          const size_t i = size_t(open[j]);  // the others are +inf
           double& value = f.value[2][i];
           if (value == kInf) continue;
           // Above its edges' values the bound is lowered back to them (a fully covered
           // triangle, kFullyCovered, can rise above its highest vertex's potential).
           double stop_at = kInf;
-          // Indices checked by fill_dimension and raise_covered_edges.
+          // Indices checked by finite_candidates.
           for (size_t k = 0; k < 3; ++k)
             stop_at = std::min(stop_at, f.value[1][size_t(complex.triangle_edges[i][k])]);
           // Most triangles stop here: their corners are read only after (they are all over
@@ -262,36 +285,24 @@ void raise_covered_triangles(const Complex& complex, const std::vector<double>& 
     throw std::invalid_argument("make_filtration: triangle_cofaces holds an index out of range");
 }
 
-// value[i] = min(value[i], value of its faces), faces given by index into face_value. A
-// simplex in A is left +inf: A is a subcomplex, so its faces are in A and +inf too (and a
-// complex where they were not would fail check_filtration_matches either way); their face
-// values, all over memory, are not read. Every face index is checked.
+// value[i] = min(value[i], value of its faces) for the simplices `open` (FiniteCandidates),
+// faces given by index into face_value (checked by close_dimension). The others are +inf with
+// faces that are +inf (in A, a subcomplex, or whole with closed faces): their face values, all
+// over memory, are not read.
 template <size_t K>
 void lower_to_faces(const std::vector<std::array<int32_t, K>>& faces,
-                    const std::vector<uint8_t>& in_alpha, const std::vector<double>& face_value,
-                    std::vector<double>& value, const char* what) {
-  std::atomic<bool> bad{false};
-  const int64_t nf = int64_t(face_value.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, value.size(), 4096),
+                    const std::vector<int32_t>& open, const std::vector<double>& face_value,
+                    std::vector<double>& value) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, open.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t i = r.begin(); i != r.end(); ++i) {
-                        bool ok = true;
-                        for (size_t k = 0; k < K; ++k)
-                          ok = ok && faces[i][k] >= 0 && faces[i][k] < nf;
-                        if (!ok) {
-                          bad = true;
-                          continue;
-                        }
-                        if (in_alpha[i]) continue;
+                      for (size_t j = r.begin(); j != r.end(); ++j) {
+                        const size_t i = size_t(open[j]);
                         double v = value[i];
                         for (size_t k = 0; k < K; ++k)
                           v = std::min(v, face_value[size_t(faces[i][k])]);
                         value[i] = v;
                       }
                     });
-  if (bad)
-    throw std::invalid_argument(std::string("make_filtration: ") + what +
-                                " holds an index out of range");
 }
 
 // Order-preserving map of a non-NaN double to uint64 (-0 and +0 both map like +0), inverted so
@@ -316,13 +327,29 @@ struct OrderItem {
 // (dim, index) order fills them, then each bucket is sorted on (key, SimplexId), a strict
 // total order. Every step is either sequential or has a unique result: the order does not
 // depend on the number of threads.
-std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
-  size_t total = 0, finite = 0;
+//
+// With `open` (FiniteCandidates' lists, null: every simplex), only the vertices and the
+// simplices listed can be finite, the others are +inf: only those are read, and the others'
+// ids are written in runs.
+std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4],
+                                      const std::vector<int32_t> (*open)[4] = nullptr) {
+  // Calls fn(i) for each simplex of dimension d that may be finite, ascending.
+  auto for_each_open = [&](int d, auto&& fn) {
+    if (d == 0 || !open) {
+      for (size_t i = 0; i < value[d].size(); ++i) fn(i);
+    } else {
+      for (const int32_t i : (*open)[d]) fn(size_t(i));
+    }
+  };
+  size_t total = 0, finite = 0, closed = 0;
   double vmin = kInf, vmax = -kInf;
   for (int d = 0; d < 4; ++d) {
     total += value[d].size();
-    for (const double v : value[d])
+    if (d > 0 && open) closed += value[d].size() - (*open)[d].size();
+    for_each_open(d, [&](size_t i) {
+      const double v = value[d][i];
       if (v != kInf) vmin = std::min(vmin, v), vmax = std::max(vmax, v), ++finite;
+    });
   }
   // A handful of finite values a bucket, so that sorting them is little more than reading
   // them (most simplices are +inf, in bucket 0, which needs no sort).
@@ -339,8 +366,8 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
     return 1 + size_t(std::min(top, (vmax - v) * scale));
   };
   std::vector<size_t> start(num_buckets + 2, 0);
-  for (int d = 0; d < 4; ++d)
-    for (const double v : value[d]) ++start[bucket(v) + 1];
+  start[1] = closed;
+  for (int d = 0; d < 4; ++d) for_each_open(d, [&](size_t i) { ++start[bucket(value[d][i]) + 1]; });
   for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
   // Scatter the ids; the scatter is sequential and stable, so each bucket holds its ids
   // ascending. Then each bucket is sorted on (key, id) in a buffer of its own: the (key, id)
@@ -350,9 +377,20 @@ std::vector<int64_t> filtration_order(const std::vector<double> (&value)[4]) {
   std::vector<int64_t> order(total);
   {
     std::vector<size_t> cursor(start.begin(), start.end() - 1);
-    for (int d = 0; d < 4; ++d)
-      for (size_t i = 0; i < value[d].size(); ++i)
+    for (int d = 0; d < 4; ++d) {
+      size_t next = 0;                       // the first simplex of dimension d not yet placed
+      auto closed_until = [&](size_t end) {  // +inf, in bucket 0
+        int64_t* out = order.data() + cursor[0];
+        for (size_t i = next; i < end; ++i) *out++ = SimplexId::make(d, int64_t(i));
+        cursor[0] += end - next;
+      };
+      for_each_open(d, [&](size_t i) {
+        closed_until(i);
         order[cursor[bucket(value[d][i])]++] = SimplexId::make(d, int64_t(i));
+        next = i + 1;
+      });
+      closed_until(value[d].size());
+    }
   }
   auto value_of = [&](int64_t id) {
     return value[SimplexId::dim(id)][size_t(SimplexId::index(id))];
@@ -666,20 +704,67 @@ std::vector<double> cover_radii(const Complex& complex) {
   return radius;
 }
 
+FiniteCandidates finite_candidates(const Complex& complex, const WholeInCollision* walls) {
+  const size_t nv = complex.num_vertices(), ne = complex.num_edges(), nt = complex.num_triangles(),
+               nk = complex.num_tetrahedra();
+  check_alpha_size(complex.vertex_in_alpha, nv, "vertex_in_alpha");
+  check_alpha_size(complex.edge_in_alpha, ne, "edge_in_alpha");
+  check_alpha_size(complex.triangle_in_alpha, nt, "triangle_in_alpha");
+  check_alpha_size(complex.tetrahedron_in_alpha, nk, "tetrahedron_in_alpha");
+  check_size(complex.triangle_edges.size(), nt, "triangle_edges");
+  check_size(complex.tetrahedron_triangles.size(), nk, "tetrahedron_triangles");
+  using Flags = std::vector<uint8_t>;
+  auto whole = [&](Flags WholeInCollision::*flags, size_t count, const char* what) -> const Flags* {
+    if (!walls || (walls->*flags).empty()) return nullptr;
+    if ((walls->*flags).size() != count)
+      throw std::invalid_argument(std::string("make_filtration: walls.") + what +
+                                  " has the wrong size");
+    return &(walls->*flags);
+  };
+  const Flags* whole_edge = whole(&WholeInCollision::edge, ne, "edge");
+  const Flags* whole_triangle = whole(&WholeInCollision::triangle, nt, "triangle");
+  const Flags* whole_tetrahedron = whole(&WholeInCollision::tetrahedron, nk, "tetrahedron");
+  FiniteCandidates out;
+  out.walls = walls;
+  out.counts = {nv, ne, nt, nk};
+  const int64_t n = int64_t(nv);
+  Flags closed_edge, closed_triangle, closed_tetrahedron;
+  close_dimension(complex.edges, n, complex.edges, complex.vertex_in_alpha, complex.edge_in_alpha,
+                  whole_edge, "edges", closed_edge, out.open[1]);
+  close_dimension(complex.triangles, n, complex.triangle_edges, closed_edge,
+                  complex.triangle_in_alpha, whole_triangle, "triangle_edges", closed_triangle,
+                  out.open[2]);
+  close_dimension(complex.tetrahedra, n, complex.tetrahedron_triangles, closed_triangle,
+                  complex.tetrahedron_in_alpha, whole_tetrahedron, "tetrahedron_triangles",
+                  closed_tetrahedron, out.open[3]);
+  return out;
+}
+
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
-                           FiltrationValues values, const WholeInCollision* walls) {
+                           FiltrationValues values, const WholeInCollision* walls,
+                           const FiniteCandidates* candidates) {
   const std::array<double, 2> g = potential_gradient(angle_deg, force);
   const size_t nv = complex.num_vertices();
-  check_alpha_size(complex.vertex_in_alpha, nv, "vertex_in_alpha");
-  check_alpha_size(complex.edge_in_alpha, complex.num_edges(), "edge_in_alpha");
-  check_alpha_size(complex.triangle_in_alpha, complex.num_triangles(), "triangle_in_alpha");
-  check_alpha_size(complex.tetrahedron_in_alpha, complex.num_tetrahedra(), "tetrahedron_in_alpha");
   if (nv >= size_t(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("make_filtration: too many vertices");
   const bool covered = values == FiltrationValues::kCovered;
   const bool ball_aware = values == FiltrationValues::kBallAware || covered;
   if (!ball_aware && values != FiltrationValues::kMinVertex)
     throw std::invalid_argument("make_filtration: unknown value rule");
+  // Only kCovered takes the walls.
+  if (!covered) walls = nullptr;
+  FiniteCandidates own;
+  if (!candidates) {
+    own = finite_candidates(complex, walls);  // checks the flags and every index
+    candidates = &own;
+  } else if (candidates->walls != walls ||
+             candidates->counts != std::array<size_t, 4>{nv, complex.num_edges(),
+                                                         complex.num_triangles(),
+                                                         complex.num_tetrahedra()}) {
+    throw std::invalid_argument(
+        "make_filtration: the finite candidates were made for other walls or another complex");
+  }
+  const std::vector<int32_t>(&open)[4] = candidates->open;
 
   Filtration f;
   f.angle_deg = angle_deg;
@@ -699,11 +784,8 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     check_size(complex.edge_shift.size(), complex.num_edges(), "edge_shift");
     check_size(complex.triangle_shift.size(), complex.num_triangles(), "triangle_shift");
     check_size(complex.tetrahedron_shift.size(), complex.num_tetrahedra(), "tetrahedron_shift");
-    check_size(complex.triangle_edges.size(), complex.num_triangles(), "triangle_edges");
     if (covered)
       check_size(complex.triangle_cofaces.size(), complex.num_triangles(), "triangle_cofaces");
-    check_size(complex.tetrahedron_triangles.size(), complex.num_tetrahedra(),
-               "tetrahedron_triangles");
     if (!std::isfinite(complex.period))
       throw std::invalid_argument("make_filtration: non-finite period");
     radius = cover_radii(complex);
@@ -715,38 +797,27 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v];
   });
   // Wholly in the collision space (kCovered's walls): no free pose, so +inf (then lowered to
-  // the faces), set as the values are filled.
+  // the faces), set as the values are filled. (Sizes checked by finite_candidates.)
   using Flags = std::vector<uint8_t>;
-  auto whole = [&](Flags WholeInCollision::*flags, size_t count, const char* what) -> const Flags* {
-    if (!covered || !walls || (walls->*flags).empty()) return nullptr;
-    if ((walls->*flags).size() != count)
-      throw std::invalid_argument(std::string("make_filtration: walls.") + what +
-                                  " has the wrong size");
-    return &(walls->*flags);
+  auto whole = [&](const Flags WholeInCollision::*flags) -> const Flags* {
+    return walls && !(walls->*flags).empty() ? &(walls->*flags) : nullptr;
   };
-  const Flags* whole_edge = whole(&WholeInCollision::edge, complex.num_edges(), "edge");
-  const Flags* whole_triangle =
-      whole(&WholeInCollision::triangle, complex.num_triangles(), "triangle");
-  const Flags* whole_tetrahedron =
-      whole(&WholeInCollision::tetrahedron, complex.num_tetrahedra(), "tetrahedron");
-  fill_dimension(complex, complex.edges, &complex.edge_shift, complex.edge_in_alpha, whole_edge,
-                 potential, rad, g, f.value[1]);
-  fill_dimension(complex, complex.triangles, &complex.triangle_shift, complex.triangle_in_alpha,
-                 whole_triangle, potential, rad, g, f.value[2]);
-  fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift,
-                 complex.tetrahedron_in_alpha, whole_tetrahedron, potential, rad, g, f.value[3]);
+  fill_dimension(complex, complex.edges, &complex.edge_shift, open[1],
+                 whole(&WholeInCollision::edge), potential, rad, g, f.value[1]);
+  fill_dimension(complex, complex.triangles, &complex.triangle_shift, open[2],
+                 whole(&WholeInCollision::triangle), potential, rad, g, f.value[2]);
+  fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift, open[3],
+                 whole(&WholeInCollision::tetrahedron), potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
-    if (covered) raise_covered_edges(complex, potential, radius, g, f);
-    lower_to_faces(complex.edges, complex.edge_in_alpha, f.value[0], f.value[1], "edges");
-    if (covered) raise_covered_triangles(complex, potential, radius, g, f);
-    lower_to_faces(complex.triangle_edges, complex.triangle_in_alpha, f.value[1], f.value[2],
-                   "triangle_edges");
-    lower_to_faces(complex.tetrahedron_triangles, complex.tetrahedron_in_alpha, f.value[2],
-                   f.value[3], "tetrahedron_triangles");
+    if (covered) raise_covered_edges(complex, potential, radius, g, open[1], f);
+    lower_to_faces(complex.edges, open[1], f.value[0], f.value[1]);
+    if (covered) raise_covered_triangles(complex, potential, radius, g, open[2], f);
+    lower_to_faces(complex.triangle_edges, open[2], f.value[1], f.value[2]);
+    lower_to_faces(complex.tetrahedron_triangles, open[3], f.value[2], f.value[3]);
   }
 
-  f.order = filtration_order(f.value);
+  f.order = filtration_order(f.value, &open);
   return f;
 }
 

@@ -99,6 +99,22 @@ struct WholeInCollision {
   int64_t edges = 0, triangles = 0, tetrahedra = 0, evaluations = 0;
 };
 
+// The edges, triangles and tetrahedra whose value can be finite in some direction: all but
+// those in A and those the walls certify whole with every face so (recursively), which are
+// +inf in every direction (and so are their faces, so lowering leaves them +inf). About one in
+// nine at 200,000 samples (obj1 in the jaw: 76,000 of 951,000 edges, 178,000 of 1,645,000
+// triangles, 106,000 of 822,000 tetrahedra). They depend on the complex and the walls alone:
+// made once (finite_candidates, which also checks the complex's alpha flags, the walls' sizes
+// and every vertex and face index), then each direction's make_filtration computes, lowers and
+// sorts these alone, and gives the others +inf. Made with `walls` (null: none); made again
+// after the walls change.
+struct FiniteCandidates {
+  std::vector<int32_t> open[4];  // ascending indices by dimension ([0] unused: every vertex)
+  const WholeInCollision* walls = nullptr;
+  std::array<size_t, 4> counts{};  // the complex's simplices by dimension
+};
+FiniteCandidates finite_candidates(const Complex& complex, const WholeInCollision* walls);
+
 // The filtration of `complex` for direction angle_deg and force F: value[dim] for dims 0..3
 // and `order` (decreasing value; ties: lower dim first, then lower index), sorted with
 // tbb::parallel_sort on a strict total order (order-preserving 64-bit key of the value, then
@@ -107,9 +123,14 @@ struct WholeInCollision {
 // flags whose sizes do not match the simplex counts, a vertex index out of range, and for
 // kBallAware also on radii, samples, shifts or boundary relations of the wrong size or range,
 // a negative or non-finite radius, or a non-finite period.
+//
+// `candidates`: finite_candidates(complex, walls) made once for the complex's directions
+// (null: made here), with the walls that kCovered takes (null for the other rules); throws
+// std::invalid_argument if they were made with other walls or for a complex of other sizes.
 Filtration make_filtration(const Complex& complex, double angle_deg, double force,
                            FiltrationValues values = FiltrationValues::kCovered,
-                           const WholeInCollision* walls = nullptr);
+                           const WholeInCollision* walls = nullptr,
+                           const FiniteCandidates* candidates = nullptr);
 
 // b(sigma) of kBallAware for one simplex of 1 to 4 vertices (before the min with its faces):
 // lifted[k] the lifted position of vertex k (shift applied), potential[k] = P(vertex k),

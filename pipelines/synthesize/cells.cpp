@@ -138,8 +138,8 @@ void compute_directions(const SynthesizeOptions& base, const ComplexFile& comple
   tbb::parallel_for(size_t(0), dirs.size(), [&](size_t k) {
     Direction& d = dirs[k];
     Timer tf;
-    FiltrationFile ff =
-        direction_filtration(complex, base, d.angle_deg, walls.get(), nullptr, &checkers.carving());
+    FiltrationFile ff = direction_filtration(complex, base, d.angle_deg, walls.get(), nullptr,
+                                             &checkers.carving(), walls.candidates());
     d.filtration_hash =
         filtration_content_sha256(complex_hash, {d.angle_deg}, base.force_bound, base.carve_cages);
     complex_write.get();  // rethrows its error

@@ -82,12 +82,13 @@ SampleSet refine_samples(const PartFrame& part, const PreparedShape& gripper,
       auto checker = make_checker(complex.geometry);
       double best = -std::numeric_limits<double>::infinity();
       const WholeInCollision walls = complex_walls(complex);
+      const FiniteCandidates candidates = finite_candidates(complex.complex, &walls);
       const CentroidTests centroids(complex.complex, *checker);  // shared by the directions
       CageOptions round_co = co;
       round_co.centroid_tests = &centroids;
       for (double angle : angles) {
-        const Filtration f =
-            make_filtration(complex.complex, angle, force, FiltrationValues::kCovered, &walls);
+        const Filtration f = make_filtration(complex.complex, angle, force,
+                                             FiltrationValues::kCovered, &walls, &candidates);
         const PersistenceResult pr =
             union_find_persistence(complex.complex, f, PersistencePairs::kPositive);
         const DirectionCages d = extract_cages(complex.complex, f, pr, *checker, round_co);

@@ -87,16 +87,20 @@ SceneCheckers::SceneCheckers(const ComplexFile& complex) : cages_(make_checker(c
 }
 
 const WholeInCollision* SharedWalls::get() {
-  tbb::collaborative_call_once(once_, [&] { walls_ = complex_walls(complex_, checker_); });
+  tbb::collaborative_call_once(once_, [&] {
+    walls_ = complex_walls(complex_, checker_);
+    candidates_ = finite_candidates(complex_.complex, &walls_);
+  });
   return &walls_;
 }
 
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
                                     double angle_deg, const WholeInCollision* walls,
-                                    const CentroidTests* centroids,
-                                    const CollisionChecker* checker) {
+                                    const CentroidTests* centroids, const CollisionChecker* checker,
+                                    const FiniteCandidates* candidates) {
   FiltrationStageOptions fo;
   fo.walls = walls;
+  fo.candidates = candidates;
   fo.centroid_tests = centroids;
   fo.checker = checker;
   fo.angles_deg = {angle_deg};

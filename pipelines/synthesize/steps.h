@@ -63,12 +63,15 @@ class SceneCheckers {
 // One direction's filtration, as a run with options `o` computes it; `walls`: the complex's
 // certified walls (complex_walls), computed once for all directions (null: computed here);
 // `checker`: SceneCheckers::carving() (null: made here).
+// `candidates`: finite_candidates(complex, walls), with them (null: made here).
 FiltrationFile direction_filtration(const ComplexFile& complex, const SynthesizeOptions& o,
                                     double angle_deg, const WholeInCollision* walls = nullptr,
                                     const CentroidTests* centroids = nullptr,
-                                    const CollisionChecker* checker = nullptr);
+                                    const CollisionChecker* checker = nullptr,
+                                    const FiniteCandidates* candidates = nullptr);
 
-// The complex's certified walls, computed on the first call only (thread-safe): the
+// The complex's certified walls and its finite candidates, computed on the first call only
+// (thread-safe): the
 // directions that need a filtration share them. `checker`: SceneCheckers::carving() (null:
 // made on that call). A direction that calls while another computes them helps with that
 // work (tbb::collaborative_call_once): with std::call_once it waited, blocked, and on two
@@ -78,12 +81,18 @@ class SharedWalls {
   explicit SharedWalls(const ComplexFile& complex, const CollisionChecker* checker = nullptr)
       : complex_(complex), checker_(checker) {}
   const WholeInCollision* get();
+  // The finite candidates of the complex with those walls (finite_candidates), made with them.
+  const FiniteCandidates* candidates() {
+    get();
+    return &candidates_;
+  }
 
  private:
   const ComplexFile& complex_;
   const CollisionChecker* checker_;
   tbb::collaborative_once_flag once_;
   WholeInCollision walls_;
+  FiniteCandidates candidates_;
 };
 
 // One direction's cages file from its filtration (`filtration_hash`: the filtration's content

@@ -225,7 +225,8 @@ DirectionCages one_direction(const DirectionWork& w, size_t k, double angle,
   std::future<void> filtration_write;
   if (!run.filtration_reused) {
     Timer t;
-    ff = direction_filtration(w.complex, o, angle, w.walls.get(), w.centroids, &w.carving);
+    ff = direction_filtration(w.complex, o, angle, w.walls.get(), w.centroids, &w.carving,
+                              w.walls.candidates());
     if (w.complex_written.valid()) w.complex_written.get();  // rethrows its error
     w.guard.before_change();
     if (o.filtration_files) {

@@ -57,6 +57,13 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
     walls = &own;
     out.timings["walls"] = tw.seconds();
   }
+  // The simplices each direction computes (the others are +inf in every direction).
+  FiniteCandidates own_candidates;
+  const FiniteCandidates* candidates = o.walls ? o.candidates : nullptr;
+  if (!candidates) {
+    own_candidates = finite_candidates(c.complex, walls);
+    candidates = &own_candidates;
+  }
   const size_t m = o.angles_deg.size();
   double carving = 0;
   for (size_t k = 0; k < m; ++k) {
@@ -68,8 +75,8 @@ FiltrationFile run_filtration_stage(const ComplexFile& c, const FiltrationStageO
                                          c.complex.num_triangles() + c.complex.num_tetrahedra()) +
                           " simplices",
                       which);
-    out.directions.push_back(
-        make_filtration(c.complex, o.angles_deg[k], o.force, FiltrationValues::kCovered, walls));
+    out.directions.push_back(make_filtration(c.complex, o.angles_deg[k], o.force,
+                                             FiltrationValues::kCovered, walls, candidates));
     if (carve) {
       Timer tc;
       const CarveReport r = carve_escape_passages(c.complex, out.directions.back(), *checker, rule, co);

@@ -19,6 +19,9 @@ struct FiltrationStageOptions {
   // (they depend on the complex only: a run of several directions computes them once);
   // null: run_filtration_stage computes them.
   const WholeInCollision* walls = nullptr;
+  // finite_candidates(complex, walls) for those walls, when the caller has them (they too
+  // depend on the complex and the walls only); null: run_filtration_stage makes them.
+  const FiniteCandidates* candidates = nullptr;
   // The complex's centroid tests (common/cages/centroid_tests.h), shared with the other
   // directions and the cages when the caller has them; null: carving tests its own.
   const CentroidTests* centroid_tests = nullptr;

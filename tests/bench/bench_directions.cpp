@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
 
   auto t0 = Clock::now();
   const WholeInCollision walls = complex_walls(c);
+  const FiniteCandidates candidates = finite_candidates(c.complex, &walls);
   const double t_walls = since(t0);
   const auto checker = make_scene_checker(c.geometry, complex_depth_backend(c));
   SynthesizeOptions so;
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
       FiltrationStageOptions fo;
       fo.angles_deg = {angles[size_t(k)]};
       fo.walls = &walls;
+      fo.candidates = &candidates;
       fo.centroid_tests = &centroids;
       const FiltrationFile ff = run_filtration_stage(c, fo);
       const double carving = ff.timings.at("carving");
@@ -86,7 +88,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "  certified walls (once per complex): %.3f s (%lld edges, %lld triangles, %lld "
+      "  certified walls and finite candidates (once per complex): %.3f s (%lld edges, %lld "
+      "triangles, %lld "
       "tetrahedra)\n",
       t_walls, (long long)walls.edges, (long long)walls.triangles, (long long)walls.tetrahedra);
   std::printf("  %-10s %8s %8s %8s %8s %8s\n", "direction", "values", "carving", "u-find", "cages",

@@ -182,5 +182,73 @@ TEST(CertifiedWalls, PocketsChangeNoCageOfAFiniteLevel) {
   }
 }
 
+// The finite candidates (made once per complex) are the simplices that A and the walls leave
+// open: every other simplex is +inf in every direction, and make_filtration from the
+// candidates gives each direction's values and order to the bit as it does without them (and
+// as a whole sort does). Fails if a candidate is left out (a finite value would go missing),
+// if the closure is taken too far or not at all, or if candidates made for other walls or
+// another value rule are taken.
+TEST(FiniteCandidates, AreWhatAAndTheWallsLeaveOpen) {
+  for (const char* scene : {"thin-cup-0.05", "cup"}) {
+    SCOPED_TRACE(scene);
+    const Scene s = make_scene(scene, 20000);
+    const Complex& c = s.complex.complex;
+    const WholeInCollision walls = certify_walls(c, *s.checker, s.rule);
+    const FiniteCandidates cand = finite_candidates(c, &walls);
+    // The closure by its definition, dimension by dimension.
+    std::vector<uint8_t> closed[4];
+    closed[0] = c.vertex_in_alpha;
+    const std::vector<uint8_t>* whole[4] = {nullptr, &walls.edge, &walls.triangle,
+                                            &walls.tetrahedron};
+    const std::vector<uint8_t>* in_alpha[4] = {nullptr, &c.edge_in_alpha, &c.triangle_in_alpha,
+                                               &c.tetrahedron_in_alpha};
+    size_t closed_whole = 0;
+    for (int d = 1; d < 4; ++d) {
+      const size_t n = in_alpha[d]->size();
+      closed[d].assign(n, 0);
+      std::vector<int32_t> open;
+      for (size_t i = 0; i < n; ++i) {
+        std::vector<int32_t> faces;
+        if (d == 1) faces = {c.edges[i][0], c.edges[i][1]};
+        if (d == 2) faces.assign(c.triangle_edges[i].begin(), c.triangle_edges[i].end());
+        if (d == 3)
+          faces.assign(c.tetrahedron_triangles[i].begin(), c.tetrahedron_triangles[i].end());
+        bool all = true;
+        for (const int32_t u : faces) all = all && closed[d - 1][size_t(u)];
+        closed[d][i] = (*in_alpha[d])[i] || ((*whole[d])[i] && all);
+        closed_whole += !(*in_alpha[d])[i] && closed[d][i];
+        if (!closed[d][i]) open.push_back(int32_t(i));
+      }
+      EXPECT_EQ(cand.open[d], open) << "dimension " << d;
+    }
+    EXPECT_GT(closed_whole, 100u);
+    for (const double angle : {0.0, 45.0, 90.0, 200.0, 300.0}) {
+      const Filtration own = make_filtration(c, angle, 1, FiltrationValues::kCovered, &walls);
+      const Filtration from =
+          make_filtration(c, angle, 1, FiltrationValues::kCovered, &walls, &cand);
+      for (int d = 0; d < 4; ++d) ASSERT_EQ(own.value[d], from.value[d]) << angle;
+      ASSERT_EQ(own.order, from.order) << angle;
+      Filtration sorted = own;
+      sort_filtration(sorted);
+      ASSERT_EQ(sorted.order, own.order) << angle;
+      for (int d = 1; d < 4; ++d)
+        for (size_t i = 0; i < closed[d].size(); ++i)
+          if (closed[d][i]) ASSERT_EQ(own.value[d][i], kFullyCovered) << angle << " " << d;
+    }
+    // Made for other walls, or taken by a rule that takes no walls: refused.
+    WholeInCollision other = walls;
+    EXPECT_THROW(make_filtration(c, 90, 1, FiltrationValues::kCovered, &other, &cand),
+                 std::invalid_argument);
+    EXPECT_THROW(make_filtration(c, 90, 1, FiltrationValues::kBallAware, &walls, &cand),
+                 std::invalid_argument);
+    const FiniteCandidates none = finite_candidates(c, nullptr);
+    EXPECT_NO_THROW(make_filtration(c, 90, 1, FiltrationValues::kBallAware, &walls, &none));
+    FiniteCandidates smaller = cand;
+    --smaller.counts[3];
+    EXPECT_THROW(make_filtration(c, 90, 1, FiltrationValues::kCovered, &walls, &smaller),
+                 std::invalid_argument);
+  }
+}
+
 }  // namespace
 }  // namespace ebcs
