@@ -203,7 +203,8 @@ bool shift_offset(const std::array<int32_t, K>& vertices, const std::array<int8_
 // to afterwards).
 void raise_covered_edges(const Complex& complex, const std::vector<double>& potential,
                          const std::vector<double>& radius, const std::array<double, 2>& g,
-                         const std::vector<int32_t>& open, Filtration& f) {
+                         const std::vector<int32_t>& open,
+                         const std::vector<int32_t>& open_triangles, Filtration& f) {
   const double gn = std::hypot(g[0], g[1]);
   // The edges whose bound can matter: below their vertices' values, which they are lowered to
   // afterwards (a fully covered edge, kFullyCovered, can rise above its higher vertex's
@@ -224,7 +225,8 @@ void raise_covered_edges(const Complex& complex, const std::vector<double>& pote
   for (size_t k = 0; k < open.size(); ++k)
     if (need[k]) edges.push_back(open[k]);
   std::vector<uint8_t>().swap(need);
-  const EdgeTriangles on_edge = edge_triangles(complex, edges);
+  // Their triangles are open too (a closed triangle's edges are closed): only those are read.
+  const EdgeTriangles on_edge = edge_triangles(complex, edges, &open_triangles);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, edges.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t k = r.begin(); k != r.end(); ++k) {
@@ -432,8 +434,9 @@ EdgeTriangles edge_triangles(const Complex& complex) {
   return edge_triangles(complex, all);
 }
 
-EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges) {
-  const size_t ne = complex.num_edges(), nt = complex.num_triangles();
+EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges,
+                             const std::vector<int32_t>* among) {
+  const size_t ne = complex.num_edges(), nt = among ? among->size() : complex.num_triangles();
   std::vector<int32_t> slot(ne, -1);
   for (size_t k = 0; k < edges.size(); ++k) {
     if (edges[k] < 0 || size_t(edges[k]) >= ne)
@@ -448,17 +451,25 @@ EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>&
   std::vector<std::vector<std::pair<int32_t, int32_t>>> found(nb);
   std::atomic<bool> bad{false};
   tbb::parallel_for(size_t(0), nb, [&](size_t b) {
-    for (size_t t = b * kBlock; t < std::min(nt, (b + 1) * kBlock); ++t)
-      for (const int32_t e : complex.triangle_edges[t]) {
+    for (size_t j = b * kBlock; j < std::min(nt, (b + 1) * kBlock); ++j) {
+      const int32_t t = among ? (*among)[j] : int32_t(j);
+      if (t < 0 || size_t(t) >= complex.num_triangles()) {
+        bad = true;
+        continue;
+      }
+      for (const int32_t e : complex.triangle_edges[size_t(t)]) {
         if (e < 0 || size_t(e) >= ne) {
           bad = true;
         } else if (slot[size_t(e)] >= 0) {
-          found[b].push_back({slot[size_t(e)], int32_t(t)});
+          found[b].push_back({slot[size_t(e)], t});
         }
       }
+    }
   });
   if (bad)
-    throw std::invalid_argument("make_filtration: triangle_edges holds an index out of range");
+    throw std::invalid_argument(
+        "make_filtration: triangle_edges (or the triangles passed over) holds an index out of "
+        "range");
   EdgeTriangles out;
   out.start.assign(edges.size() + 1, 0);
   for (const auto& block : found)
@@ -810,7 +821,7 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
                  whole(&WholeInCollision::tetrahedron), potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
-    if (covered) raise_covered_edges(complex, potential, radius, g, open[1], f);
+    if (covered) raise_covered_edges(complex, potential, radius, g, open[1], open[2], f);
     lower_to_faces(complex.edges, open[1], f.value[0], f.value[1]);
     if (covered) raise_covered_triangles(complex, potential, radius, g, open[2], f);
     lower_to_faces(complex.triangle_edges, open[2], f.value[1], f.value[2]);

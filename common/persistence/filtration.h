@@ -188,8 +188,11 @@ struct EdgeTriangles {
 EdgeTriangles edge_triangles(const Complex& complex);
 // The same for the given edges only (distinct; row k is edges[k]'s triangles, ascending): one
 // pass over the triangles, for a few of the edges (kCovered's, those whose bound can matter).
-// Throws std::invalid_argument on an index out of range.
-EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges);
+// `among`: the triangles to pass over (ascending, holding every triangle on those edges: the
+// finite candidates' triangles for candidate edges, since a triangle on an open edge is open);
+// null: all. Throws std::invalid_argument on an index out of range.
+EdgeTriangles edge_triangles(const Complex& complex, const std::vector<int32_t>& edges,
+                             const std::vector<int32_t>* among = nullptr);
 // The triangles on edge e, ascending (as edge_triangles lists them), found by walking around
 // the edge from triangle t0 (one of them) through the tetrahedra: for the few edges escape
 // carving works on, without the whole table (12 bytes a triangle). The triangles on an edge

@@ -207,6 +207,17 @@ TEST(TrianglesAroundEdge, EqualTheTable) {
       if (e % 3 == 0) some.push_back(int32_t(e));
     const EdgeTriangles rows = edge_triangles(c, some);
     ASSERT_EQ(rows.start.size(), some.size() + 1);
+    // Passing over only the triangles on those edges (as make_filtration passes over the open
+    // ones) gives the same rows; a triangle out of range is refused.
+    std::vector<int32_t> among(rows.triangle.begin(), rows.triangle.end());
+    std::sort(among.begin(), among.end());
+    among.erase(std::unique(among.begin(), among.end()), among.end());
+    ASSERT_LT(among.size(), c.num_triangles());
+    const EdgeTriangles fewer = edge_triangles(c, some, &among);
+    EXPECT_EQ(fewer.start, rows.start);
+    EXPECT_EQ(fewer.triangle, rows.triangle);
+    among.push_back(int32_t(c.num_triangles()));
+    EXPECT_THROW(edge_triangles(c, some, &among), std::invalid_argument);
     for (size_t k = 0; k < some.size(); ++k) {
       const size_t e = size_t(some[k]);
       ASSERT_EQ(std::vector<int32_t>(rows.triangle.begin() + rows.start[k],
