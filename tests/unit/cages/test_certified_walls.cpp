@@ -232,8 +232,11 @@ TEST(FiniteCandidates, AreWhatAAndTheWallsLeaveOpen) {
       sort_filtration(sorted);
       ASSERT_EQ(sorted.order, own.order) << angle;
       for (int d = 1; d < 4; ++d)
-        for (size_t i = 0; i < closed[d].size(); ++i)
-          if (closed[d][i]) ASSERT_EQ(own.value[d][i], kFullyCovered) << angle << " " << d;
+        for (size_t i = 0; i < closed[d].size(); ++i) {
+          if (closed[d][i]) {
+            ASSERT_EQ(own.value[d][i], kFullyCovered) << angle << " " << d;
+          }
+        }
     }
     // Made for other walls, or taken by a rule that takes no walls: refused.
     WholeInCollision other = walls;
