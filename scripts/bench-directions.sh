@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Per-direction benchmark: what one more push direction costs on a complex already built,
 # stage by stage on one thread (values, escape carving, union-find, cages), best of a few runs;
-# the certified walls and the centroid tests are shared by the directions as a run shares
-# them. Builds bench_directions and ebcs-synthesize in build/release (Release), makes the
-# complex with one push run (obj1 in the parallel jaw by default), and prints. Measures, never
-# asserts; compare builds by running their bench_directions on the same complex file.
+# the certified walls (with the finite candidates) and the centroid tests are shared by the
+# directions as a run shares them. Builds bench_directions and ebcs-synthesize in
+# build/release (Release), makes the complex with one push run (obj1 in the parallel jaw by
+# default), and prints. Measures, never asserts; compare builds by running their
+# bench_directions on the same complex file.
 # Usage: scripts/bench-directions.sh [samples=200000] [directions=5] [repeats=3] [part=obj1]
 set -euo pipefail
 cd "$(dirname "$0")/.."

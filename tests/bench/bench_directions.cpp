@@ -6,8 +6,9 @@
 //   bench_directions <complex.h5> [directions = 5] [repeats = 3]
 // The complex file is a run's (ebcs-synthesize --mode push leaves one in its folder). Each
 // direction runs as the pipeline runs it: values, escape carving, union-find and cages, with
-// the complex's certified walls and centroid tests shared by the directions as a run shares
-// them (their one-off cost printed apart). Best of `repeats` for each direction.
+// the complex's certified walls (with its finite candidates) and centroid tests shared by the
+// directions as a run shares them (their one-off cost printed apart). Best of `repeats` for
+// each direction.
 #include <tbb/global_control.h>
 
 #include <algorithm>
