@@ -50,6 +50,17 @@ int free_points(const Scene& s, const P3* v, int count, int n) {
   return free;
 }
 
+// The scenes the whole-simplex tests of the walls run on (the 0.05-thick cup and the cup, at
+// 20,000 samples), each with its certified walls.
+template <class F>
+void on_cup_scenes(F&& fn) {
+  for (const char* scene : {"thin-cup-0.05", "cup"}) {
+    SCOPED_TRACE(scene);
+    const Scene s = make_scene(scene, 20000);
+    fn(s, certify_walls(s.complex.complex, *s.checker, s.rule));
+  }
+}
+
 TEST(CertifiedWalls, CertifiedSimplicesHoldNoFreePose) {
   const Scene s = make_scene("thin-cup-0.05", 30000);
   const Complex& c = s.complex.complex;
@@ -149,11 +160,8 @@ TEST(CertifiedWalls, CertifiedPocketsHoldNoFreePoseAndAreClosed) {
 // escape event, void), and fewer voids born at +inf. Fails if certifying reached beyond the
 // pockets (a finite cell's value would change the sweep) or certified none.
 TEST(CertifiedWalls, PocketsChangeNoCageOfAFiniteLevel) {
-  for (const char* scene : {"thin-cup-0.05", "cup"}) {
-    SCOPED_TRACE(scene);
-    const Scene s = make_scene(scene, 20000);
+  on_cup_scenes([](const Scene& s, const WholeInCollision& with) {
     const Complex& c = s.complex.complex;
-    const WholeInCollision with = certify_walls(c, *s.checker, s.rule);
     WholeInCollision without = with;
     without.tetrahedron.clear();
     ASSERT_GT(with.tetrahedra, 0);
@@ -179,7 +187,7 @@ TEST(CertifiedWalls, PocketsChangeNoCageOfAFiniteLevel) {
       EXPECT_EQ(finite[0][i].escape_event, finite[1][i].escape_event);
       EXPECT_EQ(finite[0][i].void_tetrahedra, finite[1][i].void_tetrahedra);
     }
-  }
+  });
 }
 
 // The finite candidates (made once per complex) are the simplices that A and the walls leave
@@ -189,11 +197,8 @@ TEST(CertifiedWalls, PocketsChangeNoCageOfAFiniteLevel) {
 // if the closure is taken too far or not at all, or if candidates made for other walls or
 // another value rule are taken.
 TEST(FiniteCandidates, AreWhatAAndTheWallsLeaveOpen) {
-  for (const char* scene : {"thin-cup-0.05", "cup"}) {
-    SCOPED_TRACE(scene);
-    const Scene s = make_scene(scene, 20000);
+  on_cup_scenes([](const Scene& s, const WholeInCollision& walls) {
     const Complex& c = s.complex.complex;
-    const WholeInCollision walls = certify_walls(c, *s.checker, s.rule);
     const FiniteCandidates cand = finite_candidates(c, &walls);
     // The closure by its definition, dimension by dimension.
     std::vector<uint8_t> closed[4];
@@ -250,7 +255,7 @@ TEST(FiniteCandidates, AreWhatAAndTheWallsLeaveOpen) {
     --smaller.counts[3];
     EXPECT_THROW(make_filtration(c, 90, 1, FiltrationValues::kCovered, &walls, &smaller),
                  std::invalid_argument);
-  }
+  });
 }
 
 }  // namespace
