@@ -103,6 +103,18 @@ double ball_aware_simplex_bound(const std::array<double, 3>* lifted, const doubl
 
 namespace {
 
+// The walls' flags of one dimension (null: no walls, or none of that dimension), checked
+// against the complex's count.
+const std::vector<uint8_t>* whole_flags(const WholeInCollision* walls,
+                                        std::vector<uint8_t> WholeInCollision::*flags,
+                                        size_t count, const char* what) {
+  if (!walls || (walls->*flags).empty()) return nullptr;
+  if ((walls->*flags).size() != count)
+    throw std::invalid_argument(std::string("make_filtration: walls.") + what +
+                                " has the wrong size");
+  return &(walls->*flags);
+}
+
 // Whether each simplex of one dimension is +inf in every direction (FiniteCandidates): in A,
 // or certified whole (`whole`, null: none) with every face so; `face_closed` holds the faces'.
 // The others go to `open`, ascending. Vertex and face indices are checked.
@@ -725,16 +737,10 @@ FiniteCandidates finite_candidates(const Complex& complex, const WholeInCollisio
   check_size(complex.triangle_edges.size(), nt, "triangle_edges");
   check_size(complex.tetrahedron_triangles.size(), nk, "tetrahedron_triangles");
   using Flags = std::vector<uint8_t>;
-  auto whole = [&](Flags WholeInCollision::*flags, size_t count, const char* what) -> const Flags* {
-    if (!walls || (walls->*flags).empty()) return nullptr;
-    if ((walls->*flags).size() != count)
-      throw std::invalid_argument(std::string("make_filtration: walls.") + what +
-                                  " has the wrong size");
-    return &(walls->*flags);
-  };
-  const Flags* whole_edge = whole(&WholeInCollision::edge, ne, "edge");
-  const Flags* whole_triangle = whole(&WholeInCollision::triangle, nt, "triangle");
-  const Flags* whole_tetrahedron = whole(&WholeInCollision::tetrahedron, nk, "tetrahedron");
+  const Flags* whole_edge = whole_flags(walls, &WholeInCollision::edge, ne, "edge");
+  const Flags* whole_triangle = whole_flags(walls, &WholeInCollision::triangle, nt, "triangle");
+  const Flags* whole_tetrahedron =
+      whole_flags(walls, &WholeInCollision::tetrahedron, nk, "tetrahedron");
   FiniteCandidates out;
   out.walls = walls;
   out.counts = {nv, ne, nt, nk};
@@ -808,17 +814,18 @@ Filtration make_filtration(const Complex& complex, double angle_deg, double forc
     f.value[0][v] = complex.vertex_in_alpha[v] ? kInf : potential[v];
   });
   // Wholly in the collision space (kCovered's walls): no free pose, so +inf (then lowered to
-  // the faces), set as the values are filled. (Sizes checked by finite_candidates.)
-  using Flags = std::vector<uint8_t>;
-  auto whole = [&](const Flags WholeInCollision::*flags) -> const Flags* {
-    return walls && !(walls->*flags).empty() ? &(walls->*flags) : nullptr;
-  };
+  // the faces), set as the values are filled.
   fill_dimension(complex, complex.edges, &complex.edge_shift, open[1],
-                 whole(&WholeInCollision::edge), potential, rad, g, f.value[1]);
-  fill_dimension(complex, complex.triangles, &complex.triangle_shift, open[2],
-                 whole(&WholeInCollision::triangle), potential, rad, g, f.value[2]);
+                 whole_flags(walls, &WholeInCollision::edge, complex.num_edges(), "edge"),
+                 potential, rad, g, f.value[1]);
+  fill_dimension(
+      complex, complex.triangles, &complex.triangle_shift, open[2],
+      whole_flags(walls, &WholeInCollision::triangle, complex.num_triangles(), "triangle"),
+      potential, rad, g, f.value[2]);
   fill_dimension(complex, complex.tetrahedra, &complex.tetrahedron_shift, open[3],
-                 whole(&WholeInCollision::tetrahedron), potential, rad, g, f.value[3]);
+                 whole_flags(walls, &WholeInCollision::tetrahedron, complex.num_tetrahedra(),
+                             "tetrahedron"),
+                 potential, rad, g, f.value[3]);
   if (ball_aware) {
     // Monotone by lowering, bottom-up (with min-vertex values this is the identity).
     if (covered) raise_covered_edges(complex, potential, radius, g, open[1], open[2], f);

@@ -71,9 +71,8 @@ FiltrationFile direction_filtration(const ComplexFile& complex, const Synthesize
                                     const FiniteCandidates* candidates = nullptr);
 
 // The complex's certified walls and its finite candidates, computed on the first call only
-// (thread-safe): the
-// directions that need a filtration share them. `checker`: SceneCheckers::carving() (null:
-// made on that call). A direction that calls while another computes them helps with that
+// (thread-safe): the directions that need a filtration share them. `checker`:
+// SceneCheckers::carving() (null: made on that call). A direction that calls while another computes them helps with that
 // work (tbb::collaborative_call_once): with std::call_once it waited, blocked, and on two
 // threads the walls of a run of several directions took one thread.
 class SharedWalls {
